@@ -1,0 +1,102 @@
+# scanlit — build, test, install.  See README.md.
+#   make            libscanlit.a and the scanlit CLI in build/
+#   make run        render models/sphere.scene to out/sphere.png (.ppm without libpng)
+#   make test       install test dependencies if missing, build and run every test
+#   make NO_PNG=1   leave libpng out;  make CC=clang;  make test SANITIZE=1
+#   make install PREFIX=/usr/local
+
+CC      ?= cc
+PREFIX  ?= /usr/local
+BUILD   ?= build
+OUT     ?= out
+PKG_CONFIG ?= pkg-config
+
+WARN    := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes
+CFLAGS  ?= -O2 -g
+ALL_CFLAGS = $(WARN) $(CFLAGS) -Iinclude -D_POSIX_C_SOURCE=200809L
+LDLIBS_BASE := -lm
+
+ifeq ($(SANITIZE),1)
+  BUILD := build-san
+  ALL_CFLAGS += -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+  SAN_LDFLAGS := -fsanitize=address,undefined
+endif
+
+# libpng: found with pkg-config, compiled out when absent or with NO_PNG=1.
+ifneq ($(NO_PNG),1)
+  PNG_CFLAGS := $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
+  PNG_LIBS   := $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null)
+  ifneq ($(PNG_LIBS),)
+    ALL_CFLAGS += -DSL_HAVE_PNG=1 $(PNG_CFLAGS)
+  endif
+endif
+# OSMesa: the OpenGL reference renderer, built when found (NO_OSMESA=1 skips).
+ifneq ($(NO_OSMESA),1)
+  OSMESA_LIBS := $(shell $(PKG_CONFIG) --libs osmesa 2>/dev/null)
+  ifneq ($(OSMESA_LIBS),)
+    ALL_CFLAGS += -DSL_HAVE_OSMESA=1 $(shell $(PKG_CONFIG) --cflags osmesa 2>/dev/null)
+  endif
+endif
+LIBS = $(PNG_LIBS) $(OSMESA_LIBS) $(LDLIBS_BASE)
+
+LIB_SRC  := $(wildcard src/*.c) $(wildcard src/reference/*.c)
+CLI_SRC  := $(wildcard src/cli/*.c)
+TEST_SRC := $(wildcard tests/test_*.c)
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+LIB      := $(BUILD)/libscanlit.a
+CLI      := $(BUILD)/scanlit
+HEADERS  := $(wildcard include/scanlit/*.h) $(wildcard src/*.h) $(wildcard src/reference/*.h)
+
+.PHONY: all run test check-deps install clean
+
+all: $(LIB) $(CLI)
+
+$(BUILD)/%.o: %.c $(HEADERS)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+$(CLI): $(CLI_OBJ) $(LIB)
+	$(CC) $(SAN_LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LIBS)
+
+$(BUILD)/tests/%: tests/%.c tests/testutil.h $(BUILD)/tests/testutil.o $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
+
+$(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h $(HEADERS)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests -c $< -o $@
+
+run: all
+	@mkdir -p $(OUT)
+	@ext=ppm; if $(CLI) --features | grep -q png; then ext=png; fi; \
+	$(CLI) render models/sphere.scene -o $(OUT)/sphere.$$ext && echo "wrote $(OUT)/sphere.$$ext"
+
+check-deps:
+	@sh tools/install-deps.sh
+
+# Each test binary runs from the top of the tree; failing image tests write
+# their images under $(OUT)/test-failures/.
+test: check-deps
+	@$(MAKE) --no-print-directory all-tests
+	@sh tools/run-tests.sh $(TEST_BIN)
+
+.PHONY: all-tests
+all-tests: all $(TEST_BIN)
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/scanlit
+	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/scanlit
+	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libscanlit.a
+	install -m 644 include/scanlit/*.h $(DESTDIR)$(PREFIX)/include/scanlit/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBS@|$(strip $(LIBS))|' \
+	    -e 's|@REQUIRES@|$(if $(PNG_LIBS),libpng)|' scanlit.pc.in \
+	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/scanlit.pc
+
+clean:
+	rm -rf build build-san $(OUT)

@@ -1,0 +1,26 @@
+/* scanlit/image.h — writing and reading images.
+ *
+ * Pixels are 8-bit RGB, rows top first, tightly packed (3*width bytes a
+ * row).  Writers pick the format from the extension (.ppm: binary P6,
+ * always there; .png: libpng, when built with it) and write to a
+ * temporary file beside the target, renamed over it only when complete,
+ * so a failed write never leaves a partial or clobbered file.
+ * Readers allocate *rgb with malloc; free() it.
+ */
+#ifndef SCANLIT_IMAGE_H
+#define SCANLIT_IMAGE_H
+
+#include <stdint.h>
+#include "scanlit/error.h"
+
+int sl_image_write(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
+int sl_image_write_ppm(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
+int sl_image_write_png(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
+int sl_image_read(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
+int sl_image_read_ppm(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
+int sl_image_read_png(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
+int sl_png_available(void); /* 1 when built with libpng */
+/* 1 if path ends in ext (case-insensitive), e.g. ".png" */
+int sl_path_has_ext(const char *path, const char *ext);
+
+#endif

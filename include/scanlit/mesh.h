@@ -1,0 +1,71 @@
+/* scanlit/mesh.h — indexed triangle meshes, procedural shapes, OBJ/MTL.
+ *
+ * A mesh is an array of vertices (position + unit normal, object space) and
+ * an array of triangles, three vertex indices each, counter-clockwise when
+ * seen from the front.  The render path only reads a mesh, so a firmware can
+ * point the arrays at const data.  Meshes made by the functions below own
+ * their arrays (owned = 1) and are released with sl_mesh_release().
+ *
+ * Triangles may carry a material index (tri_material, into materials[]);
+ * with tri_material NULL every triangle uses the draw call's material.
+ */
+#ifndef SCANLIT_MESH_H
+#define SCANLIT_MESH_H
+
+#include <stdint.h>
+#include "scanlit/math.h"
+#include "scanlit/light.h"
+#include "scanlit/error.h"
+
+#ifndef SL_MAX_MESH_VERTICES
+#define SL_MAX_MESH_VERTICES (1 << 24) /* loaders refuse more, with an error */
+#endif
+#ifndef SL_MAX_MESH_TRIANGLES
+#define SL_MAX_MESH_TRIANGLES (1 << 24)
+#endif
+#ifndef SL_MAX_TESS
+#define SL_MAX_TESS 2048 /* --tess N: N stacks x 2N slices; 16.7 M triangles at most */
+#endif
+
+typedef struct sl_mesh {
+    const sl_vec3 *pos;       /* nverts positions */
+    const sl_vec3 *nrm;       /* nverts unit normals */
+    int nverts;
+    const uint32_t *tri;      /* 3 * ntris vertex indices */
+    int ntris;
+    const uint16_t *tri_material; /* ntris indices into materials, or NULL */
+    const sl_material *materials;
+    int nmaterials;
+    int owned;                /* 1: the arrays are heap memory this mesh frees */
+} sl_mesh;
+
+void sl_mesh_release(sl_mesh *m);
+
+/* Procedural shapes (object space, centred at the origin).  They allocate. */
+/* UV sphere: stacks rings from pole to pole, slices around; poles are fans.
+ * Triangles: 2*slices*(stacks-1). */
+int sl_mesh_sphere(sl_mesh *out, float radius, int stacks, int slices, sl_error *err);
+/* Torus around the y axis: major radius R, tube radius r; rings around the
+ * axis, sides around the tube.  Triangles: 2*rings*sides. */
+int sl_mesh_torus(sl_mesh *out, float R, float r, int rings, int sides, sl_error *err);
+/* Square in the xz plane facing +y, side `size`, divisions x divisions quads. */
+int sl_mesh_plane(sl_mesh *out, float size, int divisions, sl_error *err);
+/* Axis-aligned cube of side `size`, faces flat (24 vertices, 12 triangles). */
+int sl_mesh_cube(sl_mesh *out, float size, sl_error *err);
+
+/* Slices a sphere of `radius_px` pixels needs for a silhouette within half a
+ * pixel: pi / acos(1 - 0.5/r), at least 8, rounded up to an even count. */
+int sl_tess_slices_for_radius(float radius_px);
+
+/* Wavefront OBJ: v, vn, vt (ignored), f with any number of corners
+ * (fan-triangulated), v, v/vt, v//vn, v/vt/vn, negative indices, s, o, g,
+ * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing
+ * they are generated: within one smoothing group, faces meeting at less than
+ * crease_degrees share a smoothed normal; faces with `s off` are flat. */
+int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err);
+
+/* Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns (others ignored).  Appends to a
+ * heap array *mats of *nmats entries (realloc'd); free() it when done. */
+int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_error *err);
+
+#endif

@@ -1,0 +1,134 @@
+/* scanlit/render.h — the render path: transform, clip, rasterize, shade.
+ *
+ * Conventions (the ones an OpenGL match depends on):
+ *  - Eye space is right-handed, the camera looks down -z; lighting happens
+ *    in eye space.  Clip space is OpenGL's: -w <= x,y,z <= w.
+ *  - Window coordinates have y up and pixel centres at half-integers, as GL.
+ *    Vertex positions are snapped to 1/256 pixel (round to nearest) before
+ *    coverage is decided.
+ *  - Fill rule: a pixel centre exactly on an edge belongs to the triangle
+ *    when the edge is a left edge, or a horizontal bottom edge (y up); so
+ *    each pixel of a closed mesh is written exactly once.
+ *  - Attributes are interpolated perspective-correctly (or screen-linearly
+ *    with SL_INTERP_AFFINE); depth linearly in screen space, in [0,1],
+ *    tested with "less".
+ *  - Colour rows are stored top row first (row 0 = top of the image), the
+ *    way image files store them; the rasterizer flips GL's y when it writes.
+ *
+ * Memory: the caller owns the framebuffer and, optionally, a scratch buffer
+ * for transformed vertices.  Nothing in the render path allocates.  Without
+ * scratch (or with too little) vertices are transformed per triangle: the
+ * same pixels, more arithmetic.
+ */
+#ifndef SCANLIT_RENDER_H
+#define SCANLIT_RENDER_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "scanlit/math.h"
+#include "scanlit/light.h"
+#include "scanlit/mesh.h"
+#include "scanlit/error.h"
+
+#ifndef SL_MAX_IMAGE_SIDE
+#define SL_MAX_IMAGE_SIDE 16384
+#endif
+/* Guard band: window coordinates are kept within +-SL_GUARD_BAND pixels
+ * (clipping in x and y beyond it), so 24.8 fixed-point edge functions fit
+ * in 64-bit products with room to spare. */
+#ifndef SL_GUARD_BAND
+#define SL_GUARD_BAND 32768.0f
+#endif
+
+typedef enum sl_shading {
+    SL_SHADE_FLAT = 0,     /* one colour per face, lit once */
+    SL_SHADE_GOURAUD = 1,  /* lit per vertex, colour interpolated */
+    SL_SHADE_PHONG = 2     /* normal and position interpolated, lit per fragment */
+} sl_shading;
+
+typedef enum sl_interp { SL_INTERP_PERSPECTIVE = 0, SL_INTERP_AFFINE = 1 } sl_interp;
+typedef enum sl_lighting_model { SL_LIGHTING_TEXTBOOK = 0, SL_LIGHTING_GL = 1 } sl_lighting_model;
+typedef enum sl_pixel_format { SL_RGB888 = 0, SL_RGB565 = 1, SL_GRAY8 = 2 } sl_pixel_format;
+
+typedef struct sl_render_opts {
+    sl_shading shading;
+    sl_specular_form specular;
+    sl_viewer viewer;
+    sl_interp interp;
+    sl_lighting_model lighting;
+    int cull_back;          /* 1: drop back faces */
+    int two_sided;          /* 1: back faces lit with -N and the back material */
+    int separate_specular;  /* 1: GL_SEPARATE_SPECULAR_COLOR */
+} sl_render_opts;
+
+sl_render_opts sl_render_opts_default(void);
+
+/* A framebuffer, or one horizontal band of one.  The band holds image rows
+ * [y0, y0 + height) of an image full_width x full_height (row 0 at top).
+ * For a whole frame: y0 = 0, height = full_height. */
+typedef struct sl_framebuffer {
+    int full_width, full_height;
+    int y0, height;         /* band; width is full_width */
+    sl_pixel_format format;
+    uint8_t *color;         /* rows of full_width pixels, `stride` bytes apart */
+    size_t stride;
+    float *depth;           /* full_width * height floats, or NULL: no depth test */
+} sl_framebuffer;
+
+/* Points fb at caller memory for a whole RGB888 frame with float depth. */
+void sl_framebuffer_init(sl_framebuffer *fb, int width, int height, uint8_t *rgb, float *depth);
+void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background);
+size_t sl_pixel_bytes(sl_pixel_format f);
+
+typedef struct sl_camera {
+    sl_vec3 eye, at, up;
+    float fovy_degrees, znear, zfar;
+} sl_camera;
+
+typedef struct sl_render_stats {
+    long triangles_in, triangles_culled, triangles_clipped, triangles_drawn;
+    long fragments_tested, fragments_written;
+} sl_render_stats;
+
+/* A transformed vertex, what the scratch buffer holds. */
+typedef struct sl_xvertex {
+    sl_vec4 clip;           /* clip-space position */
+    sl_vec3 eye;            /* eye-space position */
+    sl_vec3 n;              /* eye-space unit normal */
+    sl_vec3 color[2];       /* Gouraud: lit colour, front and back (clamped) */
+    sl_vec3 spec[2];        /* Gouraud + separate specular: specular part */
+} sl_xvertex;
+
+/* Per-frame state.  Fill with sl_renderer_init; no heap. */
+typedef struct sl_renderer {
+    sl_framebuffer *fb;
+    sl_render_opts opts;
+    sl_mat4 view, proj;
+    sl_lighting env;
+    void *scratch;
+    size_t scratch_bytes;
+    sl_render_stats stats;
+} sl_renderer;
+
+void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
+                      const sl_light *lights, int nlights, sl_vec3 global_ambient,
+                      const sl_render_opts *opts);
+/* Optional: memory for nverts transformed vertices of the largest mesh. */
+void sl_renderer_set_scratch(sl_renderer *r, void *scratch, size_t bytes);
+size_t sl_scratch_bytes_for(int nverts);
+
+/* Draws a mesh with model matrix `model`.  front: material for the whole
+ * mesh (NULL: the mesh's own per-triangle materials, else the default).
+ * back: back-face material for two-sided lighting (NULL: same as front).
+ * Fails only on an invalid argument (a vertex index out of range). */
+int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
+                 const sl_material *front, const sl_material *back, sl_error *err);
+
+/* Converts [0,1] to 8 bits: clamp, then round to nearest of c*255. */
+static inline uint8_t sl_unorm8(float c)
+{
+    c = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+    return (uint8_t)(c * 255.0f + 0.5f);
+}
+
+#endif

@@ -1,0 +1,82 @@
+/* scanlit/scene.h — scenes: camera, lights, materials, objects; the scene file.
+ *
+ * A scene is what a scene file describes (format in README.md, "Scene
+ * files").  Parsing allocates (materials, objects); sl_scene_build() then
+ * makes each object's mesh — procedural shapes at their tessellation, with
+ * `auto` resolved from the object's size on screen — and sl_scene_render()
+ * draws the built scene into a caller-owned framebuffer.  sl_scene_release()
+ * frees everything.  Coordinates in the file are world space.
+ */
+#ifndef SCANLIT_SCENE_H
+#define SCANLIT_SCENE_H
+
+#include "scanlit/render.h"
+
+#ifndef SL_MAX_MATERIALS
+#define SL_MAX_MATERIALS 1024
+#endif
+#ifndef SL_MAX_OBJECTS
+#define SL_MAX_OBJECTS 1024
+#endif
+
+typedef enum sl_object_kind {
+    SL_OBJ_SPHERE = 0, SL_OBJ_TORUS, SL_OBJ_PLANE, SL_OBJ_CUBE, SL_OBJ_MESH
+} sl_object_kind;
+
+typedef struct sl_object {
+    sl_object_kind kind;
+    char path[512];       /* SL_OBJ_MESH: OBJ file, resolved against the scene's folder */
+    float radius;         /* sphere radius; torus major radius */
+    float minor_radius;   /* torus tube radius */
+    float size;           /* plane and cube side */
+    int tess;             /* stacks (sphere: N stacks x 2N slices; torus: 2N x N;
+                             plane: N divisions); 0 = auto */
+    float crease_degrees; /* OBJ normal generation */
+    int material;         /* index into scene materials, -1: the mesh's own */
+    int back_material;    /* -1: same as front */
+    sl_mat4 model;        /* object -> world */
+    int line;             /* line in the scene file, for messages */
+    sl_mesh mesh;         /* filled by sl_scene_build */
+} sl_object;
+
+typedef struct sl_scene {
+    char path[512];       /* the file it came from ("" if built in code) */
+    int width, height;
+    sl_vec3 background;
+    sl_camera camera;
+    sl_vec3 global_ambient;
+    int nlights;
+    sl_light lights[SL_MAX_LIGHTS];
+    int nmaterials;
+    sl_material *materials;
+    int nobjects;
+    sl_object *objects;
+    sl_render_opts opts;
+    int tess_override;    /* -1: none; 0: auto; N: stacks for every procedural object */
+} sl_scene;
+
+/* Everything at its default: 512x512, black, the canonical camera, no lights. */
+void sl_scene_init(sl_scene *s);
+int sl_scene_load(sl_scene *s, const char *path, sl_error *err);
+/* Parses scene text; `path` names it in messages and resolves relative paths. */
+int sl_scene_parse(sl_scene *s, const char *text, const char *path, sl_error *err);
+int sl_scene_build(sl_scene *s, sl_error *err);
+/* Renders a built scene into fb (which sets the size); no allocation.
+ * scratch may be NULL. */
+int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
+                    sl_render_stats *stats, sl_error *err);
+/* Bytes of scratch that let sl_scene_render transform each vertex once. */
+size_t sl_scene_scratch_bytes(const sl_scene *s);
+void sl_scene_release(sl_scene *s);
+
+/* Pixels the object's bounding sphere covers in radius on screen (for
+ * `auto` tessellation); 0 when it is behind the camera. */
+float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float object_radius);
+
+/* The canonical camera of DESIGN §4: eye (0,0,3), at origin, up y,
+ * tan(fovy/2) = 0.5, near 1, far 10. */
+sl_camera sl_camera_canonical(void);
+sl_mat4 sl_camera_view(const sl_camera *c);
+sl_mat4 sl_camera_projection(const sl_camera *c, int width, int height);
+
+#endif
