@@ -87,7 +87,7 @@ typedef struct sl_camera {
 
 typedef struct sl_render_stats {
     long triangles_in, triangles_culled, triangles_clipped, triangles_drawn;
-    long fragments_tested, fragments_written;
+    long fragments_tested;  /* pixel centres inside drawn triangles, before the depth test */
 } sl_render_stats;
 
 /* A transformed vertex, what the scratch buffer holds. */
@@ -97,6 +97,7 @@ typedef struct sl_xvertex {
     sl_vec3 n;              /* eye-space unit normal */
     sl_vec3 color[2];       /* Gouraud: lit colour, front and back (clamped) */
     sl_vec3 spec[2];        /* Gouraud + separate specular: specular part */
+    const sl_material *lit; /* material color[] was lit with, NULL: not yet */
 } sl_xvertex;
 
 /* Per-frame state.  Fill with sl_renderer_init; no heap. */
@@ -105,6 +106,7 @@ typedef struct sl_renderer {
     sl_render_opts opts;
     sl_mat4 view, proj;
     sl_lighting env;
+    sl_material default_material; /* for meshes without materials */
     void *scratch;
     size_t scratch_bytes;
     sl_render_stats stats;

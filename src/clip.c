@@ -1,0 +1,96 @@
+/* clip.c — homogeneous clipping of triangles (Sutherland-Hodgman).
+ *
+ * Planes, in clip space, each written as d(v) >= 0 inside:
+ *   near  z + w >= 0        far   w - z >= 0
+ *   guard gx*w - x >= 0, gx*w + x >= 0, and the same for y with gy.
+ * The guard band keeps window coordinates within +-SL_GUARD_BAND pixels so
+ * the fixed-point edge functions of the rasterizer cannot overflow; it is
+ * far outside the image, so the clip it makes is never seen.
+ * A triangle crossing the near plane is cut, not dropped; w > 0 after the
+ * near plane since the near distance is positive.  An intersection is
+ * always computed from the inside vertex towards the outside one, so two
+ * triangles sharing an edge produce the same new vertex on it.
+ */
+#include <string.h>
+#include "pipeline.h"
+
+static float plane_dist(const float *c, int plane, float gx, float gy)
+{
+    switch (plane) {
+    case 0: return c[2] + c[3];
+    case 1: return c[3] - c[2];
+    case 2: return gx * c[3] - c[0];
+    case 3: return gx * c[3] + c[0];
+    case 4: return gy * c[3] - c[1];
+    default: return gy * c[3] + c[1];
+    }
+}
+
+static void lerp_vert(const sl_cvert *a, const sl_cvert *b, float t, int nvary, sl_cvert *o)
+{
+    int i;
+    for (i = 0; i < 4; i++)
+        o->clip[i] = a->clip[i] + t * (b->clip[i] - a->clip[i]);
+    for (i = 0; i < nvary; i++)
+        o->v[i] = a->v[i] + t * (b->v[i] - a->v[i]);
+}
+
+static int clip_plane(const sl_cvert *in, int n, int plane, float gx, float gy, int nvary,
+                      sl_cvert *out)
+{
+    int i, m = 0;
+    for (i = 0; i < n; i++) {
+        const sl_cvert *a = &in[i], *b = &in[(i + 1) % n];
+        float da = plane_dist(a->clip, plane, gx, gy);
+        float db = plane_dist(b->clip, plane, gx, gy);
+        if (da >= 0.0f)
+            out[m++] = *a;
+        if ((da >= 0.0f) != (db >= 0.0f)) {
+            if (da >= 0.0f)
+                lerp_vert(a, b, da / (da - db), nvary, &out[m++]);
+            else
+                lerp_vert(b, a, db / (db - da), nvary, &out[m++]);
+        }
+    }
+    return m;
+}
+
+static int finite4(const float *c)
+{
+    int i;
+    for (i = 0; i < 4; i++)
+        if (!(c[i] - c[i] == 0.0f)) /* false for NaN and +-Inf */
+            return 0;
+    return 1;
+}
+
+int sl_clip_triangle(const sl_cvert *in[3], int nvary, float gx, float gy,
+                     sl_cvert out[SL_MAX_CLIP_VERTS])
+{
+    sl_cvert tmp[SL_MAX_CLIP_VERTS];
+    unsigned outside_any = 0, outside_all = 0x3f;
+    int i, p, n = 3;
+    for (i = 0; i < 3; i++) {
+        unsigned code = 0;
+        if (!finite4(in[i]->clip))
+            return 0;
+        for (p = 0; p < 6; p++)
+            if (!(plane_dist(in[i]->clip, p, gx, gy) >= 0.0f))
+                code |= 1u << p;
+        outside_any |= code;
+        outside_all &= code;
+    }
+    if (outside_all)
+        return 0;
+    for (i = 0; i < 3; i++)
+        out[i] = *in[i];
+    if (!outside_any)
+        return 3;
+    for (p = 0; p < 6 && n >= 3; p++) {
+        if (!(outside_any & (1u << p)))
+            continue;
+        n = clip_plane(out, n, p, gx, gy, nvary, tmp);
+        memcpy(out, tmp, (size_t)n * sizeof *out);
+    }
+    return n >= 3 ? n : 0;
+}

@@ -1,0 +1,72 @@
+/* pipeline.h — what the render stages hand each other (internal).
+ *
+ * A triangle leaves the vertex stage as three sl_cvert: a clip-space
+ * position and a row of varyings (floats interpolated across the triangle,
+ * perspective-correctly unless the interpolation is affine).  Their layout
+ * depends on the shading mode:
+ *   flat     none (the colour is in sl_prim.flat)
+ *   gouraud  front colour rgb [, front specular rgb] [, back ... when two-sided]
+ *   phong    eye-space position xyz, eye-space normal xyz
+ * Clipping may turn a triangle into a polygon of up to SL_MAX_CLIP_VERTS
+ * vertices, which is drawn as a fan.
+ */
+#ifndef SCANLIT_PIPELINE_H
+#define SCANLIT_PIPELINE_H
+
+#include "scanlit/render.h"
+
+#define SL_MAX_VARY 12
+#define SL_MAX_CLIP_VERTS 9 /* 3 + one per clip plane (near, far, 4 guard band) */
+
+typedef struct sl_cvert {
+    float clip[4];
+    float v[SL_MAX_VARY];
+} sl_cvert;
+
+/* Per-triangle constants. */
+typedef struct sl_prim {
+    int nvary;                   /* varyings per vertex (both sides) */
+    int side_offset;             /* where the back-side varyings start, 0 if none */
+    int sep_spec;                /* gouraud: varyings hold colour and specular apart */
+    sl_vec3 flat[2];             /* flat: colour of front and back face */
+    const sl_material *mat[2];   /* phong: front and back material */
+} sl_prim;
+
+/* Clips a triangle against the near and far planes and the guard band.
+ * Writes the polygon to out (at most SL_MAX_CLIP_VERTS) and returns its
+ * vertex count: 0 when nothing is left. */
+int sl_clip_triangle(const sl_cvert *in[3], int nvary, float guard_x, float guard_y,
+                     sl_cvert out[SL_MAX_CLIP_VERTS]);
+
+/* Sets up and scan-converts one clipped triangle (vertices in clip space). */
+void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
+                        const sl_cvert *v1, const sl_cvert *v2);
+
+/* Stores one colour at column x of band row `row` (0 = the band's top). */
+static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)
+{
+    uint8_t *p = fb->color + (size_t)row * fb->stride;
+    switch (fb->format) {
+    case SL_RGB888:
+        p += 3 * (size_t)x;
+        p[0] = sl_unorm8(c.x);
+        p[1] = sl_unorm8(c.y);
+        p[2] = sl_unorm8(c.z);
+        break;
+    case SL_RGB565: {
+        unsigned r5 = (unsigned)(sl_clampf(c.x, 0.0f, 1.0f) * 31.0f + 0.5f);
+        unsigned g6 = (unsigned)(sl_clampf(c.y, 0.0f, 1.0f) * 63.0f + 0.5f);
+        unsigned b5 = (unsigned)(sl_clampf(c.z, 0.0f, 1.0f) * 31.0f + 0.5f);
+        unsigned v = (r5 << 11) | (g6 << 5) | b5;
+        p += 2 * (size_t)x;
+        p[0] = (uint8_t)(v & 0xff); /* little-endian, as most display controllers take it */
+        p[1] = (uint8_t)(v >> 8);
+        break;
+    }
+    default: /* SL_GRAY8: Rec. 601 luma */
+        p[x] = sl_unorm8(0.299f * c.x + 0.587f * c.y + 0.114f * c.z);
+        break;
+    }
+}
+
+#endif

@@ -1,0 +1,249 @@
+/* render.c — the vertex stage and triangle assembly.
+ *
+ * Vertex stage, per vertex: model -> eye (normals by the inverse transpose
+ * of the model-view matrix, renormalized), eye -> clip, and for Gouraud
+ * the illumination equation at the vertex, clamped per vertex (as GL).
+ * With enough scratch memory each vertex is transformed once per draw;
+ * without, once per triangle corner.  Then each triangle gets its
+ * varyings, is clipped, and its fan goes to the rasterizer.
+ *
+ * Flat shading: textbook mode lights the face once at its centroid with
+ * the geometric normal; GL mode takes the colour lit at the triangle's last
+ * vertex (GL's provoking vertex).
+ */
+#include <string.h>
+#include "pipeline.h"
+
+sl_render_opts sl_render_opts_default(void)
+{
+    sl_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.shading = SL_SHADE_PHONG;
+    o.specular = SL_SPECULAR_REFLECT;
+    o.viewer = SL_VIEWER_LOCAL;
+    o.interp = SL_INTERP_PERSPECTIVE;
+    o.lighting = SL_LIGHTING_TEXTBOOK;
+    o.cull_back = 1;
+    return o;
+}
+
+void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
+                      const sl_light *lights, int nlights, sl_vec3 global_ambient,
+                      const sl_render_opts *opts)
+{
+    float aspect = (float)fb->full_width / (float)fb->full_height;
+    int gl = opts->lighting == SL_LIGHTING_GL;
+    memset(r, 0, sizeof *r);
+    r->fb = fb;
+    r->opts = *opts;
+    r->view = sl_mat4_look_at(cam->eye, cam->at, cam->up);
+    r->proj = sl_mat4_perspective(cam->fovy_degrees, aspect, cam->znear, cam->zfar);
+    /* GL has the halfway form only, and caps the exponent at 128 */
+    sl_lighting_prepare(&r->env, lights, nlights, &r->view, global_ambient,
+                        gl ? SL_SPECULAR_HALFWAY : opts->specular, opts->viewer);
+    r->env.gl_shininess = gl;
+    r->default_material = sl_material_default();
+}
+
+size_t sl_scratch_bytes_for(int nverts)
+{
+    return nverts > 0 ? (size_t)nverts * sizeof(sl_xvertex) : 0;
+}
+
+void sl_renderer_set_scratch(sl_renderer *r, void *scratch, size_t bytes)
+{
+    r->scratch = scratch;
+    r->scratch_bytes = scratch ? bytes : 0;
+}
+
+typedef struct draw {
+    sl_renderer *r;
+    const sl_mesh *mesh;
+    sl_mat4 mv, nm;
+    const sl_material *front, *back;
+    sl_xvertex *cache;      /* NULL: transform per corner */
+    int gouraud, two_sided, sep_spec;
+} draw;
+
+/* Gouraud colour of one side, clamped per vertex. */
+static void light_vertex(const draw *d, const sl_material *m, sl_vec3 N, int side, sl_xvertex *o)
+{
+    sl_terms t;
+    sl_illuminate(&d->r->env, m, o->eye, N, &t);
+    if (d->sep_spec) {
+        o->color[side] = sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse));
+        o->spec[side] = sl_v3_clamp01(t.specular);
+    } else {
+        o->color[side] = sl_terms_sum(&t);
+        o->spec[side] = sl_v3(0.0f, 0.0f, 0.0f);
+    }
+}
+
+static void transform_vertex(const draw *d, int i, sl_xvertex *o)
+{
+    sl_vec3 p = d->mesh->pos[i];
+    sl_vec4 e = sl_mat4_mul_vec4(&d->mv, sl_v4(p.x, p.y, p.z, 1.0f));
+    o->eye = sl_v3(e.x, e.y, e.z);
+    o->n = sl_v3_normalize(sl_mat4_mul_dir(&d->nm, d->mesh->nrm[i]));
+    o->clip = sl_mat4_mul_vec4(&d->r->proj, e);
+    o->lit = NULL;
+}
+
+static void light_both(const draw *d, const sl_material *front, const sl_material *back,
+                       sl_xvertex *o)
+{
+    light_vertex(d, front, o->n, 0, o);
+    if (d->two_sided)
+        light_vertex(d, back, sl_v3_neg(o->n), 1, o);
+    o->lit = front;
+}
+
+static const sl_material *tri_material(const draw *d, int t)
+{
+    const sl_mesh *m = d->mesh;
+    if (d->front)
+        return d->front;
+    if (m->materials && m->nmaterials > 0) {
+        int k = m->tri_material ? m->tri_material[t] : 0;
+        return &m->materials[k < m->nmaterials ? k : 0];
+    }
+    return &d->r->default_material;
+}
+
+/* The three corners of triangle t, transformed (and lit for Gouraud). */
+static void fetch_corners(draw *d, int t, const sl_material *front, const sl_material *back,
+                          sl_xvertex local[3], const sl_xvertex *xv[3])
+{
+    int c;
+    for (c = 0; c < 3; c++) {
+        int i = (int)d->mesh->tri[3 * t + c];
+        sl_xvertex *o = d->cache ? &d->cache[i] : &local[c];
+        if (!d->cache)
+            transform_vertex(d, i, o);
+        if (d->gouraud && o->lit != front)
+            light_both(d, front, back, o);
+        xv[c] = o;
+    }
+}
+
+/* Flat colour of one side.  Textbook: the face lit once at its centroid with
+ * its geometric normal.  GL: the colour lit at the last vertex. */
+static sl_vec3 flat_color(const draw *d, const sl_xvertex *xv[3], const sl_material *m, int side)
+{
+    const sl_lighting *env = &d->r->env;
+    sl_vec3 N, P;
+    sl_terms t;
+    if (d->r->opts.lighting == SL_LIGHTING_GL) {
+        N = xv[2]->n;
+        P = xv[2]->eye;
+    } else {
+        N = sl_v3_normalize(sl_v3_cross(sl_v3_sub(xv[1]->eye, xv[0]->eye),
+                                        sl_v3_sub(xv[2]->eye, xv[0]->eye)));
+        P = sl_v3_scale(sl_v3_add(sl_v3_add(xv[0]->eye, xv[1]->eye), xv[2]->eye), 1.0f / 3.0f);
+    }
+    if (side)
+        N = sl_v3_neg(N);
+    sl_illuminate(env, m, P, N, &t);
+    if (d->sep_spec)
+        return sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse)),
+                         sl_v3_clamp01(t.specular));
+    return sl_terms_sum(&t);
+}
+
+static void put3(float *v, sl_vec3 a)
+{
+    v[0] = a.x;
+    v[1] = a.y;
+    v[2] = a.z;
+}
+
+/* Varyings of one corner, in the layout of pipeline.h. */
+static void corner_varyings(const draw *d, const sl_xvertex *x, sl_cvert *o)
+{
+    o->clip[0] = x->clip.x;
+    o->clip[1] = x->clip.y;
+    o->clip[2] = x->clip.z;
+    o->clip[3] = x->clip.w;
+    if (d->r->opts.shading == SL_SHADE_PHONG) {
+        put3(o->v, x->eye);
+        put3(o->v + 3, x->n);
+    } else if (d->gouraud) {
+        int side, k = 0;
+        for (side = 0; side <= d->two_sided; side++) {
+            put3(o->v + k, x->color[side]);
+            k += 3;
+            if (d->sep_spec) {
+                put3(o->v + k, x->spec[side]);
+                k += 3;
+            }
+        }
+    }
+}
+
+static void draw_triangle(draw *d, int t)
+{
+    const sl_material *front = tri_material(d, t);
+    const sl_material *back = d->back ? d->back : front;
+    sl_xvertex local[3];
+    const sl_xvertex *xv[3];
+    sl_cvert cv[3], poly[SL_MAX_CLIP_VERTS];
+    const sl_cvert *in[3];
+    sl_prim p;
+    int c, n, per_side = d->sep_spec ? 6 : 3;
+    float gx = SL_GUARD_BAND / (0.5f * (float)d->r->fb->full_width);
+    float gy = SL_GUARD_BAND / (0.5f * (float)d->r->fb->full_height);
+
+    fetch_corners(d, t, front, back, local, xv);
+    memset(&p, 0, sizeof p);
+    p.sep_spec = d->sep_spec;
+    p.mat[0] = front;
+    p.mat[1] = back;
+    if (d->gouraud) {
+        p.nvary = per_side * (d->two_sided ? 2 : 1);
+        p.side_offset = d->two_sided ? per_side : 0;
+    } else if (d->r->opts.shading == SL_SHADE_PHONG) {
+        p.nvary = 6;
+    } else {
+        p.flat[0] = flat_color(d, xv, front, 0);
+        p.flat[1] = d->two_sided ? flat_color(d, xv, back, 1) : p.flat[0];
+    }
+    for (c = 0; c < 3; c++) {
+        corner_varyings(d, xv[c], &cv[c]);
+        in[c] = &cv[c];
+    }
+    n = sl_clip_triangle(in, p.nvary, gx, gy, poly);
+    if (n != 3 || memcmp(poly, cv, sizeof cv) != 0)
+        d->r->stats.triangles_clipped++;
+    for (c = 1; c + 1 < n; c++)
+        sl_raster_triangle(d->r, &p, &poly[0], &poly[c], &poly[c + 1]);
+}
+
+int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
+                 const sl_material *front, const sl_material *back, sl_error *err)
+{
+    draw d;
+    int t, i;
+    for (t = 0; t < 3 * mesh->ntris; t++)
+        if (mesh->tri[t] >= (uint32_t)mesh->nverts)
+            return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
+                                (unsigned long)mesh->tri[t], mesh->nverts);
+    memset(&d, 0, sizeof d);
+    d.r = r;
+    d.mesh = mesh;
+    d.mv = sl_mat4_mul(&r->view, model);
+    d.nm = sl_mat4_normal_matrix(&d.mv);
+    d.front = front;
+    d.back = back;
+    d.gouraud = r->opts.shading == SL_SHADE_GOURAUD;
+    d.two_sided = r->opts.two_sided != 0;
+    d.sep_spec = r->opts.separate_specular != 0;
+    if (r->scratch && r->scratch_bytes >= sl_scratch_bytes_for(mesh->nverts)) {
+        d.cache = (sl_xvertex *)r->scratch;
+        for (i = 0; i < mesh->nverts; i++)
+            transform_vertex(&d, i, &d.cache[i]);
+    }
+    r->stats.triangles_in += mesh->ntris;
+    for (t = 0; t < mesh->ntris; t++)
+        draw_triangle(&d, t);
+    return SL_OK;
+}
