@@ -1,0 +1,40 @@
+/* cli.h — shared pieces of the scanlit command-line tool (internal).
+ *
+ * Exit status: 0 success, 1 bad input (a "FILE:LINE: message" line on
+ * stderr), 2 usage error.
+ */
+#ifndef SCANLIT_CLI_H
+#define SCANLIT_CLI_H
+
+#include "scanlit/scanlit.h"
+
+#define EXIT_BAD_INPUT 1
+#define EXIT_USAGE 2
+
+/* Render options every subcommand that renders accepts; each field is
+ * "not given" until an option sets it, so the scene file's own settings
+ * stand unless the command line overrides them. */
+typedef struct cli_render_opts {
+    int width, height;          /* 0: from the scene */
+    int shading, specular, viewer, interp, lighting, cull, two_sided, sep_spec; /* -1: scene's */
+    int tess;                   /* -2: scene's; 0: auto; N */
+    const char *output;         /* -o */
+    int renderer_gl;            /* --renderer gl */
+} cli_render_opts;
+
+void cli_render_opts_init(cli_render_opts *o);
+/* Tries argv[*i] (and its value) as a render option.  Returns 1 if it was
+ * one (advancing *i past its value), 0 if not, -1 on a bad value (after
+ * printing a usage message). */
+int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i);
+/* Loads, overrides and builds the scene; prints the error and returns the
+ * exit status on failure, 0 on success. */
+int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);
+/* Renders a built scene with scanlit into a malloc'd RGB888 buffer. */
+int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats);
+void cli_print_error(const sl_error *e);
+extern const char *cli_render_opts_help;
+
+int cmd_render(int argc, char **argv);
+
+#endif

@@ -1,0 +1,39 @@
+/* main.c — `scanlit`: subcommand dispatch. */
+#include <stdio.h>
+#include <string.h>
+#include "cli.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: scanlit COMMAND [options]\n"
+            "commands:\n"
+            "  render SCENE [options]   render a scene to an image\n"
+            "run 'scanlit COMMAND --help' for a command's options.\n"
+            "  scanlit --version | --features\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("scanlit %s\n", SL_VERSION);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--features")) {
+        printf("ppm%s\n", sl_png_available() ? " png" : "");
+        return 0;
+    }
+    if (!strcmp(argv[1], "render"))
+        return cmd_render(argc - 1, argv + 1);
+    fprintf(stderr, "scanlit: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return EXIT_USAGE;
+}

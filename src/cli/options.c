@@ -1,0 +1,184 @@
+/* options.c — render options shared by the subcommands, scene loading. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+const char *cli_render_opts_help =
+    "  -o OUT                      output image (.png or .ppm)\n"
+    "  --size WxH                  image size (1..16384 per side)\n"
+    "  --shading flat|gouraud|phong\n"
+    "  --specular reflect|halfway  (R.V)^n or (N.H)^n\n"
+    "  --viewer local|infinite     V = normalize(-P) or (0,0,1)\n"
+    "  --tess N|auto               procedural tessellation: sphere N stacks x 2N slices\n"
+    "  --interp perspective|affine attribute interpolation\n"
+    "  --lighting textbook|gl      lecture-notes equation or OpenGL fixed function\n"
+    "  --cull back|none            back-face culling\n"
+    "  --two-sided on|off          light back faces with -N and the back material\n"
+    "  --separate-specular on|off  GL_SEPARATE_SPECULAR_COLOR\n";
+
+void cli_render_opts_init(cli_render_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->shading = o->specular = o->viewer = o->interp = o->lighting = -1;
+    o->cull = o->two_sided = o->sep_spec = -1;
+    o->tess = -2;
+}
+
+static int pick(const char *opt, const char *val, const char *const *names, int *out)
+{
+    int i;
+    for (i = 0; names[i]; i++)
+        if (strcmp(val, names[i]) == 0) {
+            *out = i;
+            return 1;
+        }
+    fprintf(stderr, "scanlit: %s: unknown value '%s' (one of:", opt, val);
+    for (i = 0; names[i]; i++)
+        fprintf(stderr, " %s", names[i]);
+    fprintf(stderr, ")\n");
+    return -1;
+}
+
+static int parse_size(const char *val, int *w, int *h)
+{
+    char *end;
+    long a = strtol(val, &end, 10), b;
+    if (end == val || (*end != 'x' && *end != 'X'))
+        return 0;
+    val = end + 1;
+    b = strtol(val, &end, 10);
+    if (end == val || *end || a < 1 || b < 1 || a > SL_MAX_IMAGE_SIDE || b > SL_MAX_IMAGE_SIDE)
+        return 0;
+    *w = (int)a;
+    *h = (int)b;
+    return 1;
+}
+
+static int parse_tess(const char *val, int *tess)
+{
+    char *end;
+    long n;
+    if (strcmp(val, "auto") == 0) {
+        *tess = 0;
+        return 1;
+    }
+    n = strtol(val, &end, 10);
+    if (end == val || *end || n < 2 || n > SL_MAX_TESS)
+        return 0;
+    *tess = (int)n;
+    return 1;
+}
+
+int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
+{
+    static const char *const shading[] = {"flat", "gouraud", "phong", NULL};
+    static const char *const specular[] = {"reflect", "halfway", NULL};
+    static const char *const viewer[] = {"local", "infinite", NULL};
+    static const char *const interp[] = {"perspective", "affine", NULL};
+    static const char *const lighting[] = {"textbook", "gl", NULL};
+    static const char *const cull[] = {"none", "back", NULL};
+    static const char *const onoff[] = {"off", "on", NULL};
+    static const char *const renderer[] = {"scanlit", "gl", NULL};
+    static const char *const valued[] = {"-o", "--size", "--shading", "--specular", "--viewer",
+        "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
+        "--renderer", NULL};
+    const char *opt = argv[*i], *val;
+    int k, known = 0;
+    for (k = 0; valued[k]; k++)
+        known |= strcmp(opt, valued[k]) == 0;
+    if (!known)
+        return 0;
+    if (*i + 1 >= argc) {
+        fprintf(stderr, "scanlit: %s needs a value\n", opt);
+        return -1;
+    }
+    val = argv[*i + 1];
+    if (!strcmp(opt, "-o")) o->output = val;
+    else if (!strcmp(opt, "--size")) {
+        if (!parse_size(val, &o->width, &o->height)) {
+            fprintf(stderr, "scanlit: --size: '%s' is not WxH with sides 1..%d\n", val, SL_MAX_IMAGE_SIDE);
+            return -1;
+        }
+    } else if (!strcmp(opt, "--tess")) {
+        if (!parse_tess(val, &o->tess)) {
+            fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 2..%d\n", val, SL_MAX_TESS);
+            return -1;
+        }
+    } else if (!strcmp(opt, "--shading")) { if (pick(opt, val, shading, &o->shading) < 0) return -1; }
+    else if (!strcmp(opt, "--specular")) { if (pick(opt, val, specular, &o->specular) < 0) return -1; }
+    else if (!strcmp(opt, "--viewer")) { if (pick(opt, val, viewer, &o->viewer) < 0) return -1; }
+    else if (!strcmp(opt, "--interp")) { if (pick(opt, val, interp, &o->interp) < 0) return -1; }
+    else if (!strcmp(opt, "--lighting")) { if (pick(opt, val, lighting, &o->lighting) < 0) return -1; }
+    else if (!strcmp(opt, "--cull")) { if (pick(opt, val, cull, &o->cull) < 0) return -1; }
+    else if (!strcmp(opt, "--two-sided")) { if (pick(opt, val, onoff, &o->two_sided) < 0) return -1; }
+    else if (!strcmp(opt, "--separate-specular")) { if (pick(opt, val, onoff, &o->sep_spec) < 0) return -1; }
+    else if (!strcmp(opt, "--renderer")) { if (pick(opt, val, renderer, &o->renderer_gl) < 0) return -1; }
+    *i += 1;
+    return 1;
+}
+
+void cli_print_error(const sl_error *e)
+{
+    char buf[600];
+    fprintf(stderr, "%s\n", sl_error_format(e, buf, sizeof buf));
+}
+
+static void apply(const cli_render_opts *o, sl_scene *s)
+{
+    if (o->width) { s->width = o->width; s->height = o->height; }
+    if (o->shading >= 0) s->opts.shading = (sl_shading)o->shading;
+    if (o->specular >= 0) s->opts.specular = (sl_specular_form)o->specular;
+    if (o->viewer >= 0) s->opts.viewer = (sl_viewer)o->viewer;
+    if (o->interp >= 0) s->opts.interp = (sl_interp)o->interp;
+    if (o->lighting >= 0) s->opts.lighting = (sl_lighting_model)o->lighting;
+    if (o->cull >= 0) s->opts.cull_back = o->cull;
+    if (o->two_sided >= 0) s->opts.two_sided = o->two_sided;
+    if (o->sep_spec >= 0) s->opts.separate_specular = o->sep_spec;
+    if (o->tess >= -1) s->tess_override = o->tess;
+}
+
+int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
+{
+    sl_error err;
+    sl_scene_init(s);
+    if (sl_scene_load(s, path, &err) != SL_OK) {
+        cli_print_error(&err);
+        return EXIT_BAD_INPUT;
+    }
+    apply(o, s);
+    if (sl_scene_build(s, &err) != SL_OK) {
+        cli_print_error(&err);
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
+int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats)
+{
+    size_t n = (size_t)s->width * (size_t)s->height;
+    size_t scratch_bytes = sl_scene_scratch_bytes(s);
+    float *depth = malloc(n * sizeof *depth);
+    void *scratch = scratch_bytes ? malloc(scratch_bytes) : NULL;
+    sl_framebuffer fb;
+    sl_error err;
+    int rc = 0;
+    *rgb = malloc(n * 3);
+    if (!*rgb || !depth || (scratch_bytes && !scratch)) {
+        fprintf(stderr, "%s: out of memory for a %dx%d image\n", s->path, s->width, s->height);
+        rc = EXIT_BAD_INPUT;
+    } else {
+        sl_framebuffer_init(&fb, s->width, s->height, *rgb, depth);
+        if (sl_scene_render(s, &fb, scratch, scratch_bytes, stats, &err) != SL_OK) {
+            cli_print_error(&err);
+            rc = EXIT_BAD_INPUT;
+        }
+    }
+    free(depth);
+    free(scratch);
+    if (rc) {
+        free(*rgb);
+        *rgb = NULL;
+    }
+    return rc;
+}

@@ -1,0 +1,102 @@
+/* render_cmd.c — `scanlit render SCENE [options]`. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "scanlit/reference.h"
+
+static void render_usage(FILE *f)
+{
+    fprintf(f, "usage: scanlit render SCENE [options]\n"
+               "Renders SCENE to an image; options override the scene file.\n%s"
+               "  --renderer scanlit|gl       gl: render through the OpenGL reference\n"
+               "Without -o the image is SCENE's name with .png (.ppm without libpng).\n",
+            cli_render_opts_help);
+}
+
+/* "models/sphere.scene" -> "sphere.png" */
+static void default_output(const char *scene, char *buf, size_t size)
+{
+    const char *base = strrchr(scene, '/');
+    const char *dot;
+    size_t n;
+    base = base ? base + 1 : scene;
+    dot = strrchr(base, '.');
+    n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    snprintf(buf, size, "%.*s.%s", (int)n, base, sl_png_available() ? "png" : "ppm");
+}
+
+/* The same scene through the OpenGL reference renderer. */
+static int render_gl(const sl_scene *s, uint8_t **rgb)
+{
+    sl_error err;
+    *rgb = malloc((size_t)s->width * (size_t)s->height * 3);
+    if (!*rgb) {
+        fprintf(stderr, "%s: out of memory for a %dx%d image\n", s->path, s->width, s->height);
+        return EXIT_BAD_INPUT;
+    }
+    if (sl_gl_render(s, *rgb, NULL, NULL, 0, &err) != SL_OK) {
+        cli_print_error(&err);
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    cli_render_opts o;
+    const char *scene_path = NULL;
+    char outbuf[1024];
+    sl_scene s;
+    sl_render_stats stats;
+    sl_error err;
+    uint8_t *rgb = NULL;
+    int i, rc;
+
+    cli_render_opts_init(&o);
+    for (i = 1; i < argc; i++) {
+        int r;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            render_usage(stdout);
+            return 0;
+        }
+        r = cli_parse_render_opt(&o, argc, argv, &i);
+        if (r < 0)
+            return EXIT_USAGE;
+        if (r == 1)
+            continue;
+        if (argv[i][0] == '-' || scene_path) {
+            fprintf(stderr, "scanlit render: unexpected argument '%s'\n", argv[i]);
+            render_usage(stderr);
+            return EXIT_USAGE;
+        }
+        scene_path = argv[i];
+    }
+    if (!scene_path) {
+        render_usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (!o.output) {
+        default_output(scene_path, outbuf, sizeof outbuf);
+        o.output = outbuf;
+    }
+    if (!sl_path_has_ext(o.output, ".png") && !sl_path_has_ext(o.output, ".ppm")) {
+        fprintf(stderr, "scanlit render: %s: the output must end in .png or .ppm\n", o.output);
+        return EXIT_USAGE;
+    }
+    if ((rc = cli_load_scene(&s, scene_path, &o)) != 0) {
+        sl_scene_release(&s);
+        return rc;
+    }
+    if (o.renderer_gl)
+        rc = render_gl(&s, &rgb);
+    else
+        rc = cli_render_scanlit(&s, &rgb, &stats);
+    if (!rc && sl_image_write(o.output, s.width, s.height, rgb, &err) != SL_OK) {
+        cli_print_error(&err);
+        rc = EXIT_BAD_INPUT;
+    }
+    free(rgb);
+    sl_scene_release(&s);
+    return rc;
+}
