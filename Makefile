@@ -99,4 +99,4 @@ install: all
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/scanlit.pc
 
 clean:
-	rm -rf build build-san $(OUT)
+	rm -rf build build-san build-clang $(OUT)
