@@ -55,37 +55,28 @@ static int clip_plane(const sl_cvert *in, int n, int plane, float gx, float gy, 
     return m;
 }
 
-static int finite4(const float *c)
+unsigned sl_clip_outcode(const float *c, float gx, float gy)
 {
-    int i;
-    for (i = 0; i < 4; i++)
-        if (!(c[i] - c[i] == 0.0f)) /* false for NaN and +-Inf */
-            return 0;
-    return 1;
+    float x = c[0], y = c[1], z = c[2], w = c[3];
+    unsigned code = 0;
+    if (!(x - x == 0.0f && y - y == 0.0f && z - z == 0.0f && w - w == 0.0f))
+        return SL_CLIP_NONFINITE | 0x3f; /* NaN or infinite */
+    code |= !(z + w >= 0.0f) ? 1u : 0u;
+    code |= !(w - z >= 0.0f) ? 2u : 0u;
+    code |= !(gx * w - x >= 0.0f) ? 4u : 0u;
+    code |= !(gx * w + x >= 0.0f) ? 8u : 0u;
+    code |= !(gy * w - y >= 0.0f) ? 16u : 0u;
+    code |= !(gy * w + y >= 0.0f) ? 32u : 0u;
+    return code;
 }
 
-int sl_clip_triangle(const sl_cvert *in[3], int nvary, float gx, float gy,
+int sl_clip_triangle(const sl_cvert *in[3], unsigned outside_any, int nvary, float gx, float gy,
                      sl_cvert out[SL_MAX_CLIP_VERTS])
 {
     sl_cvert tmp[SL_MAX_CLIP_VERTS];
-    unsigned outside_any = 0, outside_all = 0x3f;
     int i, p, n = 3;
-    for (i = 0; i < 3; i++) {
-        unsigned code = 0;
-        if (!finite4(in[i]->clip))
-            return 0;
-        for (p = 0; p < 6; p++)
-            if (!(plane_dist(in[i]->clip, p, gx, gy) >= 0.0f))
-                code |= 1u << p;
-        outside_any |= code;
-        outside_all &= code;
-    }
-    if (outside_all)
-        return 0;
     for (i = 0; i < 3; i++)
         out[i] = *in[i];
-    if (!outside_any)
-        return 3;
     for (p = 0; p < 6 && n >= 3; p++) {
         if (!(outside_any & (1u << p)))
             continue;

@@ -1,4 +1,5 @@
 /* framebuffer.c — caller-owned colour and depth memory. */
+#include <string.h>
 #include "pipeline.h"
 
 size_t sl_pixel_bytes(sl_pixel_format f)
@@ -18,13 +19,20 @@ void sl_framebuffer_init(sl_framebuffer *fb, int width, int height, uint8_t *rgb
     fb->depth = depth;
 }
 
+/* Stores the colour once, then copies that pixel's bytes along the first
+ * row and the first row down the others. */
 void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background)
 {
-    int x, y;
     size_t n = (size_t)fb->full_width * (size_t)fb->height, i;
-    for (y = 0; y < fb->height; y++)
-        for (x = 0; x < fb->full_width; x++)
-            sl_fb_store(fb, x, y, background);
+    size_t px = sl_pixel_bytes(fb->format), row = px * (size_t)fb->full_width;
+    int y;
+    if (fb->height <= 0 || fb->full_width <= 0)
+        return;
+    sl_fb_store(fb, 0, 0, background);
+    for (i = px; i < row; i++)
+        fb->color[i] = fb->color[i - px];
+    for (y = 1; y < fb->height; y++)
+        memcpy(fb->color + (size_t)y * fb->stride, fb->color, row);
     if (fb->depth)
         for (i = 0; i < n; i++)
             fb->depth[i] = 1.0f;

@@ -32,15 +32,33 @@ typedef struct sl_prim {
     const sl_material *mat[2];   /* phong: front and back material */
 } sl_prim;
 
-/* Clips a triangle against the near and far planes and the guard band.
+/* Bit p set when clip-space c is outside plane p (near, far, then the
+ * guard band -x, +x, -y, +y); SL_CLIP_NONFINITE and all six bits for NaN or
+ * infinite input (a triangle with such a vertex is dropped). */
+#define SL_CLIP_NONFINITE 0x40u
+unsigned sl_clip_outcode(const float *c, float guard_x, float guard_y);
+
+/* Clips a triangle against the planes its vertices' outcodes name.
  * Writes the polygon to out (at most SL_MAX_CLIP_VERTS) and returns its
  * vertex count: 0 when nothing is left. */
-int sl_clip_triangle(const sl_cvert *in[3], int nvary, float guard_x, float guard_y,
-                     sl_cvert out[SL_MAX_CLIP_VERTS]);
+int sl_clip_triangle(const sl_cvert *in[3], unsigned outside_any, int nvary, float guard_x,
+                     float guard_y, sl_cvert out[SL_MAX_CLIP_VERTS]);
 
-/* Sets up and scan-converts one clipped triangle (vertices in clip space). */
+/* Window-space setup of one triangle inside the clip volume. */
+typedef struct sl_setup {
+    float wx[3], wy[3], wz[3], iw[3];  /* window x, y (GL, y up), depth, 1/w */
+    int64_t X[3], Y[3];                /* snapped to 1/256 pixel, relative to pixel centres */
+    int back;                          /* clockwise on screen */
+} sl_setup;
+
+/* Divides by w, maps to the viewport, snaps; returns 0 when the triangle
+ * has no area or is a back face being culled (counted in the stats). */
+int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
+                      sl_setup *s);
+
+/* Scan-converts a set-up triangle, vertices v (their varyings used). */
 void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
-                        const sl_cvert *v1, const sl_cvert *v2);
+                        const sl_cvert *v1, const sl_cvert *v2, sl_setup *s);
 
 /* Stores one colour at column x of band row `row` (0 = the band's top). */
 static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)

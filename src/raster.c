@@ -24,10 +24,15 @@
 
 #define SUBPIXEL 256 /* 1/256 pixel: llvmpipe's FIXED_ORDER 8 */
 
+/* An edge as the walk uses it.  A non-horizontal edge bounds the span by
+ * f(Y) = floor((B(Y) - bias) / D), D = 256|A|, B(Y) = E(0,Y): the first
+ * column is -f on a left edge (A > 0), the last is f on a right edge
+ * (A < 0).  f is stepped from row to row exactly, DDA-style: B grows by
+ * 256*dx a row, split into a quotient sq and a remainder sr of D. */
 typedef struct edge {
-    int64_t A;      /* dE/dX */
-    int64_t dx, ax, ay, dy; /* for B(Y) = dx*(Y-ay) + dy*ax */
+    int64_t A, dx, dy, ax, ay;
     int64_t bias;
+    int64_t D, f, rem, sq, sr;
 } edge;
 
 static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
@@ -41,7 +46,13 @@ static int64_t ceil_div(int64_t a, int64_t b) /* b > 0 */
     return -floor_div(-a, b);
 }
 
-static void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by)
+static int64_t edge_B(const edge *e, int64_t Y)
+{
+    return e->dx * (Y - e->ay) + e->dy * e->ax;
+}
+
+/* Sets up edge a -> b and its bound at the first row Y0 (fixed point). */
+static void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t Y0)
 {
     int owns;
     e->A = ay - by;
@@ -51,25 +62,38 @@ static void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by)
     e->ay = ay;
     owns = e->A > 0 || (e->A == 0 && e->dx > 0); /* left edge, or bottom edge */
     e->bias = owns ? 0 : 1;
+    if (e->A != 0) {
+        int64_t num = edge_B(e, Y0) - e->bias;
+        e->D = SUBPIXEL * (e->A > 0 ? e->A : -e->A);
+        e->f = floor_div(num, e->D);
+        e->rem = num - e->f * e->D;
+        e->sq = floor_div(SUBPIXEL * e->dx, e->D);
+        e->sr = SUBPIXEL * e->dx - e->sq * e->D;
+    }
 }
 
-/* Narrows [*lo, *hi] to the columns of row Y (fixed point) that edge e
- * admits; returns 0 when the row is empty. */
-static int edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
+static void edge_step(edge *e)
 {
-    int64_t B = e->dx * (Y - e->ay) + e->dy * e->ax;
-    if (e->A > 0) {
-        int64_t x = ceil_div(e->bias - B, SUBPIXEL * e->A);
-        if (x > *lo)
-            *lo = x;
-    } else if (e->A < 0) {
-        int64_t x = floor_div(B - e->bias, SUBPIXEL * -e->A);
-        if (x < *hi)
-            *hi = x;
-    } else if (B < e->bias) {
-        return 0;
+    e->f += e->sq;
+    e->rem += e->sr;
+    if (e->rem >= e->D) {
+        e->rem -= e->D;
+        e->f++;
     }
-    return *lo <= *hi;
+}
+
+/* Narrows [*lo, *hi] to the columns of row Y that edge e admits. */
+static void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
+{
+    if (e->A > 0) {
+        if (-e->f > *lo)
+            *lo = -e->f;
+    } else if (e->A < 0) {
+        if (e->f < *hi)
+            *hi = e->f;
+    } else if (edge_B(e, Y) < e->bias) {
+        *hi = *lo - 1; /* a horizontal edge with the row outside */
+    }
 }
 
 static int64_t snap(float v)
@@ -118,69 +142,104 @@ static void band_rows(const sl_framebuffer *fb, int64_t *rlo, int64_t *rhi)
     *rhi = fb->full_height - fb->y0 - 1;
 }
 
+static int64_t min3(int64_t a, int64_t b, int64_t c)
+{
+    return a < b ? (a < c ? a : c) : (b < c ? b : c);
+}
+
+static int64_t max3(int64_t a, int64_t b, int64_t c)
+{
+    return a > b ? (a > c ? a : c) : (b > c ? b : c);
+}
+
 static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y)
 {
     edge e[3];
-    int64_t ylo, yhi, rlo, rhi, row;
+    int64_t ylo = ceil_div(min3(Y[0], Y[1], Y[2]), SUBPIXEL);
+    int64_t yhi = floor_div(max3(Y[0], Y[1], Y[2]), SUBPIXEL);
+    int64_t rlo, rhi, row, wmax = r->fb->full_width - 1;
     int i;
-    for (i = 0; i < 3; i++)
-        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3]);
-    ylo = ceil_div(Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]), SUBPIXEL);
-    yhi = floor_div(Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]), SUBPIXEL);
     band_rows(r->fb, &rlo, &rhi);
     if (ylo < rlo)
         ylo = rlo;
     if (yhi > rhi)
         yhi = rhi;
+    if (ylo > yhi)
+        return;
+    for (i = 0; i < 3; i++)
+        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], ylo * SUBPIXEL);
     for (row = ylo; row <= yhi; row++) {
-        int64_t lo = 0, hi = r->fb->full_width - 1, Yf = row * SUBPIXEL;
-        if (!edge_span(&e[0], Yf, &lo, &hi) || !edge_span(&e[1], Yf, &lo, &hi) ||
-            !edge_span(&e[2], Yf, &lo, &hi))
-            continue;
-        sl_shade_span(r, t, (int)row, (int)lo, (int)hi);
+        int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
+        for (i = 0; i < 3; i++) {
+            edge_span(&e[i], Yf, &lo, &hi);
+            if (e[i].A != 0)
+                edge_step(&e[i]);
+        }
+        if (lo <= hi)
+            sl_shade_span(r, t, (int)row, (int)lo, (int)hi);
     }
 }
 
-void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
-                        const sl_cvert *v1, const sl_cvert *v2)
+int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
+                      sl_setup *s)
 {
     const sl_framebuffer *fb = r->fb;
-    const sl_cvert *v[3];
-    float wx[3], wy[3], wz[3], iw[3];
+    const float *c[3];
     float sx = 0.5f * (float)fb->full_width, sy = 0.5f * (float)fb->full_height;
-    int64_t X[3], Y[3], det;
-    int i, back;
-    sl_tri t;
-
-    v[0] = v0; v[1] = v1; v[2] = v2;
+    int64_t det;
+    int i;
+    c[0] = c0; c[1] = c1; c[2] = c2;
     for (i = 0; i < 3; i++) {
-        iw[i] = 1.0f / v[i]->clip[3];
-        wx[i] = v[i]->clip[0] * iw[i] * sx + sx;
-        wy[i] = v[i]->clip[1] * iw[i] * sy + sy;
-        wz[i] = v[i]->clip[2] * iw[i] * 0.5f + 0.5f;
-        X[i] = snap(wx[i]);
-        Y[i] = snap(wy[i]);
+        s->iw[i] = 1.0f / c[i][3];
+        s->wx[i] = c[i][0] * s->iw[i] * sx + sx;
+        s->wy[i] = c[i][1] * s->iw[i] * sy + sy;
+        s->wz[i] = c[i][2] * s->iw[i] * 0.5f + 0.5f;
+        s->X[i] = snap(s->wx[i]);
+        s->Y[i] = snap(s->wy[i]);
     }
-    det = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    det = (s->X[1] - s->X[0]) * (s->Y[2] - s->Y[0]) - (s->X[2] - s->X[0]) * (s->Y[1] - s->Y[0]);
     if (det == 0)
-        return;
-    back = det < 0;
-    if (back && r->opts.cull_back) {
+        return 0;
+    s->back = det < 0;
+    if (s->back && r->opts.cull_back) {
         r->stats.triangles_culled++;
-        return;
+        return 0;
     }
-    if (back) { /* make it counter-clockwise; attributes travel with vertices */
-        const sl_cvert *tv = v[1]; int64_t ti; float tf;
-        v[1] = v[2]; v[2] = tv;
-        ti = X[1]; X[1] = X[2]; X[2] = ti;
-        ti = Y[1]; Y[1] = Y[2]; Y[2] = ti;
-        tf = wx[1]; wx[1] = wx[2]; wx[2] = tf;
-        tf = wy[1]; wy[1] = wy[2]; wy[2] = tf;
-        tf = wz[1]; wz[1] = wz[2]; wz[2] = tf;
-        tf = iw[1]; iw[1] = iw[2]; iw[2] = tf;
+    return 1;
+}
+
+static void swap_f(float *a, float *b)
+{
+    float t = *a;
+    *a = *b;
+    *b = t;
+}
+
+static void swap_i(int64_t *a, int64_t *b)
+{
+    int64_t t = *a;
+    *a = *b;
+    *b = t;
+}
+
+void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
+                        const sl_cvert *v1, const sl_cvert *v2, sl_setup *s)
+{
+    const sl_cvert *v[3];
+    sl_tri t;
+    v[0] = v0; v[1] = v1; v[2] = v2;
+    if (s->back) { /* make it counter-clockwise; attributes travel with vertices */
+        v[1] = v2;
+        v[2] = v1;
+        swap_i(&s->X[1], &s->X[2]);
+        swap_i(&s->Y[1], &s->Y[2]);
+        swap_f(&s->wx[1], &s->wx[2]);
+        swap_f(&s->wy[1], &s->wy[2]);
+        swap_f(&s->wz[1], &s->wz[2]);
+        swap_f(&s->iw[1], &s->iw[2]);
     }
-    sl_tri_init(&t, r, p, back && r->opts.two_sided);
-    setup_planes(&t, r, p, v, wx, wy, wz, iw, t.side);
+    sl_tri_init(&t, r, p, s->back && r->opts.two_sided);
+    setup_planes(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, t.side);
     r->stats.triangles_drawn++;
-    walk(r, &t, X, Y);
+    walk(r, &t, s->X, s->Y);
 }

@@ -62,6 +62,7 @@ typedef struct draw {
     sl_mat4 mv, nm;
     const sl_material *front, *back;
     sl_xvertex *cache;      /* NULL: transform per corner */
+    float gx, gy;           /* guard band in clip-space units of w */
     int gouraud, two_sided, sep_spec;
 } draw;
 
@@ -160,10 +161,6 @@ static void put3(float *v, sl_vec3 a)
 /* Varyings of one corner, in the layout of pipeline.h. */
 static void corner_varyings(const draw *d, const sl_xvertex *x, sl_cvert *o)
 {
-    o->clip[0] = x->clip.x;
-    o->clip[1] = x->clip.y;
-    o->clip[2] = x->clip.z;
-    o->clip[3] = x->clip.w;
     if (d->r->opts.shading == SL_SHADE_PHONG) {
         put3(o->v, x->eye);
         put3(o->v + 3, x->n);
@@ -180,42 +177,73 @@ static void corner_varyings(const draw *d, const sl_xvertex *x, sl_cvert *o)
     }
 }
 
+/* Per-triangle constants: flat colours, materials, varying layout. */
+static void prim_setup(const draw *d, const sl_xvertex *xv[3], const sl_material *front,
+                       const sl_material *back, sl_prim *p)
+{
+    int per_side = d->sep_spec ? 6 : 3;
+    memset(p, 0, sizeof *p);
+    p->sep_spec = d->sep_spec;
+    p->mat[0] = front;
+    p->mat[1] = back;
+    if (d->gouraud) {
+        p->nvary = per_side * (d->two_sided ? 2 : 1);
+        p->side_offset = d->two_sided ? per_side : 0;
+    } else if (d->r->opts.shading == SL_SHADE_PHONG) {
+        p->nvary = 6;
+    } else {
+        p->flat[0] = flat_color(d, xv, front, 0);
+        p->flat[1] = d->two_sided ? flat_color(d, xv, back, 1) : p->flat[0];
+    }
+}
+
+/* The triangle crosses a clip plane: clip, then draw the polygon as a fan. */
+static void draw_clipped(draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)
+{
+    sl_cvert poly[SL_MAX_CLIP_VERTS];
+    const sl_cvert *in[3];
+    sl_setup s;
+    int c, n;
+    in[0] = &cv[0]; in[1] = &cv[1]; in[2] = &cv[2];
+    n = sl_clip_triangle(in, outside_any, p->nvary, d->gx, d->gy, poly);
+    d->r->stats.triangles_clipped++;
+    for (c = 1; c + 1 < n; c++)
+        if (sl_setup_triangle(d->r, poly[0].clip, poly[c].clip, poly[c + 1].clip, &s))
+            sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
+}
+
 static void draw_triangle(draw *d, int t)
 {
     const sl_material *front = tri_material(d, t);
     const sl_material *back = d->back ? d->back : front;
     sl_xvertex local[3];
     const sl_xvertex *xv[3];
-    sl_cvert cv[3], poly[SL_MAX_CLIP_VERTS];
-    const sl_cvert *in[3];
+    sl_cvert cv[3];
     sl_prim p;
-    int c, n, per_side = d->sep_spec ? 6 : 3;
-    float gx = SL_GUARD_BAND / (0.5f * (float)d->r->fb->full_width);
-    float gy = SL_GUARD_BAND / (0.5f * (float)d->r->fb->full_height);
+    sl_setup s;
+    unsigned code[3];
+    int c;
 
     fetch_corners(d, t, front, back, local, xv);
-    memset(&p, 0, sizeof p);
-    p.sep_spec = d->sep_spec;
-    p.mat[0] = front;
-    p.mat[1] = back;
-    if (d->gouraud) {
-        p.nvary = per_side * (d->two_sided ? 2 : 1);
-        p.side_offset = d->two_sided ? per_side : 0;
-    } else if (d->r->opts.shading == SL_SHADE_PHONG) {
-        p.nvary = 6;
-    } else {
-        p.flat[0] = flat_color(d, xv, front, 0);
-        p.flat[1] = d->two_sided ? flat_color(d, xv, back, 1) : p.flat[0];
-    }
     for (c = 0; c < 3; c++) {
-        corner_varyings(d, xv[c], &cv[c]);
-        in[c] = &cv[c];
+        cv[c].clip[0] = xv[c]->clip.x;
+        cv[c].clip[1] = xv[c]->clip.y;
+        cv[c].clip[2] = xv[c]->clip.z;
+        cv[c].clip[3] = xv[c]->clip.w;
+        code[c] = sl_clip_outcode(cv[c].clip, d->gx, d->gy);
     }
-    n = sl_clip_triangle(in, p.nvary, gx, gy, poly);
-    if (n != 3 || memcmp(poly, cv, sizeof cv) != 0)
-        d->r->stats.triangles_clipped++;
-    for (c = 1; c + 1 < n; c++)
-        sl_raster_triangle(d->r, &p, &poly[0], &poly[c], &poly[c + 1]);
+    if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
+        return;                               /* wholly outside one plane, or NaN/Inf */
+    if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
+        !sl_setup_triangle(d->r, cv[0].clip, cv[1].clip, cv[2].clip, &s))
+        return;
+    prim_setup(d, xv, front, back, &p);
+    for (c = 0; c < 3; c++)
+        corner_varyings(d, xv[c], &cv[c]);
+    if (code[0] | code[1] | code[2])
+        draw_clipped(d, &p, cv, code[0] | code[1] | code[2]);
+    else
+        sl_raster_triangle(d->r, &p, &cv[0], &cv[1], &cv[2], &s);
 }
 
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
@@ -237,6 +265,8 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.gouraud = r->opts.shading == SL_SHADE_GOURAUD;
     d.two_sided = r->opts.two_sided != 0;
     d.sep_spec = r->opts.separate_specular != 0;
+    d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);
+    d.gy = SL_GUARD_BAND / (0.5f * (float)r->fb->full_height);
     if (r->scratch && r->scratch_bytes >= sl_scratch_bytes_for(mesh->nverts)) {
         d.cache = (sl_xvertex *)r->scratch;
         for (i = 0; i < mesh->nverts; i++)

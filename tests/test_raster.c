@@ -306,7 +306,7 @@ static void test_clip_near_plane_cuts(void **state)
     a.clip[0] = 0; a.clip[1] = 0; a.clip[2] = -3; a.clip[3] = 1; a.v[0] = 1;
     b.clip[0] = 0.5f; b.clip[1] = 0; b.clip[2] = 0; b.clip[3] = 1; b.v[0] = 2;
     d.clip[0] = 0; d.clip[1] = 0.5f; d.clip[2] = 0; d.clip[3] = 1; d.v[0] = 3;
-    n = sl_clip_triangle(in, 1, 4, 4, out);
+    n = sl_clip_triangle(in, 1u, 1, 4, 4, out);
     assert_int_equal(n, 4);
     for (i = 0; i < n; i++)
         assert_true(out[i].clip[2] + out[i].clip[3] >= -1e-6f);
@@ -319,10 +319,20 @@ static void test_clip_near_plane_cuts(void **state)
     assert_true(out[1].v[0] == 2.0f && out[2].v[0] == 3.0f);
     /* two behind: a triangle remains */
     b.clip[2] = -3;
-    assert_int_equal(sl_clip_triangle(in, 1, 4, 4, out), 3);
+    assert_int_equal(sl_clip_triangle(in, 1u, 1, 4, 4, out), 3);
     /* all behind: nothing */
     d.clip[2] = -3;
-    assert_int_equal(sl_clip_triangle(in, 1, 4, 4, out), 0);
+    assert_int_equal(sl_clip_triangle(in, 1u, 1, 4, 4, out), 0);
+    /* outcodes: inside, behind near, beyond far, past the guard band, NaN */
+    {
+        float in_[4] = {0, 0, 0, 1}, nr[4] = {0, 0, -2, 1}, fr[4] = {0, 0, 2, 1};
+        float gb[4] = {5, 0, 0, 1}, nn[4] = {0, NAN, 0, 1};
+        assert_int_equal(sl_clip_outcode(in_, 4, 4), 0);
+        assert_int_equal(sl_clip_outcode(nr, 4, 4), 1);
+        assert_int_equal(sl_clip_outcode(fr, 4, 4), 2);
+        assert_int_equal(sl_clip_outcode(gb, 4, 4), 4);
+        assert_int_equal(sl_clip_outcode(nn, 4, 4), SL_CLIP_NONFINITE | 0x3f);
+    }
 }
 
 /* The canonical camera over a ground plane y = -1 that runs from far in
