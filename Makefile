@@ -66,7 +66,7 @@ $(CLI): $(CLI_OBJ) $(LIB)
 
 $(BUILD)/tests/%: tests/%.c tests/testutil.h $(BUILD)/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -Isrc -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
+	$(CC) $(ALL_CFLAGS) -Itests -Isrc -DSL_BUILD_DIR=\"$(BUILD)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
 
 $(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h $(HEADERS)
 	@mkdir -p $(dir $@)

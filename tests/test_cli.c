@@ -1,0 +1,160 @@
+/* test_cli.c — the scanlit command line: exit statuses, messages, and no
+ * partial or clobbered output on failure.  Runs the built binary. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include "testutil.h"
+#include "scanlit/image.h"
+
+#ifndef SL_BUILD_DIR
+#define SL_BUILD_DIR "build"
+#endif
+#define CLI SL_BUILD_DIR "/scanlit"
+
+static char err_text[8192];
+
+/* Runs `scanlit ARGS`, stderr captured in err_text; returns the exit status. */
+static int run(const char *args)
+{
+    char cmd[2048];
+    char *e;
+    int st;
+    const char *errf = "out/test-tmp/cli_stderr.txt";
+    tu_tmp_path("x");
+    snprintf(cmd, sizeof cmd, "%s %s >out/test-tmp/cli_stdout.txt 2>%s", CLI, args, errf);
+    st = system(cmd);
+    e = tu_read_file(errf, NULL);
+    snprintf(err_text, sizeof err_text, "%s", e ? e : "");
+    free(e);
+    if (st == -1 || !WIFEXITED(st))
+        fail_msg("'%s' did not exit normally", cmd);
+    return WEXITSTATUS(st);
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static void test_render_writes_image(void **state)
+{
+    int w, h;
+    uint8_t *rgb = NULL;
+    sl_error err;
+    (void)state;
+    remove("out/test-tmp/cli_ok.ppm");
+    assert_int_equal(run("render models/sphere.scene --size 64x48 -o out/test-tmp/cli_ok.ppm"), 0);
+    assert_int_equal(sl_image_read_ppm("out/test-tmp/cli_ok.ppm", &w, &h, &rgb, &err), SL_OK);
+    assert_int_equal(w, 64);
+    assert_int_equal(h, 48);
+    /* lit sphere in the middle, black corner */
+    assert_true(rgb[3 * (24 * 64 + 32)] > 100);
+    assert_int_equal(rgb[0], 0);
+    free(rgb);
+}
+
+static void test_options_override_scene(void **state)
+{
+    long n1, n2;
+    char *a, *b;
+    (void)state;
+    assert_int_equal(run("render models/sphere.scene --size 64x64 -o out/test-tmp/cli_phong.ppm"), 0);
+    assert_int_equal(run("render models/sphere.scene --size 64x64 --shading flat --tess 4 -o out/test-tmp/cli_flat.ppm"), 0);
+    a = tu_read_file("out/test-tmp/cli_phong.ppm", &n1);
+    b = tu_read_file("out/test-tmp/cli_flat.ppm", &n2);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_int_equal(n1, n2);
+    assert_true(memcmp(a, b, (size_t)n1) != 0);
+    free(a);
+    free(b);
+}
+
+static void test_missing_scene(void **state)
+{
+    (void)state;
+    remove("out/test-tmp/cli_missing.ppm");
+    assert_int_equal(run("render out/test-tmp/nosuch.scene -o out/test-tmp/cli_missing.ppm"), 1);
+    assert_non_null(strstr(err_text, "nosuch.scene"));
+    assert_false(tu_exists("out/test-tmp/cli_missing.ppm"));
+}
+
+/* A bad scene names file and line, exits 1, and leaves an existing output
+ * file exactly as it was. */
+static void test_bad_scene_keeps_old_output(void **state)
+{
+    char *kept;
+    (void)state;
+    write_text("out/test-tmp/cli_bad.scene", "size 32 32\nsphere radius 1\nspherre\n");
+    write_text("out/test-tmp/cli_keep.ppm", "previous contents");
+    assert_int_equal(run("render out/test-tmp/cli_bad.scene -o out/test-tmp/cli_keep.ppm"), 1);
+    assert_non_null(strstr(err_text, "cli_bad.scene:3: "));
+    assert_null(strchr(strchr(err_text, '\n') + 1, '\n')); /* one line */
+    kept = tu_read_file("out/test-tmp/cli_keep.ppm", NULL);
+    assert_non_null(kept);
+    assert_string_equal(kept, "previous contents");
+    free(kept);
+    write_text("out/test-tmp/cli_nan.scene", "sphere radius nan\n");
+    assert_int_equal(run("render out/test-tmp/cli_nan.scene -o out/test-tmp/cli_nan.ppm"), 1);
+    assert_non_null(strstr(err_text, "cli_nan.scene:1: "));
+    assert_false(tu_exists("out/test-tmp/cli_nan.ppm"));
+}
+
+static void test_unwritable_output(void **state)
+{
+    (void)state;
+    assert_int_equal(run("render models/sphere.scene --size 8x8 -o out/test-tmp/no/such/dir/x.ppm"), 1);
+    assert_non_null(strstr(err_text, "x.ppm"));
+}
+
+static void test_usage_errors(void **state)
+{
+    (void)state;
+    assert_int_equal(run(""), 2);
+    assert_int_equal(run("frobnicate"), 2);
+    assert_int_equal(run("render"), 2);
+    assert_int_equal(run("render models/sphere.scene --shading fancy"), 2);
+    assert_non_null(strstr(err_text, "fancy"));
+    assert_int_equal(run("render models/sphere.scene --bogus"), 2);
+    assert_int_equal(run("render models/sphere.scene --size 0x5"), 2);
+    assert_int_equal(run("render models/sphere.scene --size 20000x10"), 2);
+    assert_int_equal(run("render models/sphere.scene --tess 1"), 2);
+    assert_int_equal(run("render models/sphere.scene --tess"), 2);
+    assert_int_equal(run("render models/sphere.scene -o out/test-tmp/x.jpg"), 2);
+    assert_int_equal(run("render a.scene b.scene"), 2);
+}
+
+static void test_help(void **state)
+{
+    char *out;
+    (void)state;
+    assert_int_equal(run("render --help"), 0);
+    out = tu_read_file("out/test-tmp/cli_stdout.txt", NULL);
+    assert_non_null(out);
+    assert_non_null(strstr(out, "--shading"));
+    free(out);
+    assert_int_equal(run("--help"), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_render_writes_image),
+        cmocka_unit_test(test_options_override_scene),
+        cmocka_unit_test(test_missing_scene),
+        cmocka_unit_test(test_bad_scene_keeps_old_output),
+        cmocka_unit_test(test_unwritable_output),
+        cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_help),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
