@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include "scanlit/image.h"
 #if defined(SL_HAVE_PNG) && SL_HAVE_PNG
 #include <png.h>
@@ -40,15 +41,17 @@ static void put_file(const char *path, const void *data, size_t n)
     assert_int_equal(fclose(f), 0);
 }
 
-/* Number of entries in out/test-tmp whose name contains ".tmp.". */
+/* Temporary files this process left in out/test-tmp ("*.tmp.<pid>*"). */
 static int temp_files(void)
 {
     DIR *d = opendir("out/test-tmp");
     struct dirent *e;
+    char mark[32];
     int n = 0;
     assert_non_null(d);
+    snprintf(mark, sizeof mark, ".tmp.%ld", (long)getpid());
     while ((e = readdir(d)) != NULL)
-        n += strstr(e->d_name, ".tmp.") != NULL;
+        n += strstr(e->d_name, mark) != NULL;
     closedir(d);
     return n;
 }
@@ -229,6 +232,13 @@ static void test_ppm_comments(void **state)
     assert_int_equal(w, 2);
     assert_int_equal(h, 1);
     assert_memory_equal(back, "\x01\x02\x03\xfd\xfe\xff", 6);
+    free(back);
+    /* a comment right after a number, no space between */
+    put_file(path, "P6 1#w\n2#h\n255\n\x07\x08\x09\x0a\x0b\x0c", 21);
+    assert_int_equal(sl_image_read_ppm(path, &w, &h, &back, &err), SL_OK);
+    assert_int_equal(w, 1);
+    assert_int_equal(h, 2);
+    assert_memory_equal(back, "\x07\x08\x09\x0a\x0b\x0c", 6);
     free(back);
 }
 

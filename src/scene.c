@@ -1,0 +1,284 @@
+/* scene.c — scenes: defaults, loading, building meshes, rendering, release.
+ *
+ * sl_scene_load reads a scene file and hands its text to sl_scene_parse
+ * (scene_parse.c).  sl_scene_build makes each object's mesh, resolving
+ * tessellation: an explicit N means sphere N stacks x 2N slices, torus
+ * 2N rings x N sides, plane N x N; `auto` (0) sizes a sphere or a torus
+ * from its radius on screen (sl_tess_slices_for_radius: a silhouette
+ * within half a pixel) and keeps a plane at one quad, which is all flat
+ * geometry needs.  sl_scene_render draws a built scene without allocating.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "scanlit/scene.h"
+
+#define MAX_SCENE_BYTES (64L * 1024 * 1024)
+
+sl_camera sl_camera_canonical(void)
+{
+    sl_camera c;
+    c.eye = sl_v3(0.0f, 0.0f, 3.0f);
+    c.at = sl_v3(0.0f, 0.0f, 0.0f);
+    c.up = sl_v3(0.0f, 1.0f, 0.0f);
+    c.fovy_degrees = (float)(2.0 * atan(0.5) * 180.0 / SL_PI); /* tan(fovy/2) = 0.5 */
+    c.znear = 1.0f;
+    c.zfar = 10.0f;
+    return c;
+}
+
+sl_mat4 sl_camera_view(const sl_camera *c)
+{
+    return sl_mat4_look_at(c->eye, c->at, c->up);
+}
+
+sl_mat4 sl_camera_projection(const sl_camera *c, int width, int height)
+{
+    float aspect = height > 0 && width > 0 ? (float)width / (float)height : 1.0f;
+    return sl_mat4_perspective(c->fovy_degrees, aspect, c->znear, c->zfar);
+}
+
+void sl_scene_init(sl_scene *s)
+{
+    memset(s, 0, sizeof *s);
+    s->width = 512;
+    s->height = 512;
+    s->background = sl_v3(0.0f, 0.0f, 0.0f);
+    s->camera = sl_camera_canonical();
+    s->global_ambient = sl_v3(0.0f, 0.0f, 0.0f);
+    s->opts = sl_render_opts_default();
+    s->tess_override = -1;
+}
+
+/* The whole file in a malloc'd buffer with a terminating NUL. */
+static int read_text(const char *path, char **out, size_t *size, sl_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n = 0, cap = 0;
+    char *buf = NULL;
+    if (!f)
+        return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
+    for (;;) {
+        size_t got;
+        if (cap - n < 4096) {
+            char *b = (long)cap >= MAX_SCENE_BYTES ? NULL : realloc(buf, cap ? 2 * cap : 8192);
+            if (!b) {
+                free(buf);
+                fclose(f);
+                return sl_error_set(err, path, 0, (long)cap >= MAX_SCENE_BYTES
+                                    ? "file too large for a scene" : "out of memory");
+            }
+            buf = b;
+            cap = cap ? 2 * cap : 8192;
+        }
+        got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    if (ferror(f)) {
+        free(buf);
+        fclose(f);
+        return sl_error_set(err, path, 0, "read failed");
+    }
+    fclose(f);
+    buf[n] = 0;
+    *out = buf;
+    *size = n;
+    return SL_OK;
+}
+
+int sl_scene_load(sl_scene *s, const char *path, sl_error *err)
+{
+    char *text = NULL, *nul;
+    size_t size = 0;
+    int rc;
+    if (!s || !path)
+        return sl_error_set(err, path ? path : "", 0, "no scene or no path");
+    sl_scene_init(s);
+    if (read_text(path, &text, &size, err) != SL_OK)
+        return SL_FAIL;
+    nul = memchr(text, 0, size);
+    if (nul) {
+        int line = 1;
+        const char *c;
+        for (c = text; c < nul; c++)
+            line += *c == '\n';
+        free(text);
+        return sl_error_set(err, path, line, "NUL byte in the scene file");
+    }
+    rc = sl_scene_parse(s, text, path, err);
+    free(text);
+    return rc;
+}
+
+/* The largest factor by which the model matrix stretches a length. */
+static float max_scale(const sl_mat4 *m)
+{
+    float best = 0.0f;
+    int c;
+    for (c = 0; c < 3; c++) {
+        const float *col = m->m + 4 * c;
+        float len = sqrtf(col[0] * col[0] + col[1] * col[1] + col[2] * col[2]);
+        if (len > best)
+            best = len;
+    }
+    return best;
+}
+
+/* r_px = (height/2) * R / (sqrt(d^2 - R^2) * tan(fovy/2)): the projected
+ * radius of a sphere of radius R at distance d, seen head on. */
+float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float object_radius)
+{
+    const sl_camera *c = &s->camera;
+    sl_vec3 centre = sl_mat4_mul_point(&o->model, sl_v3(0.0f, 0.0f, 0.0f));
+    sl_vec3 to = sl_v3_sub(centre, c->eye);
+    sl_vec3 fwd = sl_v3_normalize(sl_v3_sub(c->at, c->eye));
+    double R = (double)object_radius * max_scale(&o->model);
+    double d2 = sl_v3_dot(to, to);
+    double t = tan(c->fovy_degrees * SL_PI / 360.0);
+    double r;
+    if (!(d2 > R * R) || !(sl_v3_dot(to, fwd) > 0.0f) || !(t > 0.0))
+        return 0.0f; /* eye inside, or centre behind the camera */
+    r = s->height * 0.5 * R / (sqrt(d2 - R * R) * t);
+    return r < 1e30 ? (float)r : 1e30f;
+}
+
+/* Slices for a circle of radius `radius` (object units) on screen: even,
+ * and no more than the densest explicit tessellation. */
+static int auto_slices(const sl_scene *s, const sl_object *o, float radius)
+{
+    int n = sl_tess_slices_for_radius(sl_object_screen_radius(s, o, radius));
+    if (n > 2 * SL_MAX_TESS)
+        n = 2 * SL_MAX_TESS;
+    if (n < 4)
+        n = 4;
+    return n + (n & 1);
+}
+
+static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
+{
+    int a, b;
+    switch (o->kind) {
+    case SL_OBJ_SPHERE:
+        b = tess ? 2 * tess : auto_slices(s, o, o->radius);
+        a = tess ? tess : b / 2;
+        return sl_mesh_sphere(&o->mesh, o->radius, a, b, err);
+    case SL_OBJ_TORUS:
+        a = tess ? 2 * tess : auto_slices(s, o, o->radius + o->minor_radius);
+        b = tess ? tess : auto_slices(s, o, o->minor_radius);
+        return sl_mesh_torus(&o->mesh, o->radius, o->minor_radius, a, b, err);
+    case SL_OBJ_PLANE:
+        /* auto: one quad.  Gouraud under a point light would show the light
+         * better with more, but nothing of the plane's shape needs them. */
+        return sl_mesh_plane(&o->mesh, o->size, tess ? tess : 1, err);
+    case SL_OBJ_CUBE:
+        return sl_mesh_cube(&o->mesh, o->size, err);
+    case SL_OBJ_MESH:
+        return sl_mesh_load_obj(&o->mesh, o->path, o->crease_degrees, err);
+    }
+    return sl_error_set(err, s->path, o->line, "unknown object kind %d", (int)o->kind);
+}
+
+static const char *kind_name(sl_object_kind k)
+{
+    static const char *const names[] = { "sphere", "torus", "plane", "cube", "mesh" };
+    return (unsigned)k < 5 ? names[k] : "object";
+}
+
+static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
+{
+    static const int min_tess[] = { 2, 3, 1 }; /* sphere, torus, plane */
+    int tess = s->tess_override >= 0 ? s->tess_override : o->tess;
+    sl_error e;
+    if (o->kind <= SL_OBJ_PLANE && tess != 0 && (tess < min_tess[o->kind] || tess > SL_MAX_TESS))
+        return sl_error_set(err, s->path, o->line, "tess %d is outside %d..%d for a %s", tess,
+                            min_tess[o->kind], SL_MAX_TESS, kind_name(o->kind));
+    if (o->material >= s->nmaterials || o->back_material >= s->nmaterials)
+        return sl_error_set(err, s->path, o->line, "material index out of range");
+    sl_error_clear(&e);
+    memset(&o->mesh, 0, sizeof o->mesh);
+    if (build_shape(s, o, tess, &e) == SL_OK)
+        return SL_OK;
+    memset(&o->mesh, 0, sizeof o->mesh);
+    if (o->kind == SL_OBJ_MESH && e.file[0]) /* the OBJ's own file and line */
+        return sl_error_set(err, e.file, e.line, "%s", e.msg);
+    return sl_error_set(err, s->path, o->line, "%s: %s", kind_name(o->kind), e.msg);
+}
+
+static void release_meshes(sl_scene *s)
+{
+    int i;
+    for (i = 0; i < s->nobjects; i++) {
+        sl_mesh_release(&s->objects[i].mesh);
+        memset(&s->objects[i].mesh, 0, sizeof s->objects[i].mesh);
+    }
+}
+
+int sl_scene_build(sl_scene *s, sl_error *err)
+{
+    int i;
+    if (!s)
+        return sl_error_set(err, "", 0, "no scene");
+    release_meshes(s); /* building again, e.g. with another tess_override */
+    for (i = 0; i < s->nobjects; i++) {
+        if (build_object(s, &s->objects[i], err) != SL_OK) {
+            release_meshes(s);
+            return SL_FAIL;
+        }
+    }
+    return SL_OK;
+}
+
+size_t sl_scene_scratch_bytes(const sl_scene *s)
+{
+    int i, most = 0;
+    for (i = 0; i < s->nobjects; i++)
+        if (s->objects[i].mesh.nverts > most)
+            most = s->objects[i].mesh.nverts;
+    return sl_scratch_bytes_for(most);
+}
+
+int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
+                    sl_render_stats *stats, sl_error *err)
+{
+    sl_renderer r;
+    int i;
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    if (!s || !fb)
+        return sl_error_set(err, s ? s->path : "", 0, "no scene or no framebuffer to render");
+    sl_framebuffer_clear(fb, s->background);
+    sl_renderer_init(&r, fb, &s->camera, s->lights, s->nlights, s->global_ambient, &s->opts);
+    if (scratch && scratch_bytes > 0)
+        sl_renderer_set_scratch(&r, scratch, scratch_bytes);
+    for (i = 0; i < s->nobjects; i++) {
+        const sl_object *o = &s->objects[i];
+        const sl_material *front = o->material >= 0 ? &s->materials[o->material] : NULL;
+        const sl_material *back = o->back_material >= 0 ? &s->materials[o->back_material] : NULL;
+        if (sl_draw_mesh(&r, &o->mesh, &o->model, front, back, err) != SL_OK) {
+            if (stats)
+                *stats = r.stats;
+            return SL_FAIL;
+        }
+    }
+    if (stats)
+        *stats = r.stats;
+    return SL_OK;
+}
+
+void sl_scene_release(sl_scene *s)
+{
+    if (!s)
+        return;
+    if (s->objects)
+        release_meshes(s);
+    free(s->objects);
+    free(s->materials);
+    s->objects = NULL;
+    s->materials = NULL;
+    s->nobjects = 0;
+    s->nmaterials = 0;
+}
