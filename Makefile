@@ -64,7 +64,7 @@ $(LIB): $(LIB_OBJ)
 $(CLI): $(CLI_OBJ) $(LIB)
 	$(CC) $(SAN_LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/testutil.h $(BUILD)/tests/testutil.o $(LIB)
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests -Isrc -DSL_BUILD_DIR=\"$(BUILD)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
 
