@@ -100,3 +100,6 @@ install: all
 
 clean:
 	rm -rf build build-san build-clang $(OUT)
+
+# Further targets (benchmarks, gallery, fuzzing, embedded) live in mk/*.mk.
+-include $(wildcard mk/*.mk)

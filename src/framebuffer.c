@@ -17,6 +17,7 @@ void sl_framebuffer_init(sl_framebuffer *fb, int width, int height, uint8_t *rgb
     fb->color = rgb;
     fb->stride = 3 * (size_t)width;
     fb->depth = depth;
+    fb->depth16 = NULL;
 }
 
 /* Stores the colour once, then copies that pixel's bytes along the first
@@ -36,4 +37,7 @@ void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background)
     if (fb->depth)
         for (i = 0; i < n; i++)
             fb->depth[i] = 1.0f;
+    else if (fb->depth16)
+        for (i = 0; i < n; i++)
+            fb->depth16[i] = 0xffff;
 }

@@ -27,6 +27,27 @@ sl_render_opts sl_render_opts_default(void)
     return o;
 }
 
+static const char *const shading_names[] = {"flat", "gouraud", "phong"};
+
+int sl_shading_count(void)
+{
+    return (int)(sizeof shading_names / sizeof shading_names[0]);
+}
+
+const char *sl_shading_name(sl_shading mode)
+{
+    return (int)mode >= 0 && (int)mode < sl_shading_count() ? shading_names[mode] : "?";
+}
+
+int sl_shading_parse(const char *name)
+{
+    int i;
+    for (i = 0; i < sl_shading_count(); i++)
+        if (strcmp(name, shading_names[i]) == 0)
+            return i;
+    return -1;
+}
+
 void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
                       const sl_light *lights, int nlights, sl_vec3 global_ambient,
                       const sl_render_opts *opts)

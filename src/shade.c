@@ -24,6 +24,7 @@ static float plane_at(const sl_plane *p, float x, float y)
 
 typedef struct span {
     float *zb;          /* depth row, or NULL */
+    uint16_t *zb16;     /* 16-bit depth row, or NULL */
     int row;            /* band row */
     float z, dz;
 } span;
@@ -31,11 +32,17 @@ typedef struct span {
 /* Depth test "less" at column x; writes depth when it passes. */
 static int depth_pass(span *s, int x)
 {
-    if (!s->zb)
-        return 1;
-    if (!(s->z < s->zb[x]))
-        return 0;
-    s->zb[x] = s->z;
+    if (s->zb) {
+        if (!(s->z < s->zb[x]))
+            return 0;
+        s->zb[x] = s->z;
+    } else if (s->zb16) {
+        /* z in [0,1] after clipping; quantized to 16 bits, rounded */
+        uint16_t q = (uint16_t)(sl_clampf(s->z, 0.0f, 1.0f) * 65535.0f + 0.5f);
+        if (!(q < s->zb16[x]))
+            return 0;
+        s->zb16[x] = q;
+    }
     return 1;
 }
 
@@ -113,6 +120,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     span s;
     s.row = fb->full_height - 1 - row - fb->y0;
     s.zb = fb->depth ? fb->depth + (size_t)s.row * (size_t)fb->full_width : NULL;
+    s.zb16 = fb->depth16 ? fb->depth16 + (size_t)s.row * (size_t)fb->full_width : NULL;
     s.z = plane_at(&t->z, (float)xl + 0.5f, y);
     s.dz = t->z.dx;
     r->stats.fragments_tested += xr - xl + 1;

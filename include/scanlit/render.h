@@ -63,6 +63,13 @@ typedef struct sl_render_opts {
 
 sl_render_opts sl_render_opts_default(void);
 
+/* Shading modes by name ("flat", "gouraud", "phong", ...): the name of mode
+ * i for i in [0, sl_shading_count()), and the mode a name stands for
+ * (-1 if none). */
+int sl_shading_count(void);
+const char *sl_shading_name(sl_shading mode);
+int sl_shading_parse(const char *name);
+
 /* A framebuffer, or one horizontal band of one.  The band holds image rows
  * [y0, y0 + height) of an image full_width x full_height (row 0 at top).
  * For a whole frame: y0 = 0, height = full_height. */
@@ -72,7 +79,9 @@ typedef struct sl_framebuffer {
     sl_pixel_format format;
     uint8_t *color;         /* rows of full_width pixels, `stride` bytes apart */
     size_t stride;
-    float *depth;           /* full_width * height floats, or NULL: no depth test */
+    float *depth;           /* full_width * height floats, or NULL ... */
+    uint16_t *depth16;      /* ... 16-bit depth (z * 65535, rounded) in its place, or
+                               both NULL: no depth test */
 } sl_framebuffer;
 
 /* Points fb at caller memory for a whole RGB888 frame with float depth. */

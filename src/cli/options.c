@@ -7,7 +7,7 @@
 const char *cli_render_opts_help =
     "  -o OUT                      output image (.png or .ppm)\n"
     "  --size WxH                  image size (1..16384 per side)\n"
-    "  --shading flat|gouraud|phong\n"
+    "  --shading METHOD            flat, gouraud, phong (see README: methods)\n"
     "  --specular reflect|halfway  (R.V)^n or (N.H)^n\n"
     "  --viewer local|infinite     V = normalize(-P) or (0,0,1)\n"
     "  --tess N|auto               procedural tessellation: sphere N stacks x 2N slices\n"
@@ -72,7 +72,6 @@ static int parse_tess(const char *val, int *tess)
 
 int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
 {
-    static const char *const shading[] = {"flat", "gouraud", "phong", NULL};
     static const char *const specular[] = {"reflect", "halfway", NULL};
     static const char *const viewer[] = {"local", "infinite", NULL};
     static const char *const interp[] = {"perspective", "affine", NULL};
