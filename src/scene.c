@@ -56,28 +56,29 @@ void sl_scene_init(sl_scene *s)
 static int read_text(const char *path, char **out, size_t *size, sl_error *err)
 {
     FILE *f = fopen(path, "rb");
-    size_t n = 0, cap = 0;
-    char *buf = NULL;
+    size_t n = 0, cap = 8192, got;
+    char *buf = NULL, *b;
     if (!f)
         return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
-    for (;;) {
-        size_t got;
-        if (cap - n < 4096) {
-            char *b = (long)cap >= MAX_SCENE_BYTES ? NULL : realloc(buf, cap ? 2 * cap : 8192);
+    do {
+        if (!buf || cap - n < 2) {
+            if (buf && cap >= (size_t)MAX_SCENE_BYTES) {
+                free(buf);
+                fclose(f);
+                return sl_error_set(err, path, 0, "file too large for a scene");
+            }
+            cap = buf ? 2 * cap : cap;
+            b = realloc(buf, cap);
             if (!b) {
                 free(buf);
                 fclose(f);
-                return sl_error_set(err, path, 0, (long)cap >= MAX_SCENE_BYTES
-                                    ? "file too large for a scene" : "out of memory");
+                return sl_error_set(err, path, 0, "out of memory");
             }
             buf = b;
-            cap = cap ? 2 * cap : 8192;
         }
         got = fread(buf + n, 1, cap - n - 1, f);
         n += got;
-        if (got == 0)
-            break;
-    }
+    } while (got > 0);
     if (ferror(f)) {
         free(buf);
         fclose(f);
