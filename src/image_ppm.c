@@ -26,8 +26,6 @@ typedef int (*sl_image_body_fn)(FILE *f, const char *path, int width, int height
                                 const uint8_t *rgb, sl_error *err);
 int sl_image_write_atomic(const char *path, int width, int height, const uint8_t *rgb,
                           sl_image_body_fn body, sl_error *err);
-int sl_image_check_args(const char *path, int width, int height, const uint8_t *rgb,
-                        sl_error *err);
 
 int sl_path_has_ext(const char *path, const char *ext)
 {
@@ -44,8 +42,7 @@ int sl_path_has_ext(const char *path, const char *ext)
     return 1;
 }
 
-int sl_image_check_args(const char *path, int width, int height, const uint8_t *rgb,
-                        sl_error *err)
+static int check_args(const char *path, int width, int height, const uint8_t *rgb, sl_error *err)
 {
     if (!path || !path[0])
         return sl_error_set(err, "", 0, "no image path given");
@@ -96,7 +93,7 @@ int sl_image_write_atomic(const char *path, int width, int height, const uint8_t
     char tmp[4096 + 64];
     FILE *f;
     int rc, closed;
-    if (sl_image_check_args(path, width, height, rgb, err) != SL_OK)
+    if (check_args(path, width, height, rgb, err) != SL_OK)
         return SL_FAIL;
     f = open_temp(path, tmp, sizeof tmp, err);
     if (!f)
