@@ -84,7 +84,7 @@ check-deps:
 # their images under $(OUT)/test-failures/.
 test: check-deps
 	@$(MAKE) --no-print-directory all-tests
-	@sh tools/run-tests.sh $(TEST_BIN)
+	@LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 sh tools/run-tests.sh $(TEST_BIN)
 
 .PHONY: all-tests
 all-tests: all $(TEST_BIN)
