@@ -32,9 +32,12 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i);
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);
 /* Renders a built scene with scanlit into a malloc'd RGB888 buffer. */
 int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats);
+/* The same, and the coverage mask (1 where a fragment was written). */
+int cli_render_scanlit_masked(const sl_scene *s, uint8_t **rgb, uint8_t *mask);
 void cli_print_error(const sl_error *e);
 extern const char *cli_render_opts_help;
 
 int cmd_render(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 
 #endif

@@ -9,6 +9,7 @@ static void usage(FILE *f)
             "usage: scanlit COMMAND [options]\n"
             "commands:\n"
             "  render SCENE [options]   render a scene to an image\n"
+            "  compare SCENE [options]  render with scanlit and OpenGL (OSMesa), compare\n"
             "run 'scanlit COMMAND --help' for a command's options.\n"
             "  scanlit --version | --features\n");
 }
@@ -33,6 +34,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "render"))
         return cmd_render(argc - 1, argv + 1);
+    if (!strcmp(argv[1], "compare"))
+        return cmd_compare(argc - 1, argv + 1);
     fprintf(stderr, "scanlit: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return EXIT_USAGE;

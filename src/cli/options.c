@@ -104,7 +104,15 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
             fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 2..%d\n", val, SL_MAX_TESS);
             return -1;
         }
-    } else if (!strcmp(opt, "--shading")) { if (pick(opt, val, shading, &o->shading) < 0) return -1; }
+    } else if (!strcmp(opt, "--shading")) {
+        if ((o->shading = sl_shading_parse(val)) < 0) {
+            fprintf(stderr, "scanlit: --shading: unknown method '%s' (one of:", val);
+            for (k = 0; k < sl_shading_count(); k++)
+                fprintf(stderr, " %s", sl_shading_name((sl_shading)k));
+            fprintf(stderr, ")\n");
+            return -1;
+        }
+    }
     else if (!strcmp(opt, "--specular")) { if (pick(opt, val, specular, &o->specular) < 0) return -1; }
     else if (!strcmp(opt, "--viewer")) { if (pick(opt, val, viewer, &o->viewer) < 0) return -1; }
     else if (!strcmp(opt, "--interp")) { if (pick(opt, val, interp, &o->interp) < 0) return -1; }
@@ -153,9 +161,22 @@ int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
     return 0;
 }
 
+static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_render_stats *stats);
+
 int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats)
 {
-    size_t n = (size_t)s->width * (size_t)s->height;
+    return render_into(s, rgb, NULL, stats);
+}
+
+int cli_render_scanlit_masked(const sl_scene *s, uint8_t **rgb, uint8_t *mask)
+{
+    return render_into(s, rgb, mask, NULL);
+}
+
+/* Coverage: depth starts at 1 and every written fragment has z < 1. */
+static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_render_stats *stats)
+{
+    size_t n = (size_t)s->width * (size_t)s->height, i;
     size_t scratch_bytes = sl_scene_scratch_bytes(s);
     float *depth = malloc(n * sizeof *depth);
     void *scratch = scratch_bytes ? malloc(scratch_bytes) : NULL;
@@ -172,6 +193,8 @@ int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats)
             cli_print_error(&err);
             rc = EXIT_BAD_INPUT;
         }
+        for (i = 0; mask && i < n; i++)
+            mask[i] = depth[i] < 1.0f;
     }
     free(depth);
     free(scratch);
