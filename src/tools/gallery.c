@@ -1,0 +1,218 @@
+/* gallery.c — the failure gallery: every stress scene with every shading
+ * method, on one labelled contact sheet.
+ *
+ *     gallery [--thumb N] [--per-row N] -o OUT.png SCENE...
+ *
+ * Each scene is loaded, resized to a thumbnail N pixels wide (default 112;
+ * the scene's aspect is kept, and `tess auto` follows the new size), built
+ * once and rendered with each shading mode the library knows
+ * (sl_shading_count / sl_shading_name, so new methods join by themselves).
+ * A case is one block: its name (the scene file's name without .scene)
+ * above a row of thumbnails, one per method, each with the method's name
+ * under it.  Blocks fill rows of --per-row (default: as many as fit in
+ * about 1400 pixels).  The sheet is written with sl_image_write (PNG or
+ * PPM by the extension).  Exit status 0, or 1 with "file:line: message"
+ * on stderr when a scene cannot be loaded, built or rendered.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "scanlit/scanlit.h"
+#include "font5x7.h"
+
+#define MARGIN 12      /* around the sheet and between blocks */
+#define GAP 4          /* between the thumbnails of a block */
+#define LABEL 11       /* height of a text line with its spacing */
+#define TITLE 2        /* font scale of the title */
+
+typedef struct sheet {
+    int width, height;
+    uint8_t *rgb;
+    int thumb_w, thumb_h, nmodes, per_row, block_w, block_h;
+} sheet;
+
+static const uint8_t text_color[3] = {225, 225, 225};
+static const uint8_t dim_color[3] = {150, 150, 150};
+static const uint8_t frame_color[3] = {80, 80, 80};
+
+static int fail(const sl_error *err)
+{
+    char buf[600];
+    fprintf(stderr, "%s\n", sl_error_format(err, buf, sizeof buf));
+    return 1;
+}
+
+/* The scene file's name without folder and ".scene", at most n-1 chars. */
+static void case_name(const char *path, char *out, size_t n)
+{
+    const char *base = strrchr(path, '/');
+    size_t len;
+    base = base ? base + 1 : path;
+    len = strlen(base);
+    if (len > 6 && strcmp(base + len - 6, ".scene") == 0)
+        len -= 6;
+    if (len >= n)
+        len = n - 1;
+    memcpy(out, base, len);
+    out[len] = 0;
+}
+
+/* Text clipped to max_w pixels (cut at a whole glyph). */
+static void label(sheet *sh, int x, int y, const char *text, const uint8_t *color, int max_w)
+{
+    char buf[128];
+    size_t fit = (size_t)(max_w / FONT_ADVANCE), len = strlen(text);
+    if (fit >= sizeof buf)
+        fit = sizeof buf - 1;
+    if (len > fit)
+        len = fit;
+    memcpy(buf, text, len);
+    buf[len] = 0;
+    font_draw(sh->rgb, sh->width, sh->height, x, y, buf, color, 1);
+}
+
+static void blit(sheet *sh, int x, int y, const uint8_t *img)
+{
+    int r, c;
+    for (r = -1; r <= sh->thumb_h; r++)
+        for (c = -1; c <= sh->thumb_w; c++) {
+            uint8_t *p = sh->rgb + 3 * ((size_t)(y + r) * (size_t)sh->width + (size_t)(x + c));
+            const uint8_t *q = frame_color;
+            if (r >= 0 && r < sh->thumb_h && c >= 0 && c < sh->thumb_w)
+                q = img + 3 * ((size_t)r * (size_t)sh->thumb_w + (size_t)c);
+            p[0] = q[0];
+            p[1] = q[1];
+            p[2] = q[2];
+        }
+}
+
+/* Renders one built scene with mode `mode` into rgb (thumbnail size). */
+static int render_mode(sl_scene *s, int mode, uint8_t *rgb, float *depth, void *scratch,
+                       size_t scratch_bytes, sl_error *err)
+{
+    sl_framebuffer fb;
+    s->opts.shading = (sl_shading)mode;
+    sl_framebuffer_init(&fb, s->width, s->height, rgb, depth);
+    return sl_scene_render(s, &fb, scratch, scratch_bytes, NULL, err);
+}
+
+/* Draws case k (scene file path) into its block of the sheet. */
+static int draw_case(sheet *sh, int k, const char *path, uint8_t *img, float *depth)
+{
+    int bx = MARGIN + (k % sh->per_row) * (sh->block_w + MARGIN);
+    int by = MARGIN + TITLE * LABEL + LABEL + (k / sh->per_row) * (sh->block_h + MARGIN);
+    char name[128];
+    sl_scene s;
+    sl_error err;
+    size_t sb;
+    void *scratch;
+    int m, rc = 0;
+    if (sl_scene_load(&s, path, &err) != SL_OK)
+        return fail(&err);
+    s.width = sh->thumb_w;
+    s.height = sh->thumb_h;
+    if (sl_scene_build(&s, &err) != SL_OK) {
+        sl_scene_release(&s);
+        return fail(&err);
+    }
+    sb = sl_scene_scratch_bytes(&s);
+    scratch = malloc(sb ? sb : 1);
+    case_name(path, name, sizeof name);
+    label(sh, bx, by, name, text_color, sh->block_w);
+    for (m = 0; m < sh->nmodes && !rc; m++) {
+        int x = bx + m * (sh->thumb_w + GAP), y = by + LABEL;
+        if (!scratch || render_mode(&s, m, img, depth, scratch, sb, &err) != SL_OK) {
+            rc = scratch ? fail(&err) : (fprintf(stderr, "out of memory\n"), 1);
+            break;
+        }
+        blit(sh, x, y, img);
+        label(sh, x, y + sh->thumb_h + 3, sl_shading_name((sl_shading)m), dim_color, sh->thumb_w);
+    }
+    free(scratch);
+    sl_scene_release(&s);
+    return rc;
+}
+
+/* Sizes the sheet for n cases; thumbnails thumb pixels wide, aspect of the first scene. */
+static int sheet_init(sheet *sh, int n, int thumb, int per_row, const char *first)
+{
+    sl_scene s;
+    sl_error err;
+    int rows;
+    if (sl_scene_load(&s, first, &err) != SL_OK)
+        return fail(&err);
+    sh->thumb_w = thumb;
+    sh->thumb_h = thumb * s.height / s.width > 0 ? thumb * s.height / s.width : 1;
+    sl_scene_release(&s);
+    sh->nmodes = sl_shading_count();
+    sh->block_w = sh->nmodes * thumb + (sh->nmodes - 1) * GAP;
+    sh->block_h = LABEL + sh->thumb_h + LABEL + 2;
+    sh->per_row = per_row > 0 ? per_row : (1400 - MARGIN) / (sh->block_w + MARGIN);
+    if (sh->per_row < 1)
+        sh->per_row = 1;
+    if (sh->per_row > n)
+        sh->per_row = n;
+    rows = (n + sh->per_row - 1) / sh->per_row;
+    sh->width = MARGIN + sh->per_row * (sh->block_w + MARGIN);
+    sh->height = MARGIN + TITLE * LABEL + LABEL + rows * (sh->block_h + MARGIN);
+    sh->rgb = malloc(3 * (size_t)sh->width * (size_t)sh->height);
+    if (!sh->rgb) {
+        fprintf(stderr, "out of memory for a %dx%d sheet\n", sh->width, sh->height);
+        return 1;
+    }
+    memset(sh->rgb, 24, 3 * (size_t)sh->width * (size_t)sh->height);
+    return 0;
+}
+
+static int usage(void)
+{
+    fprintf(stderr, "usage: gallery [--thumb N] [--per-row N] -o OUT.png SCENE...\n");
+    return 2;
+}
+
+static int run(const char *out, char **scenes, int n, int thumb, int per_row)
+{
+    char title[160];
+    sheet sh;
+    sl_error err;
+    uint8_t *img;
+    float *depth;
+    int k, rc = 0;
+    if (sheet_init(&sh, n, thumb, per_row, scenes[0]))
+        return 1;
+    img = malloc(3 * (size_t)sh.thumb_w * (size_t)sh.thumb_h);
+    depth = malloc(sizeof *depth * (size_t)sh.thumb_w * (size_t)sh.thumb_h);
+    snprintf(title, sizeof title, "where methods fail: %d cases x %d methods", n, sh.nmodes);
+    font_draw(sh.rgb, sh.width, sh.height, MARGIN, MARGIN, title, text_color, TITLE);
+    for (k = 0; k < n && !rc && img && depth; k++)
+        rc = draw_case(&sh, k, scenes[k], img, depth);
+    if (!img || !depth)
+        rc = (fprintf(stderr, "out of memory\n"), 1);
+    if (!rc && sl_image_write(out, sh.width, sh.height, sh.rgb, &err) != SL_OK)
+        rc = fail(&err);
+    if (!rc)
+        printf("wrote %s: %d cases x %d methods, %dx%d\n", out, n, sh.nmodes, sh.width, sh.height);
+    free(img);
+    free(depth);
+    free(sh.rgb);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    const char *out = NULL;
+    int thumb = 112, per_row = 0, i = 1;
+    for (; i < argc && argv[i][0] == '-'; i++) {
+        if (strcmp(argv[i], "-o") == 0 && i + 1 < argc)
+            out = argv[++i];
+        else if (strcmp(argv[i], "--thumb") == 0 && i + 1 < argc)
+            thumb = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--per-row") == 0 && i + 1 < argc)
+            per_row = atoi(argv[++i]);
+        else
+            return usage();
+    }
+    if (!out || i >= argc || thumb < 8 || thumb > 1024 || per_row < 0)
+        return usage();
+    return run(out, argv + i, argc - i, thumb, per_row);
+}
