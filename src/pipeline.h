@@ -25,12 +25,18 @@ typedef struct sl_cvert {
 
 /* Per-triangle constants. */
 typedef struct sl_prim {
+    sl_shading mode;             /* how this triangle is shaded (adaptive picks) */
     int nvary;                   /* varyings per vertex (both sides) */
     int side_offset;             /* where the back-side varyings start, 0 if none */
     int sep_spec;                /* gouraud: varyings hold colour and specular apart */
     sl_vec3 flat[2];             /* flat: colour of front and back face */
     const sl_material *mat[2];   /* phong: front and back material */
 } sl_prim;
+
+/* adaptive: 1 when Gouraud shading of the triangle with these lit
+ * vertices is provably within half an 8-bit step of Phong (adaptive.c). */
+int sl_gouraud_suffices(const sl_lighting *env, const sl_xvertex *const xv[3],
+                        const sl_material *m, int refuse);
 
 /* Bit p set when clip-space c is outside plane p (near, far, then the
  * guard band -x, +x, -y, +y); SL_CLIP_NONFINITE and all six bits for NaN or

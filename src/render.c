@@ -27,7 +27,8 @@ sl_render_opts sl_render_opts_default(void)
     return o;
 }
 
-static const char *const shading_names[] = {"flat", "gouraud", "phong"};
+static const char *const shading_names[] = {"flat", "gouraud", "phong", "phong-fast",
+                                            "bishop-weimer", "adaptive"};
 
 int sl_shading_count(void)
 {
@@ -150,7 +151,7 @@ static void fetch_corners(draw *d, int t, const sl_material *front, const sl_mat
 
 /* Flat colour of one side.  Textbook: the face lit once at its centroid with
  * its geometric normal.  GL: the colour lit at the last vertex. */
-static sl_vec3 flat_color(const draw *d, const sl_xvertex *xv[3], const sl_material *m, int side)
+static sl_vec3 flat_color(const draw *d, const sl_xvertex *const xv[3], const sl_material *m, int side)
 {
     const sl_lighting *env = &d->r->env;
     sl_vec3 N, P;
@@ -180,12 +181,14 @@ static void put3(float *v, sl_vec3 a)
 }
 
 /* Varyings of one corner, in the layout of pipeline.h. */
-static void corner_varyings(const draw *d, const sl_xvertex *x, sl_cvert *o)
+static void corner_varyings(const draw *d, sl_shading mode, const sl_xvertex *x, sl_cvert *o)
 {
-    if (d->r->opts.shading == SL_SHADE_PHONG) {
+    if (mode == SL_SHADE_FLAT)
+        return;
+    if (mode != SL_SHADE_GOURAUD) {
         put3(o->v, x->eye);
         put3(o->v + 3, x->n);
-    } else if (d->gouraud) {
+    } else {
         int side, k = 0;
         for (side = 0; side <= d->two_sided; side++) {
             put3(o->v + k, x->color[side]);
@@ -199,7 +202,7 @@ static void corner_varyings(const draw *d, const sl_xvertex *x, sl_cvert *o)
 }
 
 /* Per-triangle constants: flat colours, materials, varying layout. */
-static void prim_setup(const draw *d, const sl_xvertex *xv[3], const sl_material *front,
+static void prim_setup(const draw *d, const sl_xvertex *const xv[3], const sl_material *front,
                        const sl_material *back, sl_prim *p)
 {
     int per_side = d->sep_spec ? 6 : 3;
@@ -207,10 +210,16 @@ static void prim_setup(const draw *d, const sl_xvertex *xv[3], const sl_material
     p->sep_spec = d->sep_spec;
     p->mat[0] = front;
     p->mat[1] = back;
-    if (d->gouraud) {
+    p->mode = d->r->opts.shading;
+    if (p->mode == SL_SHADE_ADAPTIVE)
+        p->mode = sl_gouraud_suffices(&d->r->env, xv, front, d->two_sided || d->sep_spec)
+                ? SL_SHADE_GOURAUD : SL_SHADE_PHONG_FAST;
+    if (d->sep_spec && p->mode > SL_SHADE_PHONG) /* the fast methods sum one colour */
+        p->mode = SL_SHADE_PHONG;
+    if (p->mode == SL_SHADE_GOURAUD) {
         p->nvary = per_side * (d->two_sided ? 2 : 1);
         p->side_offset = d->two_sided ? per_side : 0;
-    } else if (d->r->opts.shading == SL_SHADE_PHONG) {
+    } else if (p->mode != SL_SHADE_FLAT) {
         p->nvary = 6;
     } else {
         p->flat[0] = flat_color(d, xv, front, 0);
@@ -260,7 +269,7 @@ static void draw_triangle(draw *d, int t)
         return;
     prim_setup(d, xv, front, back, &p);
     for (c = 0; c < 3; c++)
-        corner_varyings(d, xv[c], &cv[c]);
+        corner_varyings(d, p.mode, xv[c], &cv[c]);
     if (code[0] | code[1] | code[2])
         draw_clipped(d, &p, cv, code[0] | code[1] | code[2]);
     else
@@ -283,7 +292,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.nm = sl_mat4_normal_matrix(&d.mv);
     d.front = front;
     d.back = back;
-    d.gouraud = r->opts.shading == SL_SHADE_GOURAUD;
+    d.gouraud = r->opts.shading == SL_SHADE_GOURAUD || r->opts.shading == SL_SHADE_ADAPTIVE;
     d.two_sided = r->opts.two_sided != 0;
     d.sep_spec = r->opts.separate_specular != 0;
     d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);

@@ -8,13 +8,17 @@
 
 void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
 {
-    t->mode = r->opts.shading;
+    t->mode = p->mode;
     t->side = side;
     t->sep_spec = p->sep_spec;
     t->nvary = t->mode == SL_SHADE_GOURAUD ? (p->sep_spec ? 6 : 3)
-             : t->mode == SL_SHADE_PHONG ? 6 : 0;
+             : t->mode == SL_SHADE_FLAT ? 0 : 6;
     t->flat = p->flat[side];
     t->mat = p->mat[side];
+    t->bw = 0;
+    t->nfl = 0;
+    if (t->mode == SL_SHADE_PHONG_FAST || t->mode == SL_SHADE_BISHOP_WEIMER)
+        sl_fast_init(t, r);
 }
 
 static float plane_at(const sl_plane *p, float x, float y)
@@ -22,15 +26,9 @@ static float plane_at(const sl_plane *p, float x, float y)
     return p->a0 + p->dx * x + p->dy * y;
 }
 
-typedef struct span {
-    float *zb;          /* depth row, or NULL */
-    uint16_t *zb16;     /* 16-bit depth row, or NULL */
-    int row;            /* band row */
-    float z, dz;
-} span;
+typedef sl_span span;
 
-/* Depth test "less" at column x; writes depth when it passes. */
-static int depth_pass(span *s, int x)
+int sl_depth_pass(sl_span *s, int x)
 {
     if (s->zb) {
         if (!(s->z < s->zb[x]))
@@ -50,31 +48,36 @@ static void span_flat(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr)
 {
     int x;
     for (x = xl; x <= xr; x++, s->z += s->dz)
-        if (depth_pass(s, x))
+        if (sl_depth_pass(s, x))
             sl_fb_store(r->fb, x, s->row, t->flat);
 }
 
 static void span_gouraud(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
 {
-    float q[6], dq[6], w, dw;
     float x0 = (float)xl + 0.5f;
-    int k, x, n = t->nvary;
-    for (k = 0; k < n; k++) {
-        q[k] = plane_at(&t->vary[k], x0, y);
-        dq[k] = t->vary[k].dx;
+    float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
+    float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
+    float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
+    float sr = 0, sg = 0, sb = 0, dsr = 0, dsg = 0, dsb = 0;
+    int x;
+    if (t->sep_spec) {
+        sr = plane_at(&t->vary[3], x0, y); dsr = t->vary[3].dx;
+        sg = plane_at(&t->vary[4], x0, y); dsg = t->vary[4].dx;
+        sb = plane_at(&t->vary[5], x0, y); dsb = t->vary[5].dx;
     }
-    w = plane_at(&t->w, x0, y);
-    dw = t->w.dx;
-    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
-        if (depth_pass(s, x)) {
+    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db) {
+        if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
-            sl_vec3 c = sl_v3(q[0] * inv, q[1] * inv, q[2] * inv);
+            sl_vec3 c = sl_v3(qr * inv, qg * inv, qb * inv);
             if (t->sep_spec) /* clamp(primary) + clamp(secondary), as GL sums them */
-                c = sl_v3_add(sl_v3_clamp01(c), sl_v3_clamp01(sl_v3(q[3] * inv, q[4] * inv, q[5] * inv)));
+                c = sl_v3_add(sl_v3_clamp01(c), sl_v3_clamp01(sl_v3(sr * inv, sg * inv, sb * inv)));
             sl_fb_store(r->fb, x, s->row, c);
         }
-        for (k = 0; k < n; k++)
-            q[k] += dq[k];
+        if (t->sep_spec) {
+            sr += dsr;
+            sg += dsg;
+            sb += dsb;
+        }
     }
 }
 
@@ -92,7 +95,7 @@ static void span_phong(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr,
     w = plane_at(&t->w, x0, y);
     dw = t->w.dx;
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
-        if (depth_pass(s, x)) {
+        if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
             sl_vec3 P = sl_v3(q[0] * inv, q[1] * inv, q[2] * inv);
             sl_vec3 N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
@@ -127,6 +130,13 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     switch (t->mode) {
     case SL_SHADE_FLAT: span_flat(r, t, &s, xl, xr); break;
     case SL_SHADE_GOURAUD: span_gouraud(r, t, &s, xl, xr, y); break;
+    case SL_SHADE_PHONG_FAST: sl_span_phong_fast(r, t, &s, xl, xr, y); break;
+    case SL_SHADE_BISHOP_WEIMER:
+        if (t->bw)
+            sl_span_bishop_weimer(r, t, &s, xl, xr, y);
+        else
+            sl_span_phong_fast(r, t, &s, xl, xr, y);
+        break;
     default: span_phong(r, t, &s, xl, xr, y); break;
     }
 }

@@ -13,6 +13,20 @@
 
 typedef struct sl_plane { float a0, dx, dy; } sl_plane;
 
+/* f(X,Y) = A X^2 + B XY + C Y^2 + D X + E Y + F, X and Y measured from the
+ * triangle's first vertex (bishop-weimer). */
+typedef struct sl_quad { float A, B, C, D, E, F; } sl_quad;
+
+/* One light's constants for a triangle (fast methods). */
+typedef struct sl_fast_light {
+    const sl_eye_light *l;
+    int varying_w;            /* attenuation or spot: att*spot per pixel */
+    sl_vec3 KaIa, KdIL, KsIs;
+    int spec;                 /* KsIs > 0 and Ks > 0 */
+    float spec_min;           /* bases below give under 1/16 LSB: skipped */
+    sl_quad d, s, w;          /* bishop-weimer: N.L, R.V or N.H, att*spot */
+} sl_fast_light;
+
 typedef struct sl_tri {
     sl_shading mode;
     int side;                 /* 1: the back face of a two-sided triangle */
@@ -21,10 +35,38 @@ typedef struct sl_tri {
     sl_plane z, w, vary[6];
     sl_vec3 flat;             /* flat colour of this side */
     const sl_material *mat;   /* phong: material of this side */
+    /* fast methods */
+    float n;                  /* exponent in use (GL: clamped to 128) */
+    sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
+    int nfl;
+    sl_fast_light fl[SL_MAX_LIGHTS];
+    int bw;                   /* 1: bishop-weimer quadratics set up */
+    float x0, y0;             /* their origin (window coordinates) */
 } sl_tri;
+
+/* Per-fragment state of a span (depth buffer row, depth). */
+typedef struct sl_span {
+    float *zb;                /* depth row, or NULL */
+    uint16_t *zb16;           /* 16-bit depth row, or NULL */
+    int row;                  /* band row */
+    float z, dz;
+} sl_span;
 
 void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side);
 /* Shades columns xl..xr of GL window row `row` (y up). */
 void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
+
+/* Depth test "less" at column x; writes depth when it passes. */
+int sl_depth_pass(sl_span *s, int x);
+
+/* Fast methods (shade_fast.c, bishop_weimer.c). */
+void sl_fast_init(sl_tri *t, const sl_renderer *r);
+void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
+/* Fits the quadratics from the triangle's vertices (window x, y, 1/w and
+ * varyings P, N, already oriented counter-clockwise); 0 when the triangle
+ * is better shaded per pixel (too small, a spotlight, degenerate). */
+int sl_bw_setup(sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
+                const float *iw, const float *const vary[3]);
+void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
 
 #endif

@@ -43,7 +43,10 @@
 typedef enum sl_shading {
     SL_SHADE_FLAT = 0,     /* one colour per face, lit once */
     SL_SHADE_GOURAUD = 1,  /* lit per vertex, colour interpolated */
-    SL_SHADE_PHONG = 2     /* normal and position interpolated, lit per fragment */
+    SL_SHADE_PHONG = 2,    /* normal and position interpolated, lit per fragment */
+    SL_SHADE_PHONG_FAST = 3,     /* phong with fast rsqrt and pow, negligible terms skipped */
+    SL_SHADE_BISHOP_WEIMER = 4,  /* per-triangle quadratics of N.L and R.V, forward differenced */
+    SL_SHADE_ADAPTIVE = 5        /* per triangle: gouraud where provably close, else phong-fast */
 } sl_shading;
 
 typedef enum sl_interp { SL_INTERP_PERSPECTIVE = 0, SL_INTERP_AFFINE = 1 } sl_interp;
@@ -135,11 +138,16 @@ size_t sl_scratch_bytes_for(int nverts);
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err);
 
-/* Converts [0,1] to 8 bits: clamp, then round to nearest of c*255. */
+/* Converts [0,1] to 8 bits: clamp, then round c*255 to nearest, ties to
+ * even (as llvmpipe does: 0.3 -> 76, 0.7 -> 178).  Adding 1.5 * 2^23
+ * leaves the rounded integer in the low mantissa bits (exact for
+ * 0 <= c*255 < 2^22, in the default rounding mode), without a call. */
 static inline uint8_t sl_unorm8(float c)
 {
+    union { float f; uint32_t u; } v;
     c = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
-    return (uint8_t)(c * 255.0f + 0.5f);
+    v.f = c * 255.0f + 12582912.0f;
+    return (uint8_t)(v.u & 0xffu);
 }
 
 #endif

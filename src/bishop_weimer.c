@@ -1,0 +1,230 @@
+/* bishop_weimer.c — Bishop & Weimer's fast Phong shading.
+ *
+ * Per triangle and light, the two quantities the Phong equation needs,
+ *     d(x,y) = N.L           (N the renormalized interpolated normal)
+ *     s(x,y) = R.V  or  N.H  (the specular base)
+ * and, for an attenuated light, w(x,y) = att, are replaced by second-order
+ * polynomials in window coordinates, so that along a span each costs two
+ * additions a pixel (forward differences: f += df; df += 2A).  Bishop and
+ * Weimer take the second-order Taylor series; here the six coefficients
+ * are fixed by the exact values at the three vertices and the three edge
+ * midpoints (so the polynomial is exact there and its error is spread over
+ * the triangle instead of growing away from one point).  The exponent is
+ * applied to the polynomial base per pixel (sl_fast_pow), as in the paper.
+ *
+ * Error: O(h^3) in the triangle size h for d and s.  Each fit is checked
+ * at four more points (the centroid and the points between it and the
+ * vertices): where the colour the quadratics give there is off the exact
+ * one by more than BW_MAX_ERR (a quarter of an 8-bit step), the triangle is
+ * too large or too curved for a quadratic and is shaded per pixel by
+ * phong-fast instead.  So are triangles under
+ * BW_MIN_AREA pixels (where fitting costs more than per-pixel evaluation)
+ * and triangles lit by a spotlight (whose cone edge no polynomial follows).
+ */
+#include <math.h>
+#include "shade.h"
+#include "fastmath.h"
+
+#define BW_MIN_AREA 12.0f
+#define BW_MAX_ERR (0.25f / 255.0f)
+
+typedef struct lin { float a, b, c; } lin; /* a X + b Y + c */
+
+static void quad_add(sl_quad *q, float k, lin u, lin v) /* q += k u v */
+{
+    q->A += k * u.a * v.a;
+    q->B += k * (u.a * v.b + u.b * v.a);
+    q->C += k * u.b * v.b;
+    q->D += k * (u.a * v.c + u.c * v.a);
+    q->E += k * (u.b * v.c + u.c * v.b);
+    q->F += k * u.c * v.c;
+}
+
+static void quad_add_lin(sl_quad *q, float k, lin u)
+{
+    q->D += k * u.a;
+    q->E += k * u.b;
+    q->F += k * u.c;
+}
+
+/* The quadratic through f at the vertices (f[0..2]) and the midpoints of
+ * edges 01, 12, 20 (f[3..5]), with screen barycentrics lam[3]:
+ *   f = sum f_i lam_i (2 lam_i - 1) + 4 (f01 lam0 lam1 + f12 lam1 lam2 + f20 lam2 lam0) */
+static sl_quad fit(const float *f, const lin *lam)
+{
+    sl_quad q = {0, 0, 0, 0, 0, 0};
+    int i;
+    for (i = 0; i < 3; i++) {
+        quad_add(&q, 2.0f * f[i], lam[i], lam[i]);
+        quad_add_lin(&q, -f[i], lam[i]);
+        quad_add(&q, 4.0f * f[3 + i], lam[i], lam[(i + 1) % 3]);
+    }
+    return q;
+}
+
+/* Exact d, s, w of every light at one sample. */
+static void sample(const sl_tri *t, const sl_lighting *env, sl_vec3 P, sl_vec3 N, int k,
+                   float d[][6], float s[][6], float w[][6])
+{
+    sl_vec3 V = env->viewer == SL_VIEWER_LOCAL ? sl_v3_normalize(sl_v3_neg(P)) : sl_v3(0, 0, 1);
+    int i;
+    N = sl_v3_normalize(t->side ? sl_v3_neg(N) : N);
+    for (i = 0; i < t->nfl; i++) {
+        const sl_eye_light *l = t->fl[i].l;
+        sl_vec3 toL = sl_v3_sub(l->pos, P);
+        sl_vec3 L = l->directional ? l->pos : sl_v3_normalize(toL);
+        float NdotL = sl_v3_dot(N, L), dist = sl_v3_length(toL);
+        d[i][k] = NdotL;
+        if (env->form == SL_SPECULAR_REFLECT)
+            s[i][k] = 2.0f * NdotL * sl_v3_dot(N, V) - sl_v3_dot(L, V); /* R.V */
+        else
+            s[i][k] = sl_v3_dot(N, sl_v3_normalize(sl_v3_add(L, V)));  /* N.H */
+        w[i][k] = 1.0f;
+        if (l->attenuated) {
+            float denom = l->k0 + l->k1 * dist + l->k2 * dist * dist;
+            w[i][k] = denom > 1e-20f ? 1.0f / denom : 1e20f;
+        }
+    }
+}
+
+static sl_vec3 load3(const float *v)
+{
+    return sl_v3(v[0], v[1], v[2]);
+}
+
+static float quad_at(const sl_quad *q, float X, float Y)
+{
+    return q->A * X * X + q->B * X * Y + q->C * Y * Y + q->D * X + q->E * Y + q->F;
+}
+
+static float maxc(sl_vec3 v)
+{
+    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
+}
+
+/* Colour difference (largest channel) between the fitted and the exact
+ * terms of every light at the point of screen barycentrics b. */
+static float fit_error(const sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
+                       const float *iw, const float *const vary[3], const float *b)
+{
+    float d[SL_MAX_LIGHTS][6], s[SL_MAX_LIGHTS][6], w[SL_MAX_LIGHTS][6];
+    float sum = b[0] * iw[0] + b[1] * iw[1] + b[2] * iw[2], err = 0.0f;
+    float X = b[1] * (wx[1] - wx[0]) + b[2] * (wx[2] - wx[0]);
+    float Y = b[1] * (wy[1] - wy[0]) + b[2] * (wy[2] - wy[0]);
+    sl_vec3 P = sl_v3(0, 0, 0), N = sl_v3(0, 0, 0);
+    int i;
+    for (i = 0; i < 3; i++) { /* perspective-correct attributes at that screen point */
+        P = sl_v3_add(P, sl_v3_scale(load3(vary[i]), b[i] * iw[i] / sum));
+        N = sl_v3_add(N, sl_v3_scale(load3(vary[i] + 3), b[i] * iw[i] / sum));
+    }
+    sample(t, &r->env, P, N, 0, d, s, w);
+    for (i = 0; i < t->nfl; i++) {
+        const sl_fast_light *f = &t->fl[i];
+        float dq = quad_at(&f->d, X, Y), sq = quad_at(&f->s, X, Y), wq = quad_at(&f->w, X, Y);
+        float de = d[i][0] > 0.0f ? d[i][0] : 0.0f, dfit = dq > 0.0f ? dq : 0.0f;
+        float we = f->varying_w ? w[i][0] : 1.0f, wfit = f->varying_w ? wq : 1.0f;
+        err += maxc(f->KdIL) * fabsf(wfit * dfit - we * de) + maxc(f->KaIa) * fabsf(wfit - we);
+        if (f->spec)
+            err += maxc(f->KsIs) * fabsf(wfit * (dq > 0.0f ? sl_fast_spec(sq, t->n, -1.0f) : 0.0f) -
+                                         we * (de > 0.0f ? sl_fast_spec(s[i][0], t->n, -1.0f) : 0.0f));
+    }
+    return err;
+}
+
+/* The fit checked at the centroid and at the three points between it and
+ * the vertices (barycentrics 2/3, 1/6, 1/6): where the polynomials are
+ * furthest from the six points they pass through. */
+static int fit_is_close(const sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
+                        const float *iw, const float *const vary[3])
+{
+    static const float pts[4][3] = {{1.0f / 3, 1.0f / 3, 1.0f / 3}, {2.0f / 3, 1.0f / 6, 1.0f / 6},
+                                    {1.0f / 6, 2.0f / 3, 1.0f / 6}, {1.0f / 6, 1.0f / 6, 2.0f / 3}};
+    int k;
+    for (k = 0; k < 4; k++)
+        if (!(fit_error(t, r, wx, wy, iw, vary, pts[k]) <= BW_MAX_ERR))
+            return 0;
+    return 1;
+}
+
+int sl_bw_setup(sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
+                const float *iw, const float *const vary[3])
+{
+    float X1 = wx[1] - wx[0], Y1 = wy[1] - wy[0], X2 = wx[2] - wx[0], Y2 = wy[2] - wy[0];
+    float area2 = X1 * Y2 - X2 * Y1, d[SL_MAX_LIGHTS][6], s[SL_MAX_LIGHTS][6], w[SL_MAX_LIGHTS][6];
+    lin lam[3];
+    int i, k;
+    if (!(area2 > 2.0f * BW_MIN_AREA))
+        return 0;
+    for (i = 0; i < t->nfl; i++)
+        if (t->fl[i].l->spot)
+            return 0;
+    for (k = 0; k < 6; k++) { /* vertices, then midpoints (perspective-correct) */
+        int a = k < 3 ? k : k - 3, b = k < 3 ? k : (k - 2) % 3;
+        float ta = iw[a] / (iw[a] + iw[b]), tb = 1.0f - ta;
+        sl_vec3 P = sl_v3_add(sl_v3_scale(load3(vary[a]), ta), sl_v3_scale(load3(vary[b]), tb));
+        sl_vec3 N = sl_v3_add(sl_v3_scale(load3(vary[a] + 3), ta), sl_v3_scale(load3(vary[b] + 3), tb));
+        sample(t, &r->env, P, N, k, d, s, w);
+    }
+    lam[1].a = Y2 / area2; lam[1].b = -X2 / area2; lam[1].c = 0.0f;
+    lam[2].a = -Y1 / area2; lam[2].b = X1 / area2; lam[2].c = 0.0f;
+    lam[0].a = -lam[1].a - lam[2].a; lam[0].b = -lam[1].b - lam[2].b; lam[0].c = 1.0f;
+    for (i = 0; i < t->nfl; i++) {
+        t->fl[i].d = fit(d[i], lam);
+        t->fl[i].s = fit(s[i], lam);
+        t->fl[i].w = fit(w[i], lam);
+    }
+    t->x0 = wx[0];
+    t->y0 = wy[0];
+    return fit_is_close(t, r, wx, wy, iw, vary);
+}
+
+typedef struct fd { float f, df, ddf; } fd; /* forward differences along x */
+
+static fd fd_start(const sl_quad *q, float X, float Y)
+{
+    fd r;
+    r.f = ((q->A * X + q->B * Y + q->D) * X) + (q->C * Y + q->E) * Y + q->F;
+    r.df = q->A * (2.0f * X + 1.0f) + q->B * Y + q->D;
+    r.ddf = 2.0f * q->A;
+    return r;
+}
+
+static void fd_step(fd *v)
+{
+    v->f += v->df;
+    v->df += v->ddf;
+}
+
+void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
+{
+    fd dv[SL_MAX_LIGHTS], sv[SL_MAX_LIGHTS], wv[SL_MAX_LIGHTS];
+    float X = (float)xl + 0.5f - t->x0, Y = y - t->y0;
+    int i, x;
+    for (i = 0; i < t->nfl; i++) {
+        dv[i] = fd_start(&t->fl[i].d, X, Y);
+        sv[i] = fd_start(&t->fl[i].s, X, Y);
+        wv[i] = fd_start(&t->fl[i].w, X, Y);
+    }
+    for (x = xl; x <= xr; x++, s->z += s->dz) {
+        if (sl_depth_pass(s, x)) {
+            sl_vec3 c = t->amb;
+            for (i = 0; i < t->nfl; i++) {
+                const sl_fast_light *f = &t->fl[i];
+                float wl = f->varying_w ? wv[i].f : 1.0f, dl = dv[i].f;
+                if (f->varying_w)
+                    c = sl_v3_add(c, sl_v3_scale(f->KaIa, wl));
+                if (dl > 0.0f) {
+                    c = sl_v3_add(c, sl_v3_scale(f->KdIL, wl * dl));
+                    if (f->spec)
+                        c = sl_v3_add(c, sl_v3_scale(f->KsIs, wl * sl_fast_spec(sv[i].f, t->n, f->spec_min)));
+                }
+            }
+            sl_fb_store(r->fb, x, s->row, c);
+        }
+        for (i = 0; i < t->nfl; i++) {
+            fd_step(&dv[i]);
+            fd_step(&sv[i]);
+            fd_step(&wv[i]);
+        }
+    }
+}

@@ -1,0 +1,139 @@
+/* shade_fast.c — phong-fast: the Phong equation per fragment, cheaper.
+ *
+ * The same equation as span_phong (shade.c), evaluated with:
+ *  - sl_rsqrt for every normalization (relative error < 5e-6);
+ *  - R.V = 2(N.L)(N.V) - L.V, which needs no R vector;
+ *  - sl_fast_pow for the exponent (relative error < 1.2e-5 on [1/2, 1));
+ *  - only the terms the scene uses: constant ambient terms summed once per
+ *    triangle, no attenuation or spot work for lights without them, no
+ *    specular work where Ks*Is = 0, and no pow where the base is so small
+ *    that Ks*Is*base^n < 1/16 of an 8-bit step (spec_min).
+ * The result differs from exact Phong by less than 1/8 LSB before rounding
+ * (tests/test_methods.c measures the images against each other).
+ */
+#include <math.h>
+#include "shade.h"
+#include "fastmath.h"
+
+static float max3f(sl_vec3 v)
+{
+    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
+}
+
+/* The base below which Ks*Is*base^n stays under 1/16 LSB: (1/(16*255*KsIs))^(1/n). */
+static float spec_threshold(float ksis, float n)
+{
+    if (!(n > 0.0f) || !(ksis > 0.0f))
+        return -1.0f;
+    return powf(1.0f / (16.0f * 255.0f * ksis), 1.0f / n);
+}
+
+void sl_fast_init(sl_tri *t, const sl_renderer *r)
+{
+    const sl_lighting *env = &r->env;
+    const sl_material *m = t->mat;
+    int i;
+    t->n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    t->amb = sl_v3_add(m->ke, sl_v3_mul(m->ka, env->global_ambient)); /* Ke + Ka*Ig */
+    t->nfl = env->nlights;
+    for (i = 0; i < env->nlights; i++) {
+        sl_fast_light *f = &t->fl[i];
+        f->l = &env->light[i];
+        f->varying_w = f->l->attenuated || f->l->spot;
+        f->KaIa = sl_v3_mul(m->ka, f->l->Ia);
+        f->KdIL = sl_v3_mul(m->kd, f->l->IL);
+        f->KsIs = sl_v3_mul(m->ks, f->l->Is);
+        f->spec = max3f(f->KsIs) > 0.0f;
+        f->spec_min = spec_threshold(max3f(f->KsIs), t->n);
+        if (!f->varying_w)
+            t->amb = sl_v3_add(t->amb, f->KaIa); /* Ka*Ia, constant */
+    }
+}
+
+/* att*spot at P for a light that has them (exact formulas, fast rsqrt). */
+static float light_weight(const sl_eye_light *l, sl_vec3 L, float dist)
+{
+    float w = 1.0f;
+    if (l->attenuated) {
+        float denom = l->k0 + l->k1 * dist + l->k2 * dist * dist;
+        w = denom > 1e-20f ? 1.0f / denom : 1e20f;
+    }
+    if (l->spot) { /* max(-L.S, 0)^e inside the cone, 0 outside */
+        float c = -sl_v3_dot(L, l->S);
+        if (!(c >= l->spot_cos_cutoff))
+            return 0.0f;
+        if (l->spot_exponent > 0.0f)
+            w *= c <= 0.0f ? 0.0f : c >= 1.0f ? 1.0f : sl_fast_pow(c, l->spot_exponent);
+    }
+    return w;
+}
+
+/* One light's diffuse and specular at P (N, V unit). */
+static sl_vec3 light_fast(const sl_tri *t, const sl_fast_light *f, const sl_lighting *env,
+                          sl_vec3 P, sl_vec3 N, sl_vec3 V, float NdotV)
+{
+    const sl_eye_light *l = f->l;
+    sl_vec3 L, c = sl_v3(0.0f, 0.0f, 0.0f);
+    float w = 1.0f, NdotL, dist = 0.0f;
+    if (l->directional) {
+        L = l->pos;
+    } else {
+        sl_vec3 toL = sl_v3_sub(l->pos, P);
+        float d2 = sl_v3_dot(toL, toL), rl = d2 > 0.0f ? sl_rsqrt(d2) : 0.0f;
+        L = sl_v3_scale(toL, rl);
+        dist = d2 * rl;
+    }
+    if (f->varying_w) {
+        w = light_weight(l, L, dist);
+        c = sl_v3_scale(f->KaIa, w);
+    }
+    NdotL = sl_v3_dot(N, L);
+    if (!(NdotL > 0.0f))
+        return c;
+    c = sl_v3_add(c, sl_v3_scale(f->KdIL, w * NdotL));
+    if (f->spec) {
+        float base;
+        if (env->form == SL_SPECULAR_REFLECT) {
+            base = 2.0f * NdotL * NdotV - sl_v3_dot(L, V); /* R.V, R = 2(N.L)N - L */
+        } else {
+            sl_vec3 H = sl_v3_add(L, V);
+            float h2 = sl_v3_dot(H, H);
+            base = h2 > 0.0f ? sl_v3_dot(N, H) * sl_rsqrt(h2) : 0.0f;
+        }
+        c = sl_v3_add(c, sl_v3_scale(f->KsIs, w * sl_fast_spec(base, t->n, f->spec_min)));
+    }
+    return c;
+}
+
+void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
+{
+    const sl_lighting *env = &r->env;
+    float q[6], dq[6], w, dw, x0 = (float)xl + 0.5f, sign = t->side ? -1.0f : 1.0f;
+    int k, x, i;
+    for (k = 0; k < 6; k++) {
+        q[k] = t->vary[k].a0 + t->vary[k].dx * x0 + t->vary[k].dy * y;
+        dq[k] = t->vary[k].dx;
+    }
+    w = t->w.a0 + t->w.dx * x0 + t->w.dy * y;
+    dw = t->w.dx;
+    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
+        if (sl_depth_pass(s, x)) {
+            float inv = 1.0f / w;
+            sl_vec3 P = sl_v3(q[0] * inv, q[1] * inv, q[2] * inv);
+            sl_vec3 N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
+            sl_vec3 V = sl_v3(0.0f, 0.0f, 1.0f), c = t->amb;
+            float n2 = sl_v3_dot(N, N), NdotV;
+            N = sl_v3_scale(N, n2 > 0.0f ? sl_rsqrt(n2) : 0.0f);
+            if (env->viewer == SL_VIEWER_LOCAL) {
+                float p2 = sl_v3_dot(P, P);
+                V = sl_v3_scale(P, p2 > 0.0f ? -sl_rsqrt(p2) : 0.0f);
+            }
+            NdotV = sl_v3_dot(N, V);
+            for (i = 0; i < t->nfl; i++)
+                c = sl_v3_add(c, light_fast(t, &t->fl[i], env, P, N, V, NdotV));
+            sl_fb_store(r->fb, x, s->row, c);
+        }
+        for (k = 0; k < 6; k++)
+            q[k] += dq[k];
+    }
+}
