@@ -606,12 +606,34 @@ static const struct setting {
     { "separate_specular", { "off", "on", NULL } },
 };
 
+/* `shading METHOD`: any method the renderer knows (sl_shading_parse). */
+static int shading_choice(parser *p, int *out)
+{
+    const char *t = take(p);
+    char list[256] = "";
+    int i;
+    if (t && (*out = sl_shading_parse(t)) >= 0)
+        return SL_OK;
+    for (i = 0; i < sl_shading_count(); i++) {
+        strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+        strncat(list, sl_shading_name((sl_shading)i), sizeof list - strlen(list) - 1);
+    }
+    return fail(p, "'shading' must be one of %s%s%s%s", list, t ? "; got '" : "", t ? t : "",
+                t ? "'" : "");
+}
+
 static int st_setting(parser *p)
 {
     sl_render_opts *o = &p->s->opts;
     int i = 0, v = 0;
     while (strcmp(SETTINGS[i].keyword, p->tok[0]) != 0)
         i++;
+    if (i == 0) {
+        if (shading_choice(p, &v) != SL_OK)
+            return SL_FAIL;
+        o->shading = (sl_shading)v;
+        return SL_OK;
+    }
     if (choice(p, p->tok[0], SETTINGS[i].names, &v) != SL_OK)
         return SL_FAIL;
     switch (i) {

@@ -346,6 +346,9 @@ static void test_settings(void **state)
     parse_ok(&s, "shading gouraud\n");
     assert_int_equal(s.opts.shading, SL_SHADE_GOURAUD);
     sl_scene_release(&s);
+    parse_ok(&s, "shading bishop-weimer\n");
+    assert_int_equal(s.opts.shading, SL_SHADE_BISHOP_WEIMER);
+    sl_scene_release(&s);
 }
 
 static sl_vec3 moved(const sl_object *o, float x, float y, float z)
@@ -523,8 +526,8 @@ static void test_errors(void **state)
         { "mesh", 1, "needs a file name" },
         { "mesh nosuch.obj", 1, "cannot open mesh file 'mem/nosuch.obj'" },
         { "mtllib nosuch.mtl", 1, "cannot open material library 'mem/nosuch.mtl'" },
-        { "shading smooth", 1, "must be flat, gouraud or phong, got 'smooth'" },
-        { "shading", 1, "must be flat, gouraud or phong" },
+        { "shading smooth", 1, "must be one of flat, gouraud, phong, phong-fast, bishop-weimer, adaptive; got 'smooth'" },
+        { "shading", 1, "'shading' must be one of flat, gouraud, phong" },
         { "shading flat phong", 1, "too many arguments" },
         { "specular mirror", 1, "reflect or halfway" },
         { "viewer far", 1, "local or infinite" },
