@@ -27,6 +27,14 @@ sl_render_opts sl_render_opts_default(void)
     return o;
 }
 
+sl_render_opts sl_render_opts_effective(const sl_render_opts *o)
+{
+    sl_render_opts e = *o;
+    if (e.lighting == SL_LIGHTING_GL)
+        e.specular = SL_SPECULAR_HALFWAY;
+    return e;
+}
+
 static const char *const shading_names[] = {"flat", "gouraud", "phong", "phong-fast",
                                             "bishop-weimer", "adaptive"};
 
@@ -57,12 +65,12 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
     int gl = opts->lighting == SL_LIGHTING_GL;
     memset(r, 0, sizeof *r);
     r->fb = fb;
-    r->opts = *opts;
+    r->opts = sl_render_opts_effective(opts);
     r->view = sl_mat4_look_at(cam->eye, cam->at, cam->up);
     r->proj = sl_mat4_perspective(cam->fovy_degrees, aspect, cam->znear, cam->zfar);
     /* GL has the halfway form only, and caps the exponent at 128 */
     sl_lighting_prepare(&r->env, lights, nlights, &r->view, global_ambient,
-                        gl ? SL_SPECULAR_HALFWAY : opts->specular, opts->viewer);
+                        r->opts.specular, opts->viewer);
     r->env.gl_shininess = gl;
     r->default_material = sl_material_default();
 }

@@ -65,6 +65,10 @@ typedef struct sl_render_opts {
 } sl_render_opts;
 
 sl_render_opts sl_render_opts_default(void);
+/* The options as the renderer applies them: under SL_LIGHTING_GL the
+ * specular form is always halfway (GL has no other).  Other renderers (the
+ * OpenGL reference) use this to draw the same thing. */
+sl_render_opts sl_render_opts_effective(const sl_render_opts *o);
 
 /* Shading modes by name ("flat", "gouraud", "phong", ...): the name of mode
  * i for i in [0, sl_shading_count()), and the mode a name stands for

@@ -59,14 +59,15 @@ static float max_shininess(const sl_scene *s)
 
 void sl_glref_make_plan(const sl_scene *s, sl_gl_pipeline pipeline, sl_glref_plan *out)
 {
-    const sl_render_opts *o = &s->opts;
+    sl_render_opts eff = sl_render_opts_effective(&s->opts);
+    const sl_render_opts *o = &eff;
     int textbook = o->lighting != SL_LIGHTING_GL;
     int fixed_ok = pipeline == SL_GL_AUTO && o->specular == SL_SPECULAR_HALFWAY &&
                    !(textbook && max_shininess(s) > 128.0f);
 
     out->flat_model = 0;
     out->interp = SL_GLREF_SMOOTH;
-    if (o->shading == SL_SHADE_PHONG) {
+    if (o->shading >= SL_SHADE_PHONG) { /* phong and its faster variants: one equation */
         out->path = SL_GLREF_FRAGMENT;
         if (o->interp == SL_INTERP_AFFINE)
             out->interp = SL_GLREF_AFFINE;

@@ -314,7 +314,7 @@ int sl_glref_use_program(const sl_scene *s, const sl_glref_plan *plan, sl_error 
     gl2.UseProgram(pr->id);
     current = pr;
     gl2.Uniform1i(pr->nlights, s->nlights);
-    gl2.Uniform1i(pr->halfway, s->opts.specular == SL_SPECULAR_HALFWAY);
+    gl2.Uniform1i(pr->halfway, sl_render_opts_effective(&s->opts).specular == SL_SPECULAR_HALFWAY);
     gl2.Uniform1i(pr->local, s->opts.viewer == SL_VIEWER_LOCAL);
     gl2.Uniform1i(pr->two_sided, s->opts.two_sided != 0);
     gl2.Uniform1i(pr->separate, s->opts.separate_specular != 0);
