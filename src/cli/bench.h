@@ -1,0 +1,89 @@
+/* bench.h — `scanlit bench` internals (CLI only): the sweep, the measured
+ * points, the CSV and the SVG chart.
+ *
+ * A point is one configuration measured once: a scene, a renderer
+ * ("scanlit", "osmesa-llvmpipe" or "osmesa-softpipe"), a shading method and
+ * a tessellation (stacks; BENCH_TESS_AUTO for `--tess auto`), with its time
+ * per frame (median, milliseconds) and its error against the analytic truth
+ * of the same equation.  Points are plain data with fixed-size strings, so
+ * a child process can send them through a pipe as they are.
+ */
+#ifndef SCANLIT_BENCH_H
+#define SCANLIT_BENCH_H
+
+#include <stdio.h>
+#include "scanlit/scanlit.h"
+
+#define BENCH_TESS_AUTO 0
+#define BENCH_MAX_TESS 32     /* tessellations in one sweep */
+#define BENCH_MAX_METHODS 64  /* shading methods in one sweep */
+#define BENCH_MAX_SCENES 16
+#define BENCH_MAX_REPEAT 1000
+
+typedef struct bench_point {
+    int scene;                /* index of the scene in the run */
+    char scene_name[64];      /* file name without folder and extension */
+    char renderer[24];
+    char method[32];
+    int tess;                 /* stacks, or BENCH_TESS_AUTO */
+    long triangles;
+    int width, height;
+    double ms;                /* median time per frame */
+    double rmse, psnr, within1; /* within1 in % of channels */
+    int max_abs;
+    long coverage_mismatch;   /* pixels covered by one image only */
+} bench_point;
+
+typedef struct bench_points {
+    bench_point *v;
+    int n, cap;
+} bench_points;
+
+typedef struct bench_config {
+    const char *scenes[BENCH_MAX_SCENES];
+    int nscenes;
+    int width, height;        /* 0: each scene's own size */
+    int repeat;               /* timed frames per scanlit / llvmpipe point */
+    int methods[BENCH_MAX_METHODS];
+    int nmethods;
+    int tess[BENCH_MAX_TESS];
+    int ntess;
+    int soft_tess[BENCH_MAX_TESS]; /* the softpipe subset of tess[] */
+    int nsoft_tess;
+    int gl;                   /* 1: add the OSMesa points */
+    int progress;             /* 1: progress line on stderr */
+    int done, total;          /* progress counter */
+} bench_config;
+
+/* 0 on success, -1 out of memory. */
+int bench_points_add(bench_points *l, const bench_point *p);
+void bench_points_free(bench_points *l);
+
+/* Shows "[done/total] what" on stderr when cfg->progress is set. */
+void bench_progress(bench_config *cfg, const char *scene, const char *what, const char *method,
+                    int tess);
+void bench_progress_end(const bench_config *cfg);
+
+/* bench_run.c: measures every point of one scene (scanlit methods x
+ * tessellations, then the llvmpipe points when cfg->gl), appending to out.
+ * Prints its own errors; returns 0 or an exit status. */
+int bench_run_scene(bench_config *cfg, int index, bench_points *out);
+/* The softpipe points of every scene, measured in a child process; must run
+ * before this process makes any GL context.  Returns 0 or an exit status. */
+int bench_run_softpipe(bench_config *cfg, bench_points *out);
+/* Renders one scene once with `method` at `tess` (-1: the scene's own) and
+ * prints the render statistics: the hidden --callgrind-probe mode. */
+int bench_probe(const char *scene, int method, int tess, int width, int height);
+
+/* bench_svg.c: the chart, one panel per scene.  0 on success, else fills err. */
+int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err);
+/* Writes text through a temporary file renamed over path when complete. */
+FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err);
+int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
+
+/* "auto" or the number. */
+const char *bench_tess_name(int tess, char *buf, size_t size);
+
+int cmd_bench(int argc, char **argv);
+
+#endif

@@ -1,0 +1,373 @@
+/* bench_cmd.c — `scanlit bench [SCENE...] [--csv OUT.csv] [--svg OUT.svg]
+ * [--size WxH] [--repeat N] [--methods a,b,c] [--tess 4,8,...,auto]
+ * [--no-gl]`: speed against accuracy.
+ *
+ * Sweeps every shading method (as sl_shading_count / sl_shading_name list
+ * them, or those --methods names) times every tessellation over each scene
+ * (default: models/sphere.scene and models/torus.scene), measures time per
+ * frame and error against the analytic truth (bench_run.c), adds the OSMesa
+ * points (llvmpipe fixed-function Gouraud and GLSL Phong at every
+ * tessellation; softpipe at 8, 32 and 128 stacks, one frame), writes one
+ * CSV row a point (stdout without --csv) and the chart (bench_svg.c).
+ * Hidden modes for `make bench-callgrind`: --list-methods prints the method
+ * names, --callgrind-probe METHOD [SCENE] [--size WxH] [--tess N] renders
+ * once and prints the render statistics.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "bench.h"
+#include "cli.h"
+#include "scanlit/reference.h"
+
+static const char *const default_scenes[] = {"models/sphere.scene", "models/torus.scene"};
+static const int default_tess[] = {4, 8, 16, 32, 64, 128, 256, BENCH_TESS_AUTO};
+static const int softpipe_tess[] = {8, 32, 128};
+
+static void bench_usage(FILE *f)
+{
+    fprintf(f,
+        "usage: scanlit bench [SCENE...] [options]\n"
+        "Sweeps shading method x tessellation over each scene (default models/sphere.scene\n"
+        "and models/torus.scene), timing each render (median of N frames after a warm-up,\n"
+        "one thread) and measuring its error against the analytic truth; adds OpenGL\n"
+        "(OSMesa llvmpipe and softpipe) points.  One CSV row a point:\n"
+        "  scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr,\n"
+        "  within1,coverage_mismatch\n"
+        "  --csv OUT.csv       write the rows there (default: stdout)\n"
+        "  --svg OUT.svg       write the chart: time (log) against RMSE (log)\n"
+        "  --size WxH          image size (default: each scene's)\n"
+        "  --repeat N          timed frames a point (default 9; softpipe: 1)\n"
+        "  --methods a,b,...   shading methods (default: all)\n"
+        "  --tess 4,8,...,auto tessellations, stacks (default 4,8,16,32,64,128,256,auto)\n"
+        "  --no-gl             leave out the OpenGL points\n");
+}
+
+int bench_points_add(bench_points *l, const bench_point *p)
+{
+    if (l->n == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 64;
+        bench_point *v = realloc(l->v, (size_t)cap * sizeof *v);
+        if (!v)
+            return -1;
+        l->v = v;
+        l->cap = cap;
+    }
+    l->v[l->n++] = *p;
+    return 0;
+}
+
+void bench_points_free(bench_points *l)
+{
+    free(l->v);
+    memset(l, 0, sizeof *l);
+}
+
+const char *bench_tess_name(int tess, char *buf, size_t size)
+{
+    if (tess == BENCH_TESS_AUTO)
+        snprintf(buf, size, "auto");
+    else
+        snprintf(buf, size, "%d", tess);
+    return buf;
+}
+
+void bench_progress(bench_config *cfg, const char *scene, const char *what, const char *method,
+                    int tess)
+{
+    char t[16];
+    cfg->done++;
+    if (cfg->progress)
+        fprintf(stderr, "\rbench [%3d/%3d] %-8s %-16s %-14s tess %-5s", cfg->done, cfg->total,
+                scene, what, method, bench_tess_name(tess, t, sizeof t));
+}
+
+void bench_progress_end(const bench_config *cfg)
+{
+    if (cfg->progress)
+        fprintf(stderr, "\r%78s\r", "");
+}
+
+FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err)
+{
+    FILE *f;
+    snprintf(tmp, size, "%s.tmp", path);
+    f = fopen(tmp, "w");
+    if (!f)
+        sl_error_set(err, path, 0, "cannot write");
+    return f;
+}
+
+int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err)
+{
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        return sl_error_set(err, path, 0, "cannot write");
+    }
+    return SL_OK;
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || v < lo || v > hi)
+        return 0;
+    *out = (int)v;
+    return 1;
+}
+
+static int parse_size(const char *val, int *w, int *h)
+{
+    char buf[64];
+    char *x;
+    snprintf(buf, sizeof buf, "%s", val);
+    x = strchr(buf, 'x');
+    if (!x)
+        return 0;
+    *x = 0;
+    return parse_int(buf, 1, SL_MAX_IMAGE_SIDE, w) && parse_int(x + 1, 1, SL_MAX_IMAGE_SIDE, h);
+}
+
+/* Splits a comma list into items of at most 63 characters; calls `one` on
+ * each.  0 on a bad item or too many. */
+static int parse_list(const char *val, int *out, int *n, int max, int (*one)(const char *, int *))
+{
+    char item[64];
+    const char *p = val;
+    *n = 0;
+    while (*p) {
+        size_t len = strcspn(p, ",");
+        if (len == 0 || len >= sizeof item || *n == max)
+            return 0;
+        memcpy(item, p, len);
+        item[len] = 0;
+        if (!one(item, &out[*n]))
+            return 0;
+        (*n)++;
+        p += len + (p[len] == ',');
+    }
+    return *n > 0;
+}
+
+static int one_method(const char *s, int *out)
+{
+    return (*out = sl_shading_parse(s)) >= 0;
+}
+
+static int one_tess(const char *s, int *out)
+{
+    if (!strcmp(s, "auto")) {
+        *out = BENCH_TESS_AUTO;
+        return 1;
+    }
+    return parse_int(s, 2, SL_MAX_TESS, out);
+}
+
+static void print_methods(FILE *f)
+{
+    int k;
+    for (k = 0; k < sl_shading_count(); k++)
+        fprintf(f, "%s%s", k ? "," : "", sl_shading_name((sl_shading)k));
+}
+
+/* The options that take a value.  1 taken, -1 bad (message printed). */
+static int parse_valued(bench_config *c, const char **csv, const char **svg, const char *opt,
+                        const char *val)
+{
+    int ok = 1;
+    if (!strcmp(opt, "--csv")) *csv = val;
+    else if (!strcmp(opt, "--svg")) *svg = val;
+    else if (!strcmp(opt, "--size")) ok = parse_size(val, &c->width, &c->height);
+    else if (!strcmp(opt, "--repeat")) ok = parse_int(val, 1, BENCH_MAX_REPEAT, &c->repeat);
+    else if (!strcmp(opt, "--methods"))
+        ok = parse_list(val, c->methods, &c->nmethods, BENCH_MAX_METHODS, one_method);
+    else ok = parse_list(val, c->tess, &c->ntess, BENCH_MAX_TESS, one_tess);
+    if (ok)
+        return 1;
+    fprintf(stderr, "scanlit bench: %s: bad value '%s'", opt, val);
+    if (!strcmp(opt, "--methods")) {
+        fprintf(stderr, " (methods: ");
+        print_methods(stderr);
+        fprintf(stderr, ")");
+    }
+    fprintf(stderr, "\n");
+    return -1;
+}
+
+/* softpipe: the sweep's tessellations among 8, 32, 128; else its first. */
+static void pick_softpipe_tess(bench_config *c)
+{
+    int k, j;
+    c->nsoft_tess = 0;
+    for (k = 0; k < c->ntess; k++)
+        for (j = 0; j < (int)(sizeof softpipe_tess / sizeof softpipe_tess[0]); j++)
+            if (c->tess[k] == softpipe_tess[j])
+                c->soft_tess[c->nsoft_tess++] = c->tess[k];
+    if (c->nsoft_tess == 0 && c->ntess > 0)
+        c->soft_tess[c->nsoft_tess++] = c->tess[0];
+}
+
+static void config_defaults(bench_config *c)
+{
+    int k;
+    memset(c, 0, sizeof *c);
+    c->repeat = 9;
+    c->gl = 1;
+    for (k = 0; k < sl_shading_count() && k < BENCH_MAX_METHODS; k++)
+        c->methods[c->nmethods++] = k;
+    for (k = 0; k < (int)(sizeof default_tess / sizeof default_tess[0]); k++)
+        c->tess[c->ntess++] = default_tess[k];
+}
+
+/* Renderer order of the rows within a scene. */
+static int renderer_rank(const char *r)
+{
+    if (!strcmp(r, "scanlit")) return 0;
+    if (!strcmp(r, "osmesa-llvmpipe")) return 1;
+    return 2;
+}
+
+static void write_rows(FILE *f, const bench_points *l, int nscenes)
+{
+    int sc, rank, i;
+    char t[16];
+    fprintf(f, "scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr,"
+               "within1,coverage_mismatch\n");
+    for (sc = 0; sc < nscenes; sc++)
+        for (rank = 0; rank < 3; rank++)
+            for (i = 0; i < l->n; i++) {
+                const bench_point *p = &l->v[i];
+                if (p->scene != sc || renderer_rank(p->renderer) != rank)
+                    continue;
+                fprintf(f, "%s,%s,%s,%s,%ld,%d,%d,%.4f,%.4f,%d,%.3f,%.4f,%ld\n", p->scene_name,
+                        p->renderer, p->method, bench_tess_name(p->tess, t, sizeof t),
+                        p->triangles, p->width, p->height, p->ms, p->rmse, p->max_abs, p->psnr,
+                        p->within1, p->coverage_mismatch);
+            }
+}
+
+static int write_outputs(const bench_config *c, const bench_points *l, const char *csv,
+                         const char *svg)
+{
+    char tmp[1100];
+    sl_error err;
+    FILE *f;
+    if (!csv) {
+        write_rows(stdout, l, c->nscenes);
+        fflush(stdout);
+    } else {
+        if (!(f = bench_open_tmp(csv, tmp, sizeof tmp, &err)))
+            goto fail;
+        write_rows(f, l, c->nscenes);
+        if (bench_close_tmp(f, tmp, csv, &err) != SL_OK)
+            goto fail;
+    }
+    if (svg && bench_svg_write(svg, l->v, l->n, &err) != SL_OK)
+        goto fail;
+    return 0;
+fail:
+    cli_print_error(&err);
+    return EXIT_BAD_INPUT;
+}
+
+static int run(bench_config *c, const char *csv, const char *svg)
+{
+    bench_points l = {NULL, 0, 0};
+    int i, rc = 0;
+    const char *lp = getenv("LP_NUM_THREADS");
+    if (c->gl && !sl_gl_available()) {
+        fprintf(stderr, "bench: OpenGL reference not built (OSMesa); OpenGL points skipped\n");
+        c->gl = 0;
+    }
+    if (c->gl && lp && strcmp(lp, "1") != 0)
+        fprintf(stderr, "bench: note: LP_NUM_THREADS=%s: llvmpipe is not single-threaded\n", lp);
+    pick_softpipe_tess(c);
+    c->total = c->nscenes * (c->nmethods * c->ntess + (c->gl ? 2 * (c->ntess + c->nsoft_tess) : 0));
+    c->progress = isatty(STDERR_FILENO);
+    rc = bench_run_softpipe(c, &l); /* first: before this process makes a GL context */
+    for (i = 0; i < c->nscenes && !rc; i++)
+        rc = bench_run_scene(c, i, &l);
+    bench_progress_end(c);
+    sl_gl_shutdown();
+    if (!rc)
+        rc = write_outputs(c, &l, csv, svg);
+    bench_points_free(&l);
+    return rc;
+}
+
+/* --callgrind-probe METHOD [SCENE] [--size WxH] [--tess N|auto] */
+static int probe_main(int argc, char **argv)
+{
+    const char *scene = default_scenes[0];
+    int method = sl_shading_parse(argv[2]), tess = -1, w = 0, h = 0, i;
+    if (method < 0) {
+        fprintf(stderr, "scanlit bench: --callgrind-probe: unknown method '%s'\n", argv[2]);
+        return EXIT_USAGE;
+    }
+    for (i = 3; i < argc; i++) {
+        int ok = i + 1 < argc;
+        if (!strcmp(argv[i], "--size"))
+            ok = ok && parse_size(argv[++i], &w, &h);
+        else if (!strcmp(argv[i], "--tess"))
+            ok = ok && one_tess(argv[++i], &tess);
+        else {
+            scene = argv[i];
+            ok = argv[i][0] != '-';
+        }
+        if (!ok) {
+            fprintf(stderr, "scanlit bench: --callgrind-probe: bad argument '%s'\n", argv[i]);
+            return EXIT_USAGE;
+        }
+    }
+    return bench_probe(scene, method, tess, w, h);
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    static const char *const valued[] = {"--csv", "--svg", "--size", "--repeat", "--methods",
+                                         "--tess", NULL};
+    bench_config c;
+    const char *csv = NULL, *svg = NULL;
+    int i, k;
+    config_defaults(&c);
+    if (argc >= 2 && !strcmp(argv[1], "--list-methods")) {
+        for (k = 0; k < sl_shading_count(); k++)
+            printf("%s\n", sl_shading_name((sl_shading)k));
+        return 0;
+    }
+    if (argc >= 3 && !strcmp(argv[1], "--callgrind-probe"))
+        return probe_main(argc, argv);
+    for (i = 1; i < argc; i++) {
+        int known = 0;
+        for (k = 0; valued[k]; k++)
+            known |= !strcmp(argv[i], valued[k]);
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            bench_usage(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "--no-gl")) {
+            c.gl = 0;
+        } else if (known && i + 1 >= argc) {
+            fprintf(stderr, "scanlit bench: %s needs a value\n", argv[i]);
+            return EXIT_USAGE;
+        } else if (known) {
+            if (parse_valued(&c, &csv, &svg, argv[i], argv[i + 1]) < 0)
+                return EXIT_USAGE;
+            i++;
+        } else if (argv[i][0] == '-' || c.nscenes == BENCH_MAX_SCENES) {
+            fprintf(stderr, "scanlit bench: unexpected argument '%s'\n", argv[i]);
+            bench_usage(stderr);
+            return EXIT_USAGE;
+        } else {
+            c.scenes[c.nscenes++] = argv[i];
+        }
+    }
+    if (c.nscenes == 0) {
+        c.scenes[0] = default_scenes[0];
+        c.scenes[1] = default_scenes[1];
+        c.nscenes = 2;
+    }
+    return run(&c, csv, svg);
+}
