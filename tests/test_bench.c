@@ -1,0 +1,313 @@
+/* test_bench.c — `scanlit bench` end to end: runs the built CLI on a tiny
+ * sweep (64x64, one frame, tess 4 and 8, flat and phong) and checks the CSV
+ * (header, one row a point, every number parses, the figures agree with
+ * each other, Phong's error falls with tessellation) and the SVG chart
+ * (well formed enough: one panel a scene, one series a method).  Times are
+ * only checked to be positive numbers: speed belongs in `make bench`. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include "testutil.h"
+#include "scanlit/render.h"
+#include "scanlit/reference.h"
+
+#ifndef SL_BUILD_DIR
+#define SL_BUILD_DIR "build"
+#endif
+#define CLI SL_BUILD_DIR "/scanlit"
+#define SWEEP "bench --size 64x64 --repeat 1 --tess 4,8 --methods flat,phong"
+#define HEADER "scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr," \
+               "within1,coverage_mismatch"
+#define MAX_ROWS 256
+
+typedef struct row {
+    char scene[64], renderer[32], method[32];
+    long tess, triangles, width, height, max, mismatch;
+    double ms, rmse, psnr, within1;
+} row;
+
+static char *csv_text, *svg_text;
+static row rows[MAX_ROWS];
+static int nrows, nbad;
+
+/* Runs `scanlit ARGS` with stdout and stderr to files; the exit status. */
+static int run(const char *args, const char *out_name)
+{
+    char cmd[2048], out[512];
+    int st;
+    snprintf(out, sizeof out, "%s", tu_tmp_path(out_name));
+    snprintf(cmd, sizeof cmd, "%s %s >%s 2>%s", CLI, args, out, tu_tmp_path("bench_stderr.txt"));
+    st = system(cmd);
+    if (st == -1 || !WIFEXITED(st))
+        fail_msg("'%s' did not exit normally", cmd);
+    return WEXITSTATUS(st);
+}
+
+static int parse_long(const char *s, long *out)
+{
+    char *end;
+    *out = strtol(s, &end, 10);
+    return end != s && *end == 0;
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    *out = strtod(s, &end);
+    return end != s && *end == 0 && isfinite(*out);
+}
+
+/* One data line into r; 0 when a field is missing or does not parse. */
+static int parse_row(char *line, row *r)
+{
+    char *f[13], *p = line;
+    int n = 0, ok;
+    while (n < 13) {
+        f[n++] = p;
+        p = strchr(p, ',');
+        if (!p)
+            break;
+        *p++ = 0;
+    }
+    if (n != 13 || p)
+        return 0;
+    snprintf(r->scene, sizeof r->scene, "%s", f[0]);
+    snprintf(r->renderer, sizeof r->renderer, "%s", f[1]);
+    snprintf(r->method, sizeof r->method, "%s", f[2]);
+    ok = parse_long(f[3], &r->tess) && parse_long(f[4], &r->triangles) &&
+         parse_long(f[5], &r->width) && parse_long(f[6], &r->height) &&
+         parse_double(f[7], &r->ms) && parse_double(f[8], &r->rmse) &&
+         parse_long(f[9], &r->max) && parse_double(f[10], &r->psnr) &&
+         parse_double(f[11], &r->within1) && parse_long(f[12], &r->mismatch);
+    return ok;
+}
+
+static int setup(void **state)
+{
+    char *text, *line, *save = NULL;
+    (void)state;
+    remove("out/test-tmp/bench.csv");
+    remove("out/test-tmp/bench.svg");
+    if (run(SWEEP " --csv out/test-tmp/bench.csv --svg out/test-tmp/bench.svg", "bench_out.txt"))
+        return -1;
+    csv_text = tu_read_file("out/test-tmp/bench.csv", NULL);
+    svg_text = tu_read_file("out/test-tmp/bench.svg", NULL);
+    text = tu_read_file("out/test-tmp/bench.csv", NULL);
+    if (!csv_text || !svg_text || !text)
+        return -1;
+    nrows = nbad = 0;
+    line = strtok_r(text, "\n", &save); /* the header, checked by a test */
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL && nrows < MAX_ROWS)
+        if (!parse_row(line, &rows[nrows++])) {
+            print_error("row %d does not parse: %s\n", nrows, line);
+            nbad++;
+        }
+    free(text);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    free(csv_text);
+    free(svg_text);
+    return 0;
+}
+
+static int count(const char *hay, const char *needle)
+{
+    int n = 0;
+    const char *p = hay;
+    while ((p = strstr(p, needle)) != NULL) {
+        n++;
+        p += strlen(needle);
+    }
+    return n;
+}
+
+static int rows_of(const char *renderer)
+{
+    int i, n = 0;
+    for (i = 0; i < nrows; i++)
+        n += !strcmp(rows[i].renderer, renderer);
+    return n;
+}
+
+static void test_header_and_row_count(void **state)
+{
+    int lines = count(csv_text, "\n"), gl = sl_gl_available();
+    (void)state;
+    assert_memory_equal(csv_text, HEADER "\n", strlen(HEADER) + 1);
+    assert_int_equal(lines - 1, nrows);
+    /* 2 scenes x 2 methods x 2 tessellations */
+    assert_int_equal(rows_of("scanlit"), 8);
+    /* OpenGL: Gouraud and Phong at each tessellation; softpipe at 8 only */
+    assert_int_equal(rows_of("osmesa-llvmpipe"), gl ? 8 : 0);
+    assert_int_equal(rows_of("osmesa-softpipe"), gl ? 4 : 0);
+    assert_int_equal(nrows, 8 + (gl ? 12 : 0));
+    assert_false(tu_exists("out/test-tmp/bench.csv.tmp"));
+}
+
+/* Every number parsed (setup), and the numbers agree with each other. */
+static void test_numbers_are_consistent(void **state)
+{
+    int i;
+    (void)state;
+    assert_int_equal(nbad, 0);
+    for (i = 0; i < nrows; i++) {
+        const row *r = &rows[i];
+        assert_true(!strcmp(r->scene, "sphere") || !strcmp(r->scene, "torus"));
+        assert_true(!strcmp(r->method, "flat") || !strcmp(r->method, "phong") ||
+                    (strcmp(r->renderer, "scanlit") && !strcmp(r->method, "gouraud")));
+        assert_true(r->tess == 4 || r->tess == 8);
+        assert_int_equal(r->width, 64);
+        assert_int_equal(r->height, 64);
+        assert_true(r->ms > 0.0);
+        assert_true(r->rmse > 0.0 && r->rmse < 255.0);
+        /* psnr = 20 log10(255 / rmse), both as printed */
+        assert_true(fabs(r->psnr - 20.0 * log10(255.0 / r->rmse)) < 0.01);
+        assert_true(r->max >= (long)floor(r->rmse) && r->max <= 255);
+        assert_true(r->within1 >= 0.0 && r->within1 <= 100.0);
+        assert_true(r->mismatch >= 0 && r->mismatch <= 64 * 64);
+    }
+}
+
+static const row *find(const char *scene, const char *renderer, const char *method, long tess)
+{
+    int i;
+    for (i = 0; i < nrows; i++)
+        if (!strcmp(rows[i].scene, scene) && !strcmp(rows[i].renderer, renderer) &&
+            !strcmp(rows[i].method, method) && rows[i].tess == tess)
+            return &rows[i];
+    return NULL;
+}
+
+static void test_phong_error_falls_with_tess(void **state)
+{
+    static const char *const scenes[] = {"sphere", "torus"};
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        const row *a = find(scenes[k], "scanlit", "phong", 4);
+        const row *b = find(scenes[k], "scanlit", "phong", 8);
+        assert_non_null(a);
+        assert_non_null(b);
+        assert_true(b->triangles > a->triangles);
+        assert_true(b->rmse < a->rmse);
+        assert_true(b->mismatch <= a->mismatch);
+    }
+    /* the same mesh and equation through GLSL per-fragment Phong */
+    if (sl_gl_available()) {
+        const row *s = find("sphere", "scanlit", "phong", 8);
+        const row *g = find("sphere", "osmesa-llvmpipe", "phong", 8);
+        assert_non_null(g);
+        assert_int_equal(g->triangles, s->triangles);
+        assert_true(fabs(g->rmse - s->rmse) < 0.5);
+    }
+}
+
+static void test_svg_structure(void **state)
+{
+    size_t n = strlen(svg_text);
+    (void)state;
+    assert_memory_equal(svg_text, "<svg ", 5);
+    assert_true(n > 7 && strcmp(svg_text + n - 7, "</svg>\n") == 0);
+    assert_int_equal(count(svg_text, "<svg"), 1);
+    assert_int_equal(count(svg_text, "class=\"panel\""), 2);
+    assert_int_equal(count(svg_text, "<g"), count(svg_text, "</g>"));
+    /* one series a method a panel, nothing else */
+    assert_int_equal(count(svg_text, "<polyline class=\"series\""), 4);
+    assert_int_equal(count(svg_text, "data-method=\"flat\""), 2);
+    assert_int_equal(count(svg_text, "data-method=\"phong\""), 2);
+    assert_int_equal(count(svg_text, "class=\"pareto\""), 2);
+    assert_int_equal(count(svg_text, "<polyline class=\"reference\""), sl_gl_available() ? 8 : 0);
+}
+
+static void test_methods_listed_by_the_library(void **state)
+{
+    char *out, want[1024] = "";
+    int k;
+    (void)state;
+    for (k = 0; k < sl_shading_count(); k++) {
+        strcat(want, sl_shading_name((sl_shading)k));
+        strcat(want, "\n");
+    }
+    assert_int_equal(run("bench --list-methods", "bench_methods.txt"), 0);
+    out = tu_read_file("out/test-tmp/bench_methods.txt", NULL);
+    assert_non_null(out);
+    assert_string_equal(out, want);
+    free(out);
+}
+
+static void test_probe_counts_fragments(void **state)
+{
+    char *out, *p;
+    long frags;
+    (void)state;
+    assert_int_equal(run("bench --callgrind-probe phong models/sphere.scene --size 64x64 --tess 8",
+                         "bench_probe.txt"), 0);
+    out = tu_read_file("out/test-tmp/bench_probe.txt", NULL);
+    assert_non_null(out);
+    p = strstr(out, "fragments_tested=");
+    assert_non_null(p);
+    frags = strtol(p + strlen("fragments_tested="), NULL, 10);
+    /* a culled convex sphere covers each pixel once: 0 < n <= 64*64 */
+    assert_true(frags > 0 && frags <= 64 * 64);
+    assert_non_null(strstr(out, "triangles=224\n")); /* 2 * 16 * (8 - 1) */
+    free(out);
+}
+
+static void test_usage_errors(void **state)
+{
+    char *err;
+    (void)state;
+    assert_int_equal(run("bench --methods flat,fancy", "bench_x.txt"), 2);
+    err = tu_read_file("out/test-tmp/bench_stderr.txt", NULL);
+    assert_non_null(err);
+    assert_non_null(strstr(err, "fancy"));
+    assert_non_null(strstr(err, "phong"));
+    free(err);
+    assert_int_equal(run("bench --tess 4,1", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --tess 4,,8", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --repeat 0", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --size 64", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --csv", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --bogus", "bench_x.txt"), 2);
+    assert_int_equal(run("bench out/test-tmp/nosuch.scene --no-gl", "bench_x.txt"), 1);
+}
+
+/* Without the OpenGL points only scanlit rows, and the CSV on stdout. */
+static void test_no_gl_to_stdout(void **state)
+{
+    char *out;
+    (void)state;
+    assert_int_equal(run("bench models/sphere.scene --no-gl --size 32x32 --repeat 1 --tess 4 "
+                         "--methods gouraud", "bench_stdout.csv"), 0);
+    out = tu_read_file("out/test-tmp/bench_stdout.csv", NULL);
+    assert_non_null(out);
+    assert_int_equal(count(out, "\n"), 2);
+    assert_non_null(strstr(out, "\nsphere,scanlit,gouraud,4,48,32,32,"));
+    free(out);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_header_and_row_count),
+        cmocka_unit_test(test_numbers_are_consistent),
+        cmocka_unit_test(test_phong_error_falls_with_tess),
+        cmocka_unit_test(test_svg_structure),
+        cmocka_unit_test(test_methods_listed_by_the_library),
+        cmocka_unit_test(test_probe_counts_fragments),
+        cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_no_gl_to_stdout),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
