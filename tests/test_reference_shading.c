@@ -149,7 +149,8 @@ static void add_triangle(fixture *f)
 /* Every covered pixel has the colour of the equation at P with normal N. */
 static void check_uniform_colour(const fixture *f, const double P[3], const double N[3], const char *name)
 {
-    const sl_render_opts *o = &f->s.opts;
+    sl_render_opts eff = sl_render_opts_effective(&f->s.opts); /* GL lighting: halfway */
+    const sl_render_opts *o = &eff;
     image im = render(&f->s, SL_GL_AUTO);
     long i, n = 0;
     int c;
@@ -194,8 +195,8 @@ static void test_flat_shading_lights_the_right_point(void **state)
     f.s.opts.specular = SL_SPECULAR_REFLECT;
     f.s.opts.viewer = SL_VIEWER_LOCAL;
     check_uniform_colour(&f, C, N, "textbook flat");
-    f.s.opts.lighting = SL_LIGHTING_GL; /* GL: the last vertex's colour */
-    check_uniform_colour(&f, P2, N2, "GL flat, GLSL");
+    f.s.opts.lighting = SL_LIGHTING_GL; /* GL: the last vertex's colour, halfway form */
+    check_uniform_colour(&f, P2, N2, "GL flat, reflect asked");
     f.s.opts.specular = SL_SPECULAR_HALFWAY;
     f.s.opts.viewer = SL_VIEWER_INFINITE;
     check_uniform_colour(&f, P2, N2, "GL flat, fixed function");
