@@ -39,5 +39,6 @@ extern const char *cli_render_opts_help;
 
 int cmd_render(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
 
 #endif

@@ -10,6 +10,7 @@ static void usage(FILE *f)
             "commands:\n"
             "  render SCENE [options]   render a scene to an image\n"
             "  compare SCENE [options]  render with scanlit and OpenGL (OSMesa), compare\n"
+            "  bench [SCENE...]         time against accuracy, per method and tessellation\n"
             "run 'scanlit COMMAND --help' for a command's options.\n"
             "  scanlit --version | --features\n");
 }
@@ -36,6 +37,8 @@ int main(int argc, char **argv)
         return cmd_render(argc - 1, argv + 1);
     if (!strcmp(argv[1], "compare"))
         return cmd_compare(argc - 1, argv + 1);
+    if (!strcmp(argv[1], "bench"))
+        return cmd_bench(argc - 1, argv + 1);
     fprintf(stderr, "scanlit: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return EXIT_USAGE;
