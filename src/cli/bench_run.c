@@ -421,7 +421,7 @@ int bench_probe(const char *scene, int method, int tess, int width, int height)
     cfg.width = width;
     cfg.height = height;
     cfg.repeat = 1;
-    if ((rc = ctx_open(&cfg, 0, 0, &c)) != 0) /* no truth: not needed */
+    if ((rc = ctx_open(&cfg, 0, 0, &c)) != 0) /* no truth needed */
         return rc;
     c.s.opts.shading = (sl_shading)method;
     if (build(&c, tess >= 0 ? tess : c.s.tess_override, &err) != SL_OK) {
