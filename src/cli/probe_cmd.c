@@ -1,0 +1,84 @@
+/* probe_cmd.c — `scanlit probe SCENE X Y [render options]`.
+ *
+ * Prints, for pixel (X, Y) (row 0 at the top), every step of the
+ * computation for the scene's method (or --shading's): the triangle hit, its
+ * window coordinates and weights, the interpolated normal before and after
+ * normalization, L, V, R or H, each term of the illumination equation per
+ * light, the clamped sum and the 8-bit value; then the pixel under flat,
+ * Gouraud and Phong beside what `scanlit render` writes there, and the
+ * ground truth.  Exit status as every subcommand (cli.h).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "probe.h"
+
+static void probe_usage(FILE *f)
+{
+    fprintf(f, "usage: scanlit probe SCENE X Y [options]\n"
+               "Explains how pixel (X, Y) (row 0 at the top) of SCENE is computed.\n%s",
+            cli_render_opts_help);
+}
+
+static int parse_coord(const char *s, long *v)
+{
+    char *end;
+    *v = strtol(s, &end, 10);
+    return end != s && !*end;
+}
+
+int cmd_probe(int argc, char **argv)
+{
+    cli_render_opts o;
+    const char *pos[3];
+    long x = 0, y = 0;
+    int i, npos = 0, rc;
+    sl_scene s;
+    probe_ctx *c;
+    cli_render_opts_init(&o);
+    for (i = 1; i < argc; i++) {
+        int r;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            probe_usage(stdout);
+            return 0;
+        }
+        r = cli_parse_render_opt(&o, argc, argv, &i);
+        if (r < 0)
+            return EXIT_USAGE;
+        if (r == 1)
+            continue;
+        if ((argv[i][0] == '-' && argv[i][1] && npos == 0) || npos == 3) {
+            fprintf(stderr, "scanlit probe: unexpected argument '%s'\n", argv[i]);
+            probe_usage(stderr);
+            return EXIT_USAGE;
+        }
+        pos[npos++] = argv[i];
+    }
+    if (npos != 3 || !parse_coord(pos[1], &x) || !parse_coord(pos[2], &y)) {
+        probe_usage(stderr);
+        return EXIT_USAGE;
+    }
+    if ((rc = cli_load_scene(&s, pos[0], &o)) != 0) {
+        sl_scene_release(&s);
+        return rc;
+    }
+    if (x < 0 || y < 0 || x >= s.width || y >= s.height) {
+        fprintf(stderr, "scanlit probe: pixel (%ld, %ld) is outside the %dx%d image\n", x, y,
+                s.width, s.height);
+        sl_scene_release(&s);
+        return EXIT_USAGE;
+    }
+    c = malloc(sizeof *c);
+    if (!c) {
+        fprintf(stderr, "%s: out of memory\n", s.path);
+        sl_scene_release(&s);
+        return EXIT_BAD_INPUT;
+    }
+    rc = probe_run(c, &s, (int)x, (int)y);
+    if (!rc)
+        probe_print(c, s.opts.shading);
+    probe_release(c);
+    free(c);
+    sl_scene_release(&s);
+    return rc;
+}
