@@ -1,0 +1,71 @@
+/* test_install.c — `make install PREFIX=...` gives a usable library: the
+ * CLI, libscanlit.a, the headers under include/scanlit/ and scanlit.pc,
+ * with which a program outside the tree compiles, links and runs. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include "testutil.h"
+
+#ifndef SL_BUILD_DIR
+#define SL_BUILD_DIR "build"
+#endif
+
+static int sh(const char *cmd)
+{
+    int st = system(cmd);
+    return st == -1 || !WIFEXITED(st) ? -1 : WEXITSTATUS(st);
+}
+
+static void test_install_and_use(void **state)
+{
+    char cmd[2048];
+    const char *prog =
+        "#include <scanlit/scanlit.h>\n"
+        "#include <stdio.h>\n"
+        "int main(void) {\n"
+        "    sl_scene s; sl_error e;\n"
+        "    sl_scene_init(&s);\n"
+        "    if (sl_scene_load(&s, \"models/sphere.scene\", &e) || sl_scene_build(&s, &e)) return 1;\n"
+        "    printf(\"%d\\n\", s.objects[0].mesh.ntris);\n"
+        "    sl_scene_release(&s);\n"
+        "    return 0;\n"
+        "}\n";
+    FILE *f;
+    char *out;
+    (void)state;
+    tu_tmp_path("x");
+    assert_int_equal(sh("rm -rf out/test-tmp/prefix"), 0);
+    snprintf(cmd, sizeof cmd, "make -s install BUILD=%s PREFIX=\"$PWD/out/test-tmp/prefix\" >out/test-tmp/install.log 2>&1", SL_BUILD_DIR);
+    assert_int_equal(sh(cmd), 0);
+    assert_true(tu_exists("out/test-tmp/prefix/bin/scanlit"));
+    assert_true(tu_exists("out/test-tmp/prefix/lib/libscanlit.a"));
+    assert_true(tu_exists("out/test-tmp/prefix/include/scanlit/scanlit.h"));
+    assert_true(tu_exists("out/test-tmp/prefix/lib/pkgconfig/scanlit.pc"));
+    f = fopen("out/test-tmp/use_scanlit.c", "w");
+    assert_non_null(f);
+    fputs(prog, f);
+    fclose(f);
+    assert_int_equal(sh("PKG_CONFIG_PATH=\"$PWD/out/test-tmp/prefix/lib/pkgconfig\"; export PKG_CONFIG_PATH; "
+                        "cc -std=c99 out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs --static scanlit) "
+                        "-o out/test-tmp/use_scanlit >out/test-tmp/install.log 2>&1"), 0);
+    assert_int_equal(sh("out/test-tmp/use_scanlit >out/test-tmp/use.txt"), 0);
+    out = tu_read_file("out/test-tmp/use.txt", NULL);
+    assert_non_null(out);
+    assert_true(atoi(out) > 100);
+    free(out);
+    assert_int_equal(sh("out/test-tmp/prefix/bin/scanlit --version >/dev/null"), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_install_and_use),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
