@@ -283,6 +283,36 @@ int sl_tess_slices_for_radius(float radius_px)
     return (int)n + ((int)n & 1);
 }
 
+/* Slices that keep smooth shading within half an 8-bit step.  A facet of
+ * angular size theta sags theta^2/8 below the surface, and the point a
+ * pixel sees there carries the normal of a point that far away; the shading
+ * changes at most S = Kd*IL + Ks*Is*max d/dphi cos^n(phi) per radian, with
+ * max d/dphi cos^n = n sin(phi) cos^(n-1)(phi) at tan^2(phi) = 1/(n-1),
+ * that is sqrt(n) ((n-1)/n)^((n-1)/2) (n itself for n <= 1).  So
+ * theta = sqrt(8 eps / S) with eps = 0.5/255; no finer than a slice every
+ * two pixels of the silhouette (radius_px), which no image can resolve. */
+int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px)
+{
+    const int cap = 2 * SL_MAX_TESS;
+    double S = kdil > 0.0f ? kdil : 0.0, theta, k, limit;
+    if (n > 1.0f)
+        S += (ksis > 0.0f ? ksis : 0.0) * sqrt((double)n) * pow((n - 1.0) / n, (n - 1.0) / 2.0);
+    else if (n > 0.0f)
+        S += (ksis > 0.0f ? ksis : 0.0) * n;
+    if (!(S > 0.0) || !(radius_px > 0.5f))
+        return 8;
+    theta = sqrt(8.0 * (0.5 / 255.0) / S);
+    k = ceil(2.0 * SL_PI / theta);
+    limit = SL_PI * (double)radius_px;
+    if (k > limit)
+        k = ceil(limit);
+    if (!(k < cap))
+        return cap;
+    if (k < 8)
+        return 8;
+    return (int)k + ((int)k & 1);
+}
+
 void sl_mesh_release(sl_mesh *m)
 {
     if (!m)

@@ -4,9 +4,10 @@
  * (scene_parse.c).  sl_scene_build makes each object's mesh, resolving
  * tessellation: an explicit N means sphere N stacks x 2N slices, torus
  * 2N rings x N sides, plane N x N; `auto` (0) sizes a sphere or a torus
- * from its radius on screen (sl_tess_slices_for_radius: a silhouette
- * within half a pixel) and keeps a plane at one quad, which is all flat
- * geometry needs.  sl_scene_render draws a built scene without allocating.
+ * from its radius on screen — enough for a silhouette within half a pixel
+ * (sl_tess_slices_for_radius) and, for the smooth methods, for shading within
+ * half an 8-bit step (sl_tess_slices_for_shading) — and keeps a plane at
+ * one quad, which is all flat geometry needs.  sl_scene_render draws a built scene without allocating.
  */
 #include <errno.h>
 #include <math.h>
@@ -147,11 +148,39 @@ float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float objec
     return r < 1e30 ? (float)r : 1e30f;
 }
 
-/* Slices for a circle of radius `radius` (object units) on screen: even,
- * and no more than the densest explicit tessellation. */
+static float max3(sl_vec3 v)
+{
+    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
+}
+
+/* Slices the object's shading needs (smooth methods only: flat shows its
+ * facets whatever their number). */
+static int shading_slices(const sl_scene *s, const sl_object *o, float radius_px)
+{
+    const sl_material *m;
+    float ksis = 0.0f, kdil = 0.0f;
+    int i;
+    if (s->opts.shading == SL_SHADE_FLAT || o->material < 0 || o->material >= s->nmaterials)
+        return 0;
+    m = &s->materials[o->material];
+    for (i = 0; i < s->nlights; i++) {
+        float a = max3(sl_v3_mul(m->ks, s->lights[i].specular));
+        float b = max3(sl_v3_mul(m->kd, s->lights[i].diffuse));
+        ksis = a > ksis ? a : ksis;
+        kdil = b > kdil ? b : kdil;
+    }
+    return sl_tess_slices_for_shading(m->n, ksis, kdil, radius_px);
+}
+
+/* Slices for a circle of radius `radius` (object units) on screen: enough
+ * for a silhouette within half a pixel and for the shading within half a
+ * step, even, and no more than the densest explicit tessellation. */
 static int auto_slices(const sl_scene *s, const sl_object *o, float radius)
 {
-    int n = sl_tess_slices_for_radius(sl_object_screen_radius(s, o, radius));
+    float r_px = sl_object_screen_radius(s, o, radius);
+    int n = sl_tess_slices_for_radius(r_px), m = shading_slices(s, o, r_px);
+    if (m > n)
+        n = m;
     if (n > 2 * SL_MAX_TESS)
         n = 2 * SL_MAX_TESS;
     if (n < 4)

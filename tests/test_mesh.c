@@ -366,6 +366,25 @@ static void test_release(void **state)
     sl_mesh_release(&m); /* twice is harmless */
 }
 
+/* The shading rule, worked out here: S = Kd*IL + Ks*Is*sqrt(n)((n-1)/n)^((n-1)/2),
+ * theta = sqrt(8 * (0.5/255) / S), slices = ceil(2 pi / theta), made even. */
+static void test_tess_for_shading(void **state)
+{
+    double S = 0.8 + sqrt(50.0) * pow(49.0 / 50.0, 24.5), theta = sqrt(8.0 * (0.5 / 255.0) / S);
+    int want = (int)ceil(2.0 * SL_PI / theta);
+    (void)state;
+    want += want & 1;
+    assert_int_equal(sl_tess_slices_for_shading(50.0f, 1.0f, 0.8f, 181.0f), want);
+    assert_true(want > 100 && want < 130);
+    /* sharper highlights need more, dimmer ones fewer */
+    assert_true(sl_tess_slices_for_shading(128.0f, 1.0f, 0.8f, 181.0f) > want);
+    assert_true(sl_tess_slices_for_shading(50.0f, 0.1f, 0.8f, 181.0f) < want);
+    /* no light, no need; never finer than a slice every two silhouette pixels */
+    assert_int_equal(sl_tess_slices_for_shading(50.0f, 0.0f, 0.0f, 181.0f), 8);
+    assert_true(sl_tess_slices_for_shading(1e6f, 1.0f, 0.8f, 50.0f) <= (int)ceil(SL_PI * 50.0) + 1);
+    assert_int_equal(sl_tess_slices_for_shading(NAN, 1.0f, 0.8f, 181.0f) % 2, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -380,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_tess_rule),
         cmocka_unit_test(test_tess_edges),
         cmocka_unit_test(test_release),
+        cmocka_unit_test(test_tess_for_shading),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,6 +57,12 @@ int sl_mesh_cube(sl_mesh *out, float size, sl_error *err);
  * pixel: pi / acos(1 - 0.5/r), at least 8, rounded up to an even count. */
 int sl_tess_slices_for_radius(float radius_px);
 
+/* Slices (around a full circle) a smooth-shaded curved surface needs for
+ * its shading to stay within half an 8-bit step: set by the material's
+ * exponent n and the largest Ks*Is and Kd*IL of the lights, capped at a
+ * slice every two pixels of a silhouette of radius_px.  At least 8, even. */
+int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px);
+
 /* Wavefront OBJ: v, vn, vt (ignored), f with any number of corners
  * (fan-triangulated), v, v/vt, v//vn, v/vt/vn, negative indices, s, o, g,
  * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing
