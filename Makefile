@@ -47,7 +47,7 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libscanlit.a
 CLI      := $(BUILD)/scanlit
-HEADERS  := $(wildcard include/scanlit/*.h) $(wildcard src/*.h) $(wildcard src/reference/*.h)
+HEADERS  := $(wildcard include/scanlit/*.h) $(wildcard src/*.h) $(wildcard src/reference/*.h) $(wildcard src/cli/*.h)
 
 .PHONY: all run test check-deps install clean
 
