@@ -61,6 +61,10 @@ typedef struct sl_setup {
  * has no area or is a back face being culled (counted in the stats). */
 int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
                       sl_setup *s);
+/* The same from vertices already projected (sl_project_vertex). */
+void sl_project_vertex(const sl_renderer *r, const float *clip, sl_wvert *out);
+int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
+                  sl_setup *s);
 
 /* Scan-converts a set-up triangle, vertices v (their varyings used). */
 void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,

@@ -96,9 +96,14 @@ static void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
     }
 }
 
+/* (v - 1/2) * 256 rounded to nearest, ties to even, as llvmpipe's
+ * cvtps2dq: adding and removing 1.5 * 2^52 in double rounds exactly for
+ * any |t| < 2^51, without a library call. */
 static int64_t snap(float v)
 {
-    return (int64_t)lrintf((v - 0.5f) * (float)SUBPIXEL);
+    volatile double magic = 6755399441055744.0; /* volatile: keep the two steps */
+    double t = (double)((v - 0.5f) * (float)SUBPIXEL);
+    return (int64_t)((t + magic) - magic);
 }
 
 /* a(x,y) = a0 + dadx (x - x0) + dady (y - y0) through three vertices. */
@@ -180,22 +185,32 @@ static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y)
     }
 }
 
-int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
-                      sl_setup *s)
+void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
 {
     const sl_framebuffer *fb = r->fb;
-    const float *c[3];
     float sx = 0.5f * (float)fb->full_width, sy = 0.5f * (float)fb->full_height;
+    o->iw = 1.0f / c[3];
+    o->wx = c[0] * o->iw * sx + sx;
+    o->wy = c[1] * o->iw * sy + sy;
+    o->wz = c[2] * o->iw * 0.5f + 0.5f;
+    o->X = snap(o->wx);
+    o->Y = snap(o->wy);
+}
+
+int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
+                  sl_setup *s)
+{
+    const sl_wvert *v[3];
     int64_t det;
     int i;
-    c[0] = c0; c[1] = c1; c[2] = c2;
+    v[0] = a; v[1] = b; v[2] = c;
     for (i = 0; i < 3; i++) {
-        s->iw[i] = 1.0f / c[i][3];
-        s->wx[i] = c[i][0] * s->iw[i] * sx + sx;
-        s->wy[i] = c[i][1] * s->iw[i] * sy + sy;
-        s->wz[i] = c[i][2] * s->iw[i] * 0.5f + 0.5f;
-        s->X[i] = snap(s->wx[i]);
-        s->Y[i] = snap(s->wy[i]);
+        s->wx[i] = v[i]->wx;
+        s->wy[i] = v[i]->wy;
+        s->wz[i] = v[i]->wz;
+        s->iw[i] = v[i]->iw;
+        s->X[i] = v[i]->X;
+        s->Y[i] = v[i]->Y;
     }
     det = (s->X[1] - s->X[0]) * (s->Y[2] - s->Y[0]) - (s->X[2] - s->X[0]) * (s->Y[1] - s->Y[0]);
     if (det == 0)
@@ -206,6 +221,16 @@ int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const fl
         return 0;
     }
     return 1;
+}
+
+int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
+                      sl_setup *s)
+{
+    sl_wvert w[3];
+    sl_project_vertex(r, c0, &w[0]);
+    sl_project_vertex(r, c1, &w[1]);
+    sl_project_vertex(r, c2, &w[2]);
+    return sl_setup_from(r, &w[0], &w[1], &w[2], s);
 }
 
 static void swap_f(float *a, float *b)

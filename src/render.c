@@ -118,6 +118,13 @@ static void transform_vertex(const draw *d, int i, sl_xvertex *o)
     o->n = sl_v3_normalize(sl_mat4_mul_dir(&d->nm, d->mesh->nrm[i]));
     o->clip = sl_mat4_mul_vec4(&d->r->proj, e);
     o->lit = NULL;
+    {
+        float c[4];
+        c[0] = o->clip.x; c[1] = o->clip.y; c[2] = o->clip.z; c[3] = o->clip.w;
+        o->code = sl_clip_outcode(c, d->gx, d->gy);
+        if (!o->code)
+            sl_project_vertex(d->r, c, &o->win);
+    }
 }
 
 static void light_both(const draw *d, const sl_material *front, const sl_material *back,
@@ -263,18 +270,19 @@ static void draw_triangle(draw *d, int t)
     int c;
 
     fetch_corners(d, t, front, back, local, xv);
+    for (c = 0; c < 3; c++)
+        code[c] = xv[c]->code;
+    if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
+        return;                               /* wholly outside one plane, or NaN/Inf */
+    if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
+        !sl_setup_from(d->r, &xv[0]->win, &xv[1]->win, &xv[2]->win, &s))
+        return;
     for (c = 0; c < 3; c++) {
         cv[c].clip[0] = xv[c]->clip.x;
         cv[c].clip[1] = xv[c]->clip.y;
         cv[c].clip[2] = xv[c]->clip.z;
         cv[c].clip[3] = xv[c]->clip.w;
-        code[c] = sl_clip_outcode(cv[c].clip, d->gx, d->gy);
     }
-    if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
-        return;                               /* wholly outside one plane, or NaN/Inf */
-    if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
-        !sl_setup_triangle(d->r, cv[0].clip, cv[1].clip, cv[2].clip, &s))
-        return;
     prim_setup(d, xv, front, back, &p);
     for (c = 0; c < 3; c++)
         corner_varyings(d, p.mode, xv[c], &cv[c]);

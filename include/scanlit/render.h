@@ -106,9 +106,18 @@ typedef struct sl_render_stats {
     long fragments_tested;  /* pixel centres inside drawn triangles, before the depth test */
 } sl_render_stats;
 
+/* A vertex in window coordinates: x, y (GL, y up), depth, 1/w, and x, y
+ * snapped to 1/256 pixel relative to the pixel centres. */
+typedef struct sl_wvert {
+    float wx, wy, wz, iw;
+    int64_t X, Y;
+} sl_wvert;
+
 /* A transformed vertex, what the scratch buffer holds. */
 typedef struct sl_xvertex {
     sl_vec4 clip;           /* clip-space position */
+    unsigned code;          /* clip outcode (pipeline.h) */
+    sl_wvert win;           /* window position, when code is 0 */
     sl_vec3 eye;            /* eye-space position */
     sl_vec3 n;              /* eye-space unit normal */
     sl_vec3 color[2];       /* Gouraud: lit colour, front and back (clamped) */
