@@ -155,7 +155,12 @@ static void test_canonical_file(void **state)
     /* auto: r_px = 256 * 1 / (sqrt(3^2 - 1) * 0.5) */
     assert_near(sl_object_screen_radius(&s, o, 1.0f), 256.0 / (sqrt(8.0) * 0.5), 1e-3);
     assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+    /* auto: the silhouette's slices or, for smooth shading, the shading's
+     * (n = 50, Ks*Is = 1, Kd*IL = 0.8), whichever is more */
     slices = sl_tess_slices_for_radius((float)(256.0 / (sqrt(8.0) * 0.5)));
+    if (sl_tess_slices_for_shading(50.0f, 1.0f, 0.8f, (float)(256.0 / (sqrt(8.0) * 0.5))) > slices)
+        slices = sl_tess_slices_for_shading(50.0f, 1.0f, 0.8f, (float)(256.0 / (sqrt(8.0) * 0.5)));
+    assert_true(slices == 114);
     assert_int_equal(s.objects[0].mesh.ntris, 2 * slices * (slices / 2 - 1));
     sl_scene_release(&s);
 }
