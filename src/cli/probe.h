@@ -1,13 +1,15 @@
 /* probe.h — `scanlit probe`: one pixel's computation, step by step (internal).
  *
- * probe_find.c follows the render path for one pixel: it draws the scene
- * into a one-row band with the library (which gives the pixel scanlit
- * renders, and in the scratch buffer every vertex as the vertex stage
- * transformed it), then walks every triangle itself — clipping, window
- * coordinates snapped to 1/256 pixel, the fill rule, the span and its
- * stepped interpolants, the depth test "less" — to find the fragment that
- * is visible and its weights, and shades that fragment under flat, Gouraud
- * and Phong with the span loops' own arithmetic.  probe_print.c prints it.
+ * probe_find.c follows the render path for one pixel of a built scene, with
+ * the scene's shading method: it draws the scene into a one-row band with
+ * the library (which gives the pixel scanlit renders, and in the scratch
+ * buffer every vertex as the vertex stage transformed it), then walks every
+ * triangle itself — clipping, window coordinates snapped to 1/256 pixel,
+ * the fill rule, the span and its stepped interpolants, the depth test
+ * "less" — to find the fragment that is visible and its weights, and shades
+ * that fragment with the span loop's own arithmetic.  probe_cmd.c does this
+ * once per method (each built on its own: `tess auto` depends on the
+ * method) and probe_print.c prints it.
  */
 #ifndef SCANLIT_PROBE_H
 #define SCANLIT_PROBE_H
@@ -16,7 +18,7 @@
 #include "scanlit/truth.h"
 #include "../pipeline.h"
 
-#define PROBE_METHODS 3 /* flat, gouraud, phong */
+#define PROBE_METHODS 3 /* flat, gouraud, phong: the methods retraced */
 
 /* The visible fragment: which triangle, where it landed, its weights. */
 typedef struct probe_frag {
@@ -60,15 +62,26 @@ typedef struct probe_ctx {
     long npassed;            /* of those, how many passed it when drawn */
     int found;
     probe_frag hit;
-    uint8_t rendered[PROBE_METHODS][3]; /* what scanlit renders there, per method */
-    uint8_t rendered_chosen[3];         /* ... with the scene's own method */
-    probe_shade shade[PROBE_METHODS];
+    uint8_t rendered[3];     /* what scanlit renders there with the scene's method */
+    probe_shade shade;       /* the method retraced (Phong for one not retraced) */
 } probe_ctx;
 
-/* Fills c for pixel (x, y) of built scene s; prints and returns the exit
- * status on failure, 0 on success.  probe_release frees what it holds. */
+/* One line of the side-by-side table. */
+typedef struct probe_row {
+    sl_shading mode;
+    long triangles;          /* in the scene as built for this method */
+    uint8_t probe[3];        /* the retraced value (the background if uncovered) */
+    uint8_t render[3];       /* what scanlit renders */
+    int retraced;            /* 0: a method probe does not retrace (probe[] unset) */
+} probe_row;
+
+/* Fills c for pixel (x, y) of built scene s, with s->opts.shading; prints
+ * and returns the exit status on failure, 0 on success.  probe_release
+ * frees what it holds. */
 int probe_run(probe_ctx *c, const sl_scene *s, int x, int y);
 void probe_release(probe_ctx *c);
+/* The table row c gives. */
+void probe_row_of(const probe_ctx *c, probe_row *row);
 
 /* The Gouraud colour of a vertex lit with material m at P with normal N
  * (clamped as the vertex stage clamps it; separate specular: colour and
@@ -78,7 +91,8 @@ void probe_vertex_color(const probe_ctx *c, const sl_material *m, sl_vec3 P, sl_
 /* The material triangle t of object obj is lit with on side `side`. */
 const sl_material *probe_material(const probe_ctx *c, int obj, int t, int side);
 
-void probe_print(const probe_ctx *c, sl_shading chosen);
+/* Prints c's computation step by step, then the table (rows per method). */
+void probe_print(const probe_ctx *c, const probe_row *rows, int nrows);
 
 int cmd_probe(int argc, char **argv);
 

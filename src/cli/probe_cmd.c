@@ -27,6 +27,47 @@ static int parse_coord(const char *s, long *v)
     return end != s && !*end;
 }
 
+/* The scene rebuilt for `mode` and probed. */
+static int probe_mode(sl_scene *s, sl_shading mode, int x, int y, probe_ctx *c)
+{
+    sl_error err;
+    s->opts.shading = mode;
+    if (sl_scene_build(s, &err) != SL_OK) {
+        cli_print_error(&err);
+        return EXIT_BAD_INPUT;
+    }
+    return probe_run(c, s, x, y);
+}
+
+/* Probes each method, then the scene's own with every step printed. */
+static int probe_all(sl_scene *s, int x, int y)
+{
+    sl_shading chosen = s->opts.shading;
+    probe_row rows[PROBE_METHODS + 1];
+    int m, n = 0, rc = 0;
+    probe_ctx *c = malloc(sizeof *c);
+    if (!c) {
+        fprintf(stderr, "%s: out of memory\n", s->path);
+        return EXIT_BAD_INPUT;
+    }
+    for (m = 0; m <= PROBE_METHODS && !rc; m++) {
+        sl_shading mode = m < PROBE_METHODS ? (sl_shading)m : chosen;
+        if (m == PROBE_METHODS && (int)chosen < PROBE_METHODS)
+            break;
+        rc = probe_mode(s, mode, x, y, c);
+        if (!rc)
+            probe_row_of(c, &rows[n++]);
+        probe_release(c);
+    }
+    if (!rc)
+        rc = probe_mode(s, chosen, x, y, c);
+    if (!rc)
+        probe_print(c, rows, n);
+    probe_release(c);
+    free(c);
+    return rc;
+}
+
 int cmd_probe(int argc, char **argv)
 {
     cli_render_opts o;
@@ -34,7 +75,6 @@ int cmd_probe(int argc, char **argv)
     long x = 0, y = 0;
     int i, npos = 0, rc;
     sl_scene s;
-    probe_ctx *c;
     cli_render_opts_init(&o);
     for (i = 1; i < argc; i++) {
         int r;
@@ -65,20 +105,10 @@ int cmd_probe(int argc, char **argv)
     if (x < 0 || y < 0 || x >= s.width || y >= s.height) {
         fprintf(stderr, "scanlit probe: pixel (%ld, %ld) is outside the %dx%d image\n", x, y,
                 s.width, s.height);
-        sl_scene_release(&s);
-        return EXIT_USAGE;
+        rc = EXIT_USAGE;
+    } else {
+        rc = probe_all(&s, (int)x, (int)y);
     }
-    c = malloc(sizeof *c);
-    if (!c) {
-        fprintf(stderr, "%s: out of memory\n", s.path);
-        sl_scene_release(&s);
-        return EXIT_BAD_INPUT;
-    }
-    rc = probe_run(c, &s, (int)x, (int)y);
-    if (!rc)
-        probe_print(c, s.opts.shading);
-    probe_release(c);
-    free(c);
     sl_scene_release(&s);
     return rc;
 }

@@ -1,9 +1,9 @@
 /* probe_find.c — the render path retraced for one pixel.
  *
  * First the scene is drawn by the library into a one-row band holding the
- * pixel's row, once per method: that is what `scanlit render` writes there,
- * and (each object drawn with its own scratch buffer) it leaves every
- * vertex as the vertex stage made it: clip and eye position, unit normal.
+ * pixel's row: that is what `scanlit render` writes there, and (each object
+ * drawn with its own scratch buffer) it leaves every vertex as the vertex
+ * stage made it: clip and eye position, unit normal.
  *
  * Then each triangle, in draw order, goes through what render.c and
  * raster.c do with it: outcodes and clipping (sl_clip_triangle), window
@@ -12,8 +12,8 @@
  * functions and the fill rule, the depth plane stepped along the span from
  * its first column, and the depth test "less" against what the pixel holds.
  * The last fragment to pass is the one visible.  Its triangle is then
- * shaded under each method with the span loops' arithmetic (shade.c): the
- * same planes, the same stepping, the same illumination calls.
+ * shaded with the span loop's arithmetic (shade.c): the same planes, the
+ * same stepping, the same illumination calls.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -342,6 +342,30 @@ static sl_vec3 flat_color(const probe_ctx *c, probe_shade *o)
     return sl_terms_sum(&t);
 }
 
+/* The colour from the stepped interpolants (shade.c, span_gouraud and
+ * span_phong): a = (a/w) / (1/w). */
+static sl_vec3 fragment_color(const probe_ctx *c, probe_shade *o)
+{
+    float inv = 1.0f / o->w, sign = c->hit.side ? -1.0f : 1.0f;
+    sl_vec3 a = sl_v3(o->q[0] * inv, o->q[1] * inv, o->q[2] * inv);
+    sl_terms t;
+    if (o->mode == SL_SHADE_GOURAUD) {
+        if (c->r.opts.separate_specular) /* clamp(primary) + clamp(secondary) */
+            return sl_v3_add(sl_v3_clamp01(a), sl_v3_clamp01(sl_v3(o->q[3] * inv, o->q[4] * inv,
+                                                                   o->q[5] * inv)));
+        return a;
+    }
+    o->P = a;
+    o->N = sl_v3(o->q[3] * inv * sign, o->q[4] * inv * sign, o->q[5] * inv * sign);
+    sl_illuminate(&c->r.env, o->mat, o->P, o->N, &t);
+    if (c->r.opts.separate_specular) {
+        t.specular = sl_v3_clamp01(t.specular);
+        return sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse)),
+                         t.specular);
+    }
+    return sl_terms_sum(&t);
+}
+
 /* Shades the visible fragment with `mode` as the span loop would. */
 static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
 {
@@ -377,30 +401,7 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
     }
     for (x = f->xl; x < c->x; x++)
         o->w += w.dx;
-    if (mode == SL_SHADE_FLAT) {
-        o->color = flat_color(c, o);
-    } else {
-        float inv = 1.0f / o->w, sign = f->side ? -1.0f : 1.0f;
-        sl_vec3 a = sl_v3(o->q[0] * inv, o->q[1] * inv, o->q[2] * inv);
-        if (mode == SL_SHADE_GOURAUD) {
-            o->color = a;
-            if (sep)
-                o->color = sl_v3_add(sl_v3_clamp01(a), sl_v3_clamp01(sl_v3(o->q[3] * inv,
-                                                         o->q[4] * inv, o->q[5] * inv)));
-        } else {
-            sl_terms t;
-            o->P = a;
-            o->N = sl_v3(o->q[3] * inv * sign, o->q[4] * inv * sign, o->q[5] * inv * sign);
-            sl_illuminate(&c->r.env, o->mat, o->P, o->N, &t);
-            if (sep) {
-                t.specular = sl_v3_clamp01(t.specular);
-                o->color = sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient),
-                                                             t.diffuse)), t.specular);
-            } else {
-                o->color = sl_terms_sum(&t);
-            }
-        }
-    }
+    o->color = mode == SL_SHADE_FLAT ? flat_color(c, o) : fragment_color(c, o);
     o->rgb[0] = sl_unorm8(o->color.x);
     o->rgb[1] = sl_unorm8(o->color.y);
     o->rgb[2] = sl_unorm8(o->color.z);
@@ -464,13 +465,13 @@ static int transform_all(probe_ctx *c)
         fprintf(stderr, "%s: out of memory\n", s->path);
         return EXIT_BAD_INPUT;
     }
-    return render_row(c, &s->opts, c->xv, c->rendered_chosen);
+    return render_row(c, &s->opts, c->xv, c->rendered);
 }
 
 int probe_run(probe_ctx *c, const sl_scene *s, int x, int y)
 {
     float zbuf = 1.0f; /* the cleared depth */
-    int i, t, m, rc;
+    int i, t, rc;
     memset(c, 0, sizeof *c);
     c->scene = s;
     c->x = x;
@@ -483,19 +484,32 @@ int probe_run(probe_ctx *c, const sl_scene *s, int x, int y)
     c->gy = SL_GUARD_BAND / (0.5f * (float)s->height);
     if ((rc = transform_all(c)) != 0)
         return rc;
-    for (m = 0; m < PROBE_METHODS; m++) {
-        sl_render_opts o = s->opts;
-        o.shading = (sl_shading)m;
-        if ((rc = render_row(c, &o, NULL, c->rendered[m])) != 0)
-            return rc;
-    }
     for (i = 0; i < s->nobjects; i++)
         for (t = 0; t < s->objects[i].mesh.ntris; t++)
             triangle_fragments(c, i, t, &zbuf);
     if (c->found)
-        for (m = 0; m < PROBE_METHODS; m++)
-            shade_method(c, (sl_shading)m, &c->shade[m]);
+        shade_method(c, (int)s->opts.shading < PROBE_METHODS ? s->opts.shading : SL_SHADE_PHONG,
+                     &c->shade);
     return 0;
+}
+
+void probe_row_of(const probe_ctx *c, probe_row *row)
+{
+    const sl_scene *s = c->scene;
+    int i;
+    memset(row, 0, sizeof *row);
+    row->mode = s->opts.shading;
+    for (i = 0; i < s->nobjects; i++)
+        row->triangles += s->objects[i].mesh.ntris;
+    memcpy(row->render, c->rendered, 3);
+    row->retraced = (int)row->mode < PROBE_METHODS;
+    if (c->found) {
+        memcpy(row->probe, c->shade.rgb, 3);
+    } else {
+        row->probe[0] = sl_unorm8(s->background.x);
+        row->probe[1] = sl_unorm8(s->background.y);
+        row->probe[2] = sl_unorm8(s->background.z);
+    }
 }
 
 void probe_release(probe_ctx *c)

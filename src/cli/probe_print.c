@@ -297,31 +297,28 @@ static void print_truth(const probe_ctx *c)
     }
 }
 
-static void print_table(const probe_ctx *c, sl_shading chosen)
+static void print_table(const probe_ctx *c, const probe_row *rows, int nrows)
 {
-    sl_vec3 bg = c->scene->background;
-    uint8_t bg8[3];
-    int m;
-    bg8[0] = sl_unorm8(bg.x);
-    bg8[1] = sl_unorm8(bg.y);
-    bg8[2] = sl_unorm8(bg.z);
+    int i;
     printf("\n== the pixel under each method\n");
-    printf("  method      probe         scanlit render\n");
-    for (m = 0; m < PROBE_METHODS; m++) {
-        const uint8_t *p = c->found ? c->shade[m].rgb : bg8;
-        const uint8_t *r = c->rendered[m];
-        printf("  %-9s %3d %3d %3d     %3d %3d %3d%s\n", sl_shading_name((sl_shading)m), p[0], p[1],
-               p[2], r[0], r[1], r[2], memcmp(p, r, 3) ? "   DIFFERENT" : "");
+    printf("  method      probe         scanlit render   triangles (each method built on its own)\n");
+    for (i = 0; i < nrows; i++) {
+        const probe_row *w = &rows[i];
+        if (w->retraced)
+            printf("  %-9s %3d %3d %3d     %3d %3d %3d      %ld%s\n", sl_shading_name(w->mode),
+                   w->probe[0], w->probe[1], w->probe[2], w->render[0], w->render[1], w->render[2],
+                   w->triangles, memcmp(w->probe, w->render, 3) ? "   DIFFERENT" : "");
+        else
+            printf("  %-9s   (not retraced)  %3d %3d %3d      %ld\n", sl_shading_name(w->mode),
+                   w->render[0], w->render[1], w->render[2], w->triangles);
     }
-    if ((int)chosen >= PROBE_METHODS)
-        printf("  %-9s               %3d %3d %3d\n", sl_shading_name(chosen),
-               c->rendered_chosen[0], c->rendered_chosen[1], c->rendered_chosen[2]);
     printf("\n");
     print_truth(c);
 }
 
-void probe_print(const probe_ctx *c, sl_shading chosen)
+void probe_print(const probe_ctx *c, const probe_row *rows, int nrows)
 {
+    sl_shading chosen = c->scene->opts.shading;
     int m = (int)chosen < PROBE_METHODS ? (int)chosen : SL_SHADE_PHONG;
     print_header(c, chosen);
     if (!c->found) {
@@ -333,14 +330,14 @@ void probe_print(const probe_ctx *c, sl_shading chosen)
         print_coverage(c);
         printf("\n== %s\n", method_title[m]);
         if (m != (int)chosen)
-            printf("  (%s is not retraced here; its reference, Phong, is)\n",
+            printf("  (%s is not retraced here; its reference, Phong, is, on the same mesh)\n",
                    sl_shading_name(chosen));
         if (m == SL_SHADE_PHONG)
-            print_phong(c, &c->shade[m]);
+            print_phong(c, &c->shade);
         else if (m == SL_SHADE_GOURAUD)
-            print_gouraud(c, &c->shade[m]);
+            print_gouraud(c, &c->shade);
         else
-            print_flat(c, &c->shade[m]);
+            print_flat(c, &c->shade);
     }
-    print_table(c, chosen);
+    print_table(c, rows, nrows);
 }
