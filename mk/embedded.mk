@@ -5,8 +5,10 @@
 #                   links examples/embedded_demo.c against it for Cortex-M4 with
 #                   --gc-sections, and prints the .text/.data/.bss the core
 #                   takes (per object, before and after unused code is dropped)
-#                   and what it pulls from libm/libc/libgcc.  Installs
-#                   gcc-arm-none-eabi through apt-get when it is missing.
+#                   and what it pulls from libm/libc/libgcc.  Fails when
+#                   double-precision arithmetic reaches the link; says
+#                   whether malloc does, and why.  Installs gcc-arm-none-eabi
+#                   through apt-get when it is missing.  See docs/embedded.md.
 #   make examples   builds the host examples into $(BUILD)/examples/.
 #
 # The link has no startup code or linker script of a real board
@@ -22,14 +24,13 @@ EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # SL_NO_STDIO: error.c fills messages without printf (see docs/embedded.md).
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
               -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -Iinclude -Isrc
-EMB_CORE  := math clip raster shade light framebuffer render error
+# The render path: every shading method's span loop (the method is chosen
+# at run time), no parsers, loaders, procedural meshes or image writers.
+EMB_CORE  := math clip raster shade shade_fast bishop_weimer adaptive light framebuffer render error
 EMB_OBJ   := $(EMB_CORE:%=$(EMB_DIR)/%.o)
 EMB_LIB   := $(EMB_DIR)/libscanlit_core.a
 EMB_ELF   := $(EMB_DIR)/embedded_demo.elf
 EMB_MAP   := $(EMB_DIR)/embedded_demo.map
-# The ARM EABI's enums are as small as their values allow, so render.c's
-# `(int)mode >= 0` on an sl_shading is always true and -Wtype-limits fires.
-EMB_FLAGS_render := -Wno-type-limits
 
 .PHONY: embedded embedded-build examples
 
@@ -39,7 +40,7 @@ embedded:
 
 $(EMB_DIR)/%.o: src/%.c $(HEADERS)
 	@mkdir -p $(dir $@)
-	$(EMB_CC) $(EMB_CFLAGS) $(EMB_FLAGS_$*) -c $< -o $@
+	$(EMB_CC) $(EMB_CFLAGS) -c $< -o $@
 
 $(EMB_LIB): $(EMB_OBJ)
 	@rm -f $@
