@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "cli.h"
+#include "probe.h"
 
 static void usage(FILE *f)
 {
@@ -11,6 +12,7 @@ static void usage(FILE *f)
             "  render SCENE [options]   render a scene to an image\n"
             "  compare SCENE [options]  render with scanlit and OpenGL (OSMesa), compare\n"
             "  bench [SCENE...]         time against accuracy, per method and tessellation\n"
+            "  probe SCENE X Y [opts]   every step of the computation at one pixel\n"
             "run 'scanlit COMMAND --help' for a command's options.\n"
             "  scanlit --version | --features\n");
 }
@@ -39,6 +41,8 @@ int main(int argc, char **argv)
         return cmd_compare(argc - 1, argv + 1);
     if (!strcmp(argv[1], "bench"))
         return cmd_bench(argc - 1, argv + 1);
+    if (!strcmp(argv[1], "probe"))
+        return cmd_probe(argc - 1, argv + 1);
     fprintf(stderr, "scanlit: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return EXIT_USAGE;

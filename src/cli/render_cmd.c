@@ -4,14 +4,15 @@
 #include <string.h>
 #include "cli.h"
 #include "scanlit/reference.h"
+#include "terms.h"
 
 static void render_usage(FILE *f)
 {
     fprintf(f, "usage: scanlit render SCENE [options]\n"
                "Renders SCENE to an image; options override the scene file.\n%s"
-               "  --renderer scanlit|gl       gl: render through the OpenGL reference\n"
+               "  --renderer scanlit|gl       gl: render through the OpenGL reference\n%s"
                "Without -o the image is SCENE's name with .png (.ppm without libpng).\n",
-            cli_render_opts_help);
+            cli_render_opts_help, cli_terms_help);
 }
 
 /* "models/sphere.scene" -> "sphere.png" */
@@ -45,7 +46,7 @@ static int render_gl(const sl_scene *s, uint8_t **rgb)
 int cmd_render(int argc, char **argv)
 {
     cli_render_opts o;
-    const char *scene_path = NULL;
+    const char *scene_path = NULL, *terms = NULL;
     char outbuf[1024];
     sl_scene s;
     sl_render_stats stats;
@@ -61,6 +62,8 @@ int cmd_render(int argc, char **argv)
             return 0;
         }
         r = cli_parse_render_opt(&o, argc, argv, &i);
+        if (r == 0)
+            r = cli_parse_terms_opt(argc, argv, &i, &terms);
         if (r < 0)
             return EXIT_USAGE;
         if (r == 1)
@@ -96,6 +99,8 @@ int cmd_render(int argc, char **argv)
         cli_print_error(&err);
         rc = EXIT_BAD_INPUT;
     }
+    if (!rc && terms)
+        rc = cli_write_terms(&s, terms, o.output);
     free(rgb);
     sl_scene_release(&s);
     return rc;
