@@ -1,0 +1,20 @@
+/* fuzz_render.c — libFuzzer target for the render path: the bytes decoded to a
+ * camera, lights, a material, options and triangles of any float values,
+ * drawn with every shading mode
+ * (tests/fuzz/harness.h).  Built and run by `make fuzz` (mk/fuzz.mk).
+ * A misbehaviour that does not crash by itself (a write outside a buffer,
+ * a bad value in a result) is turned into a crash so libFuzzer keeps the
+ * input. */
+#include "harness.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    char msg[256];
+    if (fuzz_render_one(data, size, msg, sizeof msg)) {
+        fprintf(stderr, "fuzz_render: %s\n", msg);
+        abort();
+    }
+    return 0;
+}
