@@ -13,7 +13,7 @@ PKG_CONFIG ?= pkg-config
 
 WARN    := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes
 CFLAGS  ?= -O2 -g
-ALL_CFLAGS = $(WARN) $(CFLAGS) -Iinclude -D_POSIX_C_SOURCE=200809L
+ALL_CFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off -Iinclude -D_POSIX_C_SOURCE=200809L
 LDLIBS_BASE := -lm
 
 ifeq ($(SANITIZE),1)

@@ -97,13 +97,20 @@ static void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
 }
 
 /* (v - 1/2) * 256 rounded to nearest, ties to even, as llvmpipe's
- * cvtps2dq: adding and removing 1.5 * 2^52 in double rounds exactly for
- * any |t| < 2^51, without a library call. */
+ * cvtps2dq, in single precision and without a library call.  Vertices
+ * are snapped only inside the guard band, so |t| < (SL_GUARD_BAND +
+ * SL_MAX_IMAGE_SIDE/2) * 256 < 2^24: its integer part r fits an int32 and
+ * the fraction t - r is exact. */
 static int64_t snap(float v)
 {
-    volatile double magic = 6755399441055744.0; /* volatile: keep the two steps */
-    double t = (double)((v - 0.5f) * (float)SUBPIXEL);
-    return (int64_t)((t + magic) - magic);
+    float t = (v - 0.5f) * (float)SUBPIXEL;
+    int32_t r = (int32_t)t; /* towards zero */
+    float f = t - (float)r;
+    if (f > 0.5f || (f == 0.5f && (r & 1)))
+        r++;
+    else if (f < -0.5f || (f == -0.5f && (r & 1)))
+        r--;
+    return r;
 }
 
 /* a(x,y) = a0 + dadx (x - x0) + dady (y - y0) through three vertices. */

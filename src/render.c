@@ -45,7 +45,7 @@ int sl_shading_count(void)
 
 const char *sl_shading_name(sl_shading mode)
 {
-    return (int)mode >= 0 && (int)mode < sl_shading_count() ? shading_names[mode] : "?";
+    return (unsigned)mode < (unsigned)sl_shading_count() ? shading_names[mode] : "?";
 }
 
 int sl_shading_parse(const char *name)

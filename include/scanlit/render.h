@@ -158,8 +158,10 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
 static inline uint8_t sl_unorm8(float c)
 {
     union { float f; uint32_t u; } v;
+    float t;
     c = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
-    v.f = c * 255.0f + 12582912.0f;
+    t = c * 255.0f; /* a statement of its own: never fused into one FMA with the add */
+    v.f = t + 12582912.0f;
     return (uint8_t)(v.u & 0xffu);
 }
 
