@@ -28,12 +28,15 @@ static float plane_at(const sl_plane *p, float x, float y)
 
 typedef sl_span span;
 
+/* Depth is clamped to [0,1] (GL's depth range): the plane, evaluated at a
+ * pixel centre beyond a vertex, can overshoot by an ulp or two. */
 int sl_depth_pass(sl_span *s, int x)
 {
     if (s->zb) {
-        if (!(s->z < s->zb[x]))
+        float z = sl_clampf(s->z, 0.0f, 1.0f);
+        if (!(z < s->zb[x]))
             return 0;
-        s->zb[x] = s->z;
+        s->zb[x] = z;
     } else if (s->zb16) {
         /* z in [0,1] after clipping; quantized to 16 bits, rounded */
         uint16_t q = (uint16_t)(sl_clampf(s->z, 0.0f, 1.0f) * 65535.0f + 0.5f);
