@@ -718,6 +718,7 @@ static int parse_lines(parser *p, const char *text)
     while (*c) {
         const char *nl = strchr(c, '\n');
         size_t n = nl ? (size_t)(nl - c) : strlen(c);
+        const char *next = nl ? nl + 1 : c + n; /* before the CR is dropped */
         p->line++;
         if (n > 0 && c[n - 1] == '\r')
             n--;
@@ -727,7 +728,7 @@ static int parse_lines(parser *p, const char *text)
         p->buf[n] = 0;
         if (statement(p) != SL_OK)
             return SL_FAIL;
-        c = nl ? nl + 1 : c + n;
+        c = next;
     }
     return SL_OK;
 }
