@@ -161,6 +161,25 @@ static void check_phong_truth(stress *st)
     free(mask);
 }
 
+/* One line per case: each method's RMSE against the mesh truth (its
+ * shading error alone, the triangles being the same), for the record. */
+static void print_method_errors(stress *st)
+{
+    size_t n = (size_t)st->w * (size_t)st->h;
+    uint8_t *rgb = malloc(3 * n), *mask = malloc(n);
+    int mode;
+    assert_true(rgb && mask);
+    stress_truth(st, SL_TRUTH_MESH, rgb, mask);
+    printf("  %-22s rmse vs mesh truth:", st->name);
+    for (mode = 0; mode < sl_shading_count(); mode++) {
+        stress_render(st, mode);
+        printf(" %s %.2f", sl_shading_name((sl_shading)mode), stress_compare(st, rgb, mask).rmse);
+    }
+    printf("\n");
+    free(rgb);
+    free(mask);
+}
+
 static void test_every_case_every_method(void **state)
 {
     char names[MAX_CASES][64];
@@ -181,6 +200,7 @@ static void test_every_case_every_method(void **state)
                 fail_msg("%s/%s: two renders differ", names[k], sl_shading_name((sl_shading)mode));
         }
         check_phong_truth(st);
+        print_method_errors(st);
         free(first);
         stress_free(st);
     }

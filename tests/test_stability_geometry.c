@@ -16,16 +16,17 @@
 /* ---- scenes ---- */
 
 /* The highlight of highlight-in-triangle.scene is centred in one triangle:
- * at the analytic truth's brightest pixel Phong is within 1 LSB of the
- * truth, Gouraud (lit at the corners only) misses at least 90% of the
- * specular term there. */
+ * at the analytic truth's brightest pixel Phong (and `adaptive`, when the
+ * library has it) is within 1 LSB of the truth, Gouraud (lit at the
+ * corners only) misses at least 90% of the specular term there.  The
+ * other methods' values are printed. */
 static void test_gouraud_misses_highlight_phong_finds_it(void **state)
 {
     stress *st = stress_load("highlight-in-triangle");
     size_t n = (size_t)st->w * (size_t)st->h, i, peak = 0;
     uint8_t *rgb = malloc(3 * n), *mask = malloc(n);
     sl_truth_sample sm;
-    int x, y, phong, gouraud;
+    int x, y, mode, want, adaptive = sl_shading_parse("adaptive");
     double spec;
     (void)state;
     assert_true(rgb && mask);
@@ -35,17 +36,23 @@ static void test_gouraud_misses_highlight_phong_finds_it(void **state)
             peak = i;
     x = (int)(peak % (size_t)st->w);
     y = (int)(peak / (size_t)st->w);
+    want = rgb[3 * peak];
     assert_int_equal(sl_truth_pixel(&st->s, SL_TRUTH_ANALYTIC, x, y, &sm, NULL), SL_OK);
     spec = 255.0 * sm.specular[0];
-    stress_render(st, SL_SHADE_PHONG);
-    phong = st->rgb[3 * peak];
-    stress_render(st, SL_SHADE_GOURAUD);
-    gouraud = st->rgb[3 * peak];
-    printf("  peak at (%d,%d): truth %d (specular %.1f), phong %d, gouraud %d\n", x, y,
-           rgb[3 * peak], spec, phong, gouraud);
+    printf("  peak at (%d,%d): truth %d (specular %.1f);", x, y, want, spec);
     assert_true(spec > 80.0);
-    assert_true(abs(phong - (int)rgb[3 * peak]) <= 1);
-    assert_true(gouraud <= rgb[3 * peak] - 0.9 * spec);
+    for (mode = 0; mode < sl_shading_count(); mode++) {
+        int got;
+        stress_render(st, mode);
+        got = st->rgb[3 * peak];
+        printf(" %s %d", sl_shading_name((sl_shading)mode), got);
+        if (mode == SL_SHADE_GOURAUD && !(got <= want - 0.9 * spec))
+            fail_msg("gouraud has %d at the highlight, truth %d", got, want);
+        if ((mode == SL_SHADE_PHONG || mode == adaptive) && abs(got - want) > 1)
+            fail_msg("%s has %d at the highlight, truth %d", sl_shading_name((sl_shading)mode),
+                     got, want);
+    }
+    printf("\n");
     free(rgb);
     free(mask);
     stress_free(st);
