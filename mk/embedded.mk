@@ -22,10 +22,15 @@ EMB_NM    ?= arm-none-eabi-nm
 EMB_DIR   := $(BUILD)/embedded
 EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # SL_NO_STDIO: error.c fills messages without printf (see docs/embedded.md).
+# EMB_FAST=1 adds phong-fast, bishop-weimer and adaptive (SL_FAST_METHODS):
+# about 7.6 KiB more; without them those modes shade as phong.
+EMB_FAST  ?= 0
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
-              -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -Iinclude -Isrc
-# The render path: every shading method's span loop (the method is chosen
-# at run time), no parsers, loaders, procedural meshes or image writers.
+              -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
+              -Iinclude -Isrc
+# The render path: every shading method's span loop that is built (the
+# method is chosen at run time), no parsers, loaders, procedural meshes or
+# image writers.
 EMB_CORE  := math clip raster shade shade_fast bishop_weimer adaptive light framebuffer render error
 EMB_OBJ   := $(EMB_CORE:%=$(EMB_DIR)/%.o)
 EMB_LIB   := $(EMB_DIR)/libscanlit_core.a

@@ -24,6 +24,8 @@
 #include <math.h>
 #include "pipeline.h"
 
+#if SL_FAST_METHODS
+
 #define TAU (0.5f / 255.0f) /* the error allowed: half an 8-bit step */
 
 static float maxc(sl_vec3 v)
@@ -117,3 +119,7 @@ int sl_gouraud_suffices(const sl_lighting *env, const sl_xvertex *const xv[3],
             return 0;
     return err < TAU;
 }
+
+#else
+typedef int sl_no_fast_methods; /* ISO C wants something in a file */
+#endif

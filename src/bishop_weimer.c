@@ -25,6 +25,8 @@
 #include "shade.h"
 #include "fastmath.h"
 
+#if SL_FAST_METHODS
+
 #define BW_MIN_AREA 12.0f
 #define BW_MAX_ERR (0.25f / 255.0f)
 
@@ -228,3 +230,7 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, 
         }
     }
 }
+
+#else
+typedef int sl_no_fast_methods; /* ISO C wants something in a file */
+#endif

@@ -272,11 +272,13 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     }
     sl_tri_init(&t, r, p, s->back && r->opts.two_sided);
     setup_planes(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, t.side);
+#if SL_FAST_METHODS
     if (t.mode == SL_SHADE_BISHOP_WEIMER) {
         const float *vary[3];
         vary[0] = v[0]->v; vary[1] = v[1]->v; vary[2] = v[2]->v;
         t.bw = sl_bw_setup(&t, r, s->wx, s->wy, s->iw, vary);
     }
+#endif
     r->stats.triangles_drawn++;
     walk(r, &t, s->X, s->Y);
 }

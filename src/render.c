@@ -35,8 +35,11 @@ sl_render_opts sl_render_opts_effective(const sl_render_opts *o)
     return e;
 }
 
-static const char *const shading_names[] = {"flat", "gouraud", "phong", "phong-fast",
-                                            "bishop-weimer", "adaptive"};
+static const char *const shading_names[] = {"flat", "gouraud", "phong"
+#if SL_FAST_METHODS
+                                            , "phong-fast", "bishop-weimer", "adaptive"
+#endif
+};
 
 int sl_shading_count(void)
 {
@@ -226,9 +229,11 @@ static void prim_setup(const draw *d, const sl_xvertex *const xv[3], const sl_ma
     p->mat[0] = front;
     p->mat[1] = back;
     p->mode = d->r->opts.shading;
+#if SL_FAST_METHODS
     if (p->mode == SL_SHADE_ADAPTIVE)
         p->mode = sl_gouraud_suffices(&d->r->env, xv, front, d->two_sided || d->sep_spec)
                 ? SL_SHADE_GOURAUD : SL_SHADE_PHONG_FAST;
+#endif
     if (d->sep_spec && p->mode > SL_SHADE_PHONG) /* the fast methods sum one colour */
         p->mode = SL_SHADE_PHONG;
     if (p->mode == SL_SHADE_GOURAUD) {
@@ -308,7 +313,8 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.nm = sl_mat4_normal_matrix(&d.mv);
     d.front = front;
     d.back = back;
-    d.gouraud = r->opts.shading == SL_SHADE_GOURAUD || r->opts.shading == SL_SHADE_ADAPTIVE;
+    d.gouraud = r->opts.shading == SL_SHADE_GOURAUD ||
+                (SL_FAST_METHODS && r->opts.shading == SL_SHADE_ADAPTIVE);
     d.two_sided = r->opts.two_sided != 0;
     d.sep_spec = r->opts.separate_specular != 0;
     d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);

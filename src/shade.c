@@ -17,8 +17,14 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
     t->mat = p->mat[side];
     t->bw = 0;
     t->nfl = 0;
+#if SL_FAST_METHODS
     if (t->mode == SL_SHADE_PHONG_FAST || t->mode == SL_SHADE_BISHOP_WEIMER)
         sl_fast_init(t, r);
+#else
+    (void)r;
+    if (t->mode > SL_SHADE_PHONG)
+        t->mode = SL_SHADE_PHONG;
+#endif
 }
 
 static float plane_at(const sl_plane *p, float x, float y)
@@ -133,6 +139,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     switch (t->mode) {
     case SL_SHADE_FLAT: span_flat(r, t, &s, xl, xr); break;
     case SL_SHADE_GOURAUD: span_gouraud(r, t, &s, xl, xr, y); break;
+#if SL_FAST_METHODS
     case SL_SHADE_PHONG_FAST: sl_span_phong_fast(r, t, &s, xl, xr, y); break;
     case SL_SHADE_BISHOP_WEIMER:
         if (t->bw)
@@ -140,6 +147,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
         else
             sl_span_phong_fast(r, t, &s, xl, xr, y);
         break;
+#endif
     default: span_phong(r, t, &s, xl, xr, y); break;
     }
 }

@@ -15,6 +15,8 @@
 #include "shade.h"
 #include "fastmath.h"
 
+#if SL_FAST_METHODS
+
 static float max3f(sl_vec3 v)
 {
     return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
@@ -137,3 +139,7 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int
             q[k] += dq[k];
     }
 }
+
+#else
+typedef int sl_no_fast_methods; /* ISO C wants something in a file */
+#endif

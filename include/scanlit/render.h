@@ -30,6 +30,12 @@
 #include "scanlit/mesh.h"
 #include "scanlit/error.h"
 
+/* SL_FAST_METHODS 0 leaves phong-fast, bishop-weimer and adaptive out of
+ * the build (about 7.6 KiB of Cortex-M4 code); those modes then shade as
+ * phong and sl_shading_count() lists only flat, gouraud and phong. */
+#ifndef SL_FAST_METHODS
+#define SL_FAST_METHODS 1
+#endif
 #ifndef SL_MAX_IMAGE_SIDE
 #define SL_MAX_IMAGE_SIDE 16384
 #endif
