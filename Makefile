@@ -66,7 +66,7 @@ $(CLI): $(CLI_OBJ) $(LIB)
 
 $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/tests/testutil.o $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -Isrc -DSL_BUILD_DIR=\"$(BUILD)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
+	$(CC) $(ALL_CFLAGS) -Itests -Isrc -DSL_BUILD_DIR=\"$(BUILD)\" -DSL_SAN_FLAGS=\"$(SAN_LDFLAGS)\" -DSL_SANITIZE=\"$(SANITIZE)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
 
 $(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h $(HEADERS)
 	@mkdir -p $(dir $@)

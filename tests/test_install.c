@@ -15,6 +15,12 @@
 #ifndef SL_BUILD_DIR
 #define SL_BUILD_DIR "build"
 #endif
+#ifndef SL_SANITIZE
+#define SL_SANITIZE ""
+#endif
+#ifndef SL_SAN_FLAGS
+#define SL_SAN_FLAGS "" /* a sanitizer build's library needs its runtime */
+#endif
 
 static int sh(const char *cmd)
 {
@@ -41,7 +47,8 @@ static void test_install_and_use(void **state)
     (void)state;
     tu_tmp_path("x");
     assert_int_equal(sh("rm -rf out/test-tmp/prefix"), 0);
-    snprintf(cmd, sizeof cmd, "make -s install BUILD=%s PREFIX=\"$PWD/out/test-tmp/prefix\" >out/test-tmp/install.log 2>&1", SL_BUILD_DIR);
+    snprintf(cmd, sizeof cmd, "make -s install BUILD=%s SANITIZE=%s PREFIX=\"$PWD/out/test-tmp/prefix\" "
+             ">out/test-tmp/install.log 2>&1", SL_BUILD_DIR, SL_SANITIZE);
     assert_int_equal(sh(cmd), 0);
     assert_true(tu_exists("out/test-tmp/prefix/bin/scanlit"));
     assert_true(tu_exists("out/test-tmp/prefix/lib/libscanlit.a"));
@@ -51,9 +58,10 @@ static void test_install_and_use(void **state)
     assert_non_null(f);
     fputs(prog, f);
     fclose(f);
-    assert_int_equal(sh("PKG_CONFIG_PATH=\"$PWD/out/test-tmp/prefix/lib/pkgconfig\"; export PKG_CONFIG_PATH; "
-                        "cc -std=c99 out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs --static scanlit) "
-                        "-o out/test-tmp/use_scanlit >out/test-tmp/install.log 2>&1"), 0);
+    snprintf(cmd, sizeof cmd, "PKG_CONFIG_PATH=\"$PWD/out/test-tmp/prefix/lib/pkgconfig\"; export PKG_CONFIG_PATH; "
+             "cc -std=c99 %s out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs --static scanlit) "
+             "-o out/test-tmp/use_scanlit >out/test-tmp/install.log 2>&1", SL_SAN_FLAGS);
+    assert_int_equal(sh(cmd), 0);
     assert_int_equal(sh("out/test-tmp/use_scanlit >out/test-tmp/use.txt"), 0);
     out = tu_read_file("out/test-tmp/use.txt", NULL);
     assert_non_null(out);
