@@ -67,7 +67,11 @@ int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px)
  * (fan-triangulated), v, v/vt, v//vn, v/vt/vn, negative indices, s, o, g,
  * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing
  * they are generated: within one smoothing group, faces meeting at less than
- * crease_degrees share a smoothed normal; faces with `s off` are flat. */
+ * crease_degrees (0..180) share a smoothed normal; faces with `s off` are
+ * flat, and faces before any `s` form one group.  materials[0] is
+ * sl_material_default(); tri_material is NULL when the file has no usemtl
+ * (the draw call's material then applies).  Problems are reported with the
+ * OBJ's (or MTL's) name and line. */
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err);
 
 /* Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns (others ignored).  Appends to a
