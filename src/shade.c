@@ -90,19 +90,25 @@ static void span_gouraud(sl_renderer *r, const sl_tri *t, span *s, int xl, int x
     }
 }
 
-/* Phong: P and N interpolated, N renormalized (sl_illuminate does it), the
- * illumination equation evaluated at every fragment. */
-static void span_phong(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
+void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw)
 {
-    float q[6], dq[6], w, dw;
-    float x0 = (float)xl + 0.5f, sign = t->side ? -1.0f : 1.0f;
-    int k, x;
+    float x0 = (float)xl + 0.5f;
+    int k;
     for (k = 0; k < 6; k++) {
         q[k] = plane_at(&t->vary[k], x0, y);
         dq[k] = t->vary[k].dx;
     }
-    w = plane_at(&t->w, x0, y);
-    dw = t->w.dx;
+    *w = plane_at(&t->w, x0, y);
+    *dw = t->w.dx;
+}
+
+/* Phong: P and N interpolated, N renormalized (sl_illuminate does it), the
+ * illumination equation evaluated at every fragment. */
+static void span_phong(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
+{
+    float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
+    int k, x;
+    sl_phong_start(t, xl, y, q, dq, &w, &dw);
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
         if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;

@@ -110,14 +110,9 @@ static sl_vec3 light_fast(const sl_tri *t, const sl_fast_light *f, const sl_ligh
 void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
 {
     const sl_lighting *env = &r->env;
-    float q[6], dq[6], w, dw, x0 = (float)xl + 0.5f, sign = t->side ? -1.0f : 1.0f;
+    float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
     int k, x, i;
-    for (k = 0; k < 6; k++) {
-        q[k] = t->vary[k].a0 + t->vary[k].dx * x0 + t->vary[k].dy * y;
-        dq[k] = t->vary[k].dx;
-    }
-    w = t->w.a0 + t->w.dx * x0 + t->w.dy * y;
-    dw = t->w.dx;
+    sl_phong_start(t, xl, y, q, dq, &w, &dw);
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
         if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
