@@ -14,15 +14,7 @@
 #include <stdlib.h>
 #include "gl_internal.h"
 
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wstrict-prototypes"
-#endif
-#include <GL/gl.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "gl_headers.h"
 
 /* Triangles from `start` on that share the front and back material. */
 static int run_length(const sl_scene *s, const sl_object *o, int start)

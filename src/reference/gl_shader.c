@@ -21,16 +21,7 @@
 #include <string.h>
 #include "gl_internal.h"
 
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wstrict-prototypes"
-#endif
-#include <GL/gl.h>
-#include <GL/glext.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "gl_headers.h"
 
 static struct {
     PFNGLCREATESHADERPROC CreateShader;

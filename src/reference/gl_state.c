@@ -14,16 +14,7 @@
 #ifdef SL_HAVE_OSMESA
 #include "gl_internal.h"
 
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wstrict-prototypes"
-#endif
-#include <GL/gl.h>
-#include <GL/glext.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "gl_headers.h"
 
 static void rgba(float out[4], sl_vec3 c, float a)
 {

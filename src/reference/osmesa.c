@@ -23,15 +23,7 @@
 
 #ifdef SL_HAVE_OSMESA
 
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#pragma GCC diagnostic ignored "-Wstrict-prototypes"
-#endif
-#include <GL/osmesa.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "gl_headers.h"
 
 static struct {
     OSMesaContext ctx;
