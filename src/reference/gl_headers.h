@@ -1,6 +1,7 @@
 /* gl_headers.h — Mesa's GL headers, included once with the warnings they
  * trip under -Wpedantic -Wstrict-prototypes silenced for them alone
- * (internal to src/reference/, OSMesa builds only). */
+ * (internal to src/reference/, OSMesa builds only).  Only osmesa.c, the one
+ * file that knows the context API, defines SL_GL_WANT_OSMESA first. */
 #ifndef SCANLIT_GL_HEADERS_H
 #define SCANLIT_GL_HEADERS_H
 
@@ -11,7 +12,9 @@
 #endif
 #include <GL/gl.h>
 #include <GL/glext.h>
+#ifdef SL_GL_WANT_OSMESA
 #include <GL/osmesa.h>
+#endif
 #if defined(__GNUC__)
 #pragma GCC diagnostic pop
 #endif

@@ -23,6 +23,7 @@
 
 #ifdef SL_HAVE_OSMESA
 
+#define SL_GL_WANT_OSMESA
 #include "gl_headers.h"
 
 static struct {
