@@ -6,7 +6,7 @@
 GALLERY        := $(BUILD)/tools/gallery
 GALLERY_SCENES := $(sort $(wildcard models/stress/*.scene))
 GALLERY_OUT    := $(OUT)/gallery.$(if $(PNG_LIBS),png,ppm)
-GALLERY_THUMB  ?= 112
+GALLERY_THUMB  ?= 96
 
 .PHONY: gallery
 gallery: $(GALLERY)

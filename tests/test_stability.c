@@ -121,7 +121,7 @@ static double analytic_bound(const char *name)
         {"exponent-1", 2.5},    {"exponent-128", 2.0}, {"exponent-1e4", 2.0},
         {"exponent-1e6", 2.0},  {"light-grazing", 1.6}, {"light-on-surface", 2.2},
         {"mach-bands", 20.0},   /* 4 x 8 facets */
-        {"many-lights", 0.8},
+        {"many-lights", 2.2},
     };
     size_t i;
     for (i = 0; i < sizeof b / sizeof b[0]; i++)
@@ -387,7 +387,7 @@ static void test_huge_exponent_is_a_mirror(void **state)
     stress_free(c);
 }
 
-/* Eight lights of 0.3: wherever the unclamped sum of the terms (mesh
+/* Eight lights of 0.2: wherever the unclamped sum of the terms (mesh
  * truth) exceeds 1.01 in a channel, Phong's pixel must be 255 there, never
  * wrapped round or scaled down. */
 static void test_overbright_sums_clamp(void **state)

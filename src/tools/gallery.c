@@ -3,14 +3,14 @@
  *
  *     gallery [--thumb N] [--per-row N] -o OUT.png SCENE...
  *
- * Each scene is loaded, resized to a thumbnail N pixels wide (default 112;
+ * Each scene is loaded, resized to a thumbnail N pixels wide (default 96;
  * the scene's aspect is kept, and `tess auto` follows the new size), built
  * once and rendered with each shading mode the library knows
  * (sl_shading_count / sl_shading_name, so new methods join by themselves).
  * A case is one block: its name (the scene file's name without .scene)
  * above a row of thumbnails, one per method, each with the method's name
  * under it.  Blocks fill rows of --per-row (default: as many as fit in
- * about 1400 pixels).  The sheet is written with sl_image_write (PNG or
+ * about 1600 pixels).  The sheet is written with sl_image_write (PNG or
  * PPM by the extension).  Exit status 0, or 1 with "file:line: message"
  * on stderr when a scene cannot be loaded, built or rendered.
  */
@@ -147,7 +147,7 @@ static int sheet_init(sheet *sh, int n, int thumb, int per_row, const char *firs
     sh->nmodes = sl_shading_count();
     sh->block_w = sh->nmodes * thumb + (sh->nmodes - 1) * GAP;
     sh->block_h = LABEL + sh->thumb_h + LABEL + 2;
-    sh->per_row = per_row > 0 ? per_row : (1400 - MARGIN) / (sh->block_w + MARGIN);
+    sh->per_row = per_row > 0 ? per_row : (1600 - MARGIN) / (sh->block_w + MARGIN);
     if (sh->per_row < 1)
         sh->per_row = 1;
     if (sh->per_row > n)
@@ -201,7 +201,7 @@ static int run(const char *out, char **scenes, int n, int thumb, int per_row)
 int main(int argc, char **argv)
 {
     const char *out = NULL;
-    int thumb = 112, per_row = 0, i = 1;
+    int thumb = 96, per_row = 0, i = 1;
     for (; i < argc && argv[i][0] == '-'; i++) {
         if (strcmp(argv[i], "-o") == 0 && i + 1 < argc)
             out = argv[++i];
