@@ -117,12 +117,17 @@ static int draw_case(sheet *sh, int k, const char *path, uint8_t *img, float *de
     }
     sb = sl_scene_scratch_bytes(&s);
     scratch = malloc(sb ? sb : 1);
+    if (!scratch) {
+        sl_scene_release(&s);
+        fprintf(stderr, "out of memory\n");
+        return 1;
+    }
     case_name(path, name, sizeof name);
     label(sh, bx, by, name, text_color, sh->block_w);
     for (m = 0; m < sh->nmodes && !rc; m++) {
         int x = bx + m * (sh->thumb_w + GAP), y = by + LABEL;
-        if (!scratch || render_mode(&s, m, img, depth, scratch, sb, &err) != SL_OK) {
-            rc = scratch ? fail(&err) : (fprintf(stderr, "out of memory\n"), 1);
+        if (render_mode(&s, m, img, depth, scratch, sb, &err) != SL_OK) {
+            rc = fail(&err);
             break;
         }
         blit(sh, x, y, img);
@@ -184,10 +189,12 @@ static int run(const char *out, char **scenes, int n, int thumb, int per_row)
     depth = malloc(sizeof *depth * (size_t)sh.thumb_w * (size_t)sh.thumb_h);
     snprintf(title, sizeof title, "where methods fail: %d cases x %d methods", n, sh.nmodes);
     font_draw(sh.rgb, sh.width, sh.height, MARGIN, MARGIN, title, text_color, TITLE);
-    for (k = 0; k < n && !rc && img && depth; k++)
+    if (!img || !depth) {
+        fprintf(stderr, "out of memory\n");
+        rc = 1;
+    }
+    for (k = 0; k < n && !rc; k++)
         rc = draw_case(&sh, k, scenes[k], img, depth);
-    if (!img || !depth)
-        rc = (fprintf(stderr, "out of memory\n"), 1);
     if (!rc && sl_image_write(out, sh.width, sh.height, sh.rgb, &err) != SL_OK)
         rc = fail(&err);
     if (!rc)
