@@ -18,8 +18,8 @@ LDLIBS_BASE := -lm
 
 ifeq ($(SANITIZE),1)
   BUILD := build-san
-  ALL_CFLAGS += -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-  SAN_LDFLAGS := -fsanitize=address,undefined
+  ALL_CFLAGS += -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
+  SAN_LDFLAGS := -fsanitize=address,undefined,float-cast-overflow
 endif
 
 # libpng: found with pkg-config, compiled out when absent or with NO_PNG=1.

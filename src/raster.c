@@ -104,7 +104,10 @@ static void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
 static int64_t snap(float v)
 {
     float t = (v - 0.5f) * (float)SUBPIXEL;
-    int32_t r = (int32_t)t; /* towards zero */
+    int32_t r;
+    if (!(t > -16777216.0f && t < 16777216.0f))
+        return 0; /* NaN or beyond the guard band: sl_setup_from drops it */
+    r = (int32_t)t; /* towards zero */
     float f = t - (float)r;
     if (f > 0.5f || (f == 0.5f && (r & 1)))
         r++;
@@ -204,6 +207,14 @@ void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
     o->Y = snap(o->wy);
 }
 
+/* 1 when a projected vertex is usable: finite, inside the guard band. */
+static int wvert_ok(const sl_wvert *v)
+{
+    float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
+    return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
+           v->wz - v->wz == 0.0f && v->iw - v->iw == 0.0f;
+}
+
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
                   sl_setup *s)
 {
@@ -212,6 +223,8 @@ int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl
     int i;
     v[0] = a; v[1] = b; v[2] = c;
     for (i = 0; i < 3; i++) {
+        if (!wvert_ok(v[i]))
+            return 0; /* a clipped vertex at w = 0, or overflow in clipping */
         s->wx[i] = v[i]->wx;
         s->wy[i] = v[i]->wy;
         s->wz[i] = v[i]->wz;
