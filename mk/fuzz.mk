@@ -15,7 +15,8 @@ FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit
 FUZZ_CFLAGS  := $(WARN) -g -O1 $(FUZZ_SAN) -Iinclude -D_POSIX_C_SOURCE=200809L
 FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_BUILD)/%.o)
 FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
-FUZZ_OPTS    := -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1
+FUZZ_SEED    ?=
+FUZZ_OPTS    := -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 $(if $(FUZZ_SEED),-seed=$(FUZZ_SEED))
 
 .PHONY: fuzz fuzz-build
 fuzz: fuzz-build
