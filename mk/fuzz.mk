@@ -4,7 +4,8 @@
 # (default 60), printing the executions and crashes of each target.  Seeds
 # come from tests/fuzz/corpus/<target>/ (never written to); inputs libFuzzer
 # finds go to build-fuzz/corpus/<target>/, crashes to
-# build-fuzz/crashes/<target>/.  Fails when any target crashed.  A crash input
+# build-fuzz/crashes/<target>/; the OBJ and MTL inputs are written under
+# build-fuzz/tmp/.  Fails when any target crashed.  A crash input
 # belongs under tests/fuzz/regressions/<target>/, where
 # tests/test_fuzz_regressions.c replays it.
 FUZZ_SECONDS ?= 60
@@ -25,15 +26,16 @@ fuzz: fuzz-build
 	    mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/crashes/$$t; \
 	    dict=; [ -f tests/fuzz/$$t.dict ] && dict=-dict=tests/fuzz/$$t.dict; \
 	    log=$(FUZZ_BUILD)/fuzz_$$t.log; \
-	    $(FUZZ_BUILD)/fuzz_$$t $(FUZZ_OPTS) $$dict -max_total_time=$(FUZZ_SECONDS) \
+	    rm -rf $(FUZZ_BUILD)/tmp; mkdir -p $(FUZZ_BUILD)/tmp; \
+	    TMPDIR=$(FUZZ_BUILD)/tmp $(FUZZ_BUILD)/fuzz_$$t $(FUZZ_OPTS) $$dict -max_total_time=$(FUZZ_SECONDS) \
 	        -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t/ \
 	        $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t </dev/null >$$log 2>&1; rc=$$?; \
 	    execs=$$(sed -n 's/^stat::number_of_executed_units: *//p' $$log | tail -n 1); \
 	    secs=$$(sed -n 's/^stat::average_exec_per_sec: *//p' $$log | tail -n 1); \
 	    crashes=$$(ls $(FUZZ_BUILD)/crashes/$$t | wc -l); \
 	    echo "fuzz_$$t: $${execs:-0} executions in $(FUZZ_SECONDS) s ($${secs:-0}/s), $$crashes crash input(s) in $(FUZZ_BUILD)/crashes/$$t"; \
-	    if [ $$rc -ne 0 ] || [ $$crashes -ne 0 ]; then status=1; grep -m 8 -E 'runtime error|ERROR|fuzz_$$t:|SUMMARY|^    #[0-9] ' $$log; fi; \
-	done; exit $$status
+	    if [ $$rc -ne 0 ] || [ $$crashes -ne 0 ]; then status=1; grep -m 8 -E "runtime error|ERROR|fuzz_$$t:|SUMMARY" $$log; fi; \
+	done; rm -rf $(FUZZ_BUILD)/tmp; exit $$status
 
 fuzz-build: $(FUZZ_BINS)
 

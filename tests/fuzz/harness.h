@@ -47,11 +47,11 @@ static inline int fz_fail(char *msg, size_t size, const char *fmt, ...)
 
 /* ---- temporary files ---- */
 
-static char fz_dir[64];
+static char fz_dir[256];
 
 static inline void fz_cleanup(void)
 {
-    char path[96];
+    char path[300];
     if (!fz_dir[0])
         return;
     snprintf(path, sizeof path, "%s/in.obj", fz_dir);
@@ -62,12 +62,16 @@ static inline void fz_cleanup(void)
     fz_dir[0] = 0;
 }
 
-/* Writes data to fz_dir/name (the folder made on first use); path out. */
+/* Writes data to fz_dir/name; path out.  The folder is made on first use
+ * under $TMPDIR (default /tmp) and removed at exit. */
 static inline int fz_write(const char *name, const uint8_t *data, size_t size, char *path, size_t psize)
 {
     FILE *f;
     if (!fz_dir[0]) {
-        strcpy(fz_dir, "/tmp/scanlit-fuzz-XXXXXX");
+        const char *tmp = getenv("TMPDIR");
+        if (!tmp || !tmp[0] || strlen(tmp) > sizeof fz_dir - 32)
+            tmp = "/tmp";
+        snprintf(fz_dir, sizeof fz_dir, "%s/scanlit-fuzz-XXXXXX", tmp);
         if (!mkdtemp(fz_dir)) {
             fz_dir[0] = 0;
             return -1;
@@ -198,7 +202,7 @@ static inline int fz_draw(const sl_mesh *m, const sl_mat4 *model, char *msg, siz
 
 static inline int fuzz_obj_one(const uint8_t *data, size_t size, char *msg, size_t msize)
 {
-    char path[128];
+    char path[300];
     sl_mesh m;
     sl_error err;
     sl_mat4 id = sl_mat4_identity();
@@ -236,7 +240,7 @@ static inline int fz_material_check(const sl_material *m, int i, char *msg, size
 
 static inline int fuzz_mtl_one(const uint8_t *data, size_t size, char *msg, size_t msize)
 {
-    char path[128];
+    char path[300];
     sl_material *mats = NULL;
     sl_error err;
     int n = 0, i, rc = 0;
@@ -269,7 +273,7 @@ static inline void fz_scene_shrink(sl_scene *s)
 static inline int fuzz_scene_one(const uint8_t *data, size_t size, char *msg, size_t msize)
 {
     static fz_fb g;
-    char *text = malloc(size + 1), path[128];
+    char *text = malloc(size + 1), path[300];
     sl_scene s;
     sl_error err;
     int rc = 0;
