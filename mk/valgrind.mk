@@ -1,6 +1,7 @@
 # make valgrind — every test binary under valgrind memcheck, and the
-# programs the tests start (the CLI) with it: full leak check; any error
-# or leak (definite, indirect or possible) fails.  Builds the plain suite
+# programs the tests start (the CLI, through /bin/sh) with it, but not the
+# system's own tools under /usr (make, cc, install): full leak check; any
+# error or leak (definite, indirect or possible) fails.  Builds the plain suite
 # first (not with SANITIZE=1: AddressSanitizer and valgrind do not mix).
 # Per test, the output goes to $(BUILD)/valgrind/<test>.out and valgrind's
 # report, one per process, to $(BUILD)/valgrind/<test>.<pid>.log; one line
@@ -11,7 +12,8 @@ VALGRIND      ?= valgrind
 VALGRIND_OPTS ?= --error-exitcode=99 --leak-check=full \
                  --show-leak-kinds=definite,indirect,possible \
                  --errors-for-leak-kinds=definite,indirect,possible \
-                 --suppressions=tests/valgrind.supp --num-callers=30 --trace-children=yes
+                 --suppressions=tests/valgrind.supp --num-callers=30 --trace-children=yes \
+                 --trace-children-skip='/usr/*,/sbin/*'
 
 .PHONY: valgrind
 valgrind:
