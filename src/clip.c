@@ -35,6 +35,16 @@ static void lerp_vert(const sl_cvert *a, const sl_cvert *b, float t, int nvary, 
         o->v[i] = a->v[i] + t * (b->v[i] - a->v[i]);
 }
 
+/* A vertex cut at the near or far plane lies on it exactly (the lerp can
+ * miss by an ulp of a large coordinate). */
+static void onto_plane(float *c, int plane)
+{
+    if (plane == 0)
+        c[2] = -c[3];
+    else if (plane == 1)
+        c[2] = c[3];
+}
+
 static int clip_plane(const sl_cvert *in, int n, int plane, float gx, float gy, int nvary,
                       sl_cvert *out)
 {
@@ -47,9 +57,10 @@ static int clip_plane(const sl_cvert *in, int n, int plane, float gx, float gy, 
             out[m++] = *a;
         if ((da >= 0.0f) != (db >= 0.0f)) {
             if (da >= 0.0f)
-                lerp_vert(a, b, da / (da - db), nvary, &out[m++]);
+                lerp_vert(a, b, da / (da - db), nvary, &out[m]);
             else
-                lerp_vert(b, a, db / (db - da), nvary, &out[m++]);
+                lerp_vert(b, a, db / (db - da), nvary, &out[m]);
+            onto_plane(out[m++].clip, plane);
         }
     }
     return m;

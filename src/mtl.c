@@ -192,9 +192,12 @@ static int read_color(sl_objtext *t, sl_vec3 *out, sl_error *err)
     if (n != 1 && n != 3)
         return sl_objtext_fail(t, err, "%s takes 3 numbers (r g b) or 1 (gray), got %d",
                                t->tok[0], n);
-    for (i = 0; i < n; i++)
+    for (i = 0; i < n; i++) {
         if (sl_objtext_float(t, 1 + i, &c[i], err))
             return SL_FAIL;
+        if (c[i] < 0.0f) /* as the scene file's material statement */
+            return sl_objtext_fail(t, err, "%s must not be negative (got %g)", t->tok[0], (double)c[i]);
+    }
     if (n == 1)
         c[1] = c[2] = c[0];
     *out = sl_v3(c[0], c[1], c[2]);

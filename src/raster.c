@@ -212,7 +212,7 @@ static int wvert_ok(const sl_wvert *v)
 {
     float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
     return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
-           v->wz - v->wz == 0.0f && v->iw - v->iw == 0.0f;
+           v->wz - v->wz == 0.0f && v->iw > 0.0f && v->iw < INFINITY;
 }
 
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,

@@ -101,6 +101,8 @@ static void test_mtl_errors(void **state)
         {"kdnan.mtl", "newmtl a\nKd nan 1 1\n", 2, "'nan' is not a finite number"},
         {"kdbig.mtl", "newmtl a\nKd 1 1 1e40\n", 2, "'1e40' is out of range"},
         {"nsneg.mtl", "newmtl a\nNs -1\n", 2, "Ns must not be negative"},
+        {"kdneg.mtl", "newmtl a\nKd 0.5 -0.1 0.5\n", 2, "Kd must not be negative"},
+        {"keneg.mtl", "newmtl a\nKe -1\n", 2, "Ke must not be negative"},
         {"ns0.mtl", "newmtl a\nNs\n", 2, "Ns takes 1 number|got 0"},
         {"ns2.mtl", "newmtl a\nNs 1 2\n", 2, "Ns takes 1 number|got 2"},
         {"nsinf.mtl", "newmtl a\nNs inf\n", 2, "'inf' is not a finite number"},
