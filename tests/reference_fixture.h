@@ -19,7 +19,7 @@
             skip();             \
     } while (0)
 
-/* A scene built in code: the canonical one of DESIGN section 4 by default. */
+/* A scene built in code: the canonical one by default. */
 typedef struct fixture {
     sl_scene s;
     sl_material mat[2];

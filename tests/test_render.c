@@ -1,6 +1,6 @@
 /* test_render.c — whole images against the analytic truth.
  *
- * The canonical scene (models/sphere.scene: DESIGN section 4) is rendered by
+ * The canonical scene (models/sphere.scene) is rendered by
  * scanlit and ray-cast exactly in double precision (src/reference/truth.c);
  * the two are compared over the pixels both cover.  A failing test writes
  * both images and an amplified diff under out/test-failures/. */

@@ -2,8 +2,8 @@
  *
  * Every statement lands in the right fields, transforms compose in the
  * order written, tessellation overrides and `auto` resolve as documented,
- * the defaults and models/sphere.scene are exactly the canonical scene of
- * DESIGN section 4, and every malformed input gives one error naming the
+ * the defaults and models/sphere.scene are exactly the canonical scene
+ * (README, "Scene files"), and every malformed input gives one error naming the
  * file, the line and the problem.
  */
 #include <stdarg.h>
@@ -106,7 +106,7 @@ static void test_defaults(void **state)
     sl_scene_release(&a);
 }
 
-/* DESIGN section 4, value by value. */
+/* The canonical scene, value by value. */
 static void test_canonical_file(void **state)
 {
     sl_scene s;

@@ -1,4 +1,4 @@
-/* truth_fixture.h — the scene the truth tests start from (DESIGN §4, built
+/* truth_fixture.h — the scene the truth tests start from (the canonical scene, built
  * in code: textbook equation, reflect form, local viewer, back faces
  * culled) and small double-precision helpers, shared by test_truth.c,
  * test_truth_shapes.c and test_truth_mesh.c.  Include after testutil.h. */
@@ -44,7 +44,7 @@ static inline sl_mat4 identity(void)
     return m;
 }
 
-/* DESIGN §4: unit sphere, eye (0,0,3), light (2,2,5), gray Ka .2 Kd .8 Ks 1 n 50,
+/* The canonical scene: unit sphere, eye (0,0,3), light (2,2,5), gray Ka .2 Kd .8 Ks 1 n 50,
  * textbook equation, reflect form, local viewer. */
 static inline fixture *canonical(void)
 {

@@ -73,7 +73,7 @@ void sl_scene_release(sl_scene *s);
  * `auto` tessellation); 0 when it is behind the camera. */
 float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float object_radius);
 
-/* The canonical camera of DESIGN §4: eye (0,0,3), at origin, up y,
+/* The canonical camera: eye (0,0,3), at origin, up y,
  * tan(fovy/2) = 0.5, near 1, far 10. */
 sl_camera sl_camera_canonical(void);
 sl_mat4 sl_camera_view(const sl_camera *c);

@@ -16,7 +16,7 @@
 #include <string.h>
 #include "truth_internal.h"
 
-/* White, Ka = 0.2, Kd = 0.8, Ks = 1, n = 50: the material of DESIGN §4. */
+/* White, Ka = 0.2, Kd = 0.8, Ks = 1, n = 50: the canonical scene's material. */
 static const sl_material default_material = {
     "default", {0.2f, 0.2f, 0.2f}, {0.8f, 0.8f, 0.8f}, {1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f}, 50.0f
 };
