@@ -28,11 +28,6 @@
 
 #define TAU (0.5f / 255.0f) /* the error allowed: half an 8-bit step */
 
-static float maxc(sl_vec3 v)
-{
-    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
-}
-
 /* The mean direction of v[0..2] and the cosine of the widest angle to it. */
 static float cone(const sl_vec3 *v, sl_vec3 *axis)
 {
@@ -78,7 +73,7 @@ static int light_ok(const sl_lighting *env, const sl_eye_light *l, const sl_mate
 {
     sl_vec3 L[3], V[3], axL;
     float cosB, n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
-    float ksis = maxc(sl_v3_mul(m->ks, l->Is));
+    float ksis = sl_v3_max(sl_v3_mul(m->ks, l->Is));
     int i, pos = 0;
     if (l->attenuated || l->spot)
         return 0;
@@ -90,7 +85,7 @@ static int light_ok(const sl_lighting *env, const sl_eye_light *l, const sl_mate
     if (pos != 0 && pos != 3)
         return 0;                                  /* the terminator crosses it */
     cosB = cone(L, &axL);
-    *err += maxc(sl_v3_mul(m->kd, l->IL)) * ((1.0f / cosA - 1.0f) + 2.0f * (1.0f - cosB));
+    *err += sl_v3_max(sl_v3_mul(m->kd, l->IL)) * ((1.0f / cosA - 1.0f) + 2.0f * (1.0f - cosB));
     if (pos == 0 || !(ksis > 0.0f))
         return 1;
     if (!(n > 0.0f))
@@ -107,7 +102,7 @@ int sl_gouraud_suffices(const sl_lighting *env, const sl_xvertex *const xv[3],
     if (refuse)
         return 0;
     for (i = 0; i < 3; i++) {
-        if (maxc(xv[i]->color[0]) >= 1.0f - 1.0f / 255.0f)
+        if (sl_v3_max(xv[i]->color[0]) >= 1.0f - 1.0f / 255.0f)
             return 0;                              /* clamped somewhere */
         N[i] = xv[i]->n;
     }

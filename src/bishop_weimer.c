@@ -82,10 +82,8 @@ static void sample(const sl_tri *t, const sl_lighting *env, sl_vec3 P, sl_vec3 N
         else
             s[i][k] = sl_v3_dot(N, sl_v3_normalize(sl_v3_add(L, V)));  /* N.H */
         w[i][k] = 1.0f;
-        if (l->attenuated) {
-            float denom = l->k0 + l->k1 * dist + l->k2 * dist * dist;
-            w[i][k] = denom > 1e-20f ? 1.0f / denom : 1e20f;
-        }
+        if (l->attenuated)
+            w[i][k] = sl_attenuation(l, dist);
     }
 }
 
@@ -97,11 +95,6 @@ static sl_vec3 load3(const float *v)
 static float quad_at(const sl_quad *q, float X, float Y)
 {
     return q->A * X * X + q->B * X * Y + q->C * Y * Y + q->D * X + q->E * Y + q->F;
-}
-
-static float maxc(sl_vec3 v)
-{
-    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
 }
 
 /* Colour difference (largest channel) between the fitted and the exact
@@ -125,9 +118,9 @@ static float fit_error(const sl_tri *t, const sl_renderer *r, const float *wx, c
         float dq = quad_at(&f->d, X, Y), sq = quad_at(&f->s, X, Y), wq = quad_at(&f->w, X, Y);
         float de = d[i][0] > 0.0f ? d[i][0] : 0.0f, dfit = dq > 0.0f ? dq : 0.0f;
         float we = f->varying_w ? w[i][0] : 1.0f, wfit = f->varying_w ? wq : 1.0f;
-        err += maxc(f->KdIL) * fabsf(wfit * dfit - we * de) + maxc(f->KaIa) * fabsf(wfit - we);
+        err += sl_v3_max(f->KdIL) * fabsf(wfit * dfit - we * de) + sl_v3_max(f->KaIa) * fabsf(wfit - we);
         if (f->spec)
-            err += maxc(f->KsIs) * fabsf(wfit * (dq > 0.0f ? sl_fast_spec(sq, t->n, -1.0f) : 0.0f) -
+            err += sl_v3_max(f->KsIs) * fabsf(wfit * (dq > 0.0f ? sl_fast_spec(sq, t->n, -1.0f) : 0.0f) -
                                          we * (de > 0.0f ? sl_fast_spec(s[i][0], t->n, -1.0f) : 0.0f));
     }
     return err;

@@ -93,13 +93,6 @@ void sl_lighting_prepare(sl_lighting *out, const sl_light *lights, int nlights,
         out->light[i] = prepare_light(&lights[i], view);
 }
 
-/* att = 1/(k0 + k1 d + k2 d^2) */
-static float attenuation(const sl_eye_light *l, float d)
-{
-    float denom = l->k0 + l->k1 * d + l->k2 * d * d;
-    return denom > 1e-20f ? 1.0f / denom : 1e20f;
-}
-
 /* spot = max(-L.S, 0)^e inside the cone, 0 outside */
 static float spot_factor(const sl_eye_light *l, sl_vec3 L)
 {
@@ -130,7 +123,7 @@ static void light_terms(const sl_lighting *env, const sl_eye_light *l, const sl_
         sl_vec3 toL = sl_v3_sub(l->pos, P);
         L = sl_v3_normalize(toL);
         if (l->attenuated)
-            w = attenuation(l, sl_v3_length(toL));
+            w = sl_attenuation(l, sl_v3_length(toL));
     }
     if (l->spot)
         spot = spot_factor(l, L);

@@ -148,11 +148,6 @@ float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float objec
     return r < 1e30 ? (float)r : 1e30f;
 }
 
-static float max3(sl_vec3 v)
-{
-    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
-}
-
 /* Slices the object's shading needs (smooth methods only: flat shows its
  * facets whatever their number). */
 static int shading_slices(const sl_scene *s, const sl_object *o, float radius_px)
@@ -164,8 +159,8 @@ static int shading_slices(const sl_scene *s, const sl_object *o, float radius_px
         return 0;
     m = &s->materials[o->material];
     for (i = 0; i < s->nlights; i++) {
-        float a = max3(sl_v3_mul(m->ks, s->lights[i].specular));
-        float b = max3(sl_v3_mul(m->kd, s->lights[i].diffuse));
+        float a = sl_v3_max(sl_v3_mul(m->ks, s->lights[i].specular));
+        float b = sl_v3_max(sl_v3_mul(m->kd, s->lights[i].diffuse));
         ksis = a > ksis ? a : ksis;
         kdil = b > kdil ? b : kdil;
     }

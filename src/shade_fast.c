@@ -17,11 +17,6 @@
 
 #if SL_FAST_METHODS
 
-static float max3f(sl_vec3 v)
-{
-    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
-}
-
 /* The base below which Ks*Is*base^n stays under 1/16 LSB: (1/(16*255*KsIs))^(1/n). */
 static float spec_threshold(float ksis, float n)
 {
@@ -45,8 +40,8 @@ void sl_fast_init(sl_tri *t, const sl_renderer *r)
         f->KaIa = sl_v3_mul(m->ka, f->l->Ia);
         f->KdIL = sl_v3_mul(m->kd, f->l->IL);
         f->KsIs = sl_v3_mul(m->ks, f->l->Is);
-        f->spec = max3f(f->KsIs) > 0.0f;
-        f->spec_min = spec_threshold(max3f(f->KsIs), t->n);
+        f->spec = sl_v3_max(f->KsIs) > 0.0f;
+        f->spec_min = spec_threshold(sl_v3_max(f->KsIs), t->n);
         if (!f->varying_w)
             t->amb = sl_v3_add(t->amb, f->KaIa); /* Ka*Ia, constant */
     }
@@ -56,10 +51,8 @@ void sl_fast_init(sl_tri *t, const sl_renderer *r)
 static float light_weight(const sl_eye_light *l, sl_vec3 L, float dist)
 {
     float w = 1.0f;
-    if (l->attenuated) {
-        float denom = l->k0 + l->k1 * dist + l->k2 * dist * dist;
-        w = denom > 1e-20f ? 1.0f / denom : 1e20f;
-    }
+    if (l->attenuated)
+        w = sl_attenuation(l, dist);
     if (l->spot) { /* max(-L.S, 0)^e inside the cone, 0 outside */
         float c = -sl_v3_dot(L, l->S);
         if (!(c >= l->spot_cos_cutoff))

@@ -86,6 +86,14 @@ typedef struct sl_light_detail {
     sl_vec3 ambient, diffuse, specular;
 } sl_light_detail;
 
+/* att = 1/(k0 + k1 d + k2 d^2) of a light at distance d; a zero
+ * denominator saturates at 1e20 instead of dividing by zero. */
+static inline float sl_attenuation(const sl_eye_light *l, float d)
+{
+    float denom = l->k0 + l->k1 * d + l->k2 * d * d;
+    return denom > 1e-20f ? 1.0f / denom : 1e20f;
+}
+
 sl_material sl_material_default(void); /* white, Ka=0.2 Kd=0.8 Ks=1.0 n=50 */
 sl_light sl_light_default(void);       /* white point light at the origin, Ia=IL=Is=1 */
 

@@ -53,6 +53,11 @@ static inline sl_vec3 sl_v3_normalize(sl_vec3 a)
         return sl_v3(0.0f, 0.0f, 0.0f);
     return sl_v3_scale(a, 1.0f / sqrtf(len2));
 }
+/* The largest of v's three components. */
+static inline float sl_v3_max(sl_vec3 v)
+{
+    return v.x > v.y ? (v.x > v.z ? v.x : v.z) : (v.y > v.z ? v.y : v.z);
+}
 static inline float sl_clampf(float x, float lo, float hi)
 {
     /* written so that NaN maps to lo */
