@@ -190,11 +190,41 @@ static void fd_step(fd *v)
     v->df += v->ddf;
 }
 
-void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
+/* One light without attenuation or spot (the common case): w = 1, so
+ * its polynomial is not stepped and the products by it are left out
+ * (exact: 1 * v = v). */
+static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, float X, float Y)
 {
+    sl_span sp = *s0, *s = &sp;
+    const sl_fast_light *f = &t->fl[0];
+    fd dv = fd_start(&f->d, X, Y), sv = fd_start(&f->s, X, Y);
+    int x;
+    for (x = xl; x <= xr; x++, s->z += s->dz) {
+        if (sl_depth_pass(s, x)) {
+            sl_vec3 c = t->amb;
+            if (dv.f > 0.0f) {
+                c = sl_v3_add(c, sl_v3_scale(f->KdIL, dv.f));
+                if (f->spec)
+                    c = sl_v3_add(c, sl_v3_scale(f->KsIs, sl_fast_spec(sv.f, t->n, f->spec_min)));
+            }
+            sl_span_store(s, x, c);
+        }
+        fd_step(&dv);
+        fd_step(&sv);
+    }
+}
+
+void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0, *s = &sp;
     fd dv[SL_MAX_LIGHTS], sv[SL_MAX_LIGHTS], wv[SL_MAX_LIGHTS];
     float X = (float)xl + 0.5f - t->x0, Y = y - t->y0;
     int i, x;
+    (void)r;
+    if (t->nfl == 1 && !t->fl[0].varying_w) {
+        span_one_light(t, s, xl, xr, X, Y);
+        return;
+    }
     for (i = 0; i < t->nfl; i++) {
         dv[i] = fd_start(&t->fl[i].d, X, Y);
         sv[i] = fd_start(&t->fl[i].s, X, Y);
@@ -214,12 +244,13 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, 
                         c = sl_v3_add(c, sl_v3_scale(f->KsIs, wl * sl_fast_spec(sv[i].f, t->n, f->spec_min)));
                 }
             }
-            sl_fb_store(r->fb, x, s->row, c);
+            sl_span_store(s, x, c);
         }
         for (i = 0; i < t->nfl; i++) {
             fd_step(&dv[i]);
             fd_step(&sv[i]);
-            fd_step(&wv[i]);
+            if (t->fl[i].varying_w)
+                fd_step(&wv[i]);
         }
     }
 }

@@ -65,16 +65,19 @@ int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const fl
 void sl_project_vertex(const sl_renderer *r, const float *clip, sl_wvert *out);
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
                   sl_setup *s);
+/* 0 when the set-up triangle's bounding box holds no pixel centre of the
+ * band (it can cover none: nothing to light or set up; counted in the
+ * stats as empty), else 1. */
+int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s);
 
 /* Scan-converts a set-up triangle, vertices v (their varyings used). */
 void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
                         const sl_cvert *v1, const sl_cvert *v2, sl_setup *s);
 
-/* Stores one colour at column x of band row `row` (0 = the band's top). */
-static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)
+/* Stores one colour at column x of the row of pixels that starts at p. */
+static inline void sl_row_store(uint8_t *p, sl_pixel_format format, int x, sl_vec3 c)
 {
-    uint8_t *p = fb->color + (size_t)row * fb->stride;
-    switch (fb->format) {
+    switch (format) {
     case SL_RGB888:
         p += 3 * (size_t)x;
         p[0] = sl_unorm8(c.x);
@@ -95,6 +98,12 @@ static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)
         p[x] = sl_unorm8(0.299f * c.x + 0.587f * c.y + 0.114f * c.z);
         break;
     }
+}
+
+/* Stores one colour at column x of band row `row` (0 = the band's top). */
+static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)
+{
+    sl_row_store(fb->color + (size_t)row * fb->stride, fb->format, x, c);
 }
 
 #endif

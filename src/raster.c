@@ -167,23 +167,36 @@ static int64_t max3(int64_t a, int64_t b, int64_t c)
     return a > b ? (a > c ? a : c) : (b > c ? b : c);
 }
 
-static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y)
+/* The pixel centres a set-up triangle's bounding box holds, clipped to the
+ * framebuffer band: columns [b[0], b[1]], rows [b[2], b[3]] (GL rows, y up).
+ * Empty when b[0] > b[1] or b[2] > b[3]. */
+static void pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t *Y, int64_t b[4])
+{
+    int64_t rlo, rhi;
+    band_rows(fb, &rlo, &rhi);
+    b[0] = ceil_div(min3(X[0], X[1], X[2]), SUBPIXEL);
+    b[1] = floor_div(max3(X[0], X[1], X[2]), SUBPIXEL);
+    b[2] = ceil_div(min3(Y[0], Y[1], Y[2]), SUBPIXEL);
+    b[3] = floor_div(max3(Y[0], Y[1], Y[2]), SUBPIXEL);
+    if (b[0] < 0)
+        b[0] = 0;
+    if (b[1] > fb->full_width - 1)
+        b[1] = fb->full_width - 1;
+    if (b[2] < rlo)
+        b[2] = rlo;
+    if (b[3] > rhi)
+        b[3] = rhi;
+}
+
+/* The edge walk: each row's first and last column from the edges' DDA. */
+static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y, const int64_t *box)
 {
     edge e[3];
-    int64_t ylo = ceil_div(min3(Y[0], Y[1], Y[2]), SUBPIXEL);
-    int64_t yhi = floor_div(max3(Y[0], Y[1], Y[2]), SUBPIXEL);
-    int64_t rlo, rhi, row, wmax = r->fb->full_width - 1;
+    int64_t row, wmax = r->fb->full_width - 1;
     int i;
-    band_rows(r->fb, &rlo, &rhi);
-    if (ylo < rlo)
-        ylo = rlo;
-    if (yhi > rhi)
-        yhi = rhi;
-    if (ylo > yhi)
-        return;
     for (i = 0; i < 3; i++)
-        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], ylo * SUBPIXEL);
-    for (row = ylo; row <= yhi; row++) {
+        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
+    for (row = box[2]; row <= box[3]; row++) {
         int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
         for (i = 0; i < 3; i++) {
             edge_span(&e[i], Yf, &lo, &hi);
@@ -193,6 +206,56 @@ static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y)
         if (lo <= hi)
             sl_shade_span(r, t, (int)row, (int)lo, (int)hi);
     }
+}
+
+/* A narrow triangle: every centre of its box is tested against the three
+ * edge functions (E >= bias, the same test the walk solves in closed
+ * form), E stepped by its exact integer increments; no division.  A
+ * triangle is convex, so a row's centres inside are consecutive. */
+static void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y,
+                       const int64_t *box)
+{
+    int64_t E[3], ex[3], ey[3], bias[3], row;
+    int i;
+    for (i = 0; i < 3; i++) {
+        int j = (i + 1) % 3;
+        int64_t A = Y[i] - Y[j], dx = X[j] - X[i];
+        ex[i] = SUBPIXEL * A;  /* E one column right */
+        ey[i] = SUBPIXEL * dx; /* E one row up */
+        bias[i] = (A > 0 || (A == 0 && dx > 0)) ? 0 : 1;
+        E[i] = dx * (box[2] * SUBPIXEL - Y[i]) + A * (box[0] * SUBPIXEL - X[i]);
+    }
+    for (row = box[2]; row <= box[3]; row++) {
+        int64_t e0 = E[0], e1 = E[1], e2 = E[2], x, lo = -1, hi = -2;
+        for (x = box[0]; x <= box[1]; x++, e0 += ex[0], e1 += ex[1], e2 += ex[2])
+            if (e0 >= bias[0] && e1 >= bias[1] && e2 >= bias[2]) {
+                if (lo < 0)
+                    lo = x;
+                hi = x;
+            }
+        if (lo <= hi)
+            sl_shade_span(r, t, (int)row, (int)lo, (int)hi);
+        for (i = 0; i < 3; i++)
+            E[i] += ey[i];
+    }
+}
+
+int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s)
+{
+    int64_t box[4];
+    pixel_box(r->fb, s->X, s->Y, box);
+    if (box[0] <= box[1] && box[2] <= box[3])
+        return 1;
+    r->stats.triangles_empty++;
+    return 0;
+}
+
+/* 1 when a projected vertex is usable: finite, inside the guard band. */
+static int wvert_ok(const sl_wvert *v)
+{
+    float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
+    return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
+           v->wz - v->wz == 0.0f && v->iw > 0.0f && v->iw < INFINITY;
 }
 
 void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
@@ -205,40 +268,35 @@ void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
     o->wz = c[2] * o->iw * 0.5f + 0.5f;
     o->X = snap(o->wx);
     o->Y = snap(o->wy);
+    o->ok = wvert_ok(o);
 }
 
-/* 1 when a projected vertex is usable: finite, inside the guard band. */
-static int wvert_ok(const sl_wvert *v)
-{
-    float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
-    return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
-           v->wz - v->wz == 0.0f && v->iw > 0.0f && v->iw < INFINITY;
-}
-
+/* Facing and culling come first, from the snapped positions alone: a
+ * culled triangle costs one determinant. */
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
                   sl_setup *s)
 {
     const sl_wvert *v[3];
     int64_t det;
     int i;
-    v[0] = a; v[1] = b; v[2] = c;
-    for (i = 0; i < 3; i++) {
-        if (!wvert_ok(v[i]))
-            return 0; /* a clipped vertex at w = 0, or overflow in clipping */
-        s->wx[i] = v[i]->wx;
-        s->wy[i] = v[i]->wy;
-        s->wz[i] = v[i]->wz;
-        s->iw[i] = v[i]->iw;
-        s->X[i] = v[i]->X;
-        s->Y[i] = v[i]->Y;
-    }
-    det = (s->X[1] - s->X[0]) * (s->Y[2] - s->Y[0]) - (s->X[2] - s->X[0]) * (s->Y[1] - s->Y[0]);
+    if (!(a->ok && b->ok && c->ok))
+        return 0; /* a clipped vertex at w = 0, or overflow in clipping */
+    det = (b->X - a->X) * (c->Y - a->Y) - (c->X - a->X) * (b->Y - a->Y);
     if (det == 0)
         return 0;
     s->back = det < 0;
     if (s->back && r->opts.cull_back) {
         r->stats.triangles_culled++;
         return 0;
+    }
+    v[0] = a; v[1] = b; v[2] = c;
+    for (i = 0; i < 3; i++) {
+        s->wx[i] = v[i]->wx;
+        s->wy[i] = v[i]->wy;
+        s->wz[i] = v[i]->wz;
+        s->iw[i] = v[i]->iw;
+        s->X[i] = v[i]->X;
+        s->Y[i] = v[i]->Y;
     }
     return 1;
 }
@@ -271,6 +329,7 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
                         const sl_cvert *v1, const sl_cvert *v2, sl_setup *s)
 {
     const sl_cvert *v[3];
+    int64_t box[4];
     sl_tri t;
     v[0] = v0; v[1] = v1; v[2] = v2;
     if (s->back) { /* make it counter-clockwise; attributes travel with vertices */
@@ -283,6 +342,9 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
         swap_f(&s->wz[1], &s->wz[2]);
         swap_f(&s->iw[1], &s->iw[2]);
     }
+    pixel_box(r->fb, s->X, s->Y, box);
+    if (box[0] > box[1] || box[2] > box[3])
+        return; /* no pixel centre (a clipped piece; sl_setup_has_pixels did the rest) */
     sl_tri_init(&t, r, p, s->back && r->opts.two_sided);
     setup_planes(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, t.side);
 #if SL_FAST_METHODS
@@ -293,5 +355,8 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     }
 #endif
     r->stats.triangles_drawn++;
-    walk(r, &t, s->X, s->Y);
+    if (box[1] - box[0] < r->small_box)
+        walk_small(r, &t, s->X, s->Y, box);
+    else
+        walk(r, &t, s->X, s->Y, box);
 }

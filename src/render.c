@@ -76,6 +76,7 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
                         r->opts.specular, opts->viewer);
     r->env.gl_shininess = gl;
     r->default_material = sl_material_default();
+    r->small_box = SL_SMALL_BOX;
 }
 
 size_t sl_scratch_bytes_for(int nverts)
@@ -151,9 +152,8 @@ static const sl_material *tri_material(const draw *d, int t)
     return &d->r->default_material;
 }
 
-/* The three corners of triangle t, transformed (and lit for Gouraud). */
-static void fetch_corners(draw *d, int t, const sl_material *front, const sl_material *back,
-                          sl_xvertex local[3], const sl_xvertex *xv[3])
+/* The three corners of triangle t, transformed. */
+static void fetch_corners(draw *d, int t, sl_xvertex local[3], sl_xvertex *xv[3])
 {
     int c;
     for (c = 0; c < 3; c++) {
@@ -161,10 +161,19 @@ static void fetch_corners(draw *d, int t, const sl_material *front, const sl_mat
         sl_xvertex *o = d->cache ? &d->cache[i] : &local[c];
         if (!d->cache)
             transform_vertex(d, i, o);
-        if (d->gouraud && o->lit != front)
-            light_both(d, front, back, o);
         xv[c] = o;
     }
+}
+
+/* Gouraud: lights the corners not yet lit with this material (a cached
+ * vertex is lit once, by the first drawn triangle that uses it). */
+static void light_corners(const draw *d, const sl_material *front, const sl_material *back,
+                          sl_xvertex *const xv[3])
+{
+    int c;
+    for (c = 0; c < 3; c++)
+        if (xv[c]->lit != front)
+            light_both(d, front, back, xv[c]);
 }
 
 /* Flat colour of one side.  Textbook: the face lit once at its centroid with
@@ -266,7 +275,7 @@ static void draw_triangle(draw *d, int t)
 {
     const sl_material *front = tri_material(d, t);
     const sl_material *back = d->back ? d->back : front;
-    sl_xvertex local[3];
+    sl_xvertex local[3], *xo[3];
     const sl_xvertex *xv[3];
     sl_cvert cv[3];
     sl_prim p;
@@ -274,14 +283,19 @@ static void draw_triangle(draw *d, int t)
     unsigned code[3];
     int c;
 
-    fetch_corners(d, t, front, back, local, xv);
-    for (c = 0; c < 3; c++)
+    fetch_corners(d, t, local, xo);
+    for (c = 0; c < 3; c++) {
+        xv[c] = xo[c];
         code[c] = xv[c]->code;
+    }
     if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
         return;                               /* wholly outside one plane, or NaN/Inf */
     if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
-        !sl_setup_from(d->r, &xv[0]->win, &xv[1]->win, &xv[2]->win, &s))
+        (!sl_setup_from(d->r, &xv[0]->win, &xv[1]->win, &xv[2]->win, &s) ||
+         !sl_setup_has_pixels(d->r, &s)))
         return;
+    if (d->gouraud)
+        light_corners(d, front, back, xo);
     for (c = 0; c < 3; c++) {
         cv[c].clip[0] = xv[c]->clip.x;
         cv[c].clip[1] = xv[c]->clip.y;

@@ -34,35 +34,18 @@ static float plane_at(const sl_plane *p, float x, float y)
 
 typedef sl_span span;
 
-/* Depth is clamped to [0,1] (GL's depth range): the plane, evaluated at a
- * pixel centre beyond a vertex, can overshoot by an ulp or two. */
-int sl_depth_pass(sl_span *s, int x)
+static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
 {
-    if (s->zb) {
-        float z = sl_clampf(s->z, 0.0f, 1.0f);
-        if (!(z < s->zb[x]))
-            return 0;
-        s->zb[x] = z;
-    } else if (s->zb16) {
-        /* z in [0,1] after clipping; quantized to 16 bits, rounded */
-        uint16_t q = (uint16_t)(sl_clampf(s->z, 0.0f, 1.0f) * 65535.0f + 0.5f);
-        if (!(q < s->zb16[x]))
-            return 0;
-        s->zb16[x] = q;
-    }
-    return 1;
-}
-
-static void span_flat(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr)
-{
+    sl_span sp = *s0, *s = &sp;
     int x;
     for (x = xl; x <= xr; x++, s->z += s->dz)
         if (sl_depth_pass(s, x))
-            sl_fb_store(r->fb, x, s->row, t->flat);
+            sl_span_store(s, x, t->flat);
 }
 
-static void span_gouraud(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
+static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
 {
+    sl_span sp = *s0, *s = &sp;
     float x0 = (float)xl + 0.5f;
     float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
     float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
@@ -80,7 +63,7 @@ static void span_gouraud(sl_renderer *r, const sl_tri *t, span *s, int xl, int x
             sl_vec3 c = sl_v3(qr * inv, qg * inv, qb * inv);
             if (t->sep_spec) /* clamp(primary) + clamp(secondary), as GL sums them */
                 c = sl_v3_add(sl_v3_clamp01(c), sl_v3_clamp01(sl_v3(sr * inv, sg * inv, sb * inv)));
-            sl_fb_store(r->fb, x, s->row, c);
+            sl_span_store(s, x, c);
         }
         if (t->sep_spec) {
             sr += dsr;
@@ -104,8 +87,9 @@ void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], f
 
 /* Phong: P and N interpolated, N renormalized (sl_illuminate does it), the
  * illumination equation evaluated at every fragment. */
-static void span_phong(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
+static void span_phong(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
 {
+    sl_span sp = *s0, *s = &sp;
     float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
     int k, x;
     sl_phong_start(t, xl, y, q, dq, &w, &dw);
@@ -124,7 +108,7 @@ static void span_phong(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr,
             } else {
                 c = sl_terms_sum(&terms);
             }
-            sl_fb_store(r->fb, x, s->row, c);
+            sl_span_store(s, x, c);
         }
         for (k = 0; k < 6; k++)
             q[k] += dq[k];
@@ -139,12 +123,14 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     s.row = fb->full_height - 1 - row - fb->y0;
     s.zb = fb->depth ? fb->depth + (size_t)s.row * (size_t)fb->full_width : NULL;
     s.zb16 = fb->depth16 ? fb->depth16 + (size_t)s.row * (size_t)fb->full_width : NULL;
+    s.crow = fb->color + (size_t)s.row * fb->stride;
+    s.format = fb->format;
     s.z = plane_at(&t->z, (float)xl + 0.5f, y);
     s.dz = t->z.dx;
     r->stats.fragments_tested += xr - xl + 1;
     switch (t->mode) {
-    case SL_SHADE_FLAT: span_flat(r, t, &s, xl, xr); break;
-    case SL_SHADE_GOURAUD: span_gouraud(r, t, &s, xl, xr, y); break;
+    case SL_SHADE_FLAT: span_flat(t, &s, xl, xr); break;
+    case SL_SHADE_GOURAUD: span_gouraud(t, &s, xl, xr, y); break;
 #if SL_FAST_METHODS
     case SL_SHADE_PHONG_FAST: sl_span_phong_fast(r, t, &s, xl, xr, y); break;
     case SL_SHADE_BISHOP_WEIMER:

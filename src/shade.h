@@ -44,13 +44,41 @@ typedef struct sl_tri {
     float x0, y0;             /* their origin (window coordinates) */
 } sl_tri;
 
-/* Per-fragment state of a span (depth buffer row, depth). */
+/* Per-fragment state of a span: its depth and colour rows, depth. */
 typedef struct sl_span {
     float *zb;                /* depth row, or NULL */
     uint16_t *zb16;           /* 16-bit depth row, or NULL */
+    uint8_t *crow;            /* colour row */
+    sl_pixel_format format;
     int row;                  /* band row */
     float z, dz;
 } sl_span;
+
+/* Depth test "less" at column x; writes depth when it passes.  Depth is
+ * clamped to [0,1] (GL's depth range): the plane, evaluated at a pixel
+ * centre beyond a vertex, can overshoot by an ulp or two. */
+static inline int sl_depth_pass(sl_span *s, int x)
+{
+    if (s->zb) {
+        float z = sl_clampf(s->z, 0.0f, 1.0f);
+        if (!(z < s->zb[x]))
+            return 0;
+        s->zb[x] = z;
+    } else if (s->zb16) {
+        /* z in [0,1] after clipping; quantized to 16 bits, rounded */
+        uint16_t q = (uint16_t)(sl_clampf(s->z, 0.0f, 1.0f) * 65535.0f + 0.5f);
+        if (!(q < s->zb16[x]))
+            return 0;
+        s->zb16[x] = q;
+    }
+    return 1;
+}
+
+/* Stores colour c at column x of the span's row. */
+static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
+{
+    sl_row_store(s->crow, s->format, x, c);
+}
 
 void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side);
 /* Shades columns xl..xr of GL window row `row` (y up). */
@@ -60,8 +88,6 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
  * centre (xl + 1/2, y) of a span, and their steps along x. */
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw);
 
-/* Depth test "less" at column x; writes depth when it passes. */
-int sl_depth_pass(sl_span *s, int x);
 
 /* Fast methods (shade_fast.c, bishop_weimer.c). */
 void sl_fast_init(sl_tri *t, const sl_renderer *r);

@@ -100,8 +100,9 @@ static sl_vec3 light_fast(const sl_tri *t, const sl_fast_light *f, const sl_ligh
     return c;
 }
 
-void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
+void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
 {
+    sl_span sp = *s0, *s = &sp;
     const sl_lighting *env = &r->env;
     float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
     int k, x, i;
@@ -121,7 +122,7 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int
             NdotV = sl_v3_dot(N, V);
             for (i = 0; i < t->nfl; i++)
                 c = sl_v3_add(c, light_fast(t, &t->fl[i], env, P, N, V, NdotV));
-            sl_fb_store(r->fb, x, s->row, c);
+            sl_span_store(s, x, c);
         }
         for (k = 0; k < 6; k++)
             q[k] += dq[k];

@@ -109,14 +109,17 @@ typedef struct sl_camera {
 
 typedef struct sl_render_stats {
     long triangles_in, triangles_culled, triangles_clipped, triangles_drawn;
+    long triangles_empty;   /* inside, front-facing, but around no pixel centre */
     long fragments_tested;  /* pixel centres inside drawn triangles, before the depth test */
 } sl_render_stats;
 
 /* A vertex in window coordinates: x, y (GL, y up), depth, 1/w, and x, y
- * snapped to 1/256 pixel relative to the pixel centres. */
+ * snapped to 1/256 pixel relative to the pixel centres; ok is 1 when it is
+ * usable (finite, inside the guard band, 1/w > 0). */
 typedef struct sl_wvert {
     float wx, wy, wz, iw;
     int64_t X, Y;
+    int ok;
 } sl_wvert;
 
 /* A transformed vertex, what the scratch buffer holds. */
@@ -131,6 +134,8 @@ typedef struct sl_xvertex {
     const sl_material *lit; /* material color[] was lit with, NULL: not yet */
 } sl_xvertex;
 
+#define SL_SMALL_BOX 6
+
 /* Per-frame state.  Fill with sl_renderer_init; no heap. */
 typedef struct sl_renderer {
     sl_framebuffer *fb;
@@ -140,6 +145,9 @@ typedef struct sl_renderer {
     sl_material default_material; /* for meshes without materials */
     void *scratch;
     size_t scratch_bytes;
+    int small_box;          /* triangles at most this many pixel columns wide are
+                               scanned centre by centre, not edge-walked (same
+                               pixels; sl_renderer_init sets SL_SMALL_BOX, 0 = never) */
     sl_render_stats stats;
 } sl_renderer;
 
