@@ -191,7 +191,10 @@ typedef struct counter {
     int front_n[CW * CH], back_n[CW * CH];
 } counter;
 
-static void counter_init(counter *k)
+/* small_box: which rasterizer path draws the triangles (sl_renderer):
+ * 0 edge-walks all, a huge value scans every box centre by centre, -1
+ * keeps the default (narrow triangles scanned, the rest walked). */
+static void counter_init(counter *k, int small_box)
 {
     sl_camera cam = sl_camera_canonical();
     sl_render_opts o = sl_render_opts_default();
@@ -205,6 +208,8 @@ static void counter_init(counter *k)
     sl_framebuffer_init(&k->fb, CW, CH, k->rgb, NULL); /* no depth test */
     sl_framebuffer_clear(&k->fb, sl_v3(0, 0, 0));
     sl_renderer_init(&k->r, &k->fb, &cam, NULL, 0, sl_v3(0, 0, 0), &o);
+    if (small_box >= 0)
+        k->r.small_box = small_box;
     memset(k->front_n, 0, sizeof k->front_n);
     memset(k->back_n, 0, sizeof k->back_n);
 }
@@ -279,17 +284,25 @@ typedef struct tally {
 
 static void closed_property(uint32_t seed, int perturb, tally *tl)
 {
-    static counter k;
+    static counter k, scan;
     closed c;
     long total = 0, tested_before, covered = 0;
     int t, i;
     closed_make(&c, seed, perturb);
     if (perturb && seed % 2 == 0)
         snap_to_lattice(&c);
-    counter_init(&k);
+    counter_init(&k, seed % 2 ? -1 : 0);
+    counter_init(&scan, 1 << 20);
     tested_before = k.r.stats.fragments_tested;
-    for (t = 0; t < c.mesh.ntris; t++)
+    for (t = 0; t < c.mesh.ntris; t++) {
         total += count_triangle(&k, &c.mesh, t, seed);
+        count_triangle(&scan, &c.mesh, t, seed);
+    }
+    /* the centre scan covers exactly what the edge walk covers, ties included */
+    if (memcmp(k.front_n, scan.front_n, sizeof k.front_n) != 0 ||
+        memcmp(k.back_n, scan.back_n, sizeof k.back_n) != 0)
+        fail_msg("seed %u (%s): the centre scan and the edge walk cover different pixels", seed,
+                 perturb ? "perturbed" : "convex");
     for (i = 0; i < CW * CH; i++) {
         if (k.front_n[i] != k.back_n[i] || (!perturb && k.front_n[i] > 1))
             fail_msg("seed %u (%s): pixel (%d,%d) written by %d front and %d back faces", seed,
@@ -491,7 +504,7 @@ static void guarded_free(guarded *g)
 }
 
 /* Renders the soup into rows [y0, y0 + rows) of a TW x TH frame. */
-static void soup_render(const soup *s, guarded *g, int y0, uint32_t seed)
+static void soup_render(const soup *s, guarded *g, int y0, int small_box, uint32_t seed)
 {
     sl_camera cam = sl_camera_canonical();
     sl_framebuffer fb;
@@ -514,6 +527,8 @@ static void soup_render(const soup *s, guarded *g, int y0, uint32_t seed)
     sl_renderer_init(&r, &fb, &cam, s->lights, s->nlights, sl_v3(0.1f, 0.1f, 0.1f), &s->opts);
     if (s->scratch)
         sl_renderer_set_scratch(&r, scratch, sizeof scratch);
+    if (small_box >= 0)
+        r.small_box = small_box;
     assert_int_equal(sl_draw_mesh(&r, &s->mesh, &id, &s->mat, NULL, &err), SL_OK);
     guarded_check(g, px, seed);
 }
@@ -531,9 +546,9 @@ static void band_property(uint32_t seed)
     guarded_alloc(&full, TH, px);
     guarded_alloc(&band, rows, px);
     guarded_alloc(&again, rows, px);
-    soup_render(&s, &full, 0, seed);
-    soup_render(&s, &band, y0, seed);
-    soup_render(&s, &again, y0, seed);
+    soup_render(&s, &full, 0, -1, seed);
+    soup_render(&s, &band, y0, -1, seed);
+    soup_render(&s, &again, y0, -1, seed);
     for (y = 0; y < rows; y++) {
         const uint8_t *a = full.block + TGUARD + full.stride * (size_t)(y0 + y);
         const uint8_t *b = band.block + TGUARD + band.stride * (size_t)y;
@@ -565,12 +580,52 @@ static void test_random_triangles_stay_in_their_band(void **state)
            (unsigned long long)run_hash);
 }
 
+/* The rasterizer paths (edge walk, centre scan, the default mix) give the
+ * same bytes for every random triangle set and band, shading included. */
+static void scan_walk_property(uint32_t seed)
+{
+    soup s;
+    guarded walk, scan, mix;
+    rng r = seeded(seed, 5);
+    int y0 = below(&r, TH), rows = 1 + below(&r, TH - y0);
+    size_t px, n = (size_t)TW * (size_t)rows;
+    soup_make(&s, seed);
+    px = sl_pixel_bytes(s.format);
+    guarded_alloc(&walk, rows, px);
+    guarded_alloc(&scan, rows, px);
+    guarded_alloc(&mix, rows, px);
+    soup_render(&s, &walk, y0, 0, seed);
+    soup_render(&s, &scan, y0, 1 << 20, seed);
+    soup_render(&s, &mix, y0, -1, seed);
+    if (memcmp(walk.block, scan.block, 2 * TGUARD + walk.stride * (size_t)rows) != 0 ||
+        memcmp(walk.block, mix.block, 2 * TGUARD + walk.stride * (size_t)rows) != 0)
+        fail_msg("seed %u: the edge walk and the centre scan wrote different colours", seed);
+    if (memcmp(walk.zblock, scan.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0 ||
+        memcmp(walk.z16block, scan.z16block, sizeof(uint16_t) * (n + 2 * TGUARD)) != 0 ||
+        memcmp(walk.zblock, mix.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0 ||
+        memcmp(walk.z16block, mix.z16block, sizeof(uint16_t) * (n + 2 * TGUARD)) != 0)
+        fail_msg("seed %u: the edge walk and the centre scan wrote different depths", seed);
+    guarded_free(&walk);
+    guarded_free(&scan);
+    guarded_free(&mix);
+}
+
+static void test_scan_and_walk_agree(void **state)
+{
+    uint32_t seed;
+    (void)state;
+    for (seed = 1; seed <= TRIANGLE_SEEDS; seed++)
+        scan_walk_property(seed);
+    printf("  %d random triangle sets drawn both ways\n", TRIANGLE_SEEDS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_closed_convex_meshes),
         cmocka_unit_test(test_closed_perturbed_meshes),
         cmocka_unit_test(test_random_triangles_stay_in_their_band),
+        cmocka_unit_test(test_scan_and_walk_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
