@@ -21,7 +21,7 @@ void sl_framebuffer_init(sl_framebuffer *fb, int width, int height, uint8_t *rgb
 }
 
 /* Stores the colour once, then copies that pixel's bytes along the first
- * row and the first row down the others. */
+ * row and the first row down the others; depth the same way. */
 void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background)
 {
     size_t n = (size_t)fb->full_width * (size_t)fb->height, i;
@@ -34,10 +34,13 @@ void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background)
         fb->color[i] = fb->color[i - px];
     for (y = 1; y < fb->height; y++)
         memcpy(fb->color + (size_t)y * fb->stride, fb->color, row);
-    if (fb->depth)
-        for (i = 0; i < n; i++)
+    if (fb->depth) { /* one row, then copies of it */
+        size_t w = (size_t)fb->full_width;
+        for (i = 0; i < w; i++)
             fb->depth[i] = 1.0f;
-    else if (fb->depth16)
-        for (i = 0; i < n; i++)
-            fb->depth16[i] = 0xffff;
+        for (i = w; i < n; i += w)
+            memcpy(fb->depth + i, fb->depth, w * sizeof *fb->depth);
+    } else if (fb->depth16) {
+        memset(fb->depth16, 0xff, n * sizeof *fb->depth16);
+    }
 }

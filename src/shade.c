@@ -14,6 +14,11 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
     t->nvary = t->mode == SL_SHADE_GOURAUD ? (p->sep_spec ? 6 : 3)
              : t->mode == SL_SHADE_FLAT ? 0 : 6;
     t->flat = p->flat[side];
+    t->flat_bytes = 0;
+    if (t->mode == SL_SHADE_FLAT) { /* converted once, not per pixel */
+        t->flat_bytes = (int)sl_pixel_bytes(r->fb->format);
+        sl_row_store(t->flat_px, r->fb->format, 0, t->flat);
+    }
     t->mat = p->mat[side];
     t->bw = 0;
     t->nfl = 0;
@@ -37,10 +42,17 @@ typedef sl_span span;
 static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
 {
     sl_span sp = *s0, *s = &sp;
-    int x;
+    uint8_t c0 = t->flat_px[0], c1 = t->flat_px[1], c2 = t->flat_px[2];
+    int x, n = t->flat_bytes;
     for (x = xl; x <= xr; x++, s->z += s->dz)
-        if (sl_depth_pass(s, x))
-            sl_span_store(s, x, t->flat);
+        if (sl_depth_pass(s, x)) {
+            uint8_t *p = s->crow + (size_t)n * (size_t)x;
+            p[0] = c0;
+            if (n > 1)
+                p[1] = c1;
+            if (n > 2)
+                p[2] = c2;
+        }
 }
 
 static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
@@ -50,27 +62,26 @@ static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
     float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
     float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
     float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
-    float sr = 0, sg = 0, sb = 0, dsr = 0, dsg = 0, dsb = 0;
+    float sr, sg, sb, dsr, dsg, dsb;
     int x;
-    if (t->sep_spec) {
-        sr = plane_at(&t->vary[3], x0, y); dsr = t->vary[3].dx;
-        sg = plane_at(&t->vary[4], x0, y); dsg = t->vary[4].dx;
-        sb = plane_at(&t->vary[5], x0, y); dsb = t->vary[5].dx;
+    if (!t->sep_spec) {
+        for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db)
+            if (sl_depth_pass(s, x)) {
+                float inv = 1.0f / w;
+                sl_span_store(s, x, sl_v3(qr * inv, qg * inv, qb * inv));
+            }
+        return;
     }
-    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db) {
-        if (sl_depth_pass(s, x)) {
+    sr = plane_at(&t->vary[3], x0, y); dsr = t->vary[3].dx;
+    sg = plane_at(&t->vary[4], x0, y); dsg = t->vary[4].dx;
+    sb = plane_at(&t->vary[5], x0, y); dsb = t->vary[5].dx;
+    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db,
+         sr += dsr, sg += dsg, sb += dsb)
+        if (sl_depth_pass(s, x)) { /* clamp(primary) + clamp(secondary), as GL sums them */
             float inv = 1.0f / w;
-            sl_vec3 c = sl_v3(qr * inv, qg * inv, qb * inv);
-            if (t->sep_spec) /* clamp(primary) + clamp(secondary), as GL sums them */
-                c = sl_v3_add(sl_v3_clamp01(c), sl_v3_clamp01(sl_v3(sr * inv, sg * inv, sb * inv)));
-            sl_span_store(s, x, c);
+            sl_span_store(s, x, sl_v3_add(sl_v3_clamp01(sl_v3(qr * inv, qg * inv, qb * inv)),
+                                          sl_v3_clamp01(sl_v3(sr * inv, sg * inv, sb * inv))));
         }
-        if (t->sep_spec) {
-            sr += dsr;
-            sg += dsg;
-            sb += dsb;
-        }
-    }
 }
 
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw)

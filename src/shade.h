@@ -34,6 +34,8 @@ typedef struct sl_tri {
     int sep_spec;             /* gouraud: vary holds colour then specular */
     sl_plane z, w, vary[6];
     sl_vec3 flat;             /* flat colour of this side */
+    uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
+    int flat_bytes;
     const sl_material *mat;   /* phong: material of this side */
     /* fast methods */
     float n;                  /* exponent in use (GL: clamped to 128) */
