@@ -21,18 +21,9 @@
  * naming no material of an earlier mtllib is an error.  Without any usemtl
  * the mesh has tri_material NULL, so the draw call's material applies.
  *
- * Normals: a face's corners without vn get generated normals.  Faces after
- * `s off` or `s 0` are flat.  Faces before any `s` form one default
- * smoothing group, like an `s 1` at the top of the file.  Within a group, a
- * corner's normal is the angle-weighted mean of the normals of the faces
- * around its position whose angle to this face's normal is below
- * crease_degrees (the face itself always counts).  Face normals come from
- * Newell's formula, so n-gons count once, not once per fan triangle.  A
- * position shared by more than 4096 such corners (a pathological fan) is
- * left flat, which bounds the work to 4096 steps a corner.  A degenerate
- * face (zero normal) takes the mean of its group around each corner.
- * Output vertices are shared by corners with the same position index and
- * the same final normal (bit for bit).
+ * Normals not given with vn are generated, from the smoothing groups and
+ * the crease angle, and corners are shared as vertices, as obj_build.c
+ * describes.  Every mesh limit (SL_MAX_MESH_*) is checked here.
  */
 #include <errno.h>
 #include <limits.h>
@@ -40,33 +31,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scanlit/mesh.h"
+#include "obj_build.h"
 #include "objtext.h"
 
 #define DEFAULT_GROUP (-1)
-/* Smoothing costs (corners at a position)^2; past this many, flat. */
-#define MAX_SMOOTH_VALENCE 4096
-
-typedef struct obj_corner {
-    int p, n;                 /* position index; normal index or -1 */
-} obj_corner;
-
-typedef struct obj_face {
-    int first, count;         /* its corners */
-    int group;                /* smoothing group; 0: flat */
-    int material;
-} obj_face;
-
-typedef struct obj_data {
-    sl_vec3 *v, *vn;
-    int nv, cap_v, nvn, cap_vn, nvt;
-    obj_corner *c;
-    int nc, cap_c;
-    obj_face *f;
-    int nf, cap_f, ntris;
-    sl_material *mats;        /* [0] is the default material */
-    int nmats;
-    int group, material, used_mtl;
-} obj_data;
 
 static const char *const ignored_kw[] = {
     "o", "g", "vp", "bevel", "c_interp", "d_interp", "lod", "mg", "usemap", "maplib",
@@ -111,7 +79,7 @@ static int parse_floats(sl_objtext *t, float *f, int n, sl_error *err)
     return SL_OK;
 }
 
-static int parse_v(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_v(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     float f[6];
     sl_vec3 *q;
@@ -129,7 +97,7 @@ static int parse_v(sl_objtext *t, obj_data *d, sl_error *err)
     return SL_OK;
 }
 
-static int parse_vn(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_vn(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     float f[3];
     sl_vec3 *q;
@@ -151,7 +119,7 @@ static int parse_vn(sl_objtext *t, obj_data *d, sl_error *err)
     return SL_OK;
 }
 
-static int parse_vt(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_vt(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     float f[3];
     int n = t->ntok - 1;
@@ -189,7 +157,7 @@ static int parse_index(sl_objtext *t, const char *tok, const char *s, size_t len
     return SL_OK;
 }
 
-static int parse_corner(sl_objtext *t, obj_data *d, const char *tok, obj_corner *c,
+static int parse_corner(sl_objtext *t, sl_obj_data *d, const char *tok, sl_obj_corner *c,
                         sl_error *err)
 {
     const char *s1 = strchr(tok, '/'), *s2 = s1 ? strchr(s1 + 1, '/') : NULL;
@@ -212,10 +180,10 @@ static int parse_corner(sl_objtext *t, obj_data *d, const char *tok, obj_corner 
     return SL_OK;
 }
 
-static int parse_f(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_f(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
-    obj_face *f;
-    obj_corner *c;
+    sl_obj_face *f;
+    sl_obj_corner *c;
     int i, k = t->ntok - 1;
     if (k < 3)
         return sl_objtext_fail(t, err, "face has %d corner%s, needs at least 3", k,
@@ -244,7 +212,7 @@ static int parse_f(sl_objtext *t, obj_data *d, sl_error *err)
     return SL_OK;
 }
 
-static int parse_s(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_s(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     const char *s;
     char *end;
@@ -265,7 +233,7 @@ static int parse_s(sl_objtext *t, obj_data *d, sl_error *err)
     return SL_OK;
 }
 
-static int parse_usemtl(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_usemtl(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     int i;
     if (t->ntok != 2)
@@ -281,7 +249,7 @@ static int parse_usemtl(sl_objtext *t, obj_data *d, sl_error *err)
                            t->tok[1]);
 }
 
-static int parse_mtllib(sl_objtext *t, obj_data *d, sl_error *err)
+static int parse_mtllib(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     char path[4096];
     const char *slash = strrchr(t->path, '/');
@@ -308,7 +276,7 @@ static int parse_mtllib(sl_objtext *t, obj_data *d, sl_error *err)
     return SL_OK;
 }
 
-static int obj_statement(sl_objtext *t, obj_data *d, sl_error *err)
+static int obj_statement(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     const char *k = t->tok[0];
     if (!strcmp(k, "v"))
@@ -332,7 +300,7 @@ static int obj_statement(sl_objtext *t, obj_data *d, sl_error *err)
     return sl_objtext_fail(t, err, "unknown keyword '%.40s'", k);
 }
 
-static int parse_file(obj_data *d, const char *path, sl_error *err)
+static int parse_file(sl_obj_data *d, const char *path, sl_error *err)
 {
     sl_objtext *t = sl_objtext_open(path);
     int r;
@@ -357,201 +325,9 @@ static int parse_file(obj_data *d, const char *path, sl_error *err)
     return SL_OK;
 }
 
-/* Working arrays for generated normals. */
-typedef struct gen {
-    sl_vec3 *fn;              /* unit face normal, or zero for a degenerate face */
-    float *w;                 /* corner angle, radians */
-    int *cface;               /* face of each corner */
-    int *start, *list;        /* corners without vn around each position */
-} gen;
-
-static sl_vec3 unit_or_zero(double x, double y, double z)
+static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crease, sl_error *err)
 {
-    double len = sqrt(x * x + y * y + z * z);
-    if (!(len > 0.0) || !(len < HUGE_VAL))
-        return sl_v3(0.0f, 0.0f, 0.0f);
-    /* + 0.0f: -0 becomes +0, so equal normals have equal bits */
-    return sl_v3((float)(x / len) + 0.0f, (float)(y / len) + 0.0f, (float)(z / len) + 0.0f);
-}
-
-/* Newell's normal of each face and the angle at each of its corners. */
-static void face_geometry(const obj_data *d, gen *g)
-{
-    int fi, i;
-    for (fi = 0; fi < d->nf; fi++) {
-        const obj_face *f = &d->f[fi];
-        double n[3] = {0.0, 0.0, 0.0};
-        for (i = 0; i < f->count; i++) {
-            sl_vec3 a = d->v[d->c[f->first + i].p];
-            sl_vec3 b = d->v[d->c[f->first + (i + 1) % f->count].p];
-            sl_vec3 z = d->v[d->c[f->first + (i + f->count - 1) % f->count].p];
-            double e1[3] = {(double)z.x - a.x, (double)z.y - a.y, (double)z.z - a.z};
-            double e2[3] = {(double)b.x - a.x, (double)b.y - a.y, (double)b.z - a.z};
-            double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2];
-            double cz = e1[0] * e2[1] - e1[1] * e2[0];
-            n[0] += ((double)a.y - b.y) * ((double)a.z + b.z);
-            n[1] += ((double)a.z - b.z) * ((double)a.x + b.x);
-            n[2] += ((double)a.x - b.x) * ((double)a.y + b.y);
-            g->w[f->first + i] = (float)atan2(sqrt(cx * cx + cy * cy + cz * cz),
-                                              e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]);
-            g->cface[f->first + i] = fi;
-        }
-        g->fn[fi] = unit_or_zero(n[0], n[1], n[2]);
-    }
-}
-
-static void incidence(const obj_data *d, gen *g)
-{
-    int i;
-    for (i = 0; i < d->nc; i++)
-        if (d->c[i].n < 0)
-            g->start[d->c[i].p + 1]++;
-    for (i = 0; i < d->nv; i++)
-        g->start[i + 1] += g->start[i];
-    for (i = 0; i < d->nc; i++) /* start[p] is the fill point, then the end */
-        if (d->c[i].n < 0)
-            g->list[g->start[d->c[i].p]++] = i;
-    for (i = d->nv; i > 0; i--)
-        g->start[i] = g->start[i - 1];
-    g->start[0] = 0;
-}
-
-/* The corner's normal: the angle-weighted mean of its group's faces around
- * the position within the crease angle (all of them for a degenerate face). */
-static sl_vec3 smooth_normal(const obj_data *d, const gen *g, int ci, double cos_crease)
-{
-    int f = g->cface[ci], grp = d->f[f].group, p = d->c[ci].p, k;
-    sl_vec3 nf = g->fn[f], n;
-    int any = nf.x == 0.0f && nf.y == 0.0f && nf.z == 0.0f;
-    double s[3] = {0.0, 0.0, 0.0};
-    if ((grp == 0 || g->start[p + 1] - g->start[p] > MAX_SMOOTH_VALENCE) && !any)
-        return nf;
-    for (k = g->start[p]; k < g->start[p + 1]; k++) {
-        int c2 = g->list[k], f2 = g->cface[c2];
-        sl_vec3 n2 = g->fn[f2];
-        if (d->f[f2].group != grp)
-            continue;
-        if (f2 != f && !any && (double)sl_v3_dot(nf, n2) <= cos_crease)
-            continue;
-        s[0] += (double)g->w[c2] * n2.x;
-        s[1] += (double)g->w[c2] * n2.y;
-        s[2] += (double)g->w[c2] * n2.z;
-    }
-    n = unit_or_zero(s[0], s[1], s[2]);
-    if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f)
-        n = any ? sl_v3(0.0f, 1.0f, 0.0f) : nf;
-    return n;
-}
-
-static int corner_normals(const obj_data *d, sl_vec3 *cn, float crease_degrees)
-{
-    gen g;
-    int i, need = 0, r = SL_FAIL;
-    for (i = 0; i < d->nc; i++) {
-        if (d->c[i].n >= 0)
-            cn[i] = d->vn[d->c[i].n];
-        else
-            need = 1;
-    }
-    if (!need)
-        return SL_OK;
-    g.fn = malloc((size_t)d->nf * sizeof *g.fn);
-    g.w = malloc((size_t)d->nc * sizeof *g.w);
-    g.cface = malloc((size_t)d->nc * sizeof *g.cface);
-    g.start = calloc((size_t)d->nv + 1, sizeof *g.start);
-    g.list = malloc((size_t)d->nc * sizeof *g.list);
-    if (g.fn && g.w && g.cface && g.start && g.list) {
-        double cos_crease = cos(crease_degrees * (SL_PI / 180.0));
-        face_geometry(d, &g);
-        incidence(d, &g);
-        for (i = 0; i < d->nc; i++)
-            if (d->c[i].n < 0)
-                cn[i] = smooth_normal(d, &g, i, cos_crease);
-        r = SL_OK;
-    }
-    free(g.fn);
-    free(g.w);
-    free(g.cface);
-    free(g.start);
-    free(g.list);
-    return r;
-}
-
-static uint32_t float_bits(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, sizeof u);
-    return u;
-}
-
-static uint32_t vertex_hash(int p, sl_vec3 n)
-{
-    uint32_t h = (uint32_t)p * 0x9E3779B1u;
-    h = (h ^ float_bits(n.x)) * 0x85EBCA6Bu;
-    h = (h ^ float_bits(n.y)) * 0xC2B2AE35u;
-    h = (h ^ float_bits(n.z)) * 0x27D4EB2Fu;
-    return h ^ (h >> 15);
-}
-
-/* Output vertices, one per distinct (position index, normal bits). */
-typedef struct verts {
-    sl_vec3 *pos, *nrm;
-    int *vp, n;
-} verts;
-
-static int same_vertex(const verts *o, int v, int p, sl_vec3 n)
-{
-    return o->vp[v] == p && float_bits(o->nrm[v].x) == float_bits(n.x) &&
-           float_bits(o->nrm[v].y) == float_bits(n.y) && float_bits(o->nrm[v].z) == float_bits(n.z);
-}
-
-/* Fills cv[i], the output vertex of corner i. */
-static int weld(const obj_data *d, const sl_vec3 *cn, verts *o, uint32_t *cv)
-{
-    size_t size = 1, mask, i;
-    int *table;
-    while (size < 2 * (size_t)d->nc)
-        size *= 2;
-    mask = size - 1;
-    table = malloc(size * sizeof *table);
-    if (!table)
-        return SL_FAIL;
-    memset(table, 0xff, size * sizeof *table);
-    for (i = 0; i < (size_t)d->nc; i++) {
-        int p = d->c[i].p;
-        size_t h = vertex_hash(p, cn[i]) & mask;
-        while (table[h] >= 0 && !same_vertex(o, table[h], p, cn[i]))
-            h = (h + 1) & mask;
-        if (table[h] < 0) {
-            table[h] = o->n;
-            o->vp[o->n] = p;
-            o->pos[o->n] = d->v[p];
-            o->nrm[o->n++] = cn[i];
-        }
-        cv[i] = (uint32_t)table[h];
-    }
-    free(table);
-    return SL_OK;
-}
-
-static void triangles(const obj_data *d, const uint32_t *cv, uint32_t *tri, uint16_t *tm)
-{
-    int fi, i, t = 0;
-    for (fi = 0; fi < d->nf; fi++) {
-        const obj_face *f = &d->f[fi];
-        for (i = 1; i + 1 < f->count; i++, t++) {
-            tri[3 * t] = cv[f->first];
-            tri[3 * t + 1] = cv[f->first + i];
-            tri[3 * t + 2] = cv[f->first + i + 1];
-            if (tm)
-                tm[t] = (uint16_t)f->material;
-        }
-    }
-}
-
-static int build_mesh(obj_data *d, sl_mesh *out, const char *path, float crease, sl_error *err)
-{
-    verts o = {NULL, NULL, NULL, 0};
+    sl_obj_verts o = {NULL, NULL, NULL, 0};
     sl_vec3 *cn = malloc((size_t)d->nc * sizeof *cn);
     uint32_t *cv = malloc((size_t)d->nc * sizeof *cv);
     uint32_t *tri = malloc((size_t)d->ntris * 3 * sizeof *tri);
@@ -561,14 +337,14 @@ static int build_mesh(obj_data *d, sl_mesh *out, const char *path, float crease,
     o.nrm = malloc((size_t)d->nc * sizeof *o.nrm);
     o.vp = malloc((size_t)d->nc * sizeof *o.vp);
     if (!cn || !cv || !tri || (d->used_mtl && !tm) || !o.pos || !o.nrm || !o.vp ||
-        corner_normals(d, cn, crease) || weld(d, cn, &o, cv))
+        sl_obj_corner_normals(d, cn, crease) || sl_obj_weld(d, cn, &o, cv))
         sl_error_set(err, path, 0, "out of memory (%d corners)", d->nc);
     else if (o.n > SL_MAX_MESH_VERTICES)
         sl_error_set(err, path, 0, "more than %d distinct vertices", SL_MAX_MESH_VERTICES);
     else
         r = SL_OK;
     if (r == SL_OK) {
-        triangles(d, cv, tri, tm);
+        sl_obj_triangles(d, cv, tri, tm);
         out->pos = o.pos;
         out->nrm = o.nrm;
         out->nverts = o.n;
@@ -595,7 +371,7 @@ static int build_mesh(obj_data *d, sl_mesh *out, const char *path, float crease,
     return r;
 }
 
-static void obj_data_free(obj_data *d)
+static void obj_data_free(sl_obj_data *d)
 {
     free(d->v);
     free(d->vn);
@@ -606,7 +382,7 @@ static void obj_data_free(obj_data *d)
 
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err)
 {
-    obj_data d;
+    sl_obj_data d;
     int r;
     if (!out || !path)
         return sl_error_set(err, path ? path : "", 0, "no mesh or no path");

@@ -1,8 +1,8 @@
-/* test_obj.c — the OBJ loader (src/obj.c) on good input: every statement
- * and corner form, negative indices, fan triangulation, generated normals
- * (smoothing groups, crease angle, angle weighting), vertex sharing,
- * usemtl, and the shipped models.  Bad input: tests/test_obj_errors.c;
- * the MTL reader: tests/test_mtl.c.
+/* test_obj.c — the OBJ loader (src/obj.c, src/obj_build.c) on good input:
+ * every statement and corner form, negative indices, fan triangulation,
+ * generated normals (smoothing groups, crease angle, angle weighting),
+ * vertex sharing, usemtl, and the shipped models.  Bad input:
+ * tests/test_obj_errors.c; the MTL reader: tests/test_mtl.c.
  */
 #include <stdarg.h>
 #include <stddef.h>

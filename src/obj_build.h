@@ -1,0 +1,54 @@
+/* obj_build.h — an OBJ file as read, and the steps that make it a mesh (internal).
+ *
+ * obj.c reads the file into an sl_obj_data: positions, normals, faces as
+ * runs of corners, each face with its smoothing group and material.
+ * obj_build.c gives every corner its final normal, welds corners into
+ * output vertices and fans the faces into triangles; obj.c allocates the
+ * arrays, checks the mesh limits and hands the result over.  Indices here
+ * count from 0 and are known to be in range.
+ */
+#ifndef SCANLIT_OBJ_BUILD_H
+#define SCANLIT_OBJ_BUILD_H
+
+#include <stdint.h>
+#include "scanlit/mesh.h"
+
+typedef struct sl_obj_corner {
+    int p, n;                 /* position index; normal index or -1 */
+} sl_obj_corner;
+
+typedef struct sl_obj_face {
+    int first, count;         /* its corners */
+    int group;                /* smoothing group; 0: flat */
+    int material;
+} sl_obj_face;
+
+typedef struct sl_obj_data {
+    sl_vec3 *v, *vn;
+    int nv, cap_v, nvn, cap_vn, nvt;
+    sl_obj_corner *c;
+    int nc, cap_c;
+    sl_obj_face *f;
+    int nf, cap_f, ntris;
+    sl_material *mats;        /* [0] is the default material */
+    int nmats;
+    int group, material, used_mtl;
+} sl_obj_data;
+
+/* Output vertices, one per distinct (position index, normal bits). */
+typedef struct sl_obj_verts {
+    sl_vec3 *pos, *nrm;
+    int *vp, n;
+} sl_obj_verts;
+
+/* cn[i], the normal of corner i: its vn, or one generated.  SL_FAIL when
+ * memory is short. */
+int sl_obj_corner_normals(const sl_obj_data *d, sl_vec3 *cn, float crease_degrees);
+/* Fills cv[i], the output vertex of corner i, adding vertices to *o (room
+ * for d->nc).  SL_FAIL when memory is short. */
+int sl_obj_weld(const sl_obj_data *d, const sl_vec3 *cn, sl_obj_verts *o, uint32_t *cv);
+/* Fan-triangulates each face from its first corner: d->ntris triangles of
+ * output vertices into tri, and their materials into tm unless it is NULL. */
+void sl_obj_triangles(const sl_obj_data *d, const uint32_t *cv, uint32_t *tri, uint16_t *tm);
+
+#endif
