@@ -54,6 +54,8 @@ int sl_clip_triangle(const sl_cvert *in[3], unsigned outside_any, int nvary, flo
 typedef struct sl_setup {
     float wx[3], wy[3], wz[3], iw[3];  /* window x, y (GL, y up), depth, 1/w */
     int64_t X[3], Y[3];                /* snapped to 1/256 pixel, relative to pixel centres */
+    int64_t box[4];                    /* pixel centres of the bounding box in the band:
+                                          columns box[0..1], GL rows box[2..3] */
     int back;                          /* clockwise on screen */
 } sl_setup;
 

@@ -41,11 +41,6 @@ static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-static int64_t ceil_div(int64_t a, int64_t b) /* b > 0 */
-{
-    return -floor_div(-a, b);
-}
-
 static int64_t edge_B(const edge *e, int64_t Y)
 {
     return e->dx * (Y - e->ay) + e->dy * e->ax;
@@ -167,6 +162,17 @@ static int64_t max3(int64_t a, int64_t b, int64_t c)
     return a > b ? (a > c ? a : c) : (b > c ? b : c);
 }
 
+/* floor(a / 256) and ceil(a / 256), without a division instruction. */
+static int64_t floor_px(int64_t a)
+{
+    return a >= 0 ? a / SUBPIXEL : -((SUBPIXEL - 1 - a) / SUBPIXEL);
+}
+
+static int64_t ceil_px(int64_t a)
+{
+    return -floor_px(-a);
+}
+
 /* The pixel centres a set-up triangle's bounding box holds, clipped to the
  * framebuffer band: columns [b[0], b[1]], rows [b[2], b[3]] (GL rows, y up).
  * Empty when b[0] > b[1] or b[2] > b[3]. */
@@ -174,10 +180,10 @@ static void pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t 
 {
     int64_t rlo, rhi;
     band_rows(fb, &rlo, &rhi);
-    b[0] = ceil_div(min3(X[0], X[1], X[2]), SUBPIXEL);
-    b[1] = floor_div(max3(X[0], X[1], X[2]), SUBPIXEL);
-    b[2] = ceil_div(min3(Y[0], Y[1], Y[2]), SUBPIXEL);
-    b[3] = floor_div(max3(Y[0], Y[1], Y[2]), SUBPIXEL);
+    b[0] = ceil_px(min3(X[0], X[1], X[2]));
+    b[1] = floor_px(max3(X[0], X[1], X[2]));
+    b[2] = ceil_px(min3(Y[0], Y[1], Y[2]));
+    b[3] = floor_px(max3(Y[0], Y[1], Y[2]));
     if (b[0] < 0)
         b[0] = 0;
     if (b[1] > fb->full_width - 1)
@@ -242,9 +248,7 @@ static void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_
 
 int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s)
 {
-    int64_t box[4];
-    pixel_box(r->fb, s->X, s->Y, box);
-    if (box[0] <= box[1] && box[2] <= box[3])
+    if (s->box[0] <= s->box[1] && s->box[2] <= s->box[3])
         return 1;
     r->stats.triangles_empty++;
     return 0;
@@ -298,6 +302,7 @@ int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl
         s->X[i] = v[i]->X;
         s->Y[i] = v[i]->Y;
     }
+    pixel_box(r->fb, s->X, s->Y, s->box);
     return 1;
 }
 
@@ -329,7 +334,7 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
                         const sl_cvert *v1, const sl_cvert *v2, sl_setup *s)
 {
     const sl_cvert *v[3];
-    int64_t box[4];
+    const int64_t *box = s->box;
     sl_tri t;
     v[0] = v0; v[1] = v1; v[2] = v2;
     if (s->back) { /* make it counter-clockwise; attributes travel with vertices */
@@ -342,7 +347,6 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
         swap_f(&s->wz[1], &s->wz[2]);
         swap_f(&s->iw[1], &s->iw[2]);
     }
-    pixel_box(r->fb, s->X, s->Y, box);
     if (box[0] > box[1] || box[2] > box[3])
         return; /* no pixel centre (a clipped piece; sl_setup_has_pixels did the rest) */
     sl_tri_init(&t, r, p, s->back && r->opts.two_sided);
