@@ -193,25 +193,36 @@ static void fd_step(fd *v)
 /* One light without attenuation or spot (the common case): w = 1, so
  * its polynomial is not stepped and the products by it are left out
  * (exact: 1 * v = v). */
-static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, float X, float Y)
+SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, float X, float Y,
+                                 int common)
 {
-    sl_span sp = *s0, *s = &sp;
     const sl_fast_light *f = &t->fl[0];
     fd dv = fd_start(&f->d, X, Y), sv = fd_start(&f->s, X, Y);
-    int x;
+    sl_vec3 amb = t->amb, kd = f->KdIL, ks = f->KsIs;
+    float n = t->n, spec_min = f->spec_min;
+    int x, spec = f->spec;
     for (x = xl; x <= xr; x++, s->z += s->dz) {
-        if (sl_depth_pass(s, x)) {
-            sl_vec3 c = t->amb;
+        if (sl_depth_pass_k(s, x, common)) {
+            sl_vec3 c = amb;
             if (dv.f > 0.0f) {
-                c = sl_v3_add(c, sl_v3_scale(f->KdIL, dv.f));
-                if (f->spec)
-                    c = sl_v3_add(c, sl_v3_scale(f->KsIs, sl_fast_spec(sv.f, t->n, f->spec_min)));
+                c = sl_v3_add(c, sl_v3_scale(kd, dv.f));
+                if (spec)
+                    c = sl_v3_add(c, sl_v3_scale(ks, sl_fast_spec(sv.f, n, spec_min)));
             }
-            sl_span_store(s, x, c);
+            sl_span_store_k(s, x, c, common);
         }
         fd_step(&dv);
         fd_step(&sv);
     }
+}
+
+static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, float X, float Y)
+{
+    sl_span sp = *s0;
+    if (sl_span_is_common(&sp))
+        one_light_loop(t, &sp, xl, xr, X, Y, 1);
+    else
+        one_light_loop(t, &sp, xl, xr, X, Y, 0);
 }
 
 void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)

@@ -39,13 +39,12 @@ static float plane_at(const sl_plane *p, float x, float y)
 
 typedef sl_span span;
 
-static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
+SL_SPAN_LOOP void flat_loop(const sl_tri *t, span *s, int xl, int xr, int common)
 {
-    sl_span sp = *s0, *s = &sp;
     uint8_t c0 = t->flat_px[0], c1 = t->flat_px[1], c2 = t->flat_px[2];
-    int x, n = t->flat_bytes;
+    int x, n = common ? 3 : t->flat_bytes;
     for (x = xl; x <= xr; x++, s->z += s->dz)
-        if (sl_depth_pass(s, x)) {
+        if (sl_depth_pass_k(s, x, common)) {
             uint8_t *p = s->crow + (size_t)n * (size_t)x;
             p[0] = c0;
             if (n > 1)
@@ -55,33 +54,60 @@ static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
         }
 }
 
-static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
+static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
 {
-    sl_span sp = *s0, *s = &sp;
+    sl_span sp = *s0;
+    if (sl_span_is_common(&sp))
+        flat_loop(t, &sp, xl, xr, 1);
+    else
+        flat_loop(t, &sp, xl, xr, 0);
+}
+
+/* Colour / w and 1/w stepped along the span; colour = their quotient. */
+SL_SPAN_LOOP void gouraud_loop(const sl_tri *t, span *s, int xl, int xr, float y, int common)
+{
     float x0 = (float)xl + 0.5f;
     float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
     float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
     float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
-    float sr, sg, sb, dsr, dsg, dsb;
     int x;
-    if (!t->sep_spec) {
-        for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db)
-            if (sl_depth_pass(s, x)) {
-                float inv = 1.0f / w;
-                sl_span_store(s, x, sl_v3(qr * inv, qg * inv, qb * inv));
-            }
-        return;
-    }
-    sr = plane_at(&t->vary[3], x0, y); dsr = t->vary[3].dx;
-    sg = plane_at(&t->vary[4], x0, y); dsg = t->vary[4].dx;
-    sb = plane_at(&t->vary[5], x0, y); dsb = t->vary[5].dx;
+    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db)
+        if (sl_depth_pass_k(s, x, common)) {
+            float inv = 1.0f / w;
+            sl_span_store_k(s, x, sl_v3(qr * inv, qg * inv, qb * inv), common);
+        }
+}
+
+/* Separate specular: the colour and the specular part apart, each
+ * clamped, then summed (as GL sums them). */
+static void gouraud_sep_loop(const sl_tri *t, span *s, int xl, int xr, float y)
+{
+    float x0 = (float)xl + 0.5f;
+    float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
+    float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
+    float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
+    float sr = plane_at(&t->vary[3], x0, y), dsr = t->vary[3].dx;
+    float sg = plane_at(&t->vary[4], x0, y), dsg = t->vary[4].dx;
+    float sb = plane_at(&t->vary[5], x0, y), dsb = t->vary[5].dx;
+    int x;
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db,
          sr += dsr, sg += dsg, sb += dsb)
-        if (sl_depth_pass(s, x)) { /* clamp(primary) + clamp(secondary), as GL sums them */
+        if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
             sl_span_store(s, x, sl_v3_add(sl_v3_clamp01(sl_v3(qr * inv, qg * inv, qb * inv)),
                                           sl_v3_clamp01(sl_v3(sr * inv, sg * inv, sb * inv))));
         }
+}
+
+static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0;
+    if (t->sep_spec)
+        gouraud_sep_loop(t, &sp, xl, xr, y);
+    else if (sl_span_is_common(&sp))
+        gouraud_loop(t, &sp, xl, xr, y, 1);
+    else
+        gouraud_loop(t, &sp, xl, xr, y, 0);
 }
 
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw)

@@ -82,6 +82,51 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
     sl_row_store(s->crow, s->format, x, c);
 }
 
+/* The hot span loops are written once, as functions of a flag `common`
+ * that is 1 for the framebuffer sl_framebuffer_init makes (RGB888, float
+ * depth) and 0 for any other, and compiled for both values: with common
+ * known to be 1 the compiler drops the per-pixel tests of the pixel format
+ * and the depth buffer's kind.  The pixels are the same either way.
+ * SL_SPAN_SPECIALIZE 0 (the default without the fast methods, for small
+ * code) keeps the one general copy. */
+#ifndef SL_SPAN_SPECIALIZE
+#define SL_SPAN_SPECIALIZE SL_FAST_METHODS
+#endif
+#if defined(__GNUC__) || defined(__clang__)
+#define SL_SPAN_LOOP static inline __attribute__((always_inline))
+#else
+#define SL_SPAN_LOOP static inline
+#endif
+
+static inline int sl_span_is_common(const sl_span *s)
+{
+    return SL_SPAN_SPECIALIZE && s->zb && s->format == SL_RGB888;
+}
+
+static inline int sl_depth_pass_k(sl_span *s, int x, int common)
+{
+    if (common) {
+        float z = sl_clampf(s->z, 0.0f, 1.0f);
+        if (!(z < s->zb[x]))
+            return 0;
+        s->zb[x] = z;
+        return 1;
+    }
+    return sl_depth_pass(s, x);
+}
+
+static inline void sl_span_store_k(const sl_span *s, int x, sl_vec3 c, int common)
+{
+    if (common) {
+        uint8_t *p = s->crow + 3 * (size_t)x;
+        p[0] = sl_unorm8(c.x);
+        p[1] = sl_unorm8(c.y);
+        p[2] = sl_unorm8(c.z);
+    } else {
+        sl_span_store(s, x, c);
+    }
+}
+
 void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side);
 /* Shades columns xl..xr of GL window row `row` (y up). */
 void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
