@@ -33,7 +33,7 @@ typedef struct row {
     double ms, rmse, psnr, within1;
 } row;
 
-static char *csv_text, *svg_text;
+static char *csv_text, *svg_text, *err_text;
 static row rows[MAX_ROWS];
 static int nrows, nbad;
 
@@ -97,10 +97,11 @@ static int setup(void **state)
     remove("out/test-tmp/bench.svg");
     if (run(SWEEP " --csv out/test-tmp/bench.csv --svg out/test-tmp/bench.svg", "bench_out.txt"))
         return -1;
+    err_text = tu_read_file(tu_tmp_path("bench_stderr.txt"), NULL);
     csv_text = tu_read_file("out/test-tmp/bench.csv", NULL);
     svg_text = tu_read_file("out/test-tmp/bench.svg", NULL);
     text = tu_read_file("out/test-tmp/bench.csv", NULL);
-    if (!csv_text || !svg_text || !text)
+    if (!csv_text || !svg_text || !text || !err_text)
         return -1;
     nrows = nbad = 0;
     line = strtok_r(text, "\n", &save); /* the header, checked by a test */
@@ -118,6 +119,7 @@ static int teardown(void **state)
     (void)state;
     free(csv_text);
     free(svg_text);
+    free(err_text);
     return 0;
 }
 
@@ -187,6 +189,49 @@ static const row *find(const char *scene, const char *renderer, const char *meth
             !strcmp(rows[i].method, method) && rows[i].tess == tess)
             return &rows[i];
     return NULL;
+}
+
+/* The front lines on stderr: one per OpenGL point, naming a scanlit point
+ * of the CSV at the same or lower RMSE with no faster one at a clearly
+ * lower RMSE, the ratio of their times, and per OpenGL renderer the least
+ * ratio.  (The CSV holds 4 decimals: ties within that rounding are let
+ * through either way.) */
+static void test_front_lines(void **state)
+{
+    int i, lines = 0;
+    (void)state;
+    for (i = 0; i < nrows; i++) {
+        const row *g = &rows[i], *m;
+        char want[256], method[32], *at;
+        long tess;
+        double ms, rmse, ratio;
+        int j;
+        if (!strcmp(g->renderer, "scanlit"))
+            continue;
+        snprintf(want, sizeof want, "front: %s %s %s tess %ld: ", g->scene, g->renderer, g->method,
+                 g->tess);
+        at = strstr(err_text, want);
+        if (!at)
+            fail_msg("no front line for %s", want);
+        lines++;
+        at += strlen(want);
+        if (sscanf(at, "%*f ms, rmse %*f; scanlit %31s tess %ld: %lf ms, rmse %lf; %lfx", method,
+                   &tess, &ms, &rmse, &ratio) != 5)
+            fail_msg("front line does not parse: %.120s", at);
+        m = find(g->scene, "scanlit", method, tess);
+        assert_non_null(m);
+        assert_true(m->rmse <= g->rmse + 5e-5);
+        assert_true(fabs(m->ms - ms) <= 6e-4 && fabs(m->rmse - rmse) <= 6e-5);
+        assert_true(fabs(ratio - g->ms / m->ms) <= 0.02 * ratio + 0.01);
+        for (j = 0; j < nrows; j++)
+            if (!strcmp(rows[j].renderer, "scanlit") && !strcmp(rows[j].scene, g->scene) &&
+                rows[j].rmse < g->rmse - 5e-5 && rows[j].ms < m->ms - 1e-4)
+                fail_msg("%s: scanlit %s tess %ld is faster and as accurate", want,
+                         rows[j].method, rows[j].tess);
+    }
+    assert_int_equal(lines, rows_of("osmesa-llvmpipe") + rows_of("osmesa-softpipe"));
+    if (rows_of("osmesa-llvmpipe") > 0)
+        assert_non_null(strstr(err_text, "front: against osmesa-llvmpipe, the least speed-up"));
 }
 
 static void test_phong_error_falls_with_tess(void **state)
@@ -303,6 +348,7 @@ int main(void)
         cmocka_unit_test(test_header_and_row_count),
         cmocka_unit_test(test_numbers_are_consistent),
         cmocka_unit_test(test_phong_error_falls_with_tess),
+        cmocka_unit_test(test_front_lines),
         cmocka_unit_test(test_svg_structure),
         cmocka_unit_test(test_methods_listed_by_the_library),
         cmocka_unit_test(test_probe_counts_fragments),

@@ -81,6 +81,13 @@ int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err
 FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err);
 int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
 
+/* bench_front.c: for OpenGL point gl, the fastest scanlit point of the
+ * same scene with the same or lower RMSE (-1: none); and every such pair
+ * with its speed ratio, then the least ratio per OpenGL renderer, one line
+ * each ("front: ..."). */
+int bench_front_match(const bench_point *v, int n, int gl);
+void bench_front_print(FILE *f, const bench_point *v, int n);
+
 /* "auto" or the number. */
 const char *bench_tess_name(int tess, char *buf, size_t size);
 

@@ -294,6 +294,8 @@ static int run(bench_config *c, const char *csv, const char *svg)
     sl_gl_shutdown();
     if (!rc)
         rc = write_outputs(c, &l, csv, svg);
+    if (!rc)
+        bench_front_print(stderr, l.v, l.n);
     bench_points_free(&l);
     return rc;
 }

@@ -1,0 +1,71 @@
+/* bench_front.c — how far ahead of OpenGL scanlit's front is.
+ *
+ * For every OpenGL point of a run (a renderer other than scanlit, one
+ * method at one tessellation), the fastest scanlit point of the same scene
+ * whose RMSE is the same or lower, and the ratio of the two times: how
+ * many times faster scanlit reaches that error level.  The smallest ratio
+ * against each OpenGL renderer is the figure a speed target is read from.
+ * Printed on stderr after the sweep, so that the CSV on stdout stays
+ * clean.
+ */
+#include <stdio.h>
+#include <string.h>
+#include "bench.h"
+
+int bench_front_match(const bench_point *v, int n, int gl)
+{
+    int i, best = -1;
+    for (i = 0; i < n; i++) {
+        if (strcmp(v[i].renderer, "scanlit") != 0 || v[i].scene != v[gl].scene)
+            continue;
+        if (!(v[i].rmse <= v[gl].rmse))
+            continue;
+        if (best < 0 || v[i].ms < v[best].ms)
+            best = i;
+    }
+    return best;
+}
+
+void bench_front_print(FILE *f, const bench_point *v, int n)
+{
+    static const char *const gl_renderers[] = {"osmesa-llvmpipe", "osmesa-softpipe"};
+    int r, i;
+    for (r = 0; r < 2; r++) {
+        const char *name = gl_renderers[r];
+        double worst = 0.0;
+        int worst_at = -1, none = 0, points = 0;
+        for (i = 0; i < n; i++) {
+            char t1[16], t2[16];
+            int m;
+            if (strcmp(v[i].renderer, name) != 0)
+                continue;
+            points++;
+            m = bench_front_match(v, n, i);
+            bench_tess_name(v[i].tess, t1, sizeof t1);
+            if (m < 0) {
+                fprintf(f, "front: %s %s %s tess %s: %.3f ms, rmse %.4f; no scanlit point is as "
+                           "accurate\n", v[i].scene_name, name, v[i].method, t1, v[i].ms, v[i].rmse);
+                none++;
+                continue;
+            }
+            bench_tess_name(v[m].tess, t2, sizeof t2);
+            fprintf(f, "front: %s %s %s tess %s: %.3f ms, rmse %.4f; scanlit %s tess %s: %.3f ms, "
+                       "rmse %.4f; %.2fx\n", v[i].scene_name, name, v[i].method, t1, v[i].ms,
+                    v[i].rmse, v[m].method, t2, v[m].ms, v[m].rmse, v[i].ms / v[m].ms);
+            if (worst_at < 0 || v[i].ms / v[m].ms < worst) {
+                worst = v[i].ms / v[m].ms;
+                worst_at = i;
+            }
+        }
+        if (worst_at >= 0) {
+            char t[16];
+            fprintf(f, "front: against %s, the least speed-up at the same or lower RMSE is "
+                       "%.2fx (%s %s tess %s)%s\n", name, worst,
+                    v[worst_at].scene_name, v[worst_at].method,
+                    bench_tess_name(v[worst_at].tess, t, sizeof t),
+                    none ? "; some of its points no scanlit point reaches" : "");
+        } else if (points > 0) {
+            fprintf(f, "front: no scanlit point is as accurate as any %s point\n", name);
+        }
+    }
+}
