@@ -290,7 +290,7 @@ int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl
     int i;
     if (!(a->ok && b->ok && c->ok))
         return 0; /* a clipped vertex at w = 0, or overflow in clipping */
-    det = (b->X - a->X) * (c->Y - a->Y) - (c->X - a->X) * (b->Y - a->Y);
+    det = sl_snapped_area2(a, b, c);
     if (det == 0)
         return 0;
     s->back = det < 0;

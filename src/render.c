@@ -152,16 +152,21 @@ static const sl_material *tri_material(const draw *d, int t)
     return &d->r->default_material;
 }
 
-/* The three corners of triangle t, transformed. */
-static void fetch_corners(draw *d, int t, sl_xvertex local[3], sl_xvertex *xv[3])
+/* The three corners of triangle t, transformed: from the cache, or
+ * transformed here into local[]. */
+static void fetch_corners(const draw *d, int t, sl_xvertex local[3], sl_xvertex *xv[3])
 {
+    const uint32_t *idx = d->mesh->tri + 3 * (size_t)t;
     int c;
+    if (d->cache) {
+        xv[0] = &d->cache[idx[0]];
+        xv[1] = &d->cache[idx[1]];
+        xv[2] = &d->cache[idx[2]];
+        return;
+    }
     for (c = 0; c < 3; c++) {
-        int i = (int)d->mesh->tri[3 * t + c];
-        sl_xvertex *o = d->cache ? &d->cache[i] : &local[c];
-        if (!d->cache)
-            transform_vertex(d, i, o);
-        xv[c] = o;
+        transform_vertex(d, (int)idx[c], &local[c]);
+        xv[c] = &local[c];
     }
 }
 
@@ -273,8 +278,7 @@ static void draw_clipped(draw *d, const sl_prim *p, const sl_cvert cv[3], unsign
 
 static void draw_triangle(draw *d, int t)
 {
-    const sl_material *front = tri_material(d, t);
-    const sl_material *back = d->back ? d->back : front;
+    const sl_material *front, *back;
     sl_xvertex local[3], *xo[3];
     const sl_xvertex *xv[3];
     sl_cvert cv[3];
@@ -290,10 +294,17 @@ static void draw_triangle(draw *d, int t)
     }
     if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
         return;                               /* wholly outside one plane, or NaN/Inf */
+    if (!(code[0] | code[1] | code[2]) && d->r->opts.cull_back && xv[0]->win.ok &&
+        xv[1]->win.ok && xv[2]->win.ok && sl_snapped_area2(&xv[0]->win, &xv[1]->win, &xv[2]->win) < 0) {
+        d->r->stats.triangles_culled++;       /* a back face, inside: the cheap way out */
+        return;
+    }
     if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
         (!sl_setup_from(d->r, &xv[0]->win, &xv[1]->win, &xv[2]->win, &s) ||
          !sl_setup_has_pixels(d->r, &s)))
         return;
+    front = tri_material(d, t);
+    back = d->back ? d->back : front;
     if (d->gouraud)
         light_corners(d, front, back, xo);
     for (c = 0; c < 3; c++) {
