@@ -23,7 +23,7 @@ EMB_DIR   := $(BUILD)/embedded
 EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # SL_NO_STDIO: error.c fills messages without printf (see docs/embedded.md).
 # EMB_FAST=1 adds phong-fast, bishop-weimer and adaptive (SL_FAST_METHODS):
-# about 7.6 KiB more; without them those modes shade as phong.
+# about 8.7 KiB more; without them those modes shade as phong.
 EMB_FAST  ?= 0
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
               -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
