@@ -14,10 +14,12 @@
  *
  * Error: O(h^3) in the triangle size h for d and s.  Each fit is checked
  * at four more points (the centroid and the points between it and the
- * vertices): where the colour the quadratics give there is off the exact
- * one by more than BW_MAX_ERR (a quarter of an 8-bit step), the triangle is
- * too large or too curved for a quadratic and is shaded per pixel by
- * phong-fast instead.  So are triangles under
+ * vertices), and on a large triangle at the quarter points of its edges
+ * as well: where the colour the quadratics give there is off the exact one
+ * by more than BW_MAX_ERR (a quarter of an 8-bit step), the triangle is too
+ * large or too curved for one pair of quadratics.  Its long spans are then
+ * fitted piece by piece along x (span fits, below), and what no piece
+ * fits is shaded per pixel by phong-fast.  So are triangles under
  * BW_MIN_AREA pixels (where fitting costs more than per-pixel evaluation)
  * and triangles lit by a spotlight (whose cone edge no polynomial follows).
  */
@@ -29,6 +31,7 @@
 
 #define BW_MIN_AREA 12.0f
 #define BW_MAX_ERR (0.25f / 255.0f)
+#define BW_EDGE_AREA 64.0f
 
 typedef struct lin { float a, b, c; } lin; /* a X + b Y + c */
 
@@ -97,6 +100,20 @@ static float quad_at(const sl_quad *q, float X, float Y)
     return q->A * X * X + q->B * X * Y + q->C * Y * Y + q->D * X + q->E * Y + q->F;
 }
 
+/* Colour difference (largest channel) that one light makes between its
+ * exact d, s, w and fitted dq, sq, wq at a point. */
+static float light_error(const sl_tri *t, const sl_fast_light *f, float d, float s, float w,
+                         float dq, float sq, float wq)
+{
+    float de = d > 0.0f ? d : 0.0f, dfit = dq > 0.0f ? dq : 0.0f;
+    float we = f->varying_w ? w : 1.0f, wfit = f->varying_w ? wq : 1.0f;
+    float err = sl_v3_max(f->KdIL) * fabsf(wfit * dfit - we * de) + sl_v3_max(f->KaIa) * fabsf(wfit - we);
+    if (f->spec)
+        err += sl_v3_max(f->KsIs) * fabsf(wfit * (dq > 0.0f ? sl_fast_spec(sq, t->n, -1.0f) : 0.0f) -
+                                     we * (de > 0.0f ? sl_fast_spec(s, t->n, -1.0f) : 0.0f));
+    return err;
+}
+
 /* Colour difference (largest channel) between the fitted and the exact
  * terms of every light at the point of screen barycentrics b. */
 static float fit_error(const sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
@@ -113,31 +130,35 @@ static float fit_error(const sl_tri *t, const sl_renderer *r, const float *wx, c
         N = sl_v3_add(N, sl_v3_scale(load3(vary[i] + 3), b[i] * iw[i] / sum));
     }
     sample(t, &r->env, P, N, 0, d, s, w);
-    for (i = 0; i < t->nfl; i++) {
-        const sl_fast_light *f = &t->fl[i];
-        float dq = quad_at(&f->d, X, Y), sq = quad_at(&f->s, X, Y), wq = quad_at(&f->w, X, Y);
-        float de = d[i][0] > 0.0f ? d[i][0] : 0.0f, dfit = dq > 0.0f ? dq : 0.0f;
-        float we = f->varying_w ? w[i][0] : 1.0f, wfit = f->varying_w ? wq : 1.0f;
-        err += sl_v3_max(f->KdIL) * fabsf(wfit * dfit - we * de) + sl_v3_max(f->KaIa) * fabsf(wfit - we);
-        if (f->spec)
-            err += sl_v3_max(f->KsIs) * fabsf(wfit * (dq > 0.0f ? sl_fast_spec(sq, t->n, -1.0f) : 0.0f) -
-                                         we * (de > 0.0f ? sl_fast_spec(s[i][0], t->n, -1.0f) : 0.0f));
-    }
+    for (i = 0; i < t->nfl; i++)
+        err += light_error(t, &t->fl[i], d[i][0], s[i][0], w[i][0], quad_at(&t->fl[i].d, X, Y),
+                           quad_at(&t->fl[i].s, X, Y), quad_at(&t->fl[i].w, X, Y));
     return err;
 }
 
 /* The fit checked at the centroid and at the three points between it and
  * the vertices (barycentrics 2/3, 1/6, 1/6): where the polynomials are
- * furthest from the six points they pass through. */
+ * furthest from the six points they pass through inside the triangle.  On
+ * a large triangle (over BW_EDGE_AREA pixels) also at the quarter points
+ * of its edges: the fit's error grows as the cube of the triangle's size,
+ * and there it can gather along an edge that the inner points do not see
+ * (the 8-stack torus had a 3-step error so, in a triangle whose inner
+ * points were within 1/32 of a step). */
 static int fit_is_close(const sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
-                        const float *iw, const float *const vary[3])
+                        const float *iw, const float *const vary[3], int large)
 {
-    static const float pts[4][3] = {{1.0f / 3, 1.0f / 3, 1.0f / 3}, {2.0f / 3, 1.0f / 6, 1.0f / 6},
-                                    {1.0f / 6, 2.0f / 3, 1.0f / 6}, {1.0f / 6, 1.0f / 6, 2.0f / 3}};
+    static const float pts[10][3] = {
+        {1.0f / 3, 1.0f / 3, 1.0f / 3}, {2.0f / 3, 1.0f / 6, 1.0f / 6},
+        {1.0f / 6, 2.0f / 3, 1.0f / 6}, {1.0f / 6, 1.0f / 6, 2.0f / 3},
+        {0.75f, 0.25f, 0.0f}, {0.25f, 0.75f, 0.0f}, {0.0f, 0.75f, 0.25f},
+        {0.0f, 0.25f, 0.75f}, {0.25f, 0.0f, 0.75f}, {0.75f, 0.0f, 0.25f}};
     int k;
-    for (k = 0; k < 4; k++)
+    for (k = 0; k < 10; k++) {
+        if (k == 4 && !large)
+            return 1;
         if (!(fit_error(t, r, wx, wy, iw, vary, pts[k]) <= BW_MAX_ERR))
             return 0;
+    }
     return 1;
 }
 
@@ -170,7 +191,7 @@ int sl_bw_setup(sl_tri *t, const sl_renderer *r, const float *wx, const float *w
     }
     t->x0 = wx[0];
     t->y0 = wy[0];
-    return fit_is_close(t, r, wx, wy, iw, vary);
+    return fit_is_close(t, r, wx, wy, iw, vary, area2 > 2.0f * BW_EDGE_AREA);
 }
 
 typedef struct fd { float f, df, ddf; } fd; /* forward differences along x */
@@ -263,6 +284,109 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl,
             if (t->fl[i].varying_w)
                 fd_step(&wv[i]);
         }
+    }
+}
+
+/* ---- Span fits: for triangles the quadratics do not fit ----
+ *
+ * A triangle too large or too curved for one pair of quadratics is not
+ * shaded per pixel outright: each of its long spans is cut into segments,
+ * and in each segment d, s and w are fitted by quadratics in x through
+ * their exact values at both ends and the middle, checked (the colour
+ * within BW_MAX_ERR) at the quarter points.  A segment that fails is
+ * halved; under SPAN_MIN_SEG pixels it is shaded per pixel by phong-fast.
+ * So the per-pixel cost stays a few additions wherever the shading is
+ * smooth along a row, and the method's error bound is the same. */
+
+#define SPAN_MIN_SEG 8
+#define SPAN_MAX_ERR (0.125f / 255.0f)
+#define SPAN_MAX_SEG 64
+
+/* Exact d, s, w of every light at the centre of column x (column k of
+ * the sample arrays). */
+static void sample_at(const sl_tri *t, const sl_lighting *env, float x, float y, int k,
+                      float d[][6], float s[][6], float w[][6])
+{
+    float X = x + 0.5f, iw = t->w.a0 + t->w.dx * X + t->w.dy * y, q[6];
+    int i;
+    for (i = 0; i < 6; i++)
+        q[i] = (t->vary[i].a0 + t->vary[i].dx * X + t->vary[i].dy * y) / iw;
+    sample(t, env, sl_v3(q[0], q[1], q[2]), sl_v3(q[3], q[4], q[5]), k, d, s, w);
+}
+
+/* f(u) = F + D u + A u^2 through f(0) = a, f(L/2) = m, f(L) = b. */
+static sl_quad fit_1d(float a, float m, float b, float L)
+{
+    sl_quad q = {0, 0, 0, 0, 0, 0};
+    q.F = a;
+    q.A = 2.0f * (a - 2.0f * m + b) / (L * L);
+    q.D = (b - a) / L - q.A * L;
+    return q;
+}
+
+/* Fits segment [a, b] of row y into seg's quadratics (measured from a);
+ * 1 when the check points pass. */
+static int fit_segment(sl_tri *seg, const sl_tri *t, const sl_lighting *env, int a, int b, float y)
+{
+    float d[SL_MAX_LIGHTS][6], s[SL_MAX_LIGHTS][6], w[SL_MAX_LIGHTS][6], L = (float)(b - a);
+    int i, k;
+    sample_at(t, env, (float)a, y, 0, d, s, w);
+    sample_at(t, env, 0.5f * (float)(a + b), y, 1, d, s, w);
+    sample_at(t, env, (float)b, y, 2, d, s, w);
+    sample_at(t, env, (float)a + 0.25f * L, y, 3, d, s, w);
+    sample_at(t, env, (float)a + 0.75f * L, y, 4, d, s, w);
+    for (i = 0; i < t->nfl; i++) {
+        seg->fl[i].d = fit_1d(d[i][0], d[i][1], d[i][2], L);
+        seg->fl[i].s = fit_1d(s[i][0], s[i][1], s[i][2], L);
+        seg->fl[i].w = fit_1d(w[i][0], w[i][1], w[i][2], L);
+    }
+    for (k = 3; k <= 4; k++) {
+        float u = (k == 3 ? 0.25f : 0.75f) * L, err = 0.0f;
+        for (i = 0; i < t->nfl; i++)
+            err += light_error(t, &seg->fl[i], d[i][k], s[i][k], w[i][k],
+                               quad_at(&seg->fl[i].d, u, 0.0f), quad_at(&seg->fl[i].s, u, 0.0f),
+                               quad_at(&seg->fl[i].w, u, 0.0f));
+        if (!(err <= SPAN_MAX_ERR))
+            return 0;
+    }
+    seg->x0 = (float)a + 0.5f;
+    seg->y0 = y;
+    return 1;
+}
+
+int sl_bw_span_fits(const sl_tri *t, int xl, int xr)
+{
+    int i;
+    if (xr - xl + 1 < 2 * SPAN_MIN_SEG)
+        return 0;
+    for (i = 0; i < t->nfl; i++)
+        if (t->fl[i].l->spot)
+            return 0;
+    return 1;
+}
+
+void sl_span_bw_segments(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
+{
+    sl_tri seg = *t;
+    sl_span sp = *s0;
+    int a = xl;
+    while (a <= xr) {
+        int len = xr - a + 1 < SPAN_MAX_SEG ? xr - a + 1 : SPAN_MAX_SEG, b, x;
+        for (;;) {
+            b = a + len - 1;
+            if (len >= SPAN_MIN_SEG && fit_segment(&seg, t, &r->env, a, b, y)) {
+                sl_span_bishop_weimer(r, &seg, &sp, a, b, y);
+                break;
+            }
+            if (len < 2 * SPAN_MIN_SEG) {
+                sl_span_phong_fast(r, t, &sp, a, b, y);
+                break;
+            }
+            len /= 2;
+        }
+        for (x = a; x <= b; x++) /* depth steps as in every other loop */
+            sp.z += sp.dz;
+        a = b + 1;
     }
 }
 

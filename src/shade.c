@@ -173,6 +173,8 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     case SL_SHADE_BISHOP_WEIMER:
         if (t->bw)
             sl_span_bishop_weimer(r, t, &s, xl, xr, y);
+        else if (sl_bw_span_fits(t, xl, xr))
+            sl_span_bw_segments(r, t, &s, xl, xr, y);
         else
             sl_span_phong_fast(r, t, &s, xl, xr, y);
         break;

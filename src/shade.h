@@ -145,5 +145,11 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int
 int sl_bw_setup(sl_tri *t, const sl_renderer *r, const float *wx, const float *wy,
                 const float *iw, const float *const vary[3]);
 void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
+/* For a triangle its quadratics do not fit: 1 when span xl..xr is long
+ * enough (and not spotlit) to be fitted piece by piece along x by
+ * sl_span_bw_segments, which falls back to phong-fast where a piece
+ * fails. */
+int sl_bw_span_fits(const sl_tri *t, int xl, int xr);
+void sl_span_bw_segments(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
 
 #endif

@@ -115,6 +115,32 @@ static void test_bishop_weimer_near_phong(void **state)
     against_phong("models/sphere.scene", 16, SL_SHADE_BISHOP_WEIMER, 2, 95.0);
     against_phong("models/sphere.scene", 64, SL_SHADE_BISHOP_WEIMER, 2, 95.0);
     against_phong("models/torus.scene", 0, SL_SHADE_BISHOP_WEIMER, 2, 95.0);
+    /* Coarse meshes: triangles too large for one fit are shaded by span
+     * fits.  Both kinds of fit leave up to a quarter of a step before
+     * rounding, which on the 8-stack sphere's triangle fits flips 7% of
+     * the channels by one step. */
+    against_phong("models/sphere.scene", 4, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
+    against_phong("models/sphere.scene", 8, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
+    against_phong("models/torus.scene", 8, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
+    against_phong("models/three-lights.scene", 8, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
+    against_phong("models/teapot.scene", 0, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
+    against_phong("models/gl/attenuation.scene", 0, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
+}
+
+/* The span fits are really used: on a 4-stack sphere (no triangle fits one
+ * pair of quadratics) bishop-weimer is not phong-fast pixel for pixel. */
+static void test_span_fits_used(void **state)
+{
+    img f, b;
+    sl_metrics m;
+    (void)state;
+    f = render("models/sphere.scene", 4, SL_SHADE_PHONG_FAST);
+    b = render("models/sphere.scene", 4, SL_SHADE_BISHOP_WEIMER);
+    m = cmp(&f, &b);
+    assert_int_equal(m.coverage_mismatch, 0);
+    assert_true(m.exact_pct < 99.0);
+    drop(&f);
+    drop(&b);
 }
 
 static void test_adaptive_within_bound(void **state)
@@ -159,6 +185,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_phong_fast_is_phong),
         cmocka_unit_test(test_bishop_weimer_near_phong),
+        cmocka_unit_test(test_span_fits_used),
         cmocka_unit_test(test_adaptive_within_bound),
         cmocka_unit_test(test_rmse_against_truth),
     };
