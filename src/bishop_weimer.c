@@ -292,26 +292,48 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl,
  * A triangle too large or too curved for one pair of quadratics is not
  * shaded per pixel outright: each of its long spans is cut into segments,
  * and in each segment d, s and w are fitted by quadratics in x through
- * their exact values at both ends and the middle, checked (the colour
- * within BW_MAX_ERR) at the quarter points.  A segment that fails is
- * halved; under SPAN_MIN_SEG pixels it is shaded per pixel by phong-fast.
- * So the per-pixel cost stays a few additions wherever the shading is
- * smooth along a row, and the method's error bound is the same. */
+ * their exact values at u = 0, L/2 and L (u measured in pixels from the
+ * segment's first pixel centre, L its length), checked (the colour within
+ * SPAN_MAX_ERR, an eighth of a step) at L/4 and 3L/4.  A segment that
+ * fails is halved, which reuses three of its five samples (the new fit
+ * points are the old 0, L/4, L/2); under SPAN_MIN_SEG pixels it is shaded
+ * per pixel by phong-fast, as is a segment whose error is so far over
+ * that even an eighth of its length would fail; after such a failure the
+ * next try waits for a stretch of pixels that doubles with each failure in
+ * a row.  The next segment starts from the last one's u = L sample.  So
+ * the per-pixel cost stays a few additions wherever the shading is smooth
+ * along a row, and the method's error bound holds. */
 
 #define SPAN_MIN_SEG 8
 #define SPAN_MAX_ERR (0.125f / 255.0f)
 #define SPAN_MAX_SEG 64
 
-/* Exact d, s, w of every light at the centre of column x (column k of
- * the sample arrays). */
+/* Exact d, s, w of every light at the samples of a segment: slot 0 at
+ * u = 0, 1 at L/2, 2 at L, 3 at L/4, 4 at 3L/4. */
+typedef struct seg_samples {
+    float d[SL_MAX_LIGHTS][6], s[SL_MAX_LIGHTS][6], w[SL_MAX_LIGHTS][6];
+} seg_samples;
+
+/* Slot k of q: the exact values at the centre of column x (fractional x
+ * allowed) of row y. */
 static void sample_at(const sl_tri *t, const sl_lighting *env, float x, float y, int k,
-                      float d[][6], float s[][6], float w[][6])
+                      seg_samples *q)
 {
-    float X = x + 0.5f, iw = t->w.a0 + t->w.dx * X + t->w.dy * y, q[6];
+    float X = x + 0.5f, iw = t->w.a0 + t->w.dx * X + t->w.dy * y, v[6];
     int i;
     for (i = 0; i < 6; i++)
-        q[i] = (t->vary[i].a0 + t->vary[i].dx * X + t->vary[i].dy * y) / iw;
-    sample(t, env, sl_v3(q[0], q[1], q[2]), sl_v3(q[3], q[4], q[5]), k, d, s, w);
+        v[i] = (t->vary[i].a0 + t->vary[i].dx * X + t->vary[i].dy * y) / iw;
+    sample(t, env, sl_v3(v[0], v[1], v[2]), sl_v3(v[3], v[4], v[5]), k, q->d, q->s, q->w);
+}
+
+static void move_slot(seg_samples *q, int nfl, int from, int to)
+{
+    int i;
+    for (i = 0; i < nfl; i++) {
+        q->d[i][to] = q->d[i][from];
+        q->s[i][to] = q->s[i][from];
+        q->w[i][to] = q->w[i][from];
+    }
 }
 
 /* f(u) = F + D u + A u^2 through f(0) = a, f(L/2) = m, f(L) = b. */
@@ -324,30 +346,29 @@ static sl_quad fit_1d(float a, float m, float b, float L)
     return q;
 }
 
-/* Fits segment [a, b] of row y into seg's quadratics (measured from a);
- * 1 when the check points pass. */
-static int fit_segment(sl_tri *seg, const sl_tri *t, const sl_lighting *env, int a, int b, float y)
+/* Fits seg's quadratics (measured from column a of row y) to the samples
+ * in q, 1 when both check points pass; *worst: the larger check error. */
+static int fit_segment(sl_tri *seg, const sl_tri *t, const seg_samples *q, int a, float L, float y,
+                       float *worst)
 {
-    float d[SL_MAX_LIGHTS][6], s[SL_MAX_LIGHTS][6], w[SL_MAX_LIGHTS][6], L = (float)(b - a);
     int i, k;
-    sample_at(t, env, (float)a, y, 0, d, s, w);
-    sample_at(t, env, 0.5f * (float)(a + b), y, 1, d, s, w);
-    sample_at(t, env, (float)b, y, 2, d, s, w);
-    sample_at(t, env, (float)a + 0.25f * L, y, 3, d, s, w);
-    sample_at(t, env, (float)a + 0.75f * L, y, 4, d, s, w);
+    *worst = 0.0f;
     for (i = 0; i < t->nfl; i++) {
-        seg->fl[i].d = fit_1d(d[i][0], d[i][1], d[i][2], L);
-        seg->fl[i].s = fit_1d(s[i][0], s[i][1], s[i][2], L);
-        seg->fl[i].w = fit_1d(w[i][0], w[i][1], w[i][2], L);
+        seg->fl[i].d = fit_1d(q->d[i][0], q->d[i][1], q->d[i][2], L);
+        seg->fl[i].s = fit_1d(q->s[i][0], q->s[i][1], q->s[i][2], L);
+        seg->fl[i].w = fit_1d(q->w[i][0], q->w[i][1], q->w[i][2], L);
     }
     for (k = 3; k <= 4; k++) {
         float u = (k == 3 ? 0.25f : 0.75f) * L, err = 0.0f;
         for (i = 0; i < t->nfl; i++)
-            err += light_error(t, &seg->fl[i], d[i][k], s[i][k], w[i][k],
+            err += light_error(t, &seg->fl[i], q->d[i][k], q->s[i][k], q->w[i][k],
                                quad_at(&seg->fl[i].d, u, 0.0f), quad_at(&seg->fl[i].s, u, 0.0f),
                                quad_at(&seg->fl[i].w, u, 0.0f));
-        if (!(err <= SPAN_MAX_ERR))
+        if (!(err <= SPAN_MAX_ERR)) {
+            *worst = err;
             return 0;
+        }
+        *worst = err > *worst ? err : *worst;
     }
     seg->x0 = (float)a + 0.5f;
     seg->y0 = y;
@@ -367,26 +388,60 @@ int sl_bw_span_fits(const sl_tri *t, int xl, int xr)
 
 void sl_span_bw_segments(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
 {
+    seg_samples q;
     sl_tri seg = *t;
     sl_span sp = *s0;
-    int a = xl;
+    const sl_lighting *env = &r->env;
+    int a = xl, have_start = 0, cap = SPAN_MAX_SEG, skip = 0, backoff = 2 * SPAN_MIN_SEG;
     while (a <= xr) {
-        int len = xr - a + 1 < SPAN_MAX_SEG ? xr - a + 1 : SPAN_MAX_SEG, b, x;
-        for (;;) {
-            b = a + len - 1;
-            if (len >= SPAN_MIN_SEG && fit_segment(&seg, t, &r->env, a, b, y)) {
-                sl_span_bishop_weimer(r, &seg, &sp, a, b, y);
-                break;
-            }
-            if (len < 2 * SPAN_MIN_SEG) {
-                sl_span_phong_fast(r, t, &sp, a, b, y);
-                break;
-            }
-            len /= 2;
+        int len = xr - a + 1 < cap ? xr - a + 1 : cap, x, done;
+        float fa = (float)a, L = (float)len, worst;
+        if (skip > 0) { /* after a piece that no fit came near: per pixel for a while */
+            done = xr - a + 1 < skip ? xr - a + 1 : skip;
+            sl_span_phong_fast(r, t, &sp, a, a + done - 1, y);
+            for (x = 0; x < done; x++)
+                sp.z += sp.dz;
+            a += done;
+            skip -= done;
+            continue;
         }
-        for (x = a; x <= b; x++) /* depth steps as in every other loop */
+        if (!have_start)
+            sample_at(t, env, fa, y, 0, &q);
+        sample_at(t, env, fa + 0.5f * L, y, 1, &q);
+        sample_at(t, env, fa + L, y, 2, &q);
+        sample_at(t, env, fa + 0.25f * L, y, 3, &q);
+        sample_at(t, env, fa + 0.75f * L, y, 4, &q);
+        for (;;) {
+            if (fit_segment(&seg, t, &q, a, L, y, &worst)) {
+                sl_span_bishop_weimer(r, &seg, &sp, a, a + len - 1, y);
+                done = len;
+                move_slot(&q, t->nfl, 2, 0); /* u = L is the next segment's u = 0 ... */
+                have_start = L == (float)len; /* ... unless halving left L half a pixel over */
+                cap = 2 * len < SPAN_MAX_SEG ? 2 * len : SPAN_MAX_SEG;
+                backoff = 2 * SPAN_MIN_SEG;
+                break;
+            }
+            /* the error falls as the cube of the length: hopeless when even
+             * an eighth of the length would still fail, or too short */
+            if (len < 2 * SPAN_MIN_SEG || !(worst <= 512.0f * SPAN_MAX_ERR)) {
+                sl_span_phong_fast(r, t, &sp, a, a + len - 1, y);
+                done = len;
+                have_start = 0;
+                cap = 2 * SPAN_MIN_SEG;
+                skip = backoff; /* the next try waits longer after each failure */
+                backoff = backoff < 16 * SPAN_MAX_SEG ? 2 * backoff : backoff;
+                break;
+            }
+            len /= 2; /* halve: 0 stays, L/2 <- L/4, L <- L/2, new quarter points */
+            L *= 0.5f;
+            move_slot(&q, t->nfl, 1, 2);
+            move_slot(&q, t->nfl, 3, 1);
+            sample_at(t, env, fa + 0.25f * L, y, 3, &q);
+            sample_at(t, env, fa + 0.75f * L, y, 4, &q);
+        }
+        for (x = 0; x < done; x++) /* depth steps as in every other loop */
             sp.z += sp.dz;
-        a = b + 1;
+        a += done;
     }
 }
 
