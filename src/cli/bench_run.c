@@ -68,18 +68,6 @@ static double median(double *t, int n)
     return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
 }
 
-/* "models/sphere.scene" -> "sphere" */
-static void scene_name(const char *path, char *buf, size_t size)
-{
-    const char *base = strrchr(path, '/');
-    const char *dot;
-    size_t n;
-    base = base ? base + 1 : path;
-    dot = strrchr(base, '.');
-    n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-    snprintf(buf, size, "%.*s", (int)n, base);
-}
-
 static void ctx_free(scene_ctx *c)
 {
     free(c->truth[0]);
@@ -125,7 +113,7 @@ static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c
     sl_error err;
     memset(c, 0, sizeof *c);
     c->index = index;
-    scene_name(path, c->name, sizeof c->name);
+    cli_base_name(path, c->name, sizeof c->name);
     sl_scene_init(&c->s);
     if (sl_scene_load(&c->s, path, &err) != SL_OK)
         goto fail;

@@ -35,6 +35,9 @@ int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats)
 /* The same, and the coverage mask (1 where a fragment was written). */
 int cli_render_scanlit_masked(const sl_scene *s, uint8_t **rgb, uint8_t *mask);
 void cli_print_error(const sl_error *e);
+/* The file name of path without its folder and extension
+ * ("models/sphere.scene" -> "sphere"), into buf. */
+void cli_base_name(const char *path, char *buf, size_t size);
 extern const char *cli_render_opts_help;
 
 int cmd_render(int argc, char **argv);

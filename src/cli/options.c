@@ -125,6 +125,17 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     return 1;
 }
 
+void cli_base_name(const char *path, char *buf, size_t size)
+{
+    const char *base = strrchr(path, '/');
+    const char *dot;
+    size_t n;
+    base = base ? base + 1 : path;
+    dot = strrchr(base, '.');
+    n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    snprintf(buf, size, "%.*s", (int)n, base);
+}
+
 void cli_print_error(const sl_error *e)
 {
     char buf[600];

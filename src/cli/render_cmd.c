@@ -18,13 +18,9 @@ static void render_usage(FILE *f)
 /* "models/sphere.scene" -> "sphere.png" */
 static void default_output(const char *scene, char *buf, size_t size)
 {
-    const char *base = strrchr(scene, '/');
-    const char *dot;
-    size_t n;
-    base = base ? base + 1 : scene;
-    dot = strrchr(base, '.');
-    n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-    snprintf(buf, size, "%.*s.%s", (int)n, base, sl_png_available() ? "png" : "ppm");
+    char base[256];
+    cli_base_name(scene, base, sizeof base);
+    snprintf(buf, size, "%s.%s", base, sl_png_available() ? "png" : "ppm");
 }
 
 /* The same scene through the OpenGL reference renderer. */
