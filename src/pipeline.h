@@ -67,13 +67,6 @@ int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const fl
 void sl_project_vertex(const sl_renderer *r, const float *clip, sl_wvert *out);
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
                   sl_setup *s);
-/* Twice the signed area of the snapped triangle a, b, c (> 0 when it is
- * counter-clockwise on screen: a front face). */
-static inline int64_t sl_snapped_area2(const sl_wvert *a, const sl_wvert *b, const sl_wvert *c)
-{
-    return (b->X - a->X) * (c->Y - a->Y) - (c->X - a->X) * (b->Y - a->Y);
-}
-
 /* 0 when the set-up triangle's bounding box holds no pixel centre of the
  * band (it can cover none: nothing to light or set up; counted in the
  * stats as empty), else 1. */

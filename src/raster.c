@@ -290,7 +290,7 @@ int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl
     int i;
     if (!(a->ok && b->ok && c->ok))
         return 0; /* a clipped vertex at w = 0, or overflow in clipping */
-    det = sl_snapped_area2(a, b, c);
+    det = (b->X - a->X) * (c->Y - a->Y) - (c->X - a->X) * (b->Y - a->Y);
     if (det == 0)
         return 0;
     s->back = det < 0;
@@ -352,8 +352,6 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
         swap_f(&s->wz[1], &s->wz[2]);
         swap_f(&s->iw[1], &s->iw[2]);
     }
-    if (box[0] > box[1] || box[2] > box[3])
-        return; /* no pixel centre (a clipped piece; sl_setup_has_pixels did the rest) */
     sl_tri_init(&t, r, p, s->back && r->opts.two_sided);
     setup_planes(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, t.side);
 #if SL_FAST_METHODS

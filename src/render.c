@@ -272,7 +272,8 @@ static void draw_clipped(draw *d, const sl_prim *p, const sl_cvert cv[3], unsign
     n = sl_clip_triangle(in, outside_any, p->nvary, d->gx, d->gy, poly);
     d->r->stats.triangles_clipped++;
     for (c = 1; c + 1 < n; c++)
-        if (sl_setup_triangle(d->r, poly[0].clip, poly[c].clip, poly[c + 1].clip, &s))
+        if (sl_setup_triangle(d->r, poly[0].clip, poly[c].clip, poly[c + 1].clip, &s) &&
+            sl_setup_has_pixels(d->r, &s))
             sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
 }
 
@@ -294,11 +295,6 @@ static void draw_triangle(draw *d, int t)
     }
     if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
         return;                               /* wholly outside one plane, or NaN/Inf */
-    if (!(code[0] | code[1] | code[2]) && d->r->opts.cull_back && xv[0]->win.ok &&
-        xv[1]->win.ok && xv[2]->win.ok && sl_snapped_area2(&xv[0]->win, &xv[1]->win, &xv[2]->win) < 0) {
-        d->r->stats.triangles_culled++;       /* a back face, inside: the cheap way out */
-        return;
-    }
     if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
         (!sl_setup_from(d->r, &xv[0]->win, &xv[1]->win, &xv[2]->win, &s) ||
          !sl_setup_has_pixels(d->r, &s)))

@@ -109,7 +109,7 @@ typedef struct sl_camera {
 
 typedef struct sl_render_stats {
     long triangles_in, triangles_culled, triangles_clipped, triangles_drawn;
-    long triangles_empty;   /* inside, front-facing, but around no pixel centre */
+    long triangles_empty;   /* front-facing (or clipped pieces), but around no pixel centre */
     long fragments_tested;  /* pixel centres inside drawn triangles, before the depth test */
 } sl_render_stats;
 
