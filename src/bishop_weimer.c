@@ -319,10 +319,10 @@ typedef struct seg_samples {
 static void sample_at(const sl_tri *t, const sl_lighting *env, float x, float y, int k,
                       seg_samples *q)
 {
-    float X = x + 0.5f, iw = t->w.a0 + t->w.dx * X + t->w.dy * y, v[6];
+    float X = x + 0.5f, iw = sl_plane_at(&t->w, X, y), v[6];
     int i;
     for (i = 0; i < 6; i++)
-        v[i] = (t->vary[i].a0 + t->vary[i].dx * X + t->vary[i].dy * y) / iw;
+        v[i] = sl_plane_at(&t->vary[i], X, y) / iw;
     sample(t, env, sl_v3(v[0], v[1], v[2]), sl_v3(v[3], v[4], v[5]), k, q->d, q->s, q->w);
 }
 
@@ -386,58 +386,69 @@ int sl_bw_span_fits(const sl_tri *t, int xl, int xr)
     return 1;
 }
 
+/* What one row's pieces pass to the next: whether q's slot 0 already holds
+ * the next piece's start, the longest piece to try, and the back-off. */
+typedef struct seg_state {
+    int have_start, cap, skip, backoff;
+} seg_state;
+
+/* Shades the piece of row y that starts at column a (at most len pixels):
+ * fitted, halved until a fit passes, or per pixel.  Returns the pixels
+ * shaded. */
+static int shade_piece(sl_renderer *r, const sl_tri *t, sl_tri *seg, sl_span *sp, seg_samples *q,
+                       seg_state *st, int a, int len, float y)
+{
+    const sl_lighting *env = &r->env;
+    float fa = (float)a, L = (float)len, worst;
+    if (!st->have_start)
+        sample_at(t, env, fa, y, 0, q);
+    sample_at(t, env, fa + 0.5f * L, y, 1, q);
+    sample_at(t, env, fa + L, y, 2, q);
+    sample_at(t, env, fa + 0.25f * L, y, 3, q);
+    sample_at(t, env, fa + 0.75f * L, y, 4, q);
+    for (;;) {
+        if (fit_segment(seg, t, q, a, L, y, &worst)) {
+            sl_span_bishop_weimer(r, seg, sp, a, a + len - 1, y);
+            move_slot(q, t->nfl, 2, 0); /* u = L is the next piece's u = 0 ... */
+            st->have_start = L == (float)len; /* ... unless halving left L half a pixel over */
+            st->cap = 2 * len < SPAN_MAX_SEG ? 2 * len : SPAN_MAX_SEG;
+            st->backoff = 2 * SPAN_MIN_SEG;
+            return len;
+        }
+        /* the error falls as the cube of the length: hopeless when even an
+         * eighth of the length would still fail, or too short */
+        if (len < 2 * SPAN_MIN_SEG || !(worst <= 512.0f * SPAN_MAX_ERR)) {
+            sl_span_phong_fast(r, t, sp, a, a + len - 1, y);
+            st->have_start = 0;
+            st->cap = 2 * SPAN_MIN_SEG;
+            st->skip = st->backoff; /* the next try waits longer after each failure */
+            st->backoff = st->backoff < 16 * SPAN_MAX_SEG ? 2 * st->backoff : st->backoff;
+            return len;
+        }
+        len /= 2; /* halve: 0 stays, L/2 <- L/4, L <- L/2, new quarter points */
+        L *= 0.5f;
+        move_slot(q, t->nfl, 1, 2);
+        move_slot(q, t->nfl, 3, 1);
+        sample_at(t, env, fa + 0.25f * L, y, 3, q);
+        sample_at(t, env, fa + 0.75f * L, y, 4, q);
+    }
+}
+
 void sl_span_bw_segments(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
 {
     seg_samples q;
+    seg_state st = {0, SPAN_MAX_SEG, 0, 2 * SPAN_MIN_SEG};
     sl_tri seg = *t;
     sl_span sp = *s0;
-    const sl_lighting *env = &r->env;
-    int a = xl, have_start = 0, cap = SPAN_MAX_SEG, skip = 0, backoff = 2 * SPAN_MIN_SEG;
+    int a = xl;
     while (a <= xr) {
-        int len = xr - a + 1 < cap ? xr - a + 1 : cap, x, done;
-        float fa = (float)a, L = (float)len, worst;
-        if (skip > 0) { /* after a piece that no fit came near: per pixel for a while */
-            done = xr - a + 1 < skip ? xr - a + 1 : skip;
+        int left = xr - a + 1, done, x;
+        if (st.skip > 0) { /* after a piece that no fit came near: per pixel for a while */
+            done = left < st.skip ? left : st.skip;
             sl_span_phong_fast(r, t, &sp, a, a + done - 1, y);
-            for (x = 0; x < done; x++)
-                sp.z += sp.dz;
-            a += done;
-            skip -= done;
-            continue;
-        }
-        if (!have_start)
-            sample_at(t, env, fa, y, 0, &q);
-        sample_at(t, env, fa + 0.5f * L, y, 1, &q);
-        sample_at(t, env, fa + L, y, 2, &q);
-        sample_at(t, env, fa + 0.25f * L, y, 3, &q);
-        sample_at(t, env, fa + 0.75f * L, y, 4, &q);
-        for (;;) {
-            if (fit_segment(&seg, t, &q, a, L, y, &worst)) {
-                sl_span_bishop_weimer(r, &seg, &sp, a, a + len - 1, y);
-                done = len;
-                move_slot(&q, t->nfl, 2, 0); /* u = L is the next segment's u = 0 ... */
-                have_start = L == (float)len; /* ... unless halving left L half a pixel over */
-                cap = 2 * len < SPAN_MAX_SEG ? 2 * len : SPAN_MAX_SEG;
-                backoff = 2 * SPAN_MIN_SEG;
-                break;
-            }
-            /* the error falls as the cube of the length: hopeless when even
-             * an eighth of the length would still fail, or too short */
-            if (len < 2 * SPAN_MIN_SEG || !(worst <= 512.0f * SPAN_MAX_ERR)) {
-                sl_span_phong_fast(r, t, &sp, a, a + len - 1, y);
-                done = len;
-                have_start = 0;
-                cap = 2 * SPAN_MIN_SEG;
-                skip = backoff; /* the next try waits longer after each failure */
-                backoff = backoff < 16 * SPAN_MAX_SEG ? 2 * backoff : backoff;
-                break;
-            }
-            len /= 2; /* halve: 0 stays, L/2 <- L/4, L <- L/2, new quarter points */
-            L *= 0.5f;
-            move_slot(&q, t->nfl, 1, 2);
-            move_slot(&q, t->nfl, 3, 1);
-            sample_at(t, env, fa + 0.25f * L, y, 3, &q);
-            sample_at(t, env, fa + 0.75f * L, y, 4, &q);
+            st.skip -= done;
+        } else {
+            done = shade_piece(r, t, &seg, &sp, &q, &st, a, left < st.cap ? left : st.cap, y);
         }
         for (x = 0; x < done; x++) /* depth steps as in every other loop */
             sp.z += sp.dz;

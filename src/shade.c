@@ -32,11 +32,6 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
 #endif
 }
 
-static float plane_at(const sl_plane *p, float x, float y)
-{
-    return p->a0 + p->dx * x + p->dy * y;
-}
-
 typedef sl_span span;
 
 SL_SPAN_LOOP void flat_loop(const sl_tri *t, span *s, int xl, int xr, int common)
@@ -67,8 +62,8 @@ static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
 SL_SPAN_LOOP void gouraud_loop(const sl_tri *t, span *s, int xl, int xr, float y, int common)
 {
     float x0 = (float)xl + 0.5f;
-    float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
-    float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
+    float qr = sl_plane_at(&t->vary[0], x0, y), qg = sl_plane_at(&t->vary[1], x0, y);
+    float qb = sl_plane_at(&t->vary[2], x0, y), w = sl_plane_at(&t->w, x0, y);
     float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
     int x;
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db)
@@ -83,12 +78,12 @@ SL_SPAN_LOOP void gouraud_loop(const sl_tri *t, span *s, int xl, int xr, float y
 static void gouraud_sep_loop(const sl_tri *t, span *s, int xl, int xr, float y)
 {
     float x0 = (float)xl + 0.5f;
-    float qr = plane_at(&t->vary[0], x0, y), qg = plane_at(&t->vary[1], x0, y);
-    float qb = plane_at(&t->vary[2], x0, y), w = plane_at(&t->w, x0, y);
+    float qr = sl_plane_at(&t->vary[0], x0, y), qg = sl_plane_at(&t->vary[1], x0, y);
+    float qb = sl_plane_at(&t->vary[2], x0, y), w = sl_plane_at(&t->w, x0, y);
     float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
-    float sr = plane_at(&t->vary[3], x0, y), dsr = t->vary[3].dx;
-    float sg = plane_at(&t->vary[4], x0, y), dsg = t->vary[4].dx;
-    float sb = plane_at(&t->vary[5], x0, y), dsb = t->vary[5].dx;
+    float sr = sl_plane_at(&t->vary[3], x0, y), dsr = t->vary[3].dx;
+    float sg = sl_plane_at(&t->vary[4], x0, y), dsg = t->vary[4].dx;
+    float sb = sl_plane_at(&t->vary[5], x0, y), dsb = t->vary[5].dx;
     int x;
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db,
          sr += dsr, sg += dsg, sb += dsb)
@@ -115,10 +110,10 @@ void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], f
     float x0 = (float)xl + 0.5f;
     int k;
     for (k = 0; k < 6; k++) {
-        q[k] = plane_at(&t->vary[k], x0, y);
+        q[k] = sl_plane_at(&t->vary[k], x0, y);
         dq[k] = t->vary[k].dx;
     }
-    *w = plane_at(&t->w, x0, y);
+    *w = sl_plane_at(&t->w, x0, y);
     *dw = t->w.dx;
 }
 
@@ -133,10 +128,9 @@ static void span_phong(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
         if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
-            sl_vec3 P = sl_v3(q[0] * inv, q[1] * inv, q[2] * inv);
-            sl_vec3 N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
+            sl_vec3 P, N, c;
             sl_terms terms;
-            sl_vec3 c;
+            sl_phong_at(q, inv, sign, &P, &N);
             sl_illuminate(&r->env, t->mat, P, N, &terms);
             if (t->sep_spec) {
                 terms.specular = sl_v3_clamp01(terms.specular);
@@ -162,7 +156,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     s.zb16 = fb->depth16 ? fb->depth16 + (size_t)s.row * (size_t)fb->full_width : NULL;
     s.crow = fb->color + (size_t)s.row * fb->stride;
     s.format = fb->format;
-    s.z = plane_at(&t->z, (float)xl + 0.5f, y);
+    s.z = sl_plane_at(&t->z, (float)xl + 0.5f, y);
     s.dz = t->z.dx;
     r->stats.fragments_tested += xr - xl + 1;
     switch (t->mode) {

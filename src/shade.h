@@ -13,6 +13,11 @@
 
 typedef struct sl_plane { float a0, dx, dy; } sl_plane;
 
+static inline float sl_plane_at(const sl_plane *p, float x, float y)
+{
+    return p->a0 + p->dx * x + p->dy * y;
+}
+
 /* f(X,Y) = A X^2 + B XY + C Y^2 + D X + E Y + F, X and Y measured from the
  * triangle's first vertex (bishop-weimer). */
 typedef struct sl_quad { float A, B, C, D, E, F; } sl_quad;
@@ -134,6 +139,13 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
 /* The six Phong interpolants (P/w, N/w) and 1/w at the first pixel
  * centre (xl + 1/2, y) of a span, and their steps along x. */
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw);
+/* P and N at a fragment from the interpolants q (P/w, N/w) and inv = w,
+ * N negated (sign -1) on a back face. */
+static inline void sl_phong_at(const float q[6], float inv, float sign, sl_vec3 *P, sl_vec3 *N)
+{
+    *P = sl_v3(q[0] * inv, q[1] * inv, q[2] * inv);
+    *N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
+}
 
 
 /* Fast methods (shade_fast.c, bishop_weimer.c). */

@@ -110,10 +110,10 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, in
     for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
         if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
-            sl_vec3 P = sl_v3(q[0] * inv, q[1] * inv, q[2] * inv);
-            sl_vec3 N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
-            sl_vec3 V = sl_v3(0.0f, 0.0f, 1.0f), c = t->amb;
-            float n2 = sl_v3_dot(N, N), NdotV;
+            sl_vec3 P, N, V = sl_v3(0.0f, 0.0f, 1.0f), c = t->amb;
+            float n2, NdotV;
+            sl_phong_at(q, inv, sign, &P, &N);
+            n2 = sl_v3_dot(N, N);
             N = sl_v3_scale(N, n2 > 0.0f ? sl_rsqrt(n2) : 0.0f);
             if (env->viewer == SL_VIEWER_LOCAL) {
                 float p2 = sl_v3_dot(P, P);
