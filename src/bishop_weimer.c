@@ -222,7 +222,7 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
     sl_vec3 amb = t->amb, kd = f->KdIL, ks = f->KsIs;
     float n = t->n, spec_min = f->spec_min;
     int x, spec = f->spec;
-    for (x = xl; x <= xr; x++, s->z += s->dz) {
+    for (x = xl; x <= xr; x++) {
         if (sl_depth_pass_k(s, x, common)) {
             sl_vec3 c = amb;
             if (dv.f > 0.0f) {
@@ -262,7 +262,7 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl,
         sv[i] = fd_start(&t->fl[i].s, X, Y);
         wv[i] = fd_start(&t->fl[i].w, X, Y);
     }
-    for (x = xl; x <= xr; x++, s->z += s->dz) {
+    for (x = xl; x <= xr; x++) {
         if (sl_depth_pass(s, x)) {
             sl_vec3 c = t->amb;
             for (i = 0; i < t->nfl; i++) {
@@ -442,7 +442,7 @@ void sl_span_bw_segments(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, i
     sl_span sp = *s0;
     int a = xl;
     while (a <= xr) {
-        int left = xr - a + 1, done, x;
+        int left = xr - a + 1, done;
         if (st.skip > 0) { /* after a piece that no fit came near: per pixel for a while */
             done = left < st.skip ? left : st.skip;
             sl_span_phong_fast(r, t, &sp, a, a + done - 1, y);
@@ -450,8 +450,6 @@ void sl_span_bw_segments(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, i
         } else {
             done = shade_piece(r, t, &seg, &sp, &q, &st, a, left < st.cap ? left : st.cap, y);
         }
-        for (x = 0; x < done; x++) /* depth steps as in every other loop */
-            sp.z += sp.dz;
         a += done;
     }
 }

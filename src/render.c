@@ -77,6 +77,7 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
     r->env.gl_shininess = gl;
     r->default_material = sl_material_default();
     r->small_box = SL_SMALL_BOX;
+    r->simd = 1;
 }
 
 size_t sl_scratch_bytes_for(int nverts)

@@ -6,6 +6,11 @@
  */
 #include "shade.h"
 
+#include <string.h>
+#if SL_SIMD
+#include <emmintrin.h>
+#endif
+
 void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
 {
     t->mode = p->mode;
@@ -20,6 +25,7 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
         sl_row_store(t->flat_px, r->fb->format, 0, t->flat);
     }
     t->mat = p->mat[side];
+    t->simd = SL_SIMD && r->simd;
     t->bw = 0;
     t->nfl = 0;
 #if SL_FAST_METHODS
@@ -38,7 +44,7 @@ SL_SPAN_LOOP void flat_loop(const sl_tri *t, span *s, int xl, int xr, int common
 {
     uint8_t c0 = t->flat_px[0], c1 = t->flat_px[1], c2 = t->flat_px[2];
     int x, n = common ? 3 : t->flat_bytes;
-    for (x = xl; x <= xr; x++, s->z += s->dz)
+    for (x = xl; x <= xr; x++)
         if (sl_depth_pass_k(s, x, common)) {
             uint8_t *p = s->crow + (size_t)n * (size_t)x;
             p[0] = c0;
@@ -49,60 +55,176 @@ SL_SPAN_LOOP void flat_loop(const sl_tri *t, span *s, int xl, int xr, int common
         }
 }
 
+#if SL_SIMD
+/* ---- SSE2: four pixels a step, the same bytes as the scalar loops ---- */
+
+static inline __m128 sse_clamp01(__m128 v)
+{
+    /* max(v, 0) is v > 0 ? v : 0 (NaN -> 0), then min(., 1): sl_clampf */
+    return _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(1.0f));
+}
+
+/* sl_unorm8 of each lane, in the low byte of each 32-bit lane. */
+static inline __m128i sse_unorm8(__m128 c)
+{
+    __m128 t = _mm_mul_ps(sse_clamp01(c), _mm_set1_ps(255.0f));
+    t = _mm_add_ps(t, _mm_set1_ps(12582912.0f));
+    return _mm_and_si128(_mm_castps_si128(t), _mm_set1_epi32(0xff));
+}
+
+/* The depth test of columns x .. x+3 (sl_depth_pass_k, common): writes
+ * the passing lanes' depth and returns their mask (bit k: column x+k). */
+static inline int sse_depth_pass(const span *s, int x, __m128 lanes)
+{
+    __m128 fz = _mm_add_ps(_mm_set1_ps((float)(x - s->x0)), lanes);
+    __m128 z = sse_clamp01(_mm_add_ps(_mm_set1_ps(s->z), _mm_mul_ps(_mm_set1_ps(s->dz), fz)));
+    __m128 old = _mm_loadu_ps(s->zb + x), pass = _mm_cmplt_ps(z, old);
+    int m = _mm_movemask_ps(pass);
+    if (m)
+        _mm_storeu_ps(s->zb + x, _mm_or_ps(_mm_and_ps(pass, z), _mm_andnot_ps(pass, old)));
+    return m;
+}
+
+/* Stores the 3-byte pixels of the mask's lanes at p (RGB888; x86 is
+ * little-endian, so a lane's bytes in memory are R, G, B, 0). */
+static inline void store3(uint8_t *p, const uint32_t px[4], int m)
+{
+    int k;
+    if (m == 15) { /* each 4-byte store's last byte is the next pixel's first */
+        memcpy(p, &px[0], 4);
+        memcpy(p + 3, &px[1], 4);
+        memcpy(p + 6, &px[2], 4);
+        memcpy(p + 9, &px[3], 3);
+        return;
+    }
+    for (k = 0; k < 4; k++)
+        if (m >> k & 1)
+            memcpy(p + 3 * k, &px[k], 3);
+}
+
+static void flat_sse2(const sl_tri *t, span *s, int xl, int xr)
+{
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+    uint32_t px[4];
+    int x, k;
+    for (k = 0; k < 4; k++)
+        px[k] = (uint32_t)t->flat_px[0] | (uint32_t)t->flat_px[1] << 8 | (uint32_t)t->flat_px[2] << 16;
+    for (x = xl; x + 3 <= xr; x += 4) {
+        int m = sse_depth_pass(s, x, lanes);
+        if (m)
+            store3(s->crow + 3 * (size_t)x, px, m);
+    }
+    flat_loop(t, s, x, xr, 1);
+}
+
+#endif
+
 static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
 {
     sl_span sp = *s0;
+#if SL_SIMD
+    if (t->simd && sl_span_is_common(&sp))
+        flat_sse2(t, &sp, xl, xr);
+    else
+#endif
     if (sl_span_is_common(&sp))
         flat_loop(t, &sp, xl, xr, 1);
     else
         flat_loop(t, &sp, xl, xr, 0);
 }
 
-/* Colour / w and 1/w stepped along the span; colour = their quotient. */
-SL_SPAN_LOOP void gouraud_loop(const sl_tri *t, span *s, int xl, int xr, float y, int common)
+/* Gouraud's planes at the first pixel centre of a span: colour / w (and,
+ * with separate specular, specular / w) and 1/w, and their x steps. */
+typedef struct gouraud_row {
+    int x0;                   /* the column they are at */
+    float q[6], dq[6], w, dw;
+} gouraud_row;
+
+static void gouraud_start(const sl_tri *t, int xl, float y, gouraud_row *g)
 {
     float x0 = (float)xl + 0.5f;
-    float qr = sl_plane_at(&t->vary[0], x0, y), qg = sl_plane_at(&t->vary[1], x0, y);
-    float qb = sl_plane_at(&t->vary[2], x0, y), w = sl_plane_at(&t->w, x0, y);
-    float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
+    int k;
+    g->x0 = xl;
+    for (k = 0; k < t->nvary; k++) {
+        g->q[k] = sl_plane_at(&t->vary[k], x0, y);
+        g->dq[k] = t->vary[k].dx;
+    }
+    g->w = sl_plane_at(&t->w, x0, y);
+    g->dw = t->w.dx;
+}
+
+/* Colour = (colour / w) / (1/w), each plane at i = x - x0 pixels from the
+ * span's start as start + i * step: a function of the column, so the four
+ * lanes of the SSE2 loop below compute exactly what this loop does. */
+SL_SPAN_LOOP void gouraud_loop(const gouraud_row *g, span *s, int xl, int xr, int common)
+{
+    float qr = g->q[0], qg = g->q[1], qb = g->q[2], w = g->w;
+    float dr = g->dq[0], dg = g->dq[1], db = g->dq[2], dw = g->dw;
     int x;
-    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db)
+    for (x = xl; x <= xr; x++)
         if (sl_depth_pass_k(s, x, common)) {
-            float inv = 1.0f / w;
-            sl_span_store_k(s, x, sl_v3(qr * inv, qg * inv, qb * inv), common);
+            float i = (float)(x - g->x0), inv = 1.0f / (w + dw * i);
+            sl_span_store_k(s, x, sl_v3((qr + dr * i) * inv, (qg + dg * i) * inv,
+                                        (qb + db * i) * inv), common);
         }
 }
 
 /* Separate specular: the colour and the specular part apart, each
  * clamped, then summed (as GL sums them). */
-static void gouraud_sep_loop(const sl_tri *t, span *s, int xl, int xr, float y)
+static void gouraud_sep_loop(const gouraud_row *g, span *s, int xl, int xr)
 {
-    float x0 = (float)xl + 0.5f;
-    float qr = sl_plane_at(&t->vary[0], x0, y), qg = sl_plane_at(&t->vary[1], x0, y);
-    float qb = sl_plane_at(&t->vary[2], x0, y), w = sl_plane_at(&t->w, x0, y);
-    float dr = t->vary[0].dx, dg = t->vary[1].dx, db = t->vary[2].dx, dw = t->w.dx;
-    float sr = sl_plane_at(&t->vary[3], x0, y), dsr = t->vary[3].dx;
-    float sg = sl_plane_at(&t->vary[4], x0, y), dsg = t->vary[4].dx;
-    float sb = sl_plane_at(&t->vary[5], x0, y), dsb = t->vary[5].dx;
+    const float *q = g->q, *d = g->dq;
     int x;
-    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw, qr += dr, qg += dg, qb += db,
-         sr += dsr, sg += dsg, sb += dsb)
+    for (x = xl; x <= xr; x++)
         if (sl_depth_pass(s, x)) {
-            float inv = 1.0f / w;
-            sl_span_store(s, x, sl_v3_add(sl_v3_clamp01(sl_v3(qr * inv, qg * inv, qb * inv)),
-                                          sl_v3_clamp01(sl_v3(sr * inv, sg * inv, sb * inv))));
+            float i = (float)(x - g->x0), inv = 1.0f / (g->w + g->dw * i);
+            sl_vec3 c = sl_v3((q[0] + d[0] * i) * inv, (q[1] + d[1] * i) * inv, (q[2] + d[2] * i) * inv);
+            sl_vec3 sp = sl_v3((q[3] + d[3] * i) * inv, (q[4] + d[4] * i) * inv, (q[5] + d[5] * i) * inv);
+            sl_span_store(s, x, sl_v3_add(sl_v3_clamp01(c), sl_v3_clamp01(sp)));
         }
 }
+
+#if SL_SIMD
+static void gouraud_sse2(const gouraud_row *g, span *s, int xl, int xr)
+{
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), one = _mm_set1_ps(1.0f);
+    const __m128 qr = _mm_set1_ps(g->q[0]), qg = _mm_set1_ps(g->q[1]), qb = _mm_set1_ps(g->q[2]);
+    const __m128 dr = _mm_set1_ps(g->dq[0]), dg = _mm_set1_ps(g->dq[1]), db = _mm_set1_ps(g->dq[2]);
+    const __m128 w = _mm_set1_ps(g->w), dw = _mm_set1_ps(g->dw);
+    uint32_t px[4];
+    int x;
+    for (x = xl; x + 3 <= xr; x += 4) {
+        int m = sse_depth_pass(s, x, lanes);
+        if (m) {
+            __m128 i = _mm_add_ps(_mm_set1_ps((float)(x - g->x0)), lanes);
+            __m128 inv = _mm_div_ps(one, _mm_add_ps(w, _mm_mul_ps(dw, i)));
+            __m128i r = sse_unorm8(_mm_mul_ps(_mm_add_ps(qr, _mm_mul_ps(dr, i)), inv));
+            __m128i gg = sse_unorm8(_mm_mul_ps(_mm_add_ps(qg, _mm_mul_ps(dg, i)), inv));
+            __m128i b = sse_unorm8(_mm_mul_ps(_mm_add_ps(qb, _mm_mul_ps(db, i)), inv));
+            __m128i rgb = _mm_or_si128(r, _mm_or_si128(_mm_slli_epi32(gg, 8), _mm_slli_epi32(b, 16)));
+            _mm_storeu_si128((__m128i *)(void *)px, rgb);
+            store3(s->crow + 3 * (size_t)x, px, m);
+        }
+    }
+    gouraud_loop(g, s, x, xr, 1);
+}
+#endif
 
 static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
 {
     sl_span sp = *s0;
+    gouraud_row g;
+    gouraud_start(t, xl, y, &g);
     if (t->sep_spec)
-        gouraud_sep_loop(t, &sp, xl, xr, y);
+        gouraud_sep_loop(&g, &sp, xl, xr);
+#if SL_SIMD
+    else if (t->simd && sl_span_is_common(&sp))
+        gouraud_sse2(&g, &sp, xl, xr);
+#endif
     else if (sl_span_is_common(&sp))
-        gouraud_loop(t, &sp, xl, xr, y, 1);
+        gouraud_loop(&g, &sp, xl, xr, 1);
     else
-        gouraud_loop(t, &sp, xl, xr, y, 0);
+        gouraud_loop(&g, &sp, xl, xr, 0);
 }
 
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw)
@@ -125,7 +247,7 @@ static void span_phong(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr
     float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
     int k, x;
     sl_phong_start(t, xl, y, q, dq, &w, &dw);
-    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
+    for (x = xl; x <= xr; x++, w += dw) {
         if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
             sl_vec3 P, N, c;
@@ -156,6 +278,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     s.zb16 = fb->depth16 ? fb->depth16 + (size_t)s.row * (size_t)fb->full_width : NULL;
     s.crow = fb->color + (size_t)s.row * fb->stride;
     s.format = fb->format;
+    s.x0 = xl;
     s.z = sl_plane_at(&t->z, (float)xl + 0.5f, y);
     s.dz = t->z.dx;
     r->stats.fragments_tested += xr - xl + 1;

@@ -41,6 +41,7 @@ typedef struct sl_tri {
     sl_vec3 flat;             /* flat colour of this side */
     uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
     int flat_bytes;
+    int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
     const sl_material *mat;   /* phong: material of this side */
     /* fast methods */
     float n;                  /* exponent in use (GL: clamped to 128) */
@@ -58,8 +59,17 @@ typedef struct sl_span {
     uint8_t *crow;            /* colour row */
     sl_pixel_format format;
     int row;                  /* band row */
-    float z, dz;
+    int x0;                   /* the span's first column */
+    float z, dz;              /* depth at x0's centre, and its x step */
 } sl_span;
+
+/* Depth at the centre of column x: a function of x alone (not stepped
+ * pixel by pixel), so that a span shaded in pieces, or four pixels at a
+ * time, gets the same depth at every pixel. */
+static inline float sl_span_z(const sl_span *s, int x)
+{
+    return s->z + s->dz * (float)(x - s->x0);
+}
 
 /* Depth test "less" at column x; writes depth when it passes.  Depth is
  * clamped to [0,1] (GL's depth range): the plane, evaluated at a pixel
@@ -67,13 +77,13 @@ typedef struct sl_span {
 static inline int sl_depth_pass(sl_span *s, int x)
 {
     if (s->zb) {
-        float z = sl_clampf(s->z, 0.0f, 1.0f);
+        float z = sl_clampf(sl_span_z(s, x), 0.0f, 1.0f);
         if (!(z < s->zb[x]))
             return 0;
         s->zb[x] = z;
     } else if (s->zb16) {
         /* z in [0,1] after clipping; quantized to 16 bits, rounded */
-        uint16_t q = (uint16_t)(sl_clampf(s->z, 0.0f, 1.0f) * 65535.0f + 0.5f);
+        uint16_t q = (uint16_t)(sl_clampf(sl_span_z(s, x), 0.0f, 1.0f) * 65535.0f + 0.5f);
         if (!(q < s->zb16[x]))
             return 0;
         s->zb16[x] = q;
@@ -103,6 +113,21 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #define SL_SPAN_LOOP static inline
 #endif
 
+/* SL_SIMD 1: the flat and Gouraud loops for the common framebuffer also
+ * exist as SSE2 loops, four pixels a step, chosen at run time by
+ * sl_renderer.simd.  They give the same bytes as the scalar loops: every
+ * lane does the scalar loop's operations in its order (no FMA: the build
+ * has -ffp-contract=off), and min/max clamp as the scalar code does, NaN
+ * included.  On by default where SSE2 is (every x86-64) and the loops are
+ * specialized; -DSL_SIMD=0 leaves it out. */
+#ifndef SL_SIMD
+#if SL_SPAN_SPECIALIZE && defined(__SSE2__)
+#define SL_SIMD 1
+#else
+#define SL_SIMD 0
+#endif
+#endif
+
 static inline int sl_span_is_common(const sl_span *s)
 {
     return SL_SPAN_SPECIALIZE && s->zb && s->format == SL_RGB888;
@@ -111,7 +136,7 @@ static inline int sl_span_is_common(const sl_span *s)
 static inline int sl_depth_pass_k(sl_span *s, int x, int common)
 {
     if (common) {
-        float z = sl_clampf(s->z, 0.0f, 1.0f);
+        float z = sl_clampf(sl_span_z(s, x), 0.0f, 1.0f);
         if (!(z < s->zb[x]))
             return 0;
         s->zb[x] = z;

@@ -107,7 +107,7 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, in
     float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
     int k, x, i;
     sl_phong_start(t, xl, y, q, dq, &w, &dw);
-    for (x = xl; x <= xr; x++, s->z += s->dz, w += dw) {
+    for (x = xl; x <= xr; x++, w += dw) {
         if (sl_depth_pass(s, x)) {
             float inv = 1.0f / w;
             sl_vec3 P, N, V = sl_v3(0.0f, 0.0f, 1.0f), c = t->amb;

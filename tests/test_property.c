@@ -503,8 +503,9 @@ static void guarded_free(guarded *g)
     free(g->z16block);
 }
 
-/* Renders the soup into rows [y0, y0 + rows) of a TW x TH frame. */
-static void soup_render(const soup *s, guarded *g, int y0, int small_box, uint32_t seed)
+/* Renders the soup into rows [y0, y0 + rows) of a TW x TH frame; returns
+ * the fragments tested. */
+static long soup_render(const soup *s, guarded *g, int y0, int small_box, int simd, uint32_t seed)
 {
     sl_camera cam = sl_camera_canonical();
     sl_framebuffer fb;
@@ -529,8 +530,11 @@ static void soup_render(const soup *s, guarded *g, int y0, int small_box, uint32
         sl_renderer_set_scratch(&r, scratch, sizeof scratch);
     if (small_box >= 0)
         r.small_box = small_box;
+    if (simd >= 0)
+        r.simd = simd;
     assert_int_equal(sl_draw_mesh(&r, &s->mesh, &id, &s->mat, NULL, &err), SL_OK);
     guarded_check(g, px, seed);
+    return r.stats.fragments_tested;
 }
 
 static void band_property(uint32_t seed)
@@ -546,9 +550,9 @@ static void band_property(uint32_t seed)
     guarded_alloc(&full, TH, px);
     guarded_alloc(&band, rows, px);
     guarded_alloc(&again, rows, px);
-    soup_render(&s, &full, 0, -1, seed);
-    soup_render(&s, &band, y0, -1, seed);
-    soup_render(&s, &again, y0, -1, seed);
+    soup_render(&s, &full, 0, -1, -1, seed);
+    soup_render(&s, &band, y0, -1, -1, seed);
+    soup_render(&s, &again, y0, -1, -1, seed);
     for (y = 0; y < rows; y++) {
         const uint8_t *a = full.block + TGUARD + full.stride * (size_t)(y0 + y);
         const uint8_t *b = band.block + TGUARD + band.stride * (size_t)y;
@@ -594,9 +598,9 @@ static void scan_walk_property(uint32_t seed)
     guarded_alloc(&walk, rows, px);
     guarded_alloc(&scan, rows, px);
     guarded_alloc(&mix, rows, px);
-    soup_render(&s, &walk, y0, 0, seed);
-    soup_render(&s, &scan, y0, 1 << 20, seed);
-    soup_render(&s, &mix, y0, -1, seed);
+    soup_render(&s, &walk, y0, 0, -1, seed);
+    soup_render(&s, &scan, y0, 1 << 20, -1, seed);
+    soup_render(&s, &mix, y0, -1, -1, seed);
     if (memcmp(walk.block, scan.block, 2 * TGUARD + walk.stride * (size_t)rows) != 0 ||
         memcmp(walk.block, mix.block, 2 * TGUARD + walk.stride * (size_t)rows) != 0)
         fail_msg("seed %u: the edge walk and the centre scan wrote different colours", seed);
@@ -619,6 +623,49 @@ static void test_scan_and_walk_agree(void **state)
     printf("  %d random triangle sets drawn both ways\n", TRIANGLE_SEEDS);
 }
 
+/* The SSE2 span loops (where built in) and the scalar loops give the same
+ * bytes.  The framebuffer is the one they apply to (RGB888, float depth),
+ * and half the sets are drawn flat or Gouraud, the modes they cover. */
+static void simd_property(uint32_t seed, long *fragments)
+{
+    soup s;
+    guarded vec, scalar;
+    rng r = seeded(seed, 6);
+    int y0 = below(&r, TH), rows = 1 + below(&r, TH - y0);
+    size_t n = (size_t)TW * (size_t)rows;
+    long f;
+    soup_make(&s, seed);
+    s.format = SL_RGB888;
+    s.depth = 1;
+    if (below(&r, 2))
+        s.opts.shading = below(&r, 2) ? SL_SHADE_FLAT : SL_SHADE_GOURAUD;
+    guarded_alloc(&vec, rows, 3);
+    guarded_alloc(&scalar, rows, 3);
+    f = soup_render(&s, &vec, y0, -1, 1, seed);
+    soup_render(&s, &scalar, y0, -1, 0, seed);
+    if (memcmp(vec.block, scalar.block, 2 * TGUARD + vec.stride * (size_t)rows) != 0)
+        fail_msg("seed %u: the SSE2 and the scalar span loops wrote different colours", seed);
+    if (memcmp(vec.zblock, scalar.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0)
+        fail_msg("seed %u: the SSE2 and the scalar span loops wrote different depths", seed);
+    if (s.opts.shading == SL_SHADE_FLAT || (s.opts.shading == SL_SHADE_GOURAUD && !s.opts.separate_specular))
+        *fragments += f;
+    guarded_free(&vec);
+    guarded_free(&scalar);
+}
+
+static void test_simd_and_scalar_agree(void **state)
+{
+    uint32_t seed;
+    long drawn = 0;
+    (void)state;
+    for (seed = 1; seed <= TRIANGLE_SEEDS; seed++)
+        simd_property(seed, &drawn);
+    /* the sets gave the flat and Gouraud loops pixels to compare */
+    assert_true(drawn > 10L * TRIANGLE_SEEDS);
+    printf("  %d random triangle sets drawn with and without SSE2 (%ld flat or Gouraud fragments)\n",
+           TRIANGLE_SEEDS, drawn);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -626,6 +673,7 @@ int main(void)
         cmocka_unit_test(test_closed_perturbed_meshes),
         cmocka_unit_test(test_random_triangles_stay_in_their_band),
         cmocka_unit_test(test_scan_and_walk_agree),
+        cmocka_unit_test(test_simd_and_scalar_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -148,6 +148,8 @@ typedef struct sl_renderer {
     int small_box;          /* triangles at most this many pixel columns wide are
                                scanned centre by centre, not edge-walked (same
                                pixels; sl_renderer_init sets SL_SMALL_BOX, 0 = never) */
+    int simd;               /* 1 (sl_renderer_init): SSE2 span loops where built in
+                               (same pixels); 0: the scalar loops */
     sl_render_stats stats;
 } sl_renderer;
 
