@@ -1,8 +1,10 @@
 /* shade.c — the span loops, one per shading mode.
  *
  * Every loop tests depth first ("less", then writes depth) and shades only
- * the fragments that pass.  Depth and the interpolants are evaluated at the
- * first pixel centre of the span and then stepped by their x gradient.
+ * the fragments that pass.  Depth and Gouraud's interpolants are evaluated
+ * at each column as start + i * step (i pixels from the span's first
+ * centre); the Phong interpolants are stepped by their x gradient.  Which
+ * loop shades a triangle's spans is decided once, in sl_tri_init.
  */
 #include "shade.h"
 
@@ -10,33 +12,6 @@
 #if SL_SIMD
 #include <emmintrin.h>
 #endif
-
-void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
-{
-    t->mode = p->mode;
-    t->side = side;
-    t->sep_spec = p->sep_spec;
-    t->nvary = t->mode == SL_SHADE_GOURAUD ? (p->sep_spec ? 6 : 3)
-             : t->mode == SL_SHADE_FLAT ? 0 : 6;
-    t->flat = p->flat[side];
-    t->flat_bytes = 0;
-    if (t->mode == SL_SHADE_FLAT) { /* converted once, not per pixel */
-        t->flat_bytes = (int)sl_pixel_bytes(r->fb->format);
-        sl_row_store(t->flat_px, r->fb->format, 0, t->flat);
-    }
-    t->mat = p->mat[side];
-    t->simd = SL_SIMD && r->simd;
-    t->bw = 0;
-    t->nfl = 0;
-#if SL_FAST_METHODS
-    if (t->mode == SL_SHADE_PHONG_FAST || t->mode == SL_SHADE_BISHOP_WEIMER)
-        sl_fast_init(t, r);
-#else
-    (void)r;
-    if (t->mode > SL_SHADE_PHONG)
-        t->mode = SL_SHADE_PHONG;
-#endif
-}
 
 typedef sl_span span;
 
@@ -119,19 +94,32 @@ static void flat_sse2(const sl_tri *t, span *s, int xl, int xr)
 
 #endif
 
-static void span_flat(const sl_tri *t, span *s0, int xl, int xr)
+/* The span functions sl_tri_init chooses from, one per mode and
+ * framebuffer kind: "common" is RGB888 with float depth. */
+static void span_flat_any(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
 {
     sl_span sp = *s0;
-#if SL_SIMD
-    if (t->simd && sl_span_is_common(&sp))
-        flat_sse2(t, &sp, xl, xr);
-    else
-#endif
-    if (sl_span_is_common(&sp))
-        flat_loop(t, &sp, xl, xr, 1);
-    else
-        flat_loop(t, &sp, xl, xr, 0);
+    (void)r; (void)y;
+    flat_loop(t, &sp, xl, xr, 0);
 }
+
+#if SL_SPAN_SPECIALIZE
+static void span_flat_common(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0;
+    (void)r; (void)y;
+    flat_loop(t, &sp, xl, xr, 1);
+}
+#endif
+
+#if SL_SIMD
+static void span_flat_sse2(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0;
+    (void)r; (void)y;
+    flat_sse2(t, &sp, xl, xr);
+}
+#endif
 
 /* Gouraud's planes at the first pixel centre of a span: colour / w (and,
  * with separate specular, specular / w) and 1/w, and their x steps. */
@@ -140,12 +128,13 @@ typedef struct gouraud_row {
     float q[6], dq[6], w, dw;
 } gouraud_row;
 
-static void gouraud_start(const sl_tri *t, int xl, float y, gouraud_row *g)
+/* n: the varyings, 3 or (separate specular) 6 */
+static inline void gouraud_start(const sl_tri *t, int xl, float y, gouraud_row *g, int n)
 {
     float x0 = (float)xl + 0.5f;
     int k;
     g->x0 = xl;
-    for (k = 0; k < t->nvary; k++) {
+    for (k = 0; k < n; k++) {
         g->q[k] = sl_plane_at(&t->vary[k], x0, y);
         g->dq[k] = t->vary[k].dx;
     }
@@ -210,22 +199,45 @@ static void gouraud_sse2(const gouraud_row *g, span *s, int xl, int xr)
 }
 #endif
 
-static void span_gouraud(const sl_tri *t, span *s0, int xl, int xr, float y)
+static void span_gouraud_any(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
 {
     sl_span sp = *s0;
     gouraud_row g;
-    gouraud_start(t, xl, y, &g);
-    if (t->sep_spec)
-        gouraud_sep_loop(&g, &sp, xl, xr);
-#if SL_SIMD
-    else if (t->simd && sl_span_is_common(&sp))
-        gouraud_sse2(&g, &sp, xl, xr);
-#endif
-    else if (sl_span_is_common(&sp))
-        gouraud_loop(&g, &sp, xl, xr, 1);
-    else
-        gouraud_loop(&g, &sp, xl, xr, 0);
+    (void)r;
+    gouraud_start(t, xl, y, &g, 3);
+    gouraud_loop(&g, &sp, xl, xr, 0);
 }
+
+static void span_gouraud_sep(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0;
+    gouraud_row g;
+    (void)r;
+    gouraud_start(t, xl, y, &g, 6);
+    gouraud_sep_loop(&g, &sp, xl, xr);
+}
+
+#if SL_SPAN_SPECIALIZE
+static void span_gouraud_common(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0;
+    gouraud_row g;
+    (void)r;
+    gouraud_start(t, xl, y, &g, 3);
+    gouraud_loop(&g, &sp, xl, xr, 1);
+}
+#endif
+
+#if SL_SIMD
+static void span_gouraud_sse2(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
+{
+    sl_span sp = *s0;
+    gouraud_row g;
+    (void)r;
+    gouraud_start(t, xl, y, &g, 3);
+    gouraud_sse2(&g, &sp, xl, xr);
+}
+#endif
 
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw)
 {
@@ -282,20 +294,82 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     s.z = sl_plane_at(&t->z, (float)xl + 0.5f, y);
     s.dz = t->z.dx;
     r->stats.fragments_tested += xr - xl + 1;
-    switch (t->mode) {
-    case SL_SHADE_FLAT: span_flat(t, &s, xl, xr); break;
-    case SL_SHADE_GOURAUD: span_gouraud(t, &s, xl, xr, y); break;
+    t->span(r, t, &s, xl, xr, y);
+}
+
 #if SL_FAST_METHODS
-    case SL_SHADE_PHONG_FAST: sl_span_phong_fast(r, t, &s, xl, xr, y); break;
-    case SL_SHADE_BISHOP_WEIMER:
-        if (t->bw)
-            sl_span_bishop_weimer(r, t, &s, xl, xr, y);
-        else if (sl_bw_span_fits(t, xl, xr))
-            sl_span_bw_segments(r, t, &s, xl, xr, y);
-        else
-            sl_span_phong_fast(r, t, &s, xl, xr, y);
-        break;
+/* bishop-weimer: the triangle's quadratics where they fit (t->bw, set up
+ * after sl_tri_init), else span fits along x, else phong-fast. */
+static void span_bw(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
+{
+    if (t->bw)
+        sl_span_bishop_weimer(r, t, s, xl, xr, y);
+    else if (sl_bw_span_fits(t, xl, xr))
+        sl_span_bw_segments(r, t, s, xl, xr, y);
+    else
+        sl_span_phong_fast(r, t, s, xl, xr, y);
+}
 #endif
-    default: span_phong(r, t, &s, xl, xr, y); break;
+
+static sl_span_fn choose_span(const sl_tri *t, const sl_framebuffer *fb)
+{
+    int common = SL_SPAN_SPECIALIZE && fb->depth && fb->format == SL_RGB888;
+    (void)common; /* unused when the loops are not specialized */
+    switch (t->mode) {
+    case SL_SHADE_FLAT:
+#if SL_SIMD
+        if (common && t->simd)
+            return span_flat_sse2;
+#endif
+#if SL_SPAN_SPECIALIZE
+        if (common)
+            return span_flat_common;
+#endif
+        return span_flat_any;
+    case SL_SHADE_GOURAUD:
+        if (t->sep_spec)
+            return span_gouraud_sep;
+#if SL_SIMD
+        if (common && t->simd)
+            return span_gouraud_sse2;
+#endif
+#if SL_SPAN_SPECIALIZE
+        if (common)
+            return span_gouraud_common;
+#endif
+        return span_gouraud_any;
+#if SL_FAST_METHODS
+    case SL_SHADE_PHONG_FAST: return sl_span_phong_fast;
+    case SL_SHADE_BISHOP_WEIMER: return span_bw;
+#endif
+    default: return span_phong;
     }
 }
+
+void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
+{
+    t->mode = p->mode;
+    t->side = side;
+    t->sep_spec = p->sep_spec;
+    t->nvary = t->mode == SL_SHADE_GOURAUD ? (p->sep_spec ? 6 : 3)
+             : t->mode == SL_SHADE_FLAT ? 0 : 6;
+    t->flat = p->flat[side];
+    t->flat_bytes = 0;
+    if (t->mode == SL_SHADE_FLAT) { /* converted once, not per pixel */
+        t->flat_bytes = (int)sl_pixel_bytes(r->fb->format);
+        sl_row_store(t->flat_px, r->fb->format, 0, t->flat);
+    }
+    t->mat = p->mat[side];
+    t->simd = SL_SIMD && r->simd;
+    t->bw = 0;
+    t->nfl = 0;
+#if SL_FAST_METHODS
+    if (t->mode == SL_SHADE_PHONG_FAST || t->mode == SL_SHADE_BISHOP_WEIMER)
+        sl_fast_init(t, r);
+#else
+    if (t->mode > SL_SHADE_PHONG)
+        t->mode = SL_SHADE_PHONG;
+#endif
+    t->span = choose_span(t, r->fb);
+}
+

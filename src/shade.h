@@ -32,26 +32,6 @@ typedef struct sl_fast_light {
     sl_quad d, s, w;          /* bishop-weimer: N.L, R.V or N.H, att*spot */
 } sl_fast_light;
 
-typedef struct sl_tri {
-    sl_shading mode;
-    int side;                 /* 1: the back face of a two-sided triangle */
-    int nvary;                /* varyings set up in vary[] */
-    int sep_spec;             /* gouraud: vary holds colour then specular */
-    sl_plane z, w, vary[6];
-    sl_vec3 flat;             /* flat colour of this side */
-    uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
-    int flat_bytes;
-    int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
-    const sl_material *mat;   /* phong: material of this side */
-    /* fast methods */
-    float n;                  /* exponent in use (GL: clamped to 128) */
-    sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
-    int nfl;
-    sl_fast_light fl[SL_MAX_LIGHTS];
-    int bw;                   /* 1: bishop-weimer quadratics set up */
-    float x0, y0;             /* their origin (window coordinates) */
-} sl_tri;
-
 /* Per-fragment state of a span: its depth and colour rows, depth. */
 typedef struct sl_span {
     float *zb;                /* depth row, or NULL */
@@ -62,6 +42,33 @@ typedef struct sl_span {
     int x0;                   /* the span's first column */
     float z, dz;              /* depth at x0's centre, and its x step */
 } sl_span;
+
+struct sl_tri;
+/* Shades columns xl..xr of a span at y (window y of the row's centres). */
+typedef void (*sl_span_fn)(sl_renderer *r, const struct sl_tri *t, sl_span *s, int xl, int xr,
+                           float y);
+
+typedef struct sl_tri {
+    sl_shading mode;
+    int side;                 /* 1: the back face of a two-sided triangle */
+    int nvary;                /* varyings set up in vary[] */
+    int sep_spec;             /* gouraud: vary holds colour then specular */
+    sl_plane z, w, vary[6];
+    sl_vec3 flat;             /* flat colour of this side */
+    uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
+    int flat_bytes;
+    int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
+    sl_span_fn span;          /* the loop for this mode and framebuffer */
+    const sl_material *mat;   /* phong: material of this side */
+    /* fast methods */
+    float n;                  /* exponent in use (GL: clamped to 128) */
+    sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
+    int nfl;
+    sl_fast_light fl[SL_MAX_LIGHTS];
+    int bw;                   /* 1: bishop-weimer quadratics set up */
+    float x0, y0;             /* their origin (window coordinates) */
+} sl_tri;
+
 
 /* Depth at the centre of column x: a function of x alone (not stepped
  * pixel by pixel), so that a span shaded in pieces, or four pixels at a

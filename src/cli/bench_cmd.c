@@ -22,7 +22,9 @@
 #include "scanlit/reference.h"
 
 static const char *const default_scenes[] = {"models/sphere.scene", "models/torus.scene"};
-static const int default_tess[] = {4, 8, 16, 32, 64, 128, 256, BENCH_TESS_AUTO};
+/* Steps of about 1.5x, so that between two meshes of one method the
+ * front has a point near any error level. */
+static const int default_tess[] = {4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256, BENCH_TESS_AUTO};
 static const int softpipe_tess[] = {8, 32, 128};
 
 static void bench_usage(FILE *f)
@@ -40,7 +42,8 @@ static void bench_usage(FILE *f)
         "  --size WxH          image size (default: each scene's)\n"
         "  --repeat N          timed frames a point (default 9; softpipe: 1)\n"
         "  --methods a,b,...   shading methods (default: all)\n"
-        "  --tess 4,8,...,auto tessellations, stacks (default 4,8,16,32,64,128,256,auto)\n"
+        "  --tess 4,8,...,auto tessellations, stacks (default 4,6,8,12,...,192,256,auto:\n"
+        "                      4 to 256 in steps of about 1.5x, and auto)\n"
         "  --no-gl             leave out the OpenGL points\n");
 }
 
