@@ -161,10 +161,7 @@ sl_mat4 sl_mat4_normal_matrix(const sl_mat4 *a)
 
 sl_vec4 sl_mat4_mul_vec4(const sl_mat4 *a, sl_vec4 v)
 {
-    return sl_v4(M(a, 0, 0) * v.x + M(a, 0, 1) * v.y + M(a, 0, 2) * v.z + M(a, 0, 3) * v.w,
-                 M(a, 1, 0) * v.x + M(a, 1, 1) * v.y + M(a, 1, 2) * v.z + M(a, 1, 3) * v.w,
-                 M(a, 2, 0) * v.x + M(a, 2, 1) * v.y + M(a, 2, 2) * v.z + M(a, 2, 3) * v.w,
-                 M(a, 3, 0) * v.x + M(a, 3, 1) * v.y + M(a, 3, 2) * v.z + M(a, 3, 3) * v.w);
+    return sl_mat4_mul_xyzw(a, v.x, v.y, v.z, v.w);
 }
 
 sl_vec3 sl_mat4_mul_point(const sl_mat4 *a, sl_vec3 p)

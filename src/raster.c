@@ -98,10 +98,18 @@ static void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
  * the fraction t - r is exact. */
 static int64_t snap(float v)
 {
-    float t = (v - 0.5f) * (float)SUBPIXEL;
+    float t = (v - 0.5f) * (float)SUBPIXEL, u;
     int32_t r;
     if (!(t > -16777216.0f && t < 16777216.0f))
         return 0; /* NaN or beyond the guard band: sl_setup_from drops it */
+    if (t > -4194304.0f && t < 4194304.0f) {
+        /* |t| < 2^22 (every vertex within 16384 px): adding 1.5 * 2^23
+         * rounds t to an integer, to nearest, ties to even (the default
+         * rounding mode), without the branches on its fraction, which no
+         * predictor can guess */
+        u = t + 12582912.0f;
+        return (int32_t)(u - 12582912.0f);
+    }
     r = (int32_t)t; /* towards zero */
     float f = t - (float)r;
     if (f > 0.5f || (f == 0.5f && (r & 1)))

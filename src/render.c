@@ -117,11 +117,12 @@ static void light_vertex(const draw *d, const sl_material *m, sl_vec3 N, int sid
 
 static void transform_vertex(const draw *d, int i, sl_xvertex *o)
 {
-    sl_vec3 p = d->mesh->pos[i];
-    sl_vec4 e = sl_mat4_mul_vec4(&d->mv, sl_v4(p.x, p.y, p.z, 1.0f));
+    sl_vec3 p = d->mesh->pos[i], n = d->mesh->nrm[i];
+    sl_vec4 e = sl_mat4_mul_xyzw(&d->mv, p.x, p.y, p.z, 1.0f);
+    sl_vec4 ne = sl_mat4_mul_xyzw(&d->nm, n.x, n.y, n.z, 0.0f);
     o->eye = sl_v3(e.x, e.y, e.z);
-    o->n = sl_v3_normalize(sl_mat4_mul_dir(&d->nm, d->mesh->nrm[i]));
-    o->clip = sl_mat4_mul_vec4(&d->r->proj, e);
+    o->n = sl_v3_normalize(sl_v3(ne.x, ne.y, ne.z));
+    o->clip = sl_mat4_mul_xyzw(&d->r->proj, e.x, e.y, e.z, e.w);
     o->lit = NULL;
     {
         float c[4];

@@ -81,6 +81,18 @@ int sl_mat4_inverse(const sl_mat4 *a, sl_mat4 *out);
 /* Inverse transpose of the upper 3x3 of a (for normals); identity if singular. */
 sl_mat4 sl_mat4_normal_matrix(const sl_mat4 *a);
 sl_vec4 sl_mat4_mul_vec4(const sl_mat4 *a, sl_vec4 v);
+/* a * (x, y, z, w), the same products as sl_mat4_mul_vec4, inline: the
+ * vertex stage's transforms, with the operand in registers (a vector
+ * passed by value to a function can come back through memory in two
+ * halves, which stalls the load of the whole). */
+static inline sl_vec4 sl_mat4_mul_xyzw(const sl_mat4 *a, float x, float y, float z, float w)
+{
+    const float *m = a->m; /* column-major: row r, column c at m[4c + r] */
+    return sl_v4(m[0] * x + m[4] * y + m[8] * z + m[12] * w,
+                 m[1] * x + m[5] * y + m[9] * z + m[13] * w,
+                 m[2] * x + m[6] * y + m[10] * z + m[14] * w,
+                 m[3] * x + m[7] * y + m[11] * z + m[15] * w);
+}
 sl_vec3 sl_mat4_mul_point(const sl_mat4 *a, sl_vec3 p);            /* w = 1, no divide */
 sl_vec3 sl_mat4_mul_dir(const sl_mat4 *a, sl_vec3 d);              /* w = 0 */
 
