@@ -30,9 +30,13 @@
  * (A < 0).  f is stepped from row to row exactly, DDA-style: B grows by
  * 256*dx a row, split into a quotient sq and a remainder sr of D. */
 typedef struct edge {
-    int64_t A, dx, dy, ax, ay;
+    /* f and rem, stepped together, are kept apart: next to each other,
+     * compilers pack their two updates into one 16-byte store that the
+     * next row's 8-byte loads of them cannot be forwarded from (a stall
+     * that cost a fifth of the walk) */
+    int64_t f, A, dx, dy, ax, ay;
     int64_t bias;
-    int64_t D, f, rem, sq, sr;
+    int64_t D, rem, sq, sr;
 } edge;
 
 static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
@@ -69,12 +73,13 @@ static void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by, 
 
 static void edge_step(edge *e)
 {
-    e->f += e->sq;
+    /* the carry without a branch: it comes and goes with the edge's
+     * slope, which a predictor cannot follow */
+    int64_t carry;
     e->rem += e->sr;
-    if (e->rem >= e->D) {
-        e->rem -= e->D;
-        e->f++;
-    }
+    carry = e->rem >= e->D;
+    e->rem -= e->D & -carry;
+    e->f += e->sq + carry;
 }
 
 /* Narrows [*lo, *hi] to the columns of row Y that edge e admits. */
@@ -246,12 +251,12 @@ static void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_
     }
     for (row = box[2]; row <= box[3]; row++) {
         int64_t e0 = E[0], e1 = E[1], e2 = E[2], x, lo = -1, hi = -2;
-        for (x = box[0]; x <= box[1]; x++, e0 += ex[0], e1 += ex[1], e2 += ex[2])
-            if (e0 >= bias[0] && e1 >= bias[1] && e2 >= bias[2]) {
-                if (lo < 0)
-                    lo = x;
-                hi = x;
-            }
+        for (x = box[0]; x <= box[1]; x++, e0 += ex[0], e1 += ex[1], e2 += ex[2]) {
+            /* & rather than &&, and selects: no branch on the edges */
+            int in = (e0 >= bias[0]) & (e1 >= bias[1]) & (e2 >= bias[2]);
+            lo = in && lo < 0 ? x : lo;
+            hi = in ? x : hi;
+        }
         if (lo <= hi)
             sl_shade_span(r, t, (int)row, (int)lo, (int)hi);
         for (i = 0; i < 3; i++)
