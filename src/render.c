@@ -291,10 +291,13 @@ static void draw_triangle(draw *d, int t)
     int c;
 
     fetch_corners(d, t, local, xo);
-    for (c = 0; c < 3; c++) {
-        xv[c] = xo[c];
+    /* one by one: a loop here is packed into one 16-byte load of xo[0..1]
+     * just after their 8-byte stores, which stalls every triangle */
+    xv[0] = xo[0];
+    xv[1] = xo[1];
+    xv[2] = xo[2];
+    for (c = 0; c < 3; c++)
         code[c] = xv[c]->code;
-    }
     if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
         return;                               /* wholly outside one plane, or NaN/Inf */
     if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
