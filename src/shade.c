@@ -9,9 +9,7 @@
 #include "shade.h"
 
 #include <string.h>
-#if SL_SIMD
-#include <emmintrin.h>
-#endif
+#include "simd.h"
 
 typedef sl_span span;
 
@@ -32,50 +30,6 @@ SL_SPAN_LOOP void flat_loop(const sl_tri *t, span *s, int xl, int xr, int common
 
 #if SL_SIMD
 /* ---- SSE2: four pixels a step, the same bytes as the scalar loops ---- */
-
-static inline __m128 sse_clamp01(__m128 v)
-{
-    /* max(v, 0) is v > 0 ? v : 0 (NaN -> 0), then min(., 1): sl_clampf */
-    return _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(1.0f));
-}
-
-/* sl_unorm8 of each lane, in the low byte of each 32-bit lane. */
-static inline __m128i sse_unorm8(__m128 c)
-{
-    __m128 t = _mm_mul_ps(sse_clamp01(c), _mm_set1_ps(255.0f));
-    t = _mm_add_ps(t, _mm_set1_ps(12582912.0f));
-    return _mm_and_si128(_mm_castps_si128(t), _mm_set1_epi32(0xff));
-}
-
-/* The depth test of columns x .. x+3 (sl_depth_pass_k, common): writes
- * the passing lanes' depth and returns their mask (bit k: column x+k). */
-static inline int sse_depth_pass(const span *s, int x, __m128 lanes)
-{
-    __m128 fz = _mm_add_ps(_mm_set1_ps((float)(x - s->x0)), lanes);
-    __m128 z = sse_clamp01(_mm_add_ps(_mm_set1_ps(s->z), _mm_mul_ps(_mm_set1_ps(s->dz), fz)));
-    __m128 old = _mm_loadu_ps(s->zb + x), pass = _mm_cmplt_ps(z, old);
-    int m = _mm_movemask_ps(pass);
-    if (m)
-        _mm_storeu_ps(s->zb + x, _mm_or_ps(_mm_and_ps(pass, z), _mm_andnot_ps(pass, old)));
-    return m;
-}
-
-/* Stores the 3-byte pixels of the mask's lanes at p (RGB888; x86 is
- * little-endian, so a lane's bytes in memory are R, G, B, 0). */
-static inline void store3(uint8_t *p, const uint32_t px[4], int m)
-{
-    int k;
-    if (m == 15) { /* each 4-byte store's last byte is the next pixel's first */
-        memcpy(p, &px[0], 4);
-        memcpy(p + 3, &px[1], 4);
-        memcpy(p + 6, &px[2], 4);
-        memcpy(p + 9, &px[3], 3);
-        return;
-    }
-    for (k = 0; k < 4; k++)
-        if (m >> k & 1)
-            memcpy(p + 3 * k, &px[k], 3);
-}
 
 static void flat_sse2(const sl_tri *t, span *s, int xl, int xr)
 {

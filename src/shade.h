@@ -64,6 +64,7 @@ typedef struct sl_tri {
     float n;                  /* exponent in use (GL: clamped to 128) */
     sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
     int nfl;
+    int fast_sse2;            /* 1: phong-fast's SSE2 loop (no attenuated or spot light) */
     sl_fast_light fl[SL_MAX_LIGHTS];
     int bw;                   /* 1: bishop-weimer quadratics set up */
     float x0, y0;             /* their origin (window coordinates) */

@@ -625,7 +625,9 @@ static void test_scan_and_walk_agree(void **state)
 
 /* The SSE2 span loops (where built in) and the scalar loops give the same
  * bytes.  The framebuffer is the one they apply to (RGB888, float depth),
- * and half the sets are drawn flat or Gouraud, the modes they cover. */
+ * and half the sets are drawn in the modes they cover: flat, Gouraud,
+ * phong-fast, and bishop-weimer (whose small triangles and failed pieces
+ * go to phong-fast). */
 static void simd_property(uint32_t seed, long *fragments)
 {
     soup s;
@@ -637,8 +639,11 @@ static void simd_property(uint32_t seed, long *fragments)
     soup_make(&s, seed);
     s.format = SL_RGB888;
     s.depth = 1;
-    if (below(&r, 2))
-        s.opts.shading = below(&r, 2) ? SL_SHADE_FLAT : SL_SHADE_GOURAUD;
+    if (below(&r, 2)) {
+        static const sl_shading covered[4] = {SL_SHADE_FLAT, SL_SHADE_GOURAUD, SL_SHADE_PHONG_FAST,
+                                              SL_SHADE_BISHOP_WEIMER};
+        s.opts.shading = covered[below(&r, 4)];
+    }
     guarded_alloc(&vec, rows, 3);
     guarded_alloc(&scalar, rows, 3);
     f = soup_render(&s, &vec, y0, -1, 1, seed);
@@ -647,7 +652,8 @@ static void simd_property(uint32_t seed, long *fragments)
         fail_msg("seed %u: the SSE2 and the scalar span loops wrote different colours", seed);
     if (memcmp(vec.zblock, scalar.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0)
         fail_msg("seed %u: the SSE2 and the scalar span loops wrote different depths", seed);
-    if (s.opts.shading == SL_SHADE_FLAT || (s.opts.shading == SL_SHADE_GOURAUD && !s.opts.separate_specular))
+    if (s.opts.shading == SL_SHADE_FLAT || s.opts.shading == SL_SHADE_PHONG_FAST ||
+        (s.opts.shading == SL_SHADE_GOURAUD && !s.opts.separate_specular))
         *fragments += f;
     guarded_free(&vec);
     guarded_free(&scalar);
@@ -662,7 +668,7 @@ static void test_simd_and_scalar_agree(void **state)
         simd_property(seed, &drawn);
     /* the sets gave the flat and Gouraud loops pixels to compare */
     assert_true(drawn > 10L * TRIANGLE_SEEDS);
-    printf("  %d random triangle sets drawn with and without SSE2 (%ld flat or Gouraud fragments)\n",
+    printf("  %d random triangle sets drawn with and without SSE2 (%ld flat, Gouraud or phong-fast fragments)\n",
            TRIANGLE_SEEDS, drawn);
 }
 
