@@ -26,6 +26,7 @@
 #include <math.h>
 #include "shade.h"
 #include "fastmath.h"
+#include "simd.h"
 
 #if SL_FAST_METHODS
 
@@ -212,28 +213,86 @@ static void fd_step(fd *v)
 }
 
 /* One light without attenuation or spot (the common case): w = 1, so
- * its polynomial is not stepped and the products by it are left out
- * (exact: 1 * v = v). */
-SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, float X, float Y,
+ * its polynomial is not evaluated and the products by it are left out
+ * (exact: 1 * v = v).  Here d and s are evaluated at each column, not
+ * forward-differenced: on a row, f(X) = (A X + k1) X + k0 with
+ * k1 = B Y + D and k0 = (C Y + E) Y + F, X = X0 + i, i = x - xl, so that
+ * the SSE2 loop's lanes compute what the scalar loop does. */
+typedef struct bw_row { float k1, k0; } bw_row;
+
+static bw_row bw_row_of(const sl_quad *q, float Y)
+{
+    bw_row r;
+    r.k1 = q->B * Y + q->D;
+    r.k0 = (q->C * Y + q->E) * Y + q->F;
+    return r;
+}
+
+#if SL_SIMD
+/* Columns xl.. four at a time (the common framebuffer); returns the
+ * first column left to the scalar loop. */
+static int one_light_sse2(const sl_tri *t, sl_span *s, int xl, int xr, float X0, bw_row rd, bw_row rs)
+{
+    const sl_fast_light *f = &t->fl[0];
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), zero = _mm_setzero_ps();
+    const __m128 Ad = _mm_set1_ps(f->d.A), As = _mm_set1_ps(f->s.A);
+    int x, k;
+    for (x = xl; x + 3 <= xr; x += 4) {
+        __m128 X, d, lit, c[3];
+        int m = sse_depth_pass(s, x, lanes);
+        if (!m)
+            continue;
+        X = _mm_add_ps(_mm_set1_ps(X0), _mm_add_ps(_mm_set1_ps((float)(x - xl)), lanes));
+        d = _mm_add_ps(_mm_mul_ps(_mm_add_ps(_mm_mul_ps(Ad, X), _mm_set1_ps(rd.k1)), X), _mm_set1_ps(rd.k0));
+        lit = _mm_cmpgt_ps(d, zero);
+        c[0] = _mm_set1_ps(t->amb.x);
+        c[1] = _mm_set1_ps(t->amb.y);
+        c[2] = _mm_set1_ps(t->amb.z);
+        if (_mm_movemask_ps(lit)) {
+            __m128 cl[3];
+            cl[0] = _mm_add_ps(c[0], _mm_mul_ps(_mm_set1_ps(f->KdIL.x), d));
+            cl[1] = _mm_add_ps(c[1], _mm_mul_ps(_mm_set1_ps(f->KdIL.y), d));
+            cl[2] = _mm_add_ps(c[2], _mm_mul_ps(_mm_set1_ps(f->KdIL.z), d));
+            if (f->spec) {
+                __m128 sv = _mm_add_ps(_mm_mul_ps(_mm_add_ps(_mm_mul_ps(As, X), _mm_set1_ps(rs.k1)), X),
+                                       _mm_set1_ps(rs.k0));
+                __m128 sp = sse_fast_spec(_mm_and_ps(lit, sv), t->n, f->spec_min);
+                cl[0] = _mm_add_ps(cl[0], _mm_mul_ps(_mm_set1_ps(f->KsIs.x), sp));
+                cl[1] = _mm_add_ps(cl[1], _mm_mul_ps(_mm_set1_ps(f->KsIs.y), sp));
+                cl[2] = _mm_add_ps(cl[2], _mm_mul_ps(_mm_set1_ps(f->KsIs.z), sp));
+            }
+            for (k = 0; k < 3; k++)
+                c[k] = sse_select(lit, cl[k], c[k]);
+        }
+        sse_store_rgb(s, x, sse_unorm8(c[0]), sse_unorm8(c[1]), sse_unorm8(c[2]), m);
+    }
+    return x;
+}
+#endif
+
+SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, float X0, float Y,
                                  int common)
 {
     const sl_fast_light *f = &t->fl[0];
-    fd dv = fd_start(&f->d, X, Y), sv = fd_start(&f->s, X, Y);
+    bw_row rd = bw_row_of(&f->d, Y), rs = bw_row_of(&f->s, Y);
     sl_vec3 amb = t->amb, kd = f->KdIL, ks = f->KsIs;
-    float n = t->n, spec_min = f->spec_min;
-    int x, spec = f->spec;
-    for (x = xl; x <= xr; x++) {
+    float n = t->n, spec_min = f->spec_min, Ad = f->d.A, As = f->s.A;
+    int x = xl, spec = f->spec;
+#if SL_SIMD
+    if (common && t->simd)
+        x = one_light_sse2(t, s, xl, xr, X0, rd, rs);
+#endif
+    for (; x <= xr; x++) {
         if (sl_depth_pass_k(s, x, common)) {
+            float X = X0 + (float)(x - xl), d = (Ad * X + rd.k1) * X + rd.k0;
             sl_vec3 c = amb;
-            if (dv.f > 0.0f) {
-                c = sl_v3_add(c, sl_v3_scale(kd, dv.f));
+            if (d > 0.0f) {
+                c = sl_v3_add(c, sl_v3_scale(kd, d));
                 if (spec)
-                    c = sl_v3_add(c, sl_v3_scale(ks, sl_fast_spec(sv.f, n, spec_min)));
+                    c = sl_v3_add(c, sl_v3_scale(ks, sl_fast_spec((As * X + rs.k1) * X + rs.k0, n, spec_min)));
             }
             sl_span_store_k(s, x, c, common);
         }
-        fd_step(&dv);
-        fd_step(&sv);
     }
 }
 

@@ -653,6 +653,7 @@ static void simd_property(uint32_t seed, long *fragments)
     if (memcmp(vec.zblock, scalar.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0)
         fail_msg("seed %u: the SSE2 and the scalar span loops wrote different depths", seed);
     if (s.opts.shading == SL_SHADE_FLAT || s.opts.shading == SL_SHADE_PHONG_FAST ||
+        s.opts.shading == SL_SHADE_BISHOP_WEIMER ||
         (s.opts.shading == SL_SHADE_GOURAUD && !s.opts.separate_specular))
         *fragments += f;
     guarded_free(&vec);
@@ -668,7 +669,7 @@ static void test_simd_and_scalar_agree(void **state)
         simd_property(seed, &drawn);
     /* the sets gave the flat and Gouraud loops pixels to compare */
     assert_true(drawn > 10L * TRIANGLE_SEEDS);
-    printf("  %d random triangle sets drawn with and without SSE2 (%ld flat, Gouraud or phong-fast fragments)\n",
+    printf("  %d random triangle sets drawn with and without SSE2 (%ld fragments in the modes covered)\n",
            TRIANGLE_SEEDS, drawn);
 }
 
