@@ -134,7 +134,7 @@ typedef struct sl_xvertex {
     const sl_material *lit; /* material color[] was lit with, NULL: not yet */
 } sl_xvertex;
 
-#define SL_SMALL_BOX 6
+#define SL_SMALL_BOX 4
 
 /* Per-frame state.  Fill with sl_renderer_init; no heap. */
 typedef struct sl_renderer {
