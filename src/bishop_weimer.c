@@ -5,7 +5,9 @@
  *     s(x,y) = R.V  or  N.H  (the specular base)
  * and, for an attenuated light, w(x,y) = att, are replaced by second-order
  * polynomials in window coordinates, so that along a span each costs two
- * additions a pixel (forward differences: f += df; df += 2A).  Bishop and
+ * additions a pixel (forward differences: f += df; df += 2A), or, in the
+ * one-light loop, three operations evaluated per column, which SSE2 does
+ * four pixels at a time.  Bishop and
  * Weimer take the second-order Taylor series; here the six coefficients
  * are fixed by the exact values at the three vertices and the three edge
  * midpoints (so the polynomial is exact there and its error is spread over

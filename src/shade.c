@@ -3,7 +3,8 @@
  * Every loop tests depth first ("less", then writes depth) and shades only
  * the fragments that pass.  Depth and Gouraud's interpolants are evaluated
  * at each column as start + i * step (i pixels from the span's first
- * centre); the Phong interpolants are stepped by their x gradient.  Which
+ * centre), as are phong-fast's (shade_fast.c); exact Phong's interpolants
+ * are stepped by their x gradient.  Which
  * loop shades a triangle's spans is decided once, in sl_tri_init.
  */
 #include "shade.h"

@@ -121,9 +121,9 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #define SL_SPAN_LOOP static inline
 #endif
 
-/* SL_SIMD 1: the flat and Gouraud loops for the common framebuffer also
- * exist as SSE2 loops, four pixels a step, chosen at run time by
- * sl_renderer.simd.  They give the same bytes as the scalar loops: every
+/* SL_SIMD 1: the flat, Gouraud, phong-fast and one-light bishop-weimer
+ * loops for the common framebuffer also exist as SSE2 loops (simd.h), four
+ * pixels a step, chosen at run time by sl_renderer.simd.  They give the same bytes as the scalar loops: every
  * lane does the scalar loop's operations in its order (no FMA: the build
  * has -ffp-contract=off), and min/max clamp as the scalar code does, NaN
  * included.  On by default where SSE2 is (every x86-64) and the loops are

@@ -217,17 +217,14 @@ static void weights(const probe_ctx *c, probe_frag *f)
         f->persp[i] = sum != 0.0 ? f->bary[i] * s->iw[i] / sum : 0.0;
 }
 
-/* Depth of the set-up (oriented) triangle at the pixel, stepped from xl. */
+/* Depth of the set-up (oriented) triangle at the pixel: its value at the
+ * span's first centre plus (x - xl) steps (sl_span_z). */
 static float depth_at(const probe_ctx *c, const sl_setup *s, int xl)
 {
     plane z;
-    float y = (float)c->row + 0.5f, v;
-    int x;
+    float y = (float)c->row + 0.5f;
     plane_setup(&z, s->wx, s->wy, s->wz[0], s->wz[1], s->wz[2], inv_area_of(s));
-    v = plane_at(&z, (float)xl + 0.5f, y);
-    for (x = xl; x < c->x; x++)
-        v += z.dx;
-    return v;
+    return plane_at(&z, (float)xl + 0.5f, y) + z.dx * (float)(c->x - xl);
 }
 
 /* One candidate: a set-up triangle (or fan piece); joins the depth test. */
@@ -342,7 +339,7 @@ static sl_vec3 flat_color(const probe_ctx *c, probe_shade *o)
     return sl_terms_sum(&t);
 }
 
-/* The colour from the stepped interpolants (shade.c, span_gouraud and
+/* The colour from the interpolants (shade.c, gouraud_loop and
  * span_phong): a = (a/w) / (1/w). */
 static sl_vec3 fragment_color(const probe_ctx *c, probe_shade *o)
 {
@@ -396,11 +393,17 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
         }
         plane_setup(&q, s.wx, s.wy, a[0], a[1], a[2], inv_area);
         o->q[k] = plane_at(&q, x0, y);
-        for (x = f->xl; x < c->x; x++)
-            o->q[k] += q.dx;
+        if (mode == SL_SHADE_GOURAUD) /* at the column: start + i * step */
+            o->q[k] = o->q[k] + q.dx * (float)(c->x - f->xl);
+        else /* Phong: stepped pixel by pixel */
+            for (x = f->xl; x < c->x; x++)
+                o->q[k] += q.dx;
     }
-    for (x = f->xl; x < c->x; x++)
-        o->w += w.dx;
+    if (mode == SL_SHADE_GOURAUD)
+        o->w = o->w + w.dx * (float)(c->x - f->xl);
+    else
+        for (x = f->xl; x < c->x; x++)
+            o->w += w.dx;
     o->color = mode == SL_SHADE_FLAT ? flat_color(c, o) : fragment_color(c, o);
     o->rgb[0] = sl_unorm8(o->color.x);
     o->rgb[1] = sl_unorm8(o->color.y);

@@ -174,7 +174,7 @@ static void print_coverage(const probe_ctx *c)
            "unsnapped\n", f->bary[0], f->bary[1], f->bary[2]);
     printf("  perspective-correct  p = (%.6f, %.6f, %.6f)   p_k = (b_k/w_k) / sum_j (b_j/w_j)\n",
            f->persp[0], f->persp[1], f->persp[2]);
-    printf("  depth z = %.7f (the span starts at column %d; z is stepped by dz/dx from there)\n",
+    printf("  depth z = %.7f (the span starts at column %d; z = z there + (x - start) dz/dx)\n",
            (double)f->z, f->xl);
 }
 
@@ -237,7 +237,7 @@ static void print_gouraud(const probe_ctx *c, const probe_shade *o)
     pv("", sl_v3(o->q[0] / o->w, o->q[1] / o->w, o->q[2] / o->w));
     printf("    (from the weights: ");
     pv("", weighted(c, o, 0));
-    printf("    the span loop steps c/w and 1/w along the row and divides)\n");
+    printf("    the span loop takes c/w and 1/w at the column, start + (x - start) d/dx, and divides)\n");
     if (c->r.opts.separate_specular)
         printf("  separate specular: clamp(colour) + clamp(specular), each interpolated apart\n");
     print_8bit(o->color, o->rgb);
