@@ -124,14 +124,16 @@ typedef struct sl_wvert {
 
 /* A transformed vertex, what the scratch buffer holds. */
 typedef struct sl_xvertex {
+    /* in the order triangles read them: culling reads the first 64 bytes,
+     * a drawn Gouraud triangle the next 56 as well */
     sl_vec4 clip;           /* clip-space position */
     unsigned code;          /* clip outcode (pipeline.h) */
     sl_wvert win;           /* window position, when code is 0 */
+    const sl_material *lit; /* material color[] was lit with, NULL: not yet */
     sl_vec3 eye;            /* eye-space position */
     sl_vec3 n;              /* eye-space unit normal */
     sl_vec3 color[2];       /* Gouraud: lit colour, front and back (clamped) */
     sl_vec3 spec[2];        /* Gouraud + separate specular: specular part */
-    const sl_material *lit; /* material color[] was lit with, NULL: not yet */
 } sl_xvertex;
 
 #define SL_SMALL_BOX 4
