@@ -33,7 +33,7 @@ typedef struct edge {
     /* f and rem, stepped together, are kept apart: next to each other,
      * compilers pack their two updates into one 16-byte store that the
      * next row's 8-byte loads of them cannot be forwarded from (a stall
-     * that cost a fifth of the walk) */
+     * at every row) */
     int64_t f, A, dx, dy, ax, ay;
     int64_t bias;
     int64_t D, rem, sq, sr;
