@@ -51,8 +51,9 @@ static inline stress *stress_load(const char *name)
     sl_error err;
     size_t n;
     assert_non_null(st);
-    snprintf(st->name, sizeof st->name, "%s", name);
-    snprintf(path, sizeof path, "models/stress/%s.scene", name);
+    if (snprintf(st->name, sizeof st->name, "%s", name) >= (int)sizeof st->name ||
+        snprintf(path, sizeof path, "models/stress/%s.scene", name) >= (int)sizeof path)
+        fail_msg("stress scene name too long: %s", name);
     if (sl_scene_load(&st->s, path, &err) != SL_OK)
         stress_fail_err(path, &err);
     if (sl_scene_build(&st->s, &err) != SL_OK)

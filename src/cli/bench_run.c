@@ -240,7 +240,7 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
                     const char *driver, bench_point *p, int *got)
 {
     sl_render_opts keep = c->s.opts;
-    char renderer[128] = "", label[32];
+    char renderer[128] = "", label[sizeof p->renderer];
     sl_metrics m;
     sl_error err;
     double ms = 0.0;
