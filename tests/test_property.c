@@ -644,6 +644,11 @@ static void simd_property(uint32_t seed, long *fragments)
                                               SL_SHADE_BISHOP_WEIMER};
         s.opts.shading = covered[below(&r, 4)];
     }
+    if (below(&r, 4) == 0 && s.mesh.nverts > 0) { /* a normal the lanes must clamp alike */
+        static const float odd[4] = {(float)NAN, (float)INFINITY, -1e30f, 1e30f};
+        int v = below(&r, s.mesh.nverts);
+        s.nrm[v].x = odd[below(&r, 4)];
+    }
     guarded_alloc(&vec, rows, 3);
     guarded_alloc(&scalar, rows, 3);
     f = soup_render(&s, &vec, y0, -1, 1, seed);
