@@ -2,7 +2,8 @@
 #   make bench            the default sweep: $(OUT)/bench.csv and $(OUT)/bench.svg
 #   make bench-callgrind  instructions per shaded pixel for each shading method
 #
-# BENCH_ARGS adds options to the sweep (e.g. BENCH_ARGS="--repeat 21").
+# BENCH_ARGS adds options to the sweep (e.g. BENCH_ARGS="--repeat 21");
+# BENCH_ROUNDS is the sweeps whose medians the times are (--rounds).
 # bench-callgrind renders $(CALLGRIND_SCENE) once per method at
 # $(CALLGRIND_TESS) stacks under valgrind, counting only the draw calls
 # (--toggle-collect=sl_draw_mesh: no parsing, building or clearing), and
@@ -10,6 +11,7 @@
 # names come from the CLI (`scanlit bench --list-methods`).
 
 BENCH_ARGS      ?=
+BENCH_ROUNDS    ?= 3
 CALLGRIND_SCENE ?= models/sphere.scene
 CALLGRIND_TESS  ?= 64
 CALLGRIND_DIR   ?= $(OUT)/callgrind
@@ -18,7 +20,7 @@ CALLGRIND_DIR   ?= $(OUT)/callgrind
 
 bench: $(CLI)
 	@mkdir -p $(OUT)
-	$(CLI) bench --csv $(OUT)/bench.csv --svg $(OUT)/bench.svg $(BENCH_ARGS)
+	$(CLI) bench --rounds $(BENCH_ROUNDS) --csv $(OUT)/bench.csv --svg $(OUT)/bench.svg $(BENCH_ARGS)
 	@echo "wrote $(OUT)/bench.csv and $(OUT)/bench.svg"
 
 bench-callgrind: $(CLI)

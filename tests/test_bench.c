@@ -322,6 +322,8 @@ static void test_usage_errors(void **state)
     assert_int_equal(run("bench --tess 4,1", "bench_x.txt"), 2);
     assert_int_equal(run("bench --tess 4,,8", "bench_x.txt"), 2);
     assert_int_equal(run("bench --repeat 0", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --rounds 0", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --rounds 16", "bench_x.txt"), 2);
     assert_int_equal(run("bench --size 64", "bench_x.txt"), 2);
     assert_int_equal(run("bench --csv", "bench_x.txt"), 2);
     assert_int_equal(run("bench --bogus", "bench_x.txt"), 2);
@@ -342,6 +344,42 @@ static void test_no_gl_to_stdout(void **state)
     free(out);
 }
 
+/* --rounds 3: one row per configuration, as without it, with the same
+ * errors (only the times are medians over the rounds). */
+static void test_rounds_merge(void **state)
+{
+    char *text, *line, *save = NULL;
+    int n = 0, i, j;
+    (void)state;
+    assert_int_equal(run(SWEEP " --rounds 3 --csv out/test-tmp/bench_rounds.csv", "bench_r.txt"), 0);
+    text = tu_read_file("out/test-tmp/bench_rounds.csv", NULL);
+    assert_non_null(text);
+    line = strtok_r(text, "\n", &save);
+    assert_string_equal(line, HEADER);
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
+        row r;
+        int match = 0;
+        assert_true(parse_row(line, &r));
+        for (i = 0; i < nrows; i++)
+            if (!strcmp(rows[i].scene, r.scene) && !strcmp(rows[i].renderer, r.renderer) &&
+                !strcmp(rows[i].method, r.method) && rows[i].tess == r.tess) {
+                match++;
+                assert_true(rows[i].rmse == r.rmse && rows[i].max == r.max &&
+                            rows[i].mismatch == r.mismatch && rows[i].triangles == r.triangles);
+            }
+        assert_int_equal(match, 1);
+        assert_true(r.ms > 0.0);
+        n++;
+    }
+    assert_int_equal(n, nrows);
+    for (i = 0; i < nrows; i++) /* and the single sweep's rows are distinct too */
+        for (j = i + 1; j < nrows; j++)
+            assert_false(!strcmp(rows[i].scene, rows[j].scene) &&
+                         !strcmp(rows[i].renderer, rows[j].renderer) &&
+                         !strcmp(rows[i].method, rows[j].method) && rows[i].tess == rows[j].tess);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -354,6 +392,7 @@ int main(void)
         cmocka_unit_test(test_probe_counts_fragments),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_no_gl_to_stdout),
+        cmocka_unit_test(test_rounds_merge),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -19,6 +19,7 @@
 #define BENCH_MAX_METHODS 64  /* shading methods in one sweep */
 #define BENCH_MAX_SCENES 16
 #define BENCH_MAX_REPEAT 1000
+#define BENCH_MAX_ROUNDS 15
 
 typedef struct bench_point {
     int scene;                /* index of the scene in the run */
@@ -44,6 +45,8 @@ typedef struct bench_config {
     int nscenes;
     int width, height;        /* 0: each scene's own size */
     int repeat;               /* timed frames per scanlit / llvmpipe point */
+    int rounds;               /* sweeps of the scanlit and llvmpipe points */
+    int round;                /* the sweep being measured, from 0 */
     int methods[BENCH_MAX_METHODS];
     int nmethods;
     int tess[BENCH_MAX_TESS];
@@ -64,8 +67,12 @@ void bench_progress(bench_config *cfg, const char *scene, const char *what, cons
                     int tess);
 void bench_progress_end(const bench_config *cfg);
 
+/* The median of t[0..n-1] (sorts t). */
+double bench_median(double *t, int n);
+
 /* bench_run.c: measures every point of one scene (scanlit methods x
- * tessellations, then the llvmpipe points when cfg->gl), appending to out.
+ * tessellations, then the llvmpipe points when cfg->gl; in odd rounds the
+ * llvmpipe points first), appending to out.
  * Prints its own errors; returns 0 or an exit status. */
 int bench_run_scene(bench_config *cfg, int index, bench_points *out);
 /* The softpipe points of every scene, measured in a child process; must run

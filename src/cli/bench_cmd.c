@@ -41,6 +41,9 @@ static void bench_usage(FILE *f)
         "  --svg OUT.svg       write the chart: time (log) against RMSE (log)\n"
         "  --size WxH          image size (default: each scene's)\n"
         "  --repeat N          timed frames a point (default 9; softpipe: 1)\n"
+        "  --rounds N          sweeps of the scanlit and llvmpipe points, alternating\n"
+        "                      which goes first; ms_median is the median of the rounds'\n"
+        "                      medians (default 1; softpipe: measured once)\n"
         "  --methods a,b,...   shading methods (default: all)\n"
         "  --tess 4,8,...,auto tessellations, stacks (default 4,6,8,12,...,192,256,auto:\n"
         "                      4 to 256 in steps of about 1.5x, and auto)\n"
@@ -185,6 +188,7 @@ static int parse_valued(bench_config *c, const char **csv, const char **svg, con
     else if (!strcmp(opt, "--svg")) *svg = val;
     else if (!strcmp(opt, "--size")) ok = parse_size(val, &c->width, &c->height);
     else if (!strcmp(opt, "--repeat")) ok = parse_int(val, 1, BENCH_MAX_REPEAT, &c->repeat);
+    else if (!strcmp(opt, "--rounds")) ok = parse_int(val, 1, BENCH_MAX_ROUNDS, &c->rounds);
     else if (!strcmp(opt, "--methods"))
         ok = parse_list(val, c->methods, &c->nmethods, BENCH_MAX_METHODS, one_method);
     else ok = parse_list(val, c->tess, &c->ntess, BENCH_MAX_TESS, one_tess);
@@ -218,6 +222,7 @@ static void config_defaults(bench_config *c)
     int k;
     memset(c, 0, sizeof *c);
     c->repeat = 9;
+    c->rounds = 1;
     c->gl = 1;
     for (k = 0; k < sl_shading_count() && k < BENCH_MAX_METHODS; k++)
         c->methods[c->nmethods++] = k;
@@ -276,6 +281,34 @@ fail:
     return EXIT_BAD_INPUT;
 }
 
+static int same_point(const bench_point *a, const bench_point *b)
+{
+    return a->scene == b->scene && a->tess == b->tess && !strcmp(a->renderer, b->renderer) &&
+           !strcmp(a->method, b->method);
+}
+
+/* One point per configuration: its time the median over the rounds of
+ * the per-round medians (the errors are the same in every round). */
+static void merge_rounds(bench_points *l)
+{
+    int i, j, n = 0;
+    for (i = 0; i < l->n; i++) {
+        double t[BENCH_MAX_ROUNDS];
+        int k = 0, seen = 0;
+        for (j = 0; j < n && !seen; j++)
+            seen = same_point(&l->v[j], &l->v[i]);
+        if (seen)
+            continue;
+        for (j = i; j < l->n; j++)
+            if (same_point(&l->v[j], &l->v[i]) && k < BENCH_MAX_ROUNDS)
+                t[k++] = l->v[j].ms;
+        l->v[n] = l->v[i];
+        l->v[n].ms = bench_median(t, k);
+        n++;
+    }
+    l->n = n;
+}
+
 static int run(bench_config *c, const char *csv, const char *svg)
 {
     bench_points l = {NULL, 0, 0};
@@ -288,12 +321,15 @@ static int run(bench_config *c, const char *csv, const char *svg)
     if (c->gl && lp && strcmp(lp, "1") != 0)
         fprintf(stderr, "bench: note: LP_NUM_THREADS=%s: llvmpipe is not single-threaded\n", lp);
     pick_softpipe_tess(c);
-    c->total = c->nscenes * (c->nmethods * c->ntess + (c->gl ? 2 * (c->ntess + c->nsoft_tess) : 0));
+    c->total = c->nscenes * (c->rounds * (c->nmethods * c->ntess + (c->gl ? 2 * c->ntess : 0)) +
+                             (c->gl ? 2 * c->nsoft_tess : 0));
     c->progress = isatty(STDERR_FILENO);
     rc = bench_run_softpipe(c, &l); /* first: before this process makes a GL context */
-    for (i = 0; i < c->nscenes && !rc; i++)
-        rc = bench_run_scene(c, i, &l);
+    for (c->round = 0; c->round < c->rounds && !rc; c->round++)
+        for (i = 0; i < c->nscenes && !rc; i++)
+            rc = bench_run_scene(c, i, &l);
     bench_progress_end(c);
+    merge_rounds(&l);
     sl_gl_shutdown();
     if (!rc)
         rc = write_outputs(c, &l, csv, svg);
@@ -332,8 +368,8 @@ static int probe_main(int argc, char **argv)
 
 int cmd_bench(int argc, char **argv)
 {
-    static const char *const valued[] = {"--csv", "--svg", "--size", "--repeat", "--methods",
-                                         "--tess", NULL};
+    static const char *const valued[] = {"--csv", "--svg", "--size", "--repeat", "--rounds",
+                                         "--methods", "--tess", NULL};
     bench_config c;
     const char *csv = NULL, *svg = NULL;
     int i, k;

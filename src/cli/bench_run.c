@@ -62,7 +62,7 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double median(double *t, int n)
+double bench_median(double *t, int n)
 {
     qsort(t, (size_t)n, sizeof *t, cmp_double);
     return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
@@ -201,7 +201,7 @@ static int time_frames(scene_ctx *c, sl_framebuffer *fb, int repeat, double *ms,
         if (rc != SL_OK)
             return SL_FAIL;
     }
-    *ms = median(c->t, repeat);
+    *ms = bench_median(c->t, repeat);
     return SL_OK;
 }
 
@@ -306,11 +306,13 @@ int bench_run_scene(bench_config *cfg, int index, bench_points *out)
     int k, j, rc;
     if ((rc = ctx_open(cfg, index, cfg->gl ? 2 : 1, &c)) != 0)
         return rc;
+    if (cfg->round % 2 && cfg->gl) /* odd rounds: OpenGL first, so drift falls on both sides */
+        rc = llvmpipe_points(cfg, &c, out);
     for (j = 0; j < cfg->nmethods && !rc; j++)
         for (k = 0; k < cfg->ntess && !rc; k++)
             if ((rc = scanlit_point(cfg, &c, cfg->methods[j], cfg->tess[k], &p)) == 0)
                 rc = add(out, &p);
-    if (!rc && cfg->gl)
+    if (!rc && cfg->gl && cfg->round % 2 == 0)
         rc = llvmpipe_points(cfg, &c, out);
     ctx_free(&c);
     return rc;
