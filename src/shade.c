@@ -4,8 +4,8 @@
  * the fragments that pass.  Depth and Gouraud's interpolants are evaluated
  * at each column as start + i * step (i pixels from the span's first
  * centre), as are phong-fast's (shade_fast.c); exact Phong's interpolants
- * are stepped by their x gradient.  Which
- * loop shades a triangle's spans is decided once, in sl_tri_init.
+ * are stepped by their x gradient.  Which loop shades a triangle's spans
+ * is decided once, in sl_tri_init.
  */
 #include "shade.h"
 
@@ -29,26 +29,6 @@ SL_SPAN_LOOP void flat_loop(const sl_tri *t, span *s, int xl, int xr, int common
         }
 }
 
-#if SL_SIMD
-/* ---- SSE2: four pixels a step, the same bytes as the scalar loops ---- */
-
-static void flat_sse2(const sl_tri *t, span *s, int xl, int xr)
-{
-    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
-    uint32_t px[4];
-    int x, k;
-    for (k = 0; k < 4; k++)
-        px[k] = (uint32_t)t->flat_px[0] | (uint32_t)t->flat_px[1] << 8 | (uint32_t)t->flat_px[2] << 16;
-    for (x = xl; x + 3 <= xr; x += 4) {
-        int m = sse_depth_pass(s, x, lanes);
-        if (m)
-            store3(s->crow + 3 * (size_t)x, px, m);
-    }
-    flat_loop(t, s, x, xr, 1);
-}
-
-#endif
-
 /* The span functions sl_tri_init chooses from, one per mode and
  * framebuffer kind: "common" is RGB888 with float depth. */
 static void span_flat_any(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
@@ -68,11 +48,22 @@ static void span_flat_common(sl_renderer *r, const sl_tri *t, span *s0, int xl, 
 #endif
 
 #if SL_SIMD
+/* SSE2: four pixels a step, the same bytes as flat_loop (simd.h). */
 static void span_flat_sse2(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
 {
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
     sl_span sp = *s0;
+    uint32_t px[4];
+    int x, k;
     (void)r; (void)y;
-    flat_sse2(t, &sp, xl, xr);
+    for (k = 0; k < 4; k++)
+        px[k] = (uint32_t)t->flat_px[0] | (uint32_t)t->flat_px[1] << 8 | (uint32_t)t->flat_px[2] << 16;
+    for (x = xl; x + 3 <= xr; x += 4) {
+        int m = sse_depth_pass(&sp, x, lanes);
+        if (m)
+            store3(sp.crow + 3 * (size_t)x, px, m);
+    }
+    flat_loop(t, &sp, x, xr, 1);
 }
 #endif
 
@@ -128,31 +119,6 @@ static void gouraud_sep_loop(const gouraud_row *g, span *s, int xl, int xr)
         }
 }
 
-#if SL_SIMD
-static void gouraud_sse2(const gouraud_row *g, span *s, int xl, int xr)
-{
-    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), one = _mm_set1_ps(1.0f);
-    const __m128 qr = _mm_set1_ps(g->q[0]), qg = _mm_set1_ps(g->q[1]), qb = _mm_set1_ps(g->q[2]);
-    const __m128 dr = _mm_set1_ps(g->dq[0]), dg = _mm_set1_ps(g->dq[1]), db = _mm_set1_ps(g->dq[2]);
-    const __m128 w = _mm_set1_ps(g->w), dw = _mm_set1_ps(g->dw);
-    uint32_t px[4];
-    int x;
-    for (x = xl; x + 3 <= xr; x += 4) {
-        int m = sse_depth_pass(s, x, lanes);
-        if (m) {
-            __m128 i = _mm_add_ps(_mm_set1_ps((float)(x - g->x0)), lanes);
-            __m128 inv = _mm_div_ps(one, _mm_add_ps(w, _mm_mul_ps(dw, i)));
-            __m128i r = sse_unorm8(_mm_mul_ps(_mm_add_ps(qr, _mm_mul_ps(dr, i)), inv));
-            __m128i gg = sse_unorm8(_mm_mul_ps(_mm_add_ps(qg, _mm_mul_ps(dg, i)), inv));
-            __m128i b = sse_unorm8(_mm_mul_ps(_mm_add_ps(qb, _mm_mul_ps(db, i)), inv));
-            __m128i rgb = _mm_or_si128(r, _mm_or_si128(_mm_slli_epi32(gg, 8), _mm_slli_epi32(b, 16)));
-            _mm_storeu_si128((__m128i *)(void *)px, rgb);
-            store3(s->crow + 3 * (size_t)x, px, m);
-        }
-    }
-    gouraud_loop(g, s, x, xr, 1);
-}
-#endif
 
 static void span_gouraud_any(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
 {
@@ -184,13 +150,35 @@ static void span_gouraud_common(sl_renderer *r, const sl_tri *t, span *s0, int x
 #endif
 
 #if SL_SIMD
+/* SSE2: four pixels a step, the same bytes as gouraud_loop (simd.h). */
 static void span_gouraud_sse2(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
 {
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), one = _mm_set1_ps(1.0f);
     sl_span sp = *s0;
     gouraud_row g;
+    __m128 qr, qg, qb, dr, dg, db, w, dw;
+    int x;
     (void)r;
     gouraud_start(t, xl, y, &g, 3);
-    gouraud_sse2(&g, &sp, xl, xr);
+    qr = _mm_set1_ps(g.q[0]);
+    qg = _mm_set1_ps(g.q[1]);
+    qb = _mm_set1_ps(g.q[2]);
+    dr = _mm_set1_ps(g.dq[0]);
+    dg = _mm_set1_ps(g.dq[1]);
+    db = _mm_set1_ps(g.dq[2]);
+    w = _mm_set1_ps(g.w);
+    dw = _mm_set1_ps(g.dw);
+    for (x = xl; x + 3 <= xr; x += 4) {
+        int m = sse_depth_pass(&sp, x, lanes);
+        if (m) {
+            __m128 i = _mm_add_ps(_mm_set1_ps((float)(x - g.x0)), lanes);
+            __m128 inv = _mm_div_ps(one, _mm_add_ps(w, _mm_mul_ps(dw, i)));
+            sse_store_rgb(&sp, x, sse_unorm8(_mm_mul_ps(_mm_add_ps(qr, _mm_mul_ps(dr, i)), inv)),
+                          sse_unorm8(_mm_mul_ps(_mm_add_ps(qg, _mm_mul_ps(dg, i)), inv)),
+                          sse_unorm8(_mm_mul_ps(_mm_add_ps(qb, _mm_mul_ps(db, i)), inv)), m);
+        }
+    }
+    gouraud_loop(&g, &sp, x, xr, 1);
 }
 #endif
 
