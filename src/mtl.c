@@ -18,6 +18,7 @@
 #include <string.h>
 #include "scanlit/mesh.h"
 #include "objtext.h"
+#include "grow.h"
 
 sl_objtext *sl_objtext_open(const char *path)
 {
@@ -167,13 +168,11 @@ static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, sl_
                                (int)sizeof m.name - 1);
     if (*n >= SL_OBJTEXT_MAX_MATERIALS)
         return sl_objtext_fail(t, err, "more than %d materials", SL_OBJTEXT_MAX_MATERIALS);
-    if (*n == *cap) {
-        int c = *cap < 8 ? 16 : 2 * *cap;
-        sl_material *p = realloc(*mats, (size_t)c * sizeof *p);
+    {
+        sl_material *p = sl_grow(*mats, cap, *n + 1, 16, SL_OBJTEXT_MAX_MATERIALS, sizeof *p);
         if (!p)
             return sl_objtext_fail(t, err, "out of memory");
         *mats = p;
-        *cap = c;
     }
     m = sl_material_default();
     memset(m.name, 0, sizeof m.name);

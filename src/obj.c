@@ -33,6 +33,7 @@
 #include "scanlit/mesh.h"
 #include "obj_build.h"
 #include "objtext.h"
+#include "grow.h"
 
 #define DEFAULT_GROUP (-1)
 
@@ -54,20 +55,10 @@ static int in_list(const char *k, const char *const *list, size_t n)
     return 0;
 }
 
-/* p itself when it has room for `need` elements (capacity *cap), else a
- * bigger block, or NULL (p still valid) when memory is short. */
+/* Room for need elements in an array of the loader's, growing from 256. */
 static void *grow(void *p, int *cap, int need, size_t elem)
 {
-    void *q;
-    int c = *cap ? *cap : 256;
-    if (need <= *cap)
-        return p;
-    while (c < need)
-        c *= 2;
-    q = realloc(p, (size_t)c * elem);
-    if (q)
-        *cap = c;
-    return q;
+    return sl_grow(p, cap, need, 256, INT_MAX, elem);
 }
 
 static int parse_floats(sl_objtext *t, float *f, int n, sl_error *err)

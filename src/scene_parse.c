@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scene_parse.h"
+#include "grow.h"
 
 int sl_parser_fail(sl_parser *p, const char *fmt, ...)
 {
@@ -185,13 +186,12 @@ int sl_parser_add_material(sl_parser *p, const sl_material *m)
         return sl_parser_fail(p, "material '%s' is already defined", m->name);
     if (s->nmaterials >= SL_MAX_MATERIALS)
         return sl_parser_fail(p, "too many materials (at most %d)", SL_MAX_MATERIALS);
-    if (s->nmaterials == p->cap_materials) {
-        int cap = p->cap_materials ? 2 * p->cap_materials : 16;
-        sl_material *a = realloc(s->materials, (size_t)cap * sizeof *a);
+    {
+        sl_material *a = sl_grow(s->materials, &p->cap_materials, s->nmaterials + 1, 16,
+                                 SL_MAX_MATERIALS, sizeof *a);
         if (!a)
             return sl_parser_fail(p, "out of memory");
         s->materials = a;
-        p->cap_materials = cap;
     }
     s->materials[s->nmaterials++] = *m;
     return SL_OK;

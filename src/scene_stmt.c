@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scene_parse.h"
+#include "grow.h"
 
 /* ---- options: `name value...` words in any order, each at most once ---- */
 
@@ -307,17 +308,11 @@ static void object_defaults(sl_object *o, sl_object_kind kind, int line)
 static int add_object(sl_parser *p, const sl_object *o)
 {
     sl_scene *s = p->s;
-    if (s->nobjects == p->cap_objects) {
-        int cap = p->cap_objects ? 2 * p->cap_objects : 16;
-        sl_object *a;
-        if (cap > SL_MAX_OBJECTS)
-            cap = SL_MAX_OBJECTS;
-        a = realloc(s->objects, (size_t)cap * sizeof *a);
-        if (!a)
-            return sl_parser_fail(p, "out of memory");
-        s->objects = a;
-        p->cap_objects = cap;
-    }
+    sl_object *a = sl_grow(s->objects, &p->cap_objects, s->nobjects + 1, 16, SL_MAX_OBJECTS,
+                           sizeof *a);
+    if (!a)
+        return sl_parser_fail(p, "out of memory");
+    s->objects = a;
     s->objects[s->nobjects++] = *o;
     return SL_OK;
 }
