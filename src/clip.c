@@ -45,23 +45,55 @@ static void onto_plane(float *c, int plane)
         c[2] = c[3];
 }
 
+/* One plane of Sutherland-Hodgman, kept to at most n + 1 vertices.
+ *
+ * A convex polygon meets a plane in one run of inside vertices, so the
+ * textbook loop (keep each inside vertex, cut each edge whose ends differ)
+ * adds at most one vertex.  In floats, a vertex cut on an earlier plane can
+ * land a rounding error to the wrong side of this one: the polygon is then
+ * non-convex by less than an ulp, it can cross the plane 4 or more times,
+ * and the textbook loop's output can grow to 3n/2 vertices, which
+ * SL_MAX_CLIP_VERTS is not sized for.  So the inside run is found from the
+ * vertex deepest inside, walking both ways to the first outside vertex; only
+ * that run is kept, and only the two edges at its ends are cut.  Inside
+ * vertices off the run lie within rounding of the plane and are dropped.
+ * For a polygon that meets the plane once, this is the textbook loop's
+ * output, vertex for vertex and in the same order.  A NaN distance counts
+ * as outside. */
 static int clip_plane(const sl_cvert *in, int n, int plane, float gx, float gy, int nvary,
                       sl_cvert *out)
 {
-    int i, m = 0;
+    float d[SL_MAX_CLIP_VERTS];
+    int i, deep = -1, first, last, m = 0;
     for (i = 0; i < n; i++) {
-        const sl_cvert *a = &in[i], *b = &in[(i + 1) % n];
-        float da = plane_dist(a->clip, plane, gx, gy);
-        float db = plane_dist(b->clip, plane, gx, gy);
-        if (da >= 0.0f)
-            out[m++] = *a;
-        if ((da >= 0.0f) != (db >= 0.0f)) {
-            if (da >= 0.0f)
-                lerp_vert(a, b, da / (da - db), nvary, &out[m]);
-            else
-                lerp_vert(b, a, db / (db - da), nvary, &out[m]);
-            onto_plane(out[m++].clip, plane);
-        }
+        d[i] = plane_dist(in[i].clip, plane, gx, gy);
+        if (d[i] >= 0.0f && (deep < 0 || d[i] > d[deep]))
+            deep = i;
+    }
+    if (deep < 0)
+        return 0;
+    last = deep; /* the run is first, first + 1, ..., last (mod n) */
+    while ((last + 1) % n != deep && d[(last + 1) % n] >= 0.0f)
+        last = (last + 1) % n;
+    if ((last + 1) % n == deep) { /* all inside */
+        memcpy(out, in, (size_t)n * sizeof *out);
+        return n;
+    }
+    first = deep;
+    while (d[(first + n - 1) % n] >= 0.0f)
+        first = (first + n - 1) % n;
+    for (i = 0; i < n; i++) {
+        int next = (i + 1) % n;
+        int kept = first <= last ? (i >= first && i <= last) : (i >= first || i <= last);
+        if (kept)
+            out[m++] = in[i];
+        if (i == last) /* leaving the run: from inside i towards next */
+            lerp_vert(&in[i], &in[next], d[i] / (d[i] - d[next]), nvary, &out[m]);
+        else if (next == first) /* entering it: from inside next towards i */
+            lerp_vert(&in[next], &in[i], d[next] / (d[next] - d[i]), nvary, &out[m]);
+        else
+            continue;
+        onto_plane(out[m++].clip, plane);
     }
     return m;
 }

@@ -16,7 +16,9 @@
 #include "scanlit/render.h"
 
 #define SL_MAX_VARY 12
-#define SL_MAX_CLIP_VERTS 9 /* 3 + one per clip plane (near, far, 4 guard band) */
+/* 3 + one per clip plane (near, far, 4 guard band): clip.c adds at most one
+ * vertex a plane, even when rounding makes the polygon non-convex. */
+#define SL_MAX_CLIP_VERTS 9
 
 typedef struct sl_cvert {
     float clip[4];

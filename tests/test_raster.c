@@ -335,6 +335,69 @@ static void test_clip_near_plane_cuts(void **state)
     }
 }
 
+/* Rounding can leave a vertex cut on one plane a hair to the wrong side of
+ * the next, so that the polygon crosses that plane four times.  The clip
+ * must still return at most SL_MAX_CLIP_VERTS vertices, inside every plane
+ * to within rounding: the first triangle did not (10 vertices, written past
+ * the clipper's buffer); the rest are random triangles of any scale, with
+ * w near 0 and of either sign. */
+static void test_clip_rounding_stays_bounded(void **state)
+{
+    static const float found[3][4] = {
+        {0x1.482c2cp-21f, -0x1.d197a2p-11f, -0x1.709b3p-24f, -0x1.af241p-37f},
+        {0x1p-6f, 0x1.1936a4p+13f, 0x0p+0f, 0x1.5779eap+8f},
+        {0x1.80a138p+15f, -0x1.3cc708p+24f, 0x1.b6e696p+4f, 0x1.05857ap-10f}};
+    const float g = 8.0f;
+    uint64_t rng = 88172645463325252ull;
+    int t, i, j, p, big = 0;
+    (void)state;
+    for (t = 0; t < 200000; t++) {
+        sl_cvert v[3], out[SL_MAX_CLIP_VERTS];
+        const sl_cvert *in[3] = {&v[0], &v[1], &v[2]};
+        unsigned any = 0;
+        float scale = 0.0f;
+        int n;
+        memset(v, 0, sizeof v);
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 4; j++) {
+                float c;
+                if (t == 0) {
+                    c = found[i][j];
+                } else {
+                    int kind, e;
+                    rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
+                    kind = (int)(rng % 6u);
+                    e = (int)((rng >> 8) % 80u) - 40;
+                    c = kind == 0 ? 0.0f
+                        : ldexpf(kind == 1 ? 1.0f
+                                 : (float)((double)((rng >> 16) % 2000001u) / 1e6 - 1.0), e);
+                }
+                v[i].clip[j] = c;
+                v[i].v[0] = (float)i;
+                if (fabsf(c) > scale)
+                    scale = fabsf(c);
+            }
+        for (i = 0; i < 3; i++)
+            any |= sl_clip_outcode(v[i].clip, g, g);
+        if (any & SL_CLIP_NONFINITE)
+            continue;
+        n = sl_clip_triangle(in, any, 1, g, g, out);
+        assert_true(n == 0 || (n >= 3 && n <= SL_MAX_CLIP_VERTS));
+        big += n > 6;
+        for (i = 0; i < n; i++) {
+            const float *c = out[i].clip;
+            float d[6], tol = 1e-5f * scale * (1.0f + g);
+            d[0] = c[2] + c[3]; d[1] = c[3] - c[2];
+            d[2] = g * c[3] - c[0]; d[3] = g * c[3] + c[0];
+            d[4] = g * c[3] - c[1]; d[5] = g * c[3] + c[1];
+            for (p = 0; p < 6; p++)
+                assert_true(d[p] >= -tol);
+            assert_true(out[i].v[0] >= 0.0f && out[i].v[0] <= 2.0f);
+        }
+    }
+    assert_true(big > 0); /* the sweep reaches the many-plane cases */
+}
+
 /* The canonical camera over a ground plane y = -1 that runs from far in
  * front to behind the camera: the part behind is clipped away, the rest
  * drawn.  Pixels whose centre ray hits the plane (with a margin) must be
@@ -510,6 +573,7 @@ int main(void)
         cmocka_unit_test(test_depth_order_independent),
         cmocka_unit_test(test_non_finite_vertices_draw_nothing),
         cmocka_unit_test(test_clip_near_plane_cuts),
+        cmocka_unit_test(test_clip_rounding_stays_bounded),
         cmocka_unit_test(test_near_plane_crossing_ground),
         cmocka_unit_test(test_bands_and_scratch_match_full_frame),
         cmocka_unit_test(test_perspective_vs_affine),
