@@ -14,6 +14,11 @@
 #include <emmintrin.h>
 #include <string.h>
 
+static inline __m128 sse_select(__m128 mask, __m128 a, __m128 b) /* mask ? a : b */
+{
+    return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+
 static inline __m128 sse_clamp01(__m128 v)
 {
     /* max(v, 0) is v > 0 ? v : 0 (NaN -> 0), then min(., 1): sl_clampf */
@@ -37,7 +42,7 @@ static inline int sse_depth_pass(const sl_span *s, int x, __m128 lanes)
     __m128 old = _mm_loadu_ps(s->zb + x), pass = _mm_cmplt_ps(z, old);
     int m = _mm_movemask_ps(pass);
     if (m)
-        _mm_storeu_ps(s->zb + x, _mm_or_ps(_mm_and_ps(pass, z), _mm_andnot_ps(pass, old)));
+        _mm_storeu_ps(s->zb + x, sse_select(pass, z, old));
     return m;
 }
 
@@ -88,11 +93,6 @@ static inline __m128 sse_rsqrt(__m128 x)
 static inline __m128 sse_rsqrt_pos(__m128 v)
 {
     return _mm_and_ps(_mm_cmpgt_ps(v, _mm_setzero_ps()), sse_rsqrt(v));
-}
-
-static inline __m128 sse_select(__m128 mask, __m128 a, __m128 b) /* mask ? a : b */
-{
-    return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
 
 /* sl_fast_log2 of each lane (normal positive floats). */
