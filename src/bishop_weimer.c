@@ -301,7 +301,7 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
 static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, float X, float Y)
 {
     sl_span sp = *s0;
-    if (sl_span_is_common(&sp))
+    if (t->common)
         one_light_loop(t, &sp, xl, xr, X, Y, 1);
     else
         one_light_loop(t, &sp, xl, xr, X, Y, 0);

@@ -254,9 +254,9 @@ static void span_bw(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, fl
 }
 #endif
 
-static sl_span_fn choose_span(const sl_tri *t, const sl_framebuffer *fb)
+static sl_span_fn choose_span(const sl_tri *t)
 {
-    int common = SL_SPAN_SPECIALIZE && fb->depth && fb->format == SL_RGB888;
+    int common = t->common;
     (void)common; /* unused when the loops are not specialized */
     switch (t->mode) {
     case SL_SHADE_FLAT:
@@ -303,6 +303,7 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
         sl_row_store(t->flat_px, r->fb->format, 0, t->flat);
     }
     t->mat = p->mat[side];
+    t->common = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
     t->simd = SL_SIMD && r->simd;
     t->bw = 0;
     t->nfl = 0;
@@ -313,6 +314,6 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
     if (t->mode > SL_SHADE_PHONG)
         t->mode = SL_SHADE_PHONG;
 #endif
-    t->span = choose_span(t, r->fb);
+    t->span = choose_span(t);
 }
 

@@ -57,6 +57,8 @@ typedef struct sl_tri {
     sl_vec3 flat;             /* flat colour of this side */
     uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
     int flat_bytes;
+    int common;               /* 1: the framebuffer is RGB888 with float depth, and the
+                                 loops specialized for it are built (SL_SPAN_SPECIALIZE) */
     int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
     const sl_material *mat;   /* phong: material of this side */
@@ -64,7 +66,8 @@ typedef struct sl_tri {
     float n;                  /* exponent in use (GL: clamped to 128) */
     sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
     int nfl;
-    int fast_sse2;            /* 1: phong-fast's SSE2 loop (no attenuated or spot light) */
+    int fast_sse2;            /* 1: phong-fast's SSE2 loop (simd, common, and no
+                                 attenuated or spot light) */
     sl_fast_light fl[SL_MAX_LIGHTS];
     int bw;                   /* 1: bishop-weimer quadratics set up */
     float x0, y0;             /* their origin (window coordinates) */
@@ -135,11 +138,6 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #define SL_SIMD 0
 #endif
 #endif
-
-static inline int sl_span_is_common(const sl_span *s)
-{
-    return SL_SPAN_SPECIALIZE && s->zb && s->format == SL_RGB888;
-}
 
 static inline int sl_depth_pass_k(sl_span *s, int x, int common)
 {

@@ -48,7 +48,7 @@ void sl_fast_init(sl_tri *t, const sl_renderer *r)
     }
     t->fast_sse2 = 0;
 #if SL_SIMD
-    t->fast_sse2 = t->simd;
+    t->fast_sse2 = t->simd && t->common;
     for (i = 0; i < t->nfl; i++)
         if (t->fl[i].varying_w)
             t->fast_sse2 = 0;
@@ -208,7 +208,7 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, in
     int k, x = xl, i;
     sl_phong_start(t, xl, y, q0, dq, &w0, &dw);
 #if SL_SIMD
-    if (t->fast_sse2 && sl_span_is_common(s))
+    if (t->fast_sse2)
         x = phong_fast_sse2(r, t, s, xl, xr, q0, dq, w0, dw);
 #endif
     for (; x <= xr; x++) {
