@@ -109,22 +109,22 @@ static sl_vec3 light_fast(const sl_tri *t, const sl_fast_light *f, const sl_ligh
 }
 
 #if SL_SIMD
-/* Four pixels a step, for the common framebuffer and lights without
- * attenuation or spot (t->fast_sse2): lane by lane the operations of the
- * scalar loop below, in its order.  Returns the first column it left to
- * the scalar loop (the last one to three of the span). */
-static int phong_fast_sse2(const sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr,
-                           const float q0[6], const float dq[6], float w0, float dw)
+/* Columns x .. x+3, the lanes of `live` (for the common framebuffer and
+ * lights without attenuation or spot, t->fast_sse2): lane by lane the
+ * operations of the scalar loop below, in its order. */
+SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span *s, int x,
+                                  int xl, const float q0[6], const float dq[6], float w0,
+                                  float dw, __m128 live)
 {
     const sl_lighting *env = &r->env;
     const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), zero = _mm_setzero_ps();
     const __m128 sign = _mm_set1_ps(t->side ? -1.0f : 1.0f);
-    int x, k, i;
-    for (x = xl; x + 3 <= xr; x += 4) {
+    int k, i;
+    {
         __m128 fi, inv, P[3], N[3], V[3], c[3], n2, NdotV;
-        int m = sse_depth_pass(s, x, lanes);
+        int m = sse_depth_pass_live(s, x, lanes, live);
         if (!m)
-            continue;
+            return;
         fi = _mm_add_ps(_mm_set1_ps((float)(x - xl)), lanes);
         inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(_mm_set1_ps(w0), _mm_mul_ps(_mm_set1_ps(dw), fi)));
         for (k = 0; k < 3; k++) {
@@ -193,6 +193,25 @@ static int phong_fast_sse2(const sl_renderer *r, const sl_tri *t, sl_span *s, in
                 c[k] = _mm_add_ps(c[k], _mm_and_ps(lit, cl[k]));
         }
         sse_store_rgb(s, x, sse_unorm8(c[0]), sse_unorm8(c[1]), sse_unorm8(c[2]), m);
+    }
+}
+
+/* Four pixels a step, then the span's last one to three columns as one
+ * masked step (a phong-fast pixel costs enough that this beats the scalar
+ * loop; the cheap loops of shade.c leave their tails to it).  Returns the
+ * first column left to the scalar loop: past xr, except at the row's
+ * right end. */
+static int phong_fast_sse2(const sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr,
+                           const float q0[6], const float dq[6], float w0, float dw)
+{
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+    __m128 live = _mm_castsi128_ps(_mm_set1_epi32(-1));
+    int x;
+    for (x = xl; x + 3 <= xr; x += 4)
+        phong_fast_step(r, t, s, x, xl, q0, dq, w0, dw, live);
+    if (sse_tail_lanes(r->fb->full_width, x, xr, lanes, &live)) {
+        phong_fast_step(r, t, s, x, xl, q0, dq, w0, dw, live);
+        x = xr + 1;
     }
     return x;
 }

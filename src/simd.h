@@ -33,17 +33,46 @@ static inline __m128i sse_unorm8(__m128 c)
     return _mm_and_si128(_mm_castps_si128(t), _mm_set1_epi32(0xff));
 }
 
+/* Depth at the centres of columns x .. x+3, clamped (sl_depth_pass_k). */
+static inline __m128 sse_span_z(const sl_span *s, int x, __m128 lanes)
+{
+    __m128 fz = _mm_add_ps(_mm_set1_ps((float)(x - s->x0)), lanes);
+    return sse_clamp01(_mm_add_ps(_mm_set1_ps(s->z), _mm_mul_ps(_mm_set1_ps(s->dz), fz)));
+}
+
 /* The depth test of columns x .. x+3 (sl_depth_pass_k, common): writes
  * the passing lanes' depth and returns their mask (bit k: column x+k). */
 static inline int sse_depth_pass(const sl_span *s, int x, __m128 lanes)
 {
-    __m128 fz = _mm_add_ps(_mm_set1_ps((float)(x - s->x0)), lanes);
-    __m128 z = sse_clamp01(_mm_add_ps(_mm_set1_ps(s->z), _mm_mul_ps(_mm_set1_ps(s->dz), fz)));
-    __m128 old = _mm_loadu_ps(s->zb + x), pass = _mm_cmplt_ps(z, old);
+    __m128 z = sse_span_z(s, x, lanes), old = _mm_loadu_ps(s->zb + x), pass = _mm_cmplt_ps(z, old);
     int m = _mm_movemask_ps(pass);
     if (m)
         _mm_storeu_ps(s->zb + x, sse_select(pass, z, old));
     return m;
+}
+
+/* ... of the lanes of `live` only: the others do not pass, and their depth
+ * is written back as it was. */
+static inline int sse_depth_pass_live(const sl_span *s, int x, __m128 lanes, __m128 live)
+{
+    __m128 z = sse_span_z(s, x, lanes), old = _mm_loadu_ps(s->zb + x);
+    __m128 pass = _mm_and_ps(_mm_cmplt_ps(z, old), live);
+    int m = _mm_movemask_ps(pass);
+    if (m)
+        _mm_storeu_ps(s->zb + x, sse_select(pass, z, old));
+    return m;
+}
+
+/* The lanes of a four-column step at x that lie in the span (x .. xr), or
+ * none when the step would read past the row of `width` columns (it is
+ * left to the scalar loop): a span's last one to three columns can take one masked step
+ * instead of the scalar loop, worth it where a pixel costs much. */
+static inline int sse_tail_lanes(int width, int x, int xr, __m128 lanes, __m128 *live)
+{
+    if (x > xr || x + 3 >= width)
+        return 0;
+    *live = _mm_cmplt_ps(lanes, _mm_set1_ps((float)(xr - x + 1)));
+    return 1;
 }
 
 /* Stores the 3-byte pixels of the mask's lanes at p (RGB888; x86 is
