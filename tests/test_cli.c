@@ -145,6 +145,47 @@ static void test_help(void **state)
     assert_int_equal(run("--help"), 0);
 }
 
+/* The rmse= figure of the line `scanlit compare` printed. */
+static double compare_rmse(void)
+{
+    char *out = tu_read_file("out/test-tmp/cli_stdout.txt", NULL), *at;
+    double v;
+    assert_non_null(out);
+    at = strstr(out, "rmse=");
+    assert_non_null(at);
+    v = strtod(at + 5, NULL);
+    free(out);
+    return v;
+}
+
+/* compare --against: the analytic truth sees the tessellation's error, the
+ * mesh truth (the same triangles) only the shading's, which for Phong is
+ * rounding; a scene without analytic form is refused at its line. */
+static void test_compare_against_truth(void **state)
+{
+    double truth, mesh;
+    (void)state;
+    remove("out/test-tmp/cli_err.ppm");
+    assert_int_equal(run("compare models/sphere.scene --size 128x128 --tess 16 --against truth "
+                         "--diff out/test-tmp/cli_err.ppm"), 0);
+    assert_non_null(strstr(err_text, "analytic truth"));
+    assert_true(tu_exists("out/test-tmp/cli_err.ppm"));
+    truth = compare_rmse();
+    assert_int_equal(run("compare models/sphere.scene --size 128x128 --tess 16 --against mesh"), 0);
+    assert_non_null(strstr(err_text, "mesh truth"));
+    mesh = compare_rmse();
+    assert_true(truth > 0.5);
+    assert_true(mesh < 0.05);
+    assert_int_equal(run("compare models/sphere.scene --size 128x128 --tess 16 --against truth "
+                         "--max-diff 1"), 1);
+    assert_int_equal(run("compare models/cube.scene --size 32x32 --against truth"), 1);
+    assert_non_null(strstr(err_text, "cube.scene:"));
+    assert_non_null(strstr(err_text, "no analytic truth for cube"));
+    assert_int_equal(run("compare models/sphere.scene --against raytracer"), 2);
+    assert_non_null(strstr(err_text, "raytracer"));
+    assert_int_equal(run("compare models/sphere.scene --against"), 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -155,6 +196,7 @@ int main(void)
         cmocka_unit_test(test_unwritable_output),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_help),
+        cmocka_unit_test(test_compare_against_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

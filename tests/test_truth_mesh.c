@@ -9,6 +9,7 @@
 #include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <stdio.h>
 #include "testutil.h"
 
 #include "scanlit/metrics.h"
@@ -405,6 +406,63 @@ static void test_mesh_errors(void **state)
     free(f);
 }
 
+/* Where the tessellation error is: on the canonical sphere at 64 stacks
+ * (the mesh `scanlit bench --tess 64` draws), the mesh truth against the
+ * analytic truth, pixel by pixel, binned by the pixel's distance from the
+ * disc's centre.  The flat triangles lie inside the sphere by the sag, and
+ * the ray meets them short of the surface by the sag over the cosine of
+ * its angle to the normal: the normal error grows without bound towards
+ * the silhouette.  The outer rim (beyond 0.85 of the radius) holds under a
+ * third of the pixels and over half of the squared error; an inner pixel
+ * (within half the radius) is off by a fraction of a rim pixel's error. */
+static void test_error_is_at_the_rim(void **state)
+{
+    fixture *f = canonical();
+    sl_error err;
+    double R = 0.5 * IMG_W * tan(asin(1.0 / 3.0)) / tan_half(&f->s); /* silhouette, px */
+    double se_all = 0.0, se_rim = 0.0, se_inner = 0.0;
+    long n_all = 0, n_rim = 0, n_inner = 0;
+    int i;
+    (void)state;
+    f->s.width = IMG_W;
+    f->s.height = IMG_H;
+    assert_int_equal(sl_truth_render(&f->s, SL_TRUTH_ANALYTIC, f->rgb, f->mask, NULL), SL_OK);
+    assert_int_equal(sl_mesh_sphere(&f->obj[0].mesh, 1.0f, 64, 128, &err), SL_OK);
+    assert_int_equal(sl_truth_render(&f->s, SL_TRUTH_MESH, f->rgb2, f->mask2, NULL), SL_OK);
+    for (i = 0; i < IMG_W * IMG_H; i++) {
+        double dx = i % IMG_W + 0.5 - 0.5 * IMG_W, dy = i / IMG_W + 0.5 - 0.5 * IMG_H;
+        double r = sqrt(dx * dx + dy * dy) / R, se = 0.0;
+        int c;
+        if (!f->mask[i] || !f->mask2[i])
+            continue;
+        for (c = 0; c < 3; c++) {
+            double d = (double)f->rgb[3 * i + c] - (double)f->rgb2[3 * i + c];
+            se += d * d;
+        }
+        se_all += se;
+        n_all++;
+        if (r > 0.85) {
+            se_rim += se;
+            n_rim++;
+        } else if (r < 0.5) {
+            se_inner += se;
+            n_inner++;
+        }
+    }
+    printf("  stacks 64: rmse %.4f; rim (r > 0.85 R) %.1f%% of the pixels, %.1f%% of the squared "
+           "error; mean squared error rim %.4f, inner (r < 0.5 R) %.4f\n",
+           sqrt(se_all / (3.0 * (double)n_all)), 100.0 * (double)n_rim / (double)n_all,
+           100.0 * se_rim / se_all, se_rim / (3.0 * (double)n_rim),
+           se_inner / (3.0 * (double)n_inner));
+    assert_true(n_all > 90000 && n_inner > 20000);
+    assert_true(se_all > 0.0);
+    assert_true((double)n_rim < 0.30 * (double)n_all);
+    assert_true(se_rim > 0.5 * se_all);
+    assert_true(se_inner / (double)n_inner < 0.2 * se_rim / (double)n_rim);
+    sl_mesh_release(&f->obj[0].mesh);
+    free(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -416,6 +474,7 @@ int main(void)
         cmocka_unit_test(test_two_sided),
         cmocka_unit_test(test_triangle_materials),
         cmocka_unit_test(test_mesh_errors),
+        cmocka_unit_test(test_error_is_at_the_rim),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

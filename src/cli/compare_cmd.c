@@ -1,9 +1,13 @@
-/* compare_cmd.c — `scanlit compare SCENE [render options] [--diff DIFF.png]
- * [--max-mismatch P] [--min-within1 P]`: scanlit against OpenGL.
+/* compare_cmd.c — `scanlit compare SCENE [render options] [--against
+ * gl|truth|mesh] [--diff DIFF.png] [--max-mismatch P] [--min-within1 P]
+ * [--max-diff N]`: scanlit against a reference.
  *
- * Renders the scene with scanlit and through the OpenGL reference (OSMesa,
- * llvmpipe), prints one line of figures over the pixels both cover, writes
- * an amplified difference heat map, and exits 1 when a tolerance is
+ * Renders the scene with scanlit and with the reference — OpenGL (OSMesa,
+ * llvmpipe), the analytic truth (the exact surfaces: the error of the
+ * whole render, tessellation included) or the mesh truth (the same
+ * triangles ray-cast and shaded in double: the shading error alone) —
+ * prints one line of figures over the pixels both cover, writes an
+ * amplified difference heat map, and exits 1 when a tolerance is
  * exceeded. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +15,7 @@
 #include "cli.h"
 #include "scanlit/metrics.h"
 #include "scanlit/reference.h"
+#include "scanlit/truth.h"
 
 static void compare_usage(FILE *f)
 {
@@ -18,6 +23,9 @@ static void compare_usage(FILE *f)
                "Renders SCENE with scanlit and with OpenGL (OSMesa) and prints\n"
                "  coverage_mismatch=<px> (<%%>) exact=<%%> within1=<%%> max=<LSB> rmse=<LSB>\n"
                "over the pixels both cover.  Options: the render options\n%s"
+               "  --against gl|truth|mesh     the reference: OpenGL (default), the analytic\n"
+               "                              truth (exact surfaces; procedural objects only)\n"
+               "                              or the mesh truth (the same triangles, in double)\n"
                "  --diff DIFF.png             write the difference heat map (x16; magenta:\n"
                "                              covered by one renderer only)\n"
                "  --max-mismatch P            fail if more than P%% of pixels differ in coverage\n"
@@ -27,10 +35,13 @@ static void compare_usage(FILE *f)
             cli_render_opts_help);
 }
 
+typedef enum against { AGAINST_GL, AGAINST_TRUTH, AGAINST_MESH } against;
+
 typedef struct limits {
     const char *diff;
     double max_mismatch, min_within1;
     int max_diff;
+    against ref;
 } limits;
 
 static int parse_number(const char *opt, const char *val, double *out)
@@ -51,7 +62,7 @@ static int parse_limit(limits *l, int argc, char **argv, int *i)
     const char *opt = argv[*i];
     double v;
     if (strcmp(opt, "--diff") && strcmp(opt, "--max-mismatch") && strcmp(opt, "--min-within1") &&
-        strcmp(opt, "--max-diff"))
+        strcmp(opt, "--max-diff") && strcmp(opt, "--against"))
         return 0;
     if (*i + 1 >= argc) {
         fprintf(stderr, "scanlit compare: %s needs a value\n", opt);
@@ -61,6 +72,17 @@ static int parse_limit(limits *l, int argc, char **argv, int *i)
     if (!strcmp(opt, "--diff")) {
         l->diff = argv[*i];
         return 1;
+    }
+    if (!strcmp(opt, "--against")) {
+        static const char *const names[] = {"gl", "truth", "mesh"};
+        int k;
+        for (k = 0; k < 3; k++)
+            if (!strcmp(argv[*i], names[k])) {
+                l->ref = (against)k;
+                return 1;
+            }
+        fprintf(stderr, "scanlit compare: --against: '%s' is not gl, truth or mesh\n", argv[*i]);
+        return -1;
     }
     if (!parse_number(opt, argv[*i], &v))
         return -1;
@@ -88,6 +110,20 @@ static int write_diff(const char *path, const sl_scene *s, const uint8_t *a, con
     return rc;
 }
 
+/* The reference image and its coverage; its name in `renderer`. */
+static int render_reference(const sl_scene *s, against ref, uint8_t *rgb, uint8_t *mask,
+                            char *renderer, size_t size, sl_error *err)
+{
+    sl_truth_mode mode = ref == AGAINST_MESH ? SL_TRUTH_MESH : SL_TRUTH_ANALYTIC;
+    if (ref == AGAINST_GL)
+        return sl_gl_render(s, rgb, mask, renderer, size, err);
+    snprintf(renderer, size, "%s truth (double precision, one ray a pixel)",
+             ref == AGAINST_MESH ? "mesh" : "analytic");
+    if (!sl_truth_available(s, mode, err))
+        return SL_FAIL;
+    return sl_truth_render(s, mode, rgb, mask, err);
+}
+
 /* Both renders, the figures, the verdict. */
 static int run_compare(const sl_scene *s, const limits *l)
 {
@@ -101,7 +137,7 @@ static int run_compare(const sl_scene *s, const limits *l)
         fprintf(stderr, "%s: out of memory\n", s->path);
         rc = EXIT_BAD_INPUT;
     }
-    if (!rc && sl_gl_render(s, b, mb, renderer, sizeof renderer, &err) != SL_OK) {
+    if (!rc && render_reference(s, l->ref, b, mb, renderer, sizeof renderer, &err) != SL_OK) {
         cli_print_error(&err);
         rc = EXIT_BAD_INPUT;
     }
@@ -128,7 +164,7 @@ static int run_compare(const sl_scene *s, const limits *l)
 int cmd_compare(int argc, char **argv)
 {
     cli_render_opts o;
-    limits l = {NULL, 100.0, 0.0, 255};
+    limits l = {NULL, 100.0, 0.0, 255, AGAINST_GL};
     const char *scene_path = NULL;
     sl_scene s;
     int i, rc;
@@ -157,7 +193,7 @@ int cmd_compare(int argc, char **argv)
         compare_usage(stderr);
         return EXIT_USAGE;
     }
-    if (!sl_gl_available()) {
+    if (l.ref == AGAINST_GL && !sl_gl_available()) {
         fprintf(stderr, "scanlit compare: OpenGL reference not built (install libosmesa6-dev and rebuild)\n");
         return EXIT_BAD_INPUT;
     }
