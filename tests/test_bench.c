@@ -198,7 +198,9 @@ static const row *find(const char *scene, const char *renderer, const char *meth
  * through either way.) */
 static void test_front_lines(void **state)
 {
-    int i, lines = 0;
+    static const char *const scenes[] = {"sphere", "torus"};
+    double least[2] = {1e30, 1e30};
+    int i, k, lines = 0;
     (void)state;
     for (i = 0; i < nrows; i++) {
         const row *g = &rows[i], *m;
@@ -223,6 +225,10 @@ static void test_front_lines(void **state)
         assert_true(m->rmse <= g->rmse + 5e-5);
         assert_true(fabs(m->ms - ms) <= 6e-4 && fabs(m->rmse - rmse) <= 6e-5);
         assert_true(fabs(ratio - g->ms / m->ms) <= 0.02 * ratio + 0.01);
+        for (k = 0; k < 2; k++)
+            if (!strcmp(g->renderer, "osmesa-llvmpipe") && !strcmp(g->scene, scenes[k]) &&
+                ratio < least[k])
+                least[k] = ratio;
         for (j = 0; j < nrows; j++)
             if (!strcmp(rows[j].renderer, "scanlit") && !strcmp(rows[j].scene, g->scene) &&
                 rows[j].rmse < g->rmse - 5e-5 && rows[j].ms < m->ms - 1e-4)
@@ -230,8 +236,23 @@ static void test_front_lines(void **state)
                          rows[j].method, rows[j].tess);
     }
     assert_int_equal(lines, rows_of("osmesa-llvmpipe") + rows_of("osmesa-softpipe"));
-    if (rows_of("osmesa-llvmpipe") > 0)
-        assert_non_null(strstr(err_text, "front: against osmesa-llvmpipe, the least speed-up"));
+    if (rows_of("osmesa-llvmpipe") == 0)
+        return;
+    assert_non_null(strstr(err_text, "front: against osmesa-llvmpipe, the least speed-up"));
+    /* per scene, the least of that scene's ratios */
+    for (k = 0; k < 2; k++) {
+        char want[128];
+        double r;
+        const char *at;
+        snprintf(want, sizeof want, "front: %s against osmesa-llvmpipe, the least speed-up at the "
+                 "same or lower RMSE is ", scenes[k]);
+        at = strstr(err_text, want);
+        if (!at)
+            fail_msg("no line '%s'", want);
+        assert_int_equal(sscanf(at + strlen(want), "%lfx", &r), 1);
+        assert_true(least[k] < 1e30);
+        assert_true(fabs(r - least[k]) <= 0.005);
+    }
 }
 
 static void test_phong_error_falls_with_tess(void **state)

@@ -4,7 +4,9 @@
  * method at one tessellation), the fastest scanlit point of the same scene
  * whose RMSE is the same or lower, and the ratio of the two times: how
  * many times faster scanlit reaches that error level.  The smallest ratio
- * against each OpenGL renderer is the figure a speed target is read from.
+ * against each OpenGL renderer is the figure a speed target is read from:
+ * per scene (a target names its scene) when the run has several, then
+ * over the whole run.
  * Printed on stderr after the sweep, so that the CSV on stdout stays
  * clean.
  */
@@ -26,14 +28,52 @@ int bench_front_match(const bench_point *v, int n, int gl)
     return best;
 }
 
+/* The least ratio against renderer `name` over the OpenGL points of scene
+ * `scene` (-1: every scene); -1 when none has a match.  *none counts the
+ * points no scanlit point reaches. */
+static int least_ratio(const bench_point *v, int n, const char *name, int scene, double *ratio,
+                       int *none)
+{
+    int i, at = -1;
+    *none = 0;
+    for (i = 0; i < n; i++) {
+        int m;
+        if (strcmp(v[i].renderer, name) != 0 || (scene >= 0 && v[i].scene != scene))
+            continue;
+        m = bench_front_match(v, n, i);
+        if (m < 0) {
+            (*none)++;
+            continue;
+        }
+        if (at < 0 || v[i].ms / v[m].ms < *ratio) {
+            *ratio = v[i].ms / v[m].ms;
+            at = i;
+        }
+    }
+    return at;
+}
+
+static void print_least(FILE *f, const bench_point *v, const char *name, const char *scope,
+                        int at, double ratio, int none)
+{
+    char t[16];
+    fprintf(f, "front: %sagainst %s, the least speed-up at the same or lower RMSE is %.2fx (%s %s "
+               "tess %s)%s\n", scope, name, ratio, v[at].scene_name, v[at].method,
+            bench_tess_name(v[at].tess, t, sizeof t),
+            none ? "; some of its points no scanlit point reaches" : "");
+}
+
 void bench_front_print(FILE *f, const bench_point *v, int n)
 {
     static const char *const gl_renderers[] = {"osmesa-llvmpipe", "osmesa-softpipe"};
-    int r, i;
+    int r, i, nscenes = 0;
+    for (i = 0; i < n; i++)
+        if (v[i].scene + 1 > nscenes)
+            nscenes = v[i].scene + 1;
     for (r = 0; r < 2; r++) {
         const char *name = gl_renderers[r];
         double worst = 0.0;
-        int worst_at = -1, none = 0, points = 0;
+        int worst_at, none = 0, points = 0, sc;
         for (i = 0; i < n; i++) {
             char t1[16], t2[16];
             int m;
@@ -45,27 +85,25 @@ void bench_front_print(FILE *f, const bench_point *v, int n)
             if (m < 0) {
                 fprintf(f, "front: %s %s %s tess %s: %.3f ms, rmse %.4f; no scanlit point is as "
                            "accurate\n", v[i].scene_name, name, v[i].method, t1, v[i].ms, v[i].rmse);
-                none++;
                 continue;
             }
             bench_tess_name(v[m].tess, t2, sizeof t2);
             fprintf(f, "front: %s %s %s tess %s: %.3f ms, rmse %.4f; scanlit %s tess %s: %.3f ms, "
                        "rmse %.4f; %.2fx\n", v[i].scene_name, name, v[i].method, t1, v[i].ms,
                     v[i].rmse, v[m].method, t2, v[m].ms, v[m].rmse, v[i].ms / v[m].ms);
-            if (worst_at < 0 || v[i].ms / v[m].ms < worst) {
-                worst = v[i].ms / v[m].ms;
-                worst_at = i;
-            }
         }
-        if (worst_at >= 0) {
-            char t[16];
-            fprintf(f, "front: against %s, the least speed-up at the same or lower RMSE is "
-                       "%.2fx (%s %s tess %s)%s\n", name, worst,
-                    v[worst_at].scene_name, v[worst_at].method,
-                    bench_tess_name(v[worst_at].tess, t, sizeof t),
-                    none ? "; some of its points no scanlit point reaches" : "");
-        } else if (points > 0) {
+        for (sc = 0; nscenes > 1 && sc < nscenes; sc++) {
+            char scope[80];
+            int at = least_ratio(v, n, name, sc, &worst, &none);
+            if (at < 0)
+                continue;
+            snprintf(scope, sizeof scope, "%s ", v[at].scene_name);
+            print_least(f, v, name, scope, at, worst, none);
+        }
+        worst_at = least_ratio(v, n, name, -1, &worst, &none);
+        if (worst_at >= 0)
+            print_least(f, v, name, "", worst_at, worst, none);
+        else if (points > 0)
             fprintf(f, "front: no scanlit point is as accurate as any %s point\n", name);
-        }
     }
 }
