@@ -19,12 +19,14 @@ EMB_CC    ?= arm-none-eabi-gcc
 EMB_SIZE  ?= arm-none-eabi-size
 EMB_AR    ?= arm-none-eabi-ar
 EMB_NM    ?= arm-none-eabi-nm
-EMB_DIR   := $(BUILD)/embedded
+EMB_FAST  ?= 0
+# The two builds keep their objects apart: switching EMB_FAST must not link
+# objects compiled for the other setting.
+EMB_DIR   := $(BUILD)/embedded$(if $(filter 1,$(EMB_FAST)),-fast)
 EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # SL_NO_STDIO: error.c fills messages without printf (see docs/embedded.md).
 # EMB_FAST=1 adds phong-fast, bishop-weimer and adaptive (SL_FAST_METHODS):
-# about 8.7 KiB more; without them those modes shade as phong.
-EMB_FAST  ?= 0
+# about 10.6 KiB more; without them those modes shade as phong.
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
               -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
               -Iinclude -Isrc
