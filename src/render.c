@@ -235,9 +235,33 @@ static void corner_varyings(const draw *d, sl_shading mode, const sl_xvertex *x,
     }
 }
 
-/* Per-triangle constants: flat colours, materials, varying layout. */
+#if SL_FAST_METHODS
+#ifndef SL_ADAPTIVE_MIN_BOX
+#define SL_ADAPTIVE_MIN_BOX 16
+#endif
+/* adaptive: 1 when the triangle is too small for Gouraud to repay its
+ * test (sl_gouraud_suffices, some 900 instructions) and the lighting of
+ * its corners: its bounding box under SL_ADAPTIVE_MIN_BOX square pixels.
+ * Taken from the window positions of its vertices alone, so that every
+ * band of a frame decides alike. */
+static int adaptive_too_small(const sl_setup *s)
+{
+    float x0 = s->wx[0], x1 = s->wx[0], y0 = s->wy[0], y1 = s->wy[0];
+    int i;
+    for (i = 1; i < 3; i++) {
+        x0 = s->wx[i] < x0 ? s->wx[i] : x0;
+        x1 = s->wx[i] > x1 ? s->wx[i] : x1;
+        y0 = s->wy[i] < y0 ? s->wy[i] : y0;
+        y1 = s->wy[i] > y1 ? s->wy[i] : y1;
+    }
+    return (x1 - x0) * (y1 - y0) < (float)SL_ADAPTIVE_MIN_BOX;
+}
+#endif
+
+/* Per-triangle constants: flat colours, materials, varying layout.  small:
+ * an adaptive triangle goes to phong-fast untested. */
 static void prim_setup(const draw *d, const sl_xvertex *const xv[3], const sl_material *front,
-                       const sl_material *back, sl_prim *p)
+                       const sl_material *back, int small, sl_prim *p)
 {
     int per_side = d->sep_spec ? 6 : 3;
     memset(p, 0, sizeof *p);
@@ -247,8 +271,10 @@ static void prim_setup(const draw *d, const sl_xvertex *const xv[3], const sl_ma
     p->mode = d->r->opts.shading;
 #if SL_FAST_METHODS
     if (p->mode == SL_SHADE_ADAPTIVE)
-        p->mode = sl_gouraud_suffices(&d->r->env, xv, front, d->two_sided || d->sep_spec)
+        p->mode = !small && sl_gouraud_suffices(&d->r->env, xv, front, d->two_sided || d->sep_spec)
                 ? SL_SHADE_GOURAUD : SL_SHADE_PHONG_FAST;
+#else
+    (void)small;
 #endif
     if (d->sep_spec && p->mode > SL_SHADE_PHONG) /* the fast methods sum one colour */
         p->mode = SL_SHADE_PHONG;
@@ -288,7 +314,7 @@ static void draw_triangle(draw *d, int t)
     sl_prim p;
     sl_setup s;
     unsigned code[3];
-    int c;
+    int c, small = 0;
 
     fetch_corners(d, t, local, xo);
     /* one by one: a loop here is packed into one 16-byte load of xo[0..1]
@@ -306,7 +332,11 @@ static void draw_triangle(draw *d, int t)
         return;
     front = tri_material(d, t);
     back = d->back ? d->back : front;
-    if (d->gouraud)
+#if SL_FAST_METHODS
+    small = d->r->opts.shading == SL_SHADE_ADAPTIVE && !(code[0] | code[1] | code[2]) &&
+            adaptive_too_small(&s);
+#endif
+    if (d->gouraud && !small)
         light_corners(d, front, back, xo);
     for (c = 0; c < 3; c++) {
         cv[c].clip[0] = xv[c]->clip.x;
@@ -314,7 +344,7 @@ static void draw_triangle(draw *d, int t)
         cv[c].clip[2] = xv[c]->clip.z;
         cv[c].clip[3] = xv[c]->clip.w;
     }
-    prim_setup(d, xv, front, back, &p);
+    prim_setup(d, xv, front, back, small, &p);
     for (c = 0; c < 3; c++)
         corner_varyings(d, p.mode, xv[c], &cv[c]);
     if (code[0] | code[1] | code[2])

@@ -6,7 +6,8 @@
  *    it anywhere, on >= 99.5% of channels exactly equal;
  *  - bishop-weimer's quadratics: within 2 LSB of Phong at tess 16 and 64;
  *  - adaptive uses Gouraud only where it is within half a step of Phong,
- *    so it is within 1 LSB of phong-fast everywhere;
+ *    so it is within 1 LSB of phong-fast everywhere, and leaves triangles
+ *    too small to repay the test to phong-fast;
  *  - each reaches exact Phong's RMSE against the analytic truth within 10%
  *    at tess 16 and 32 (adaptive within 40%: its half-step bound flips
  *    roundings; the figure is reported). */
@@ -159,6 +160,32 @@ static void test_adaptive_within_bound(void **state)
     drop(&a);
 }
 
+/* A triangle too small for Gouraud to repay the test (a snapped box under
+ * SL_ADAPTIVE_MIN_BOX, 16 square pixels) is phong-fast untested: at 256
+ * stacks every triangle of the canonical sphere is, and adaptive is
+ * phong-fast byte for byte; at 96 stacks the larger ones still take the
+ * test and some get Gouraud. */
+static void test_adaptive_small_triangles(void **state)
+{
+    img f, a;
+    sl_metrics m;
+    (void)state;
+    f = render("models/sphere.scene", 256, SL_SHADE_PHONG_FAST);
+    a = render("models/sphere.scene", 256, SL_SHADE_ADAPTIVE);
+    m = cmp(&a, &f);
+    assert_int_equal(m.coverage_mismatch, 0);
+    assert_true(m.exact_pct == 100.0);
+    drop(&f);
+    drop(&a);
+    f = render("models/sphere.scene", 96, SL_SHADE_PHONG_FAST);
+    a = render("models/sphere.scene", 96, SL_SHADE_ADAPTIVE);
+    m = cmp(&a, &f);
+    assert_true(m.max_abs <= 1);
+    assert_true(m.exact_pct < 100.0);
+    drop(&f);
+    drop(&a);
+}
+
 static void test_rmse_against_truth(void **state)
 {
     static const int tess[2] = {16, 32};
@@ -187,6 +214,7 @@ int main(void)
         cmocka_unit_test(test_bishop_weimer_near_phong),
         cmocka_unit_test(test_span_fits_used),
         cmocka_unit_test(test_adaptive_within_bound),
+        cmocka_unit_test(test_adaptive_small_triangles),
         cmocka_unit_test(test_rmse_against_truth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
