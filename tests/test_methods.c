@@ -128,62 +128,51 @@ static void test_bishop_weimer_near_phong(void **state)
     against_phong("models/gl/attenuation.scene", 0, SL_SHADE_BISHOP_WEIMER, 2, 90.0);
 }
 
+/* The canonical sphere at `tess` stacks shaded by method a, compared with
+ * method b. */
+static sl_metrics sphere_a_vs_b(int tess, sl_shading a, sl_shading b)
+{
+    img ia = render("models/sphere.scene", tess, a), ib = render("models/sphere.scene", tess, b);
+    sl_metrics m = cmp(&ia, &ib);
+    drop(&ia);
+    drop(&ib);
+    return m;
+}
+
 /* The span fits are really used: on a 4-stack sphere (no triangle fits one
  * pair of quadratics) bishop-weimer is not phong-fast pixel for pixel. */
 static void test_span_fits_used(void **state)
 {
-    img f, b;
-    sl_metrics m;
+    sl_metrics m = sphere_a_vs_b(4, SL_SHADE_PHONG_FAST, SL_SHADE_BISHOP_WEIMER);
     (void)state;
-    f = render("models/sphere.scene", 4, SL_SHADE_PHONG_FAST);
-    b = render("models/sphere.scene", 4, SL_SHADE_BISHOP_WEIMER);
-    m = cmp(&f, &b);
     assert_int_equal(m.coverage_mismatch, 0);
     assert_true(m.exact_pct < 99.0);
-    drop(&f);
-    drop(&b);
 }
 
 static void test_adaptive_within_bound(void **state)
 {
-    img f, a;
-    sl_metrics m;
+    sl_metrics m = sphere_a_vs_b(64, SL_SHADE_ADAPTIVE, SL_SHADE_PHONG_FAST);
     (void)state;
-    f = render("models/sphere.scene", 64, SL_SHADE_PHONG_FAST);
-    a = render("models/sphere.scene", 64, SL_SHADE_ADAPTIVE);
-    m = cmp(&a, &f);
     assert_int_equal(m.coverage_mismatch, 0);
     assert_true(m.max_abs <= 1);
     /* and it did pick Gouraud somewhere: the images are not identical */
     assert_true(m.exact_pct < 100.0);
-    drop(&f);
-    drop(&a);
 }
 
-/* A triangle too small for Gouraud to repay the test (a snapped box under
+/* A triangle too small for Gouraud to repay the test (a bounding box under
  * SL_ADAPTIVE_MIN_BOX, 16 square pixels) is phong-fast untested: at 256
  * stacks every triangle of the canonical sphere is, and adaptive is
  * phong-fast byte for byte; at 96 stacks the larger ones still take the
  * test and some get Gouraud. */
 static void test_adaptive_small_triangles(void **state)
 {
-    img f, a;
-    sl_metrics m;
+    sl_metrics m = sphere_a_vs_b(256, SL_SHADE_ADAPTIVE, SL_SHADE_PHONG_FAST);
     (void)state;
-    f = render("models/sphere.scene", 256, SL_SHADE_PHONG_FAST);
-    a = render("models/sphere.scene", 256, SL_SHADE_ADAPTIVE);
-    m = cmp(&a, &f);
     assert_int_equal(m.coverage_mismatch, 0);
     assert_true(m.exact_pct == 100.0);
-    drop(&f);
-    drop(&a);
-    f = render("models/sphere.scene", 96, SL_SHADE_PHONG_FAST);
-    a = render("models/sphere.scene", 96, SL_SHADE_ADAPTIVE);
-    m = cmp(&a, &f);
+    m = sphere_a_vs_b(96, SL_SHADE_ADAPTIVE, SL_SHADE_PHONG_FAST);
     assert_true(m.max_abs <= 1);
     assert_true(m.exact_pct < 100.0);
-    drop(&f);
-    drop(&a);
 }
 
 static void test_rmse_against_truth(void **state)
