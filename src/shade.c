@@ -160,6 +160,10 @@ static void span_gouraud_sse2(sl_renderer *r, const sl_tri *t, span *s0, int xl,
     int x;
     (void)r;
     gouraud_start(t, xl, y, &g, 3);
+    if (xr - xl < 3) { /* no four-pixel step: none of the lanes' set-up */
+        gouraud_loop(&g, &sp, xl, xr, 1);
+        return;
+    }
     qr = _mm_set1_ps(g.q[0]);
     qg = _mm_set1_ps(g.q[1]);
     qb = _mm_set1_ps(g.q[2]);
