@@ -65,8 +65,9 @@ static inline int sse_depth_pass_live(const sl_span *s, int x, __m128 lanes, __m
 
 /* The lanes of a four-column step at x that lie in the span (x .. xr), or
  * none when the step would read past the row of `width` columns (it is
- * left to the scalar loop): a span's last one to three columns can take one masked step
- * instead of the scalar loop, worth it where a pixel costs much. */
+ * left to the scalar loop): a span's last one to three columns can take
+ * one masked step instead of the scalar loop, worth it where a pixel costs
+ * much. */
 static inline int sse_tail_lanes(int width, int x, int xr, __m128 lanes, __m128 *live)
 {
     if (x > xr || x + 3 >= width)
