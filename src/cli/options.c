@@ -7,7 +7,8 @@
 const char *cli_render_opts_help =
     "  -o OUT                      output image (.png or .ppm)\n"
     "  --size WxH                  image size (1..16384 per side)\n"
-    "  --shading METHOD            flat, gouraud, phong (see README: methods)\n"
+    "  --shading METHOD            flat, gouraud, phong, phong-fast, bishop-weimer,\n"
+    "                              adaptive (README: Shading methods)\n"
     "  --specular reflect|halfway  (R.V)^n or (N.H)^n\n"
     "  --viewer local|infinite     V = normalize(-P) or (0,0,1)\n"
     "  --tess N|auto               procedural tessellation: sphere N stacks x 2N slices\n"
