@@ -1,6 +1,8 @@
 # mk/bench.mk — speed against accuracy (docs/bench.md).
 #   make bench            the default sweep: $(OUT)/bench.csv and $(OUT)/bench.svg
 #   make bench-callgrind  instructions per shaded pixel for each shading method
+#   make bench-callgrind-front  the front against llvmpipe in instructions
+#                         per frame (tools/callgrind-front.sh)
 #
 # BENCH_ARGS adds options to the sweep (e.g. BENCH_ARGS="--repeat 21");
 # BENCH_ROUNDS is the sweeps whose medians the times are (--rounds).
@@ -15,8 +17,11 @@ BENCH_ROUNDS    ?= 3
 CALLGRIND_SCENE ?= models/sphere.scene
 CALLGRIND_TESS  ?= 64
 CALLGRIND_DIR   ?= $(OUT)/callgrind
+# the front's tessellations and scanlit methods (default: every method)
+CALLGRIND_FRONT_TESS    ?= 8 16 32 64 96 128
+CALLGRIND_FRONT_METHODS ?=
 
-.PHONY: bench bench-callgrind
+.PHONY: bench bench-callgrind bench-callgrind-front
 
 bench: $(CLI)
 	@mkdir -p $(OUT)
@@ -38,3 +43,8 @@ bench-callgrind: $(CLI)
 	    awk -v m="$$m" -v ir="$$ir" -v fr="$$fr" \
 	        'BEGIN { printf "%-16s %14.0f %12.0f %10.1f\n", m, ir, fr, (fr > 0 ? ir / fr : 0) }'; \
 	done
+
+bench-callgrind-front: $(CLI)
+	@m="$(CALLGRIND_FRONT_METHODS)"; [ -n "$$m" ] || m=$$($(CLI) bench --list-methods); \
+	sh tools/callgrind-front.sh $(CLI) $(CALLGRIND_SCENE) $(OUT)/callgrind-front \
+	    "$(CALLGRIND_FRONT_TESS)" "$$(echo $$m)"

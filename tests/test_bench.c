@@ -330,6 +330,54 @@ static void test_probe_counts_fragments(void **state)
     free(out);
 }
 
+/* The value of `key=` in text, or -1 when missing. */
+static double probe_value(const char *text, const char *key)
+{
+    const char *p = strstr(text, key);
+    return p ? strtod(p + strlen(key), NULL) : -1.0;
+}
+
+/* The probe behind `make bench-callgrind-front` draws what the sweep draws:
+ * its RMSE, scanlit's and both OpenGL methods', is the CSV row's to the
+ * printed digit (a probe in the other specular form would miss it). */
+static void test_probe_matches_the_sweep(void **state)
+{
+    static const char *const what[][3] = {
+        {"phong", "scanlit", "phong"},
+        {"gl-gouraud", "osmesa-llvmpipe", "gouraud"},
+        {"gl-phong", "osmesa-llvmpipe", "phong"},
+    };
+    char args[256], want[32], got[32];
+    int k, i, found;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        char *out;
+        if (k > 0 && !sl_gl_available())
+            skip();
+        snprintf(args, sizeof args, "bench --callgrind-probe %s models/sphere.scene --size 64x64 --tess 8",
+                 what[k][0]);
+        assert_int_equal(run(args, "bench_probe.txt"), 0);
+        out = tu_read_file("out/test-tmp/bench_probe.txt", NULL);
+        assert_non_null(out);
+        snprintf(want, sizeof want, "renderer=%s\n", what[k][1]);
+        assert_non_null(strstr(out, want));
+        assert_non_null(strstr(out, "triangles=224\n"));
+        assert_true(probe_value(out, "rmse=") > 0.0);
+        for (i = found = 0; i < nrows; i++) {
+            if (strcmp(rows[i].scene, "sphere") || strcmp(rows[i].renderer, what[k][1]) ||
+                strcmp(rows[i].method, what[k][2]) || rows[i].tess != 8)
+                continue;
+            snprintf(want, sizeof want, "%.4f", rows[i].rmse);
+            snprintf(got, sizeof got, "%.4f", probe_value(out, "rmse="));
+            assert_string_equal(got, want);
+            found = 1;
+        }
+        assert_true(found);
+        free(out);
+    }
+    assert_int_equal(run("bench --callgrind-probe gl-flat models/sphere.scene", "bench_x.txt"), 2);
+}
+
 static void test_usage_errors(void **state)
 {
     char *err;
@@ -411,6 +459,7 @@ int main(void)
         cmocka_unit_test(test_svg_structure),
         cmocka_unit_test(test_methods_listed_by_the_library),
         cmocka_unit_test(test_probe_counts_fragments),
+        cmocka_unit_test(test_probe_matches_the_sweep),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_no_gl_to_stdout),
         cmocka_unit_test(test_rounds_merge),

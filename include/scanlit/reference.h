@@ -61,6 +61,13 @@ int sl_gl_render_pipeline(const sl_scene *s, sl_gl_pipeline pipeline, uint8_t *r
  * milliseconds.  Uses the AUTO pipeline. */
 int sl_gl_time(const sl_scene *s, int repeat, double *ms_median, sl_error *err);
 
+/* Draws s as sl_gl_time does (display list, two warm-up frames), then one
+ * frame more in the function sl_gl_probe_frame, for counting one frame's
+ * instructions: valgrind --tool=callgrind --toggle-collect=sl_gl_probe_frame,
+ * with LP_NUM_THREADS=0 so that llvmpipe rasterizes in the calling thread,
+ * the one callgrind counts. */
+int sl_gl_probe(const sl_scene *s, sl_error *err);
+
 /* Destroys the context and frees its framebuffer; the next call makes a new
  * one.  Safe to call at any time, also when nothing was made. */
 void sl_gl_shutdown(void);

@@ -78,9 +78,10 @@ int bench_run_scene(bench_config *cfg, int index, bench_points *out);
 /* The softpipe points of every scene, measured in a child process; must run
  * before this process makes any GL context.  Returns 0 or an exit status. */
 int bench_run_softpipe(bench_config *cfg, bench_points *out);
-/* Renders one scene once with `method` at `tess` (-1: the scene's own) and
- * prints the render statistics: the hidden --callgrind-probe mode. */
-int bench_probe(const char *scene, int method, int tess, int width, int height);
+/* Renders one scene once with `method` at `tess` (-1: the scene's own),
+ * with scanlit or (gl) through OpenGL, and prints the render statistics and
+ * the RMSE against the analytic truth: the hidden --callgrind-probe mode. */
+int bench_probe(const char *scene, int method, int gl, int tess, int width, int height);
 
 /* bench_svg.c: the chart, one panel per scene.  0 on success, else fills err. */
 int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err);

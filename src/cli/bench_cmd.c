@@ -11,7 +11,8 @@
  * CSV row a point (stdout without --csv) and the chart (bench_svg.c).
  * Hidden modes for `make bench-callgrind`: --list-methods prints the method
  * names, --callgrind-probe METHOD [SCENE] [--size WxH] [--tess N] renders
- * once and prints the render statistics.
+ * once and prints the render statistics and the RMSE; METHOD gl-gouraud
+ * or gl-phong draws the OpenGL point instead.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -339,12 +340,13 @@ static int run(bench_config *c, const char *csv, const char *svg)
     return rc;
 }
 
-/* --callgrind-probe METHOD [SCENE] [--size WxH] [--tess N|auto] */
+/* --callgrind-probe METHOD|gl-gouraud|gl-phong [SCENE] [--size WxH] [--tess N|auto] */
 static int probe_main(int argc, char **argv)
 {
     const char *scene = default_scenes[0];
-    int method = sl_shading_parse(argv[2]), tess = -1, w = 0, h = 0, i;
-    if (method < 0) {
+    int gl = !strncmp(argv[2], "gl-", 3);
+    int method = sl_shading_parse(argv[2] + 3 * gl), tess = -1, w = 0, h = 0, i;
+    if (method < 0 || (gl && method != SL_SHADE_GOURAUD && method != SL_SHADE_PHONG)) {
         fprintf(stderr, "scanlit bench: --callgrind-probe: unknown method '%s'\n", argv[2]);
         return EXIT_USAGE;
     }
@@ -363,7 +365,7 @@ static int probe_main(int argc, char **argv)
             return EXIT_USAGE;
         }
     }
-    return bench_probe(scene, method, tess, w, h);
+    return bench_probe(scene, method, gl, tess, w, h);
 }
 
 int cmd_bench(int argc, char **argv)

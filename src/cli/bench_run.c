@@ -232,6 +232,15 @@ fail:
     return EXIT_BAD_INPUT;
 }
 
+/* What an OpenGL point draws: Gouraud in the halfway form (fixed function
+ * has no other), or the scene's own equation per fragment. */
+static void gl_opts(sl_scene *s, int gouraud)
+{
+    s->opts.shading = gouraud ? SL_SHADE_GOURAUD : SL_SHADE_PHONG;
+    if (gouraud)
+        s->opts.specular = SL_SPECULAR_HALFWAY;
+}
+
 /* An OSMesa point: fixed-function Gouraud (halfway form, against the
  * halfway truth) or GLSL per-fragment Phong (the scene's own equation).
  * driver: "llvmpipe" or "softpipe", checked against GL_RENDERER.
@@ -248,9 +257,7 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
     *got = 0;
     snprintf(label, sizeof label, "osmesa-%s", driver);
     bench_progress(cfg, c->name, label, gouraud ? "gouraud" : "phong", tess);
-    c->s.opts.shading = gouraud ? SL_SHADE_GOURAUD : SL_SHADE_PHONG;
-    if (gouraud)
-        c->s.opts.specular = SL_SPECULAR_HALFWAY;
+    gl_opts(&c->s, gouraud);
     if (gouraud && strncmp(sl_gl_method(&c->s, SL_GL_AUTO), "fixed function", 14) != 0) {
         fprintf(stderr, "bench: %s: OpenGL would draw Gouraud with %s, not fixed function; "
                 "point skipped\n", c->name, sl_gl_method(&c->s, SL_GL_AUTO));
@@ -397,36 +404,73 @@ int bench_run_softpipe(bench_config *cfg, bench_points *out)
     return rc;
 }
 
-int bench_probe(const char *scene, int method, int tess, int width, int height)
+/* One frame of the probe: scanlit's whole frame (clear and draws, in
+ * sl_scene_render) or OpenGL's (in sl_gl_probe_frame, after its warm-up),
+ * the image left in c->rgb and c->mask. */
+static int probe_frame(scene_ctx *c, int gl, sl_render_stats *st, sl_error *err)
+{
+    size_t n = (size_t)c->s.width * (size_t)c->s.height, i;
+    sl_framebuffer fb;
+    memset(st, 0, sizeof *st);
+    if (gl)
+        return sl_gl_render(&c->s, c->rgb, c->mask, NULL, 0, err) == SL_OK ? sl_gl_probe(&c->s, err)
+                                                                         : SL_FAIL;
+    sl_framebuffer_init(&fb, c->s.width, c->s.height, c->rgb, c->depth);
+    if (sl_scene_render(&c->s, &fb, c->scratch, c->scratch_bytes, st, err) != SL_OK)
+        return SL_FAIL;
+    for (i = 0; i < n; i++)
+        c->mask[i] = c->depth[i] < 1.0f;
+    return SL_OK;
+}
+
+int bench_probe(const char *scene, int method, int gl, int tess, int width, int height)
 {
     bench_config cfg;
     scene_ctx c;
-    sl_framebuffer fb;
     sl_render_stats st;
+    sl_metrics m;
     sl_error err;
-    int rc;
+    int rc, truth, halfway = gl && method == SL_SHADE_GOURAUD;
     memset(&cfg, 0, sizeof cfg);
     cfg.scenes[0] = scene;
     cfg.nscenes = 1;
     cfg.width = width;
     cfg.height = height;
     cfg.repeat = 1;
-    if ((rc = ctx_open(&cfg, 0, 0, &c)) != 0) /* no truth needed */
+    if ((rc = ctx_open(&cfg, 0, 0, &c)) != 0)
         return rc;
-    c.s.opts.shading = (sl_shading)method;
-    if (build(&c, tess >= 0 ? tess : c.s.tess_override, &err) != SL_OK) {
-        cli_print_error(&err);
-        ctx_free(&c);
-        return EXIT_BAD_INPUT;
-    }
-    sl_framebuffer_init(&fb, c.s.width, c.s.height, c.rgb, c.depth);
-    rc = sl_scene_render(&c.s, &fb, c.scratch, c.scratch_bytes, &st, &err);
-    if (rc == SL_OK)
-        printf("method=%s\ntriangles=%ld\ntriangles_drawn=%ld\nfragments_tested=%ld\n",
-               sl_shading_name((sl_shading)method), triangles_of(&c.s), st.triangles_drawn,
-               st.fragments_tested);
+    /* the error too, where the scene has an analytic truth (ray-cast before
+     * anything callgrind counts) */
+    truth = sl_truth_available(&c.s, SL_TRUTH_ANALYTIC, &err);
+    if (truth && (make_truth(&c, 0, &err) != SL_OK || (halfway && make_truth(&c, 1, &err) != SL_OK)))
+        goto fail;
+    if (gl)
+        gl_opts(&c.s, method == SL_SHADE_GOURAUD);
     else
-        cli_print_error(&err);
+        c.s.opts.shading = (sl_shading)method;
+    if (halfway && strncmp(sl_gl_method(&c.s, SL_GL_AUTO), "fixed function", 14) != 0) {
+        sl_error_set(&err, c.s.path, 0, "OpenGL would draw Gouraud with %s, not fixed function",
+                     sl_gl_method(&c.s, SL_GL_AUTO));
+        goto fail;
+    }
+    if (build(&c, tess >= 0 ? tess : c.s.tess_override, &err) != SL_OK ||
+        probe_frame(&c, gl, &st, &err) != SL_OK)
+        goto fail;
+    printf("renderer=%s\nmethod=%s\ntriangles=%ld\n", gl ? "osmesa-llvmpipe" : "scanlit",
+           sl_shading_name(c.s.opts.shading), triangles_of(&c.s));
+    if (!gl)
+        printf("triangles_drawn=%ld\nfragments_tested=%ld\n", st.triangles_drawn,
+               st.fragments_tested);
+    if (truth) {
+        if (sl_metrics_compute(c.s.width, c.s.height, c.rgb, c.mask, c.truth[halfway],
+                               c.tmask[halfway], NULL, &m, &err) != SL_OK)
+            goto fail;
+        printf("rmse=%.4f\n", m.rmse);
+    }
     ctx_free(&c);
-    return rc == SL_OK ? 0 : EXIT_BAD_INPUT;
+    return 0;
+fail:
+    cli_print_error(&err);
+    ctx_free(&c);
+    return EXIT_BAD_INPUT;
 }

@@ -206,36 +206,61 @@ static void time_frames(GLuint list, int repeat, double *t)
     }
 }
 
+/* The frame `make bench-callgrind` counts (--toggle-collect names it).  It
+ * is called through a volatile pointer, so no compiler inlines it away. */
+static void sl_gl_probe_frame(GLuint list)
+{
+    frame(list);
+}
+
+/* s drawn into a display list with the AUTO pipeline; then either
+ * `repeat` timed frames into t[], or (t NULL) two warm-up frames and one
+ * in sl_gl_probe_frame. */
+static int with_list(const sl_scene *s, int repeat, double *t, sl_error *err)
+{
+    void (*volatile counted)(GLuint) = sl_gl_probe_frame;
+    sl_glref_plan plan;
+    GLuint list;
+    int rc = prepare(s, SL_GL_AUTO, &plan, err);
+    if (rc != SL_OK)
+        return rc;
+    list = glGenLists(1);
+    glNewList(list, GL_COMPILE);
+    rc = sl_glref_draw_scene(s, &plan, err);
+    glEndList();
+    if (rc == SL_OK && t) {
+        time_frames(list, repeat, t);
+    } else if (rc == SL_OK) {
+        frame(list);
+        frame(list);
+        counted(list);
+    }
+    glDeleteLists(list, 1);
+    sl_glref_unuse_program();
+    return rc == SL_OK ? check_gl(err) : rc;
+}
+
 int sl_gl_time(const sl_scene *s, int repeat, double *ms_median, sl_error *err)
 {
-    sl_glref_plan plan;
     double *t;
-    GLuint list;
     int rc;
     if (repeat < 1 || !ms_median)
         return sl_error_set(err, "", 0, "sl_gl_time: repeat must be >= 1");
     t = malloc((size_t)repeat * sizeof *t);
     if (!t)
         return sl_error_set(err, "", 0, "out of memory");
-    rc = prepare(s, SL_GL_AUTO, &plan, err);
-    if (rc == SL_OK) {
-        list = glGenLists(1);
-        glNewList(list, GL_COMPILE);
-        rc = sl_glref_draw_scene(s, &plan, err);
-        glEndList();
-        if (rc == SL_OK)
-            time_frames(list, repeat, t);
-        glDeleteLists(list, 1);
-        sl_glref_unuse_program();
-        if (rc == SL_OK)
-            rc = check_gl(err);
-    }
+    rc = with_list(s, repeat, t, err);
     if (rc == SL_OK) {
         qsort(t, (size_t)repeat, sizeof *t, cmp_double);
         *ms_median = repeat % 2 ? t[repeat / 2] : 0.5 * (t[repeat / 2 - 1] + t[repeat / 2]);
     }
     free(t);
     return rc;
+}
+
+int sl_gl_probe(const sl_scene *s, sl_error *err)
+{
+    return with_list(s, 0, NULL, err);
 }
 
 #else /* built without OSMesa */
@@ -269,6 +294,12 @@ int sl_gl_render(const sl_scene *s, uint8_t *rgb, uint8_t *mask,
 int sl_gl_time(const sl_scene *s, int repeat, double *ms_median, sl_error *err)
 {
     (void)s; (void)repeat; (void)ms_median;
+    return not_built(err);
+}
+
+int sl_gl_probe(const sl_scene *s, sl_error *err)
+{
+    (void)s;
     return not_built(err);
 }
 
