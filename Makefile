@@ -49,11 +49,21 @@ LIB      := $(BUILD)/libscanlit.a
 CLI      := $(BUILD)/scanlit
 HEADERS  := $(wildcard include/scanlit/*.h) $(wildcard src/*.h) $(wildcard src/reference/*.h) $(wildcard src/cli/*.h)
 
+# The objects depend on the flags as well as on the sources: $(BUILD)/flags
+# holds the compiler, flags and libraries of the last build and is rewritten
+# when they change (libpng installed since, NO_PNG=1, CC=clang), so that
+# nothing built for other flags is linked in.
+BUILD_FLAGS := $(strip $(CC) $(ALL_CFLAGS) | $(LIBS) | $(SAN_LDFLAGS))
+ifneq ($(BUILD_FLAGS),$(strip $(shell cat $(BUILD)/flags 2>/dev/null)))
+  $(shell mkdir -p $(BUILD))
+  $(file >$(BUILD)/flags,$(BUILD_FLAGS))
+endif
+
 .PHONY: all run test check-deps install clean
 
 all: $(LIB) $(CLI)
 
-$(BUILD)/%.o: %.c $(HEADERS)
+$(BUILD)/%.o: %.c $(HEADERS) $(BUILD)/flags
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
 
@@ -61,14 +71,14 @@ $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	$(AR) rcs $@ $^
 
-$(CLI): $(CLI_OBJ) $(LIB)
+$(CLI): $(CLI_OBJ) $(LIB) $(BUILD)/flags
 	$(CC) $(SAN_LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LIBS)
 
-$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/tests/testutil.o $(LIB)
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/tests/testutil.o $(LIB) $(BUILD)/flags
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests -Isrc -DSL_BUILD_DIR=\"$(BUILD)\" -DSL_SAN_FLAGS=\"$(SAN_LDFLAGS)\" -DSL_SANITIZE=\"$(SANITIZE)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
 
-$(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h $(HEADERS)
+$(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h $(HEADERS) $(BUILD)/flags
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests -c $< -o $@
 
@@ -94,8 +104,7 @@ install: all
 	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/scanlit
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libscanlit.a
 	install -m 644 include/scanlit/*.h $(DESTDIR)$(PREFIX)/include/scanlit/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBS@|$(strip $(LIBS))|' \
-	    -e 's|@REQUIRES@|$(if $(PNG_LIBS),libpng)|' scanlit.pc.in \
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBS@|$(strip $(LIBS))|' scanlit.pc.in \
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/scanlit.pc
 
 clean:

@@ -1,6 +1,8 @@
 /* test_install.c — `make install PREFIX=...` gives a usable library: the
  * CLI, libscanlit.a, the headers under include/scanlit/ and scanlit.pc,
- * with which a program outside the tree compiles, links and runs. */
+ * with which a program outside the tree compiles, links and runs (plain
+ * `pkg-config --libs`: the library is static only, so scanlit.pc's Libs
+ * name its dependencies).  And the build follows its flags. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -59,7 +61,7 @@ static void test_install_and_use(void **state)
     fputs(prog, f);
     fclose(f);
     snprintf(cmd, sizeof cmd, "PKG_CONFIG_PATH=\"$PWD/out/test-tmp/prefix/lib/pkgconfig\"; export PKG_CONFIG_PATH; "
-             "cc -std=c99 %s out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs --static scanlit) "
+             "cc -std=c99 %s out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs scanlit) "
              "-o out/test-tmp/use_scanlit >out/test-tmp/install.log 2>&1", SL_SAN_FLAGS);
     assert_int_equal(sh(cmd), 0);
     assert_int_equal(sh("out/test-tmp/use_scanlit >out/test-tmp/use.txt"), 0);
@@ -70,10 +72,42 @@ static void test_install_and_use(void **state)
     assert_int_equal(sh("out/test-tmp/prefix/bin/scanlit --version >/dev/null"), 0);
 }
 
+/* Builds one object in a build folder of its own with `make CFLAGS=flags
+ * TARGET`; 1 when make compiled it, 0 when it found it up to date. */
+static int compiled(const char *flags)
+{
+    char cmd[1024], *log;
+    int yes;
+    snprintf(cmd, sizeof cmd, "make --no-print-directory BUILD=out/test-tmp/flags-build "
+             "CFLAGS='%s' out/test-tmp/flags-build/src/error.o >out/test-tmp/flags.log 2>&1", flags);
+    assert_int_equal(sh(cmd), 0);
+    log = tu_read_file("out/test-tmp/flags.log", NULL);
+    assert_non_null(log);
+    yes = strstr(log, "-c src/error.c") != NULL;
+    free(log);
+    return yes;
+}
+
+/* An object built with other flags is built again (the quick start's
+ * `make run` before `make test` has installed libpng is such a case), and
+ * an object built with the same flags is not. */
+static void test_objects_follow_the_flags(void **state)
+{
+    (void)state;
+    tu_tmp_path("x");
+    assert_int_equal(sh("rm -rf out/test-tmp/flags-build"), 0);
+    assert_true(compiled("-O0"));
+    assert_false(compiled("-O0"));
+    assert_true(compiled("-O1"));
+    assert_false(compiled("-O1"));
+    assert_int_equal(sh("rm -rf out/test-tmp/flags-build"), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_install_and_use),
+        cmocka_unit_test(test_objects_follow_the_flags),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
