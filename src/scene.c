@@ -81,9 +81,10 @@ static int read_text(const char *path, char **out, size_t *size, sl_error *err)
         n += got;
     } while (got > 0);
     if (ferror(f)) {
+        int e = errno; /* EISDIR for a folder */
         free(buf);
         fclose(f);
-        return sl_error_set(err, path, 0, "read failed");
+        return sl_error_set(err, path, 0, "read error: %s", strerror(e));
     }
     fclose(f);
     buf[n] = 0;
@@ -219,8 +220,9 @@ static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
     int tess = s->tess_override >= 0 ? s->tess_override : o->tess;
     sl_error e;
     if (o->kind <= SL_OBJ_PLANE && tess != 0 && (tess < min_tess[o->kind] || tess > SL_MAX_TESS))
-        return sl_error_set(err, s->path, o->line, "tess %d is outside %d..%d for a %s", tess,
-                            min_tess[o->kind], SL_MAX_TESS, kind_name(o->kind));
+        return sl_error_set(err, s->path, o->line, "%s %d is outside %d..%d for a %s",
+                            s->tess_override >= 0 ? "--tess" : "tess", tess, min_tess[o->kind],
+                            SL_MAX_TESS, kind_name(o->kind));
     if (o->material >= s->nmaterials || o->back_material >= s->nmaterials)
         return sl_error_set(err, s->path, o->line, "material index out of range");
     sl_error_clear(&e);

@@ -116,6 +116,20 @@ static void test_unwritable_output(void **state)
     assert_non_null(strstr(err_text, "x.ppm"));
 }
 
+/* --tess takes what some shape takes (a plane, 1 quad); a shape that
+ * takes less fails at its own line, naming the option. */
+static void test_tess_from_the_command_line(void **state)
+{
+    (void)state;
+    remove("out/test-tmp/tess1.ppm");
+    assert_int_equal(run("render models/sphere.scene --size 8x8 --tess 1 -o out/test-tmp/tess1.ppm"), 1);
+    assert_non_null(strstr(err_text, "models/sphere.scene:9: --tess 1 is outside 2..2048 for a sphere"));
+    assert_false(tu_exists("out/test-tmp/tess1.ppm"));
+    assert_int_equal(run("render models/gl/spot-edge.scene --size 8x8 --tess 1 -o out/test-tmp/tess1.ppm"), 0);
+    assert_true(tu_exists("out/test-tmp/tess1.ppm"));
+    remove("out/test-tmp/tess1.ppm");
+}
+
 static void test_usage_errors(void **state)
 {
     (void)state;
@@ -127,10 +141,18 @@ static void test_usage_errors(void **state)
     assert_int_equal(run("render models/sphere.scene --bogus"), 2);
     assert_int_equal(run("render models/sphere.scene --size 0x5"), 2);
     assert_int_equal(run("render models/sphere.scene --size 20000x10"), 2);
-    assert_int_equal(run("render models/sphere.scene --tess 1"), 2);
+    assert_int_equal(run("render models/sphere.scene --tess 0"), 2);
     assert_int_equal(run("render models/sphere.scene --tess"), 2);
     assert_int_equal(run("render models/sphere.scene -o out/test-tmp/x.jpg"), 2);
     assert_int_equal(run("render a.scene b.scene"), 2);
+    /* compare and probe write no image and pick no renderer */
+    assert_int_equal(run("compare models/sphere.scene -o out/test-tmp/x.png"), 2);
+    assert_non_null(strstr(err_text, "'-o'"));
+    assert_int_equal(run("probe models/sphere.scene 1 1 --renderer gl"), 2);
+    assert_int_equal(run("compare models/sphere.scene --diff out/test-tmp/d.jpg"), 2);
+    assert_non_null(strstr(err_text, "d.jpg"));
+    assert_int_equal(run("compare models/sphere.scene --min-within1 100.1"), 2);
+    assert_int_equal(run("compare models/sphere.scene --max-mismatch 101"), 2);
 }
 
 static void test_help(void **state)
@@ -194,6 +216,7 @@ int main(void)
         cmocka_unit_test(test_missing_scene),
         cmocka_unit_test(test_bad_scene_keeps_old_output),
         cmocka_unit_test(test_unwritable_output),
+        cmocka_unit_test(test_tess_from_the_command_line),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_help),
         cmocka_unit_test(test_compare_against_truth),

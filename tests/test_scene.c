@@ -418,6 +418,11 @@ static void test_files(void **state)
     assert_int_equal(sl_scene_load(&s, obj_path, &err), SL_FAIL);
     assert_string_equal(err.file, obj_path);
     assert_int_equal(err.line, 0);
+    /* a folder opens but does not read: the reason is told */
+    assert_int_equal(sl_scene_load(&s, "models", &err), SL_FAIL);
+    assert_string_equal(err.file, "models");
+    assert_non_null(strstr(err.msg, "read error: "));
+    assert_true(strlen(err.msg) > strlen("read error: "));
 }
 
 static void test_load_bytes(void **state)

@@ -20,6 +20,7 @@ typedef struct cli_render_opts {
     int tess;                   /* -2: scene's; 0: auto; N */
     const char *output;         /* -o */
     int renderer_gl;            /* --renderer gl */
+    int for_render;             /* 1: -o and --renderer are taken (render only) */
 } cli_render_opts;
 
 void cli_render_opts_init(cli_render_opts *o);

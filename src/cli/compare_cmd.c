@@ -71,7 +71,10 @@ static int parse_limit(limits *l, int argc, char **argv, int *i)
     *i += 1;
     if (!strcmp(opt, "--diff")) {
         l->diff = argv[*i];
-        return 1;
+        if (sl_path_has_ext(l->diff, ".png") || sl_path_has_ext(l->diff, ".ppm"))
+            return 1;
+        fprintf(stderr, "scanlit compare: --diff %s: the image must end in .png or .ppm\n", l->diff);
+        return -1;
     }
     if (!strcmp(opt, "--against")) {
         static const char *const names[] = {"gl", "truth", "mesh"};
@@ -86,6 +89,10 @@ static int parse_limit(limits *l, int argc, char **argv, int *i)
     }
     if (!parse_number(opt, argv[*i], &v))
         return -1;
+    if (strcmp(opt, "--max-diff") && v > 100.0) {
+        fprintf(stderr, "scanlit compare: %s: '%s' is not a percentage 0..100\n", opt, argv[*i]);
+        return -1;
+    }
     if (!strcmp(opt, "--max-mismatch")) l->max_mismatch = v;
     else if (!strcmp(opt, "--min-within1")) l->min_within1 = v;
     else l->max_diff = (int)v;

@@ -5,7 +5,6 @@
 #include "cli.h"
 
 const char *cli_render_opts_help =
-    "  -o OUT                      output image (.png or .ppm)\n"
     "  --size WxH                  image size (1..16384 per side)\n"
     "  --shading METHOD            flat, gouraud, phong, phong-fast, bishop-weimer,\n"
     "                              adaptive (README: Shading methods)\n"
@@ -65,7 +64,7 @@ static int parse_tess(const char *val, int *tess)
         return 1;
     }
     n = strtol(val, &end, 10);
-    if (end == val || *end || n < 2 || n > SL_MAX_TESS)
+    if (end == val || *end || n < 1 || n > SL_MAX_TESS) /* each shape checks its own least */
         return 0;
     *tess = (int)n;
     return 1;
@@ -87,6 +86,8 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     int k, known = 0;
     for (k = 0; valued[k]; k++)
         known |= strcmp(opt, valued[k]) == 0;
+    if (!o->for_render && (!strcmp(opt, "-o") || !strcmp(opt, "--renderer")))
+        known = 0; /* compare and probe write no image and have their own reference */
     if (!known)
         return 0;
     if (*i + 1 >= argc) {
@@ -102,7 +103,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
         }
     } else if (!strcmp(opt, "--tess")) {
         if (!parse_tess(val, &o->tess)) {
-            fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 2..%d\n", val, SL_MAX_TESS);
+            fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 1..%d\n", val, SL_MAX_TESS);
             return -1;
         }
     } else if (!strcmp(opt, "--shading")) {

@@ -9,7 +9,8 @@
 static void render_usage(FILE *f)
 {
     fprintf(f, "usage: scanlit render SCENE [options]\n"
-               "Renders SCENE to an image; options override the scene file.\n%s"
+               "Renders SCENE to an image; options override the scene file.\n"
+               "  -o OUT                      output image (.png or .ppm)\n%s"
                "  --renderer scanlit|gl       gl: render through the OpenGL reference\n%s"
                "Without -o the image is SCENE's name with .png (.ppm without libpng).\n",
             cli_render_opts_help, cli_terms_help);
@@ -51,6 +52,7 @@ int cmd_render(int argc, char **argv)
     int i, rc;
 
     cli_render_opts_init(&o);
+    o.for_render = 1;
     for (i = 1; i < argc; i++) {
         int r;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
