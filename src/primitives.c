@@ -134,7 +134,7 @@ int sl_mesh_sphere(sl_mesh *out, float radius, int stacks, int slices, sl_error 
     if (check_out(out, "sphere", err))
         return SL_FAIL;
     if (!size_ok(radius))
-        return sl_error_set(err, "", 0, "sphere: radius must be positive and finite (got %g)",
+        return sl_error_set(err, "", 0, "sphere: radius must be positive and at most 1e30 (got %g)",
                             (double)radius);
     if (check_range("sphere", "stacks", stacks, 2, SL_MAX_TESS, err) ||
         check_range("sphere", "slices", slices, 3, 2 * SL_MAX_TESS, err) ||
@@ -179,7 +179,7 @@ int sl_mesh_torus(sl_mesh *out, float R, float r, int rings, int sides, sl_error
     if (check_out(out, "torus", err))
         return SL_FAIL;
     if (!size_ok(R) || !size_ok(r))
-        return sl_error_set(err, "", 0, "torus: radii must be positive and finite (got R %g, r %g)",
+        return sl_error_set(err, "", 0, "torus: radii must be positive and at most 1e30 (got R %g, r %g)",
                             (double)R, (double)r);
     if (!(r < R))
         return sl_error_set(err, "", 0,
@@ -204,7 +204,7 @@ int sl_mesh_plane(sl_mesh *out, float size, int divisions, sl_error *err)
     if (check_out(out, "plane", err))
         return SL_FAIL;
     if (!size_ok(size))
-        return sl_error_set(err, "", 0, "plane: size must be positive and finite (got %g)",
+        return sl_error_set(err, "", 0, "plane: size must be positive and at most 1e30 (got %g)",
                             (double)size);
     if (check_range("plane", "divisions", divisions, 1, 2 * SL_MAX_TESS, err) ||
         count_ok("plane", nv, nt, err) ||
@@ -242,7 +242,7 @@ int sl_mesh_cube(sl_mesh *out, float size, sl_error *err)
     if (check_out(out, "cube", err))
         return SL_FAIL;
     if (!size_ok(size))
-        return sl_error_set(err, "", 0, "cube: size must be positive and finite (got %g)",
+        return sl_error_set(err, "", 0, "cube: size must be positive and at most 1e30 (got %g)",
                             (double)size);
     if (build_alloc(&b, "cube", 24, 12, err))
         return SL_FAIL;

@@ -230,9 +230,13 @@ static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
     if (build_shape(s, o, tess, &e) == SL_OK)
         return SL_OK;
     memset(&o->mesh, 0, sizeof o->mesh);
-    if (o->kind == SL_OBJ_MESH && e.file[0]) /* the OBJ's own file and line */
+    if (o->kind == SL_OBJ_MESH && e.file[0] && e.line > 0) /* the OBJ's own file and line */
         return sl_error_set(err, e.file, e.line, "%s", e.msg);
-    return sl_error_set(err, s->path, o->line, "%s: %s", kind_name(o->kind), e.msg);
+    if (o->kind == SL_OBJ_MESH && e.file[0]) /* the OBJ as a whole: the line naming it */
+        return sl_error_set(err, s->path, o->line, "%s: %s", e.file, e.msg);
+    /* the shapes' own messages begin with the shape's name */
+    return sl_error_set(err, s->path, o->line, "%s%s", o->kind == SL_OBJ_MESH ? "mesh: " : "",
+                        e.msg);
 }
 
 static void release_meshes(sl_scene *s)

@@ -133,8 +133,15 @@ static int st_camera(sl_parser *p)
     if (!(c.znear > 0.0f && c.znear < c.zfar))
         return sl_parser_fail(p, "camera needs 0 < near < far, got near %g far %g",
                               (double)c.znear, (double)c.zfar);
-    if (sl_v3_dot(dir, dir) == 0.0f)
+    if (c.eye.x == c.at.x && c.eye.y == c.at.y && c.eye.z == c.at.z)
         return sl_parser_fail(p, "camera 'eye' and 'at' must differ");
+    if (sl_v3_dot(dir, dir) == 0.0f) /* |at - eye|^2 overflows */
+        return sl_parser_fail(p, "camera 'eye' and 'at' are too far apart for single precision "
+                                 "(|at - eye| must stay under 1e19)");
+    if (sl_v3_dot(sl_v3_normalize(c.up), sl_v3_normalize(c.up)) == 0.0f &&
+        (c.up.x != 0.0f || c.up.y != 0.0f || c.up.z != 0.0f))
+        return sl_parser_fail(p, "camera 'up' is too long for single precision (|up| must stay "
+                                 "under 1e19)");
     if (!(sl_v3_length(side) > 1e-6f))
         return sl_parser_fail(p, "camera 'up' must not be zero or parallel to the view direction");
     p->s->camera = c;

@@ -407,10 +407,13 @@ static void test_files(void **state)
     assert_int_equal(s.objects[0].mesh.ntris, 1);
     /* rebuilding releases the old meshes first */
     assert_int_equal(sl_scene_build(&s, &err), SL_OK);
-    /* a mesh gone by build time: an error, and nothing half built */
+    /* a mesh gone by build time: an error at the line naming it, which
+     * names the file too, and nothing half built */
     remove(obj_path);
     assert_int_equal(sl_scene_build(&s, &err), SL_FAIL);
-    assert_non_null(strstr(err.file, "tri.obj"));
+    assert_string_equal(err.file, scene_path);
+    assert_int_equal(err.line, 2);
+    assert_non_null(strstr(err.msg, "tri.obj"));
     assert_null(s.objects[2].mesh.tri);
     sl_scene_release(&s);
     sl_scene_release(&s);
@@ -484,6 +487,9 @@ static void test_errors(void **state)
         { "camera near 0", 1, "near" },
         { "camera near 5 far 5", 1, "near" },
         { "camera eye 0 0 0 at 0 0 0", 1, "must differ" },
+        { "camera eye 0 0 3e38", 1, "too far apart" },
+        { "camera eye 3e38 3e38 3e38 at -3e38 0 0", 1, "too far apart" },
+        { "camera up 0 3e38 0", 1, "'up' is too long" },
         { "camera up 0 0 2", 1, "parallel" },
         { "camera up 0 0 0", 1, "parallel" },
         { "camera bogus 1", 1, "unknown option 'bogus' for 'camera'" },
@@ -557,6 +563,30 @@ static void test_errors(void **state)
 }
 
 /* Error cases that need a file on disk or many lines. */
+/* Errors found when the meshes are built: at the object's line, each
+ * message once (the shape's name not repeated). */
+static void test_build_errors(void **state)
+{
+    static const struct { const char *text; int line; const char *msg; } cases[] = {
+        { "size 8 8\nsphere radius 1e38\n", 2, "sphere: radius must be positive and at most 1e30 (got 1e+38)" },
+        { "size 8 8\ncube\ntorus radius 3e38 tube 1e38\n", 3, "torus: radii must be positive and at most 1e30" },
+        { "plane size 2e30\n", 1, "plane: size must be positive and at most 1e30" },
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        sl_scene s;
+        sl_error err;
+        parse_ok(&s, cases[i].text);
+        assert_int_equal(sl_scene_build(&s, &err), SL_FAIL);
+        assert_string_equal(err.file, MEM);
+        assert_int_equal(err.line, cases[i].line);
+        if (strncmp(err.msg, cases[i].msg, strlen(cases[i].msg)) != 0)
+            fail_msg("for:\n%s\nwant '%s...', got '%s'", cases[i].text, cases[i].msg, err.msg);
+        sl_scene_release(&s);
+    }
+}
+
 static void test_error_limits(void **state)
 {
     char *text = malloc(64 * (SL_MAX_OBJECTS + 2)), scene_path[512];
@@ -737,6 +767,7 @@ int main(void)
         cmocka_unit_test(test_files),
         cmocka_unit_test(test_load_bytes),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_build_errors),
         cmocka_unit_test(test_error_limits),
         cmocka_unit_test(test_tessellation),
         cmocka_unit_test(test_screen_radius),

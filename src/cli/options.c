@@ -198,7 +198,8 @@ static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_rende
     int rc = 0;
     *rgb = malloc(n * 3);
     if (!*rgb || !depth || (scratch_bytes && !scratch)) {
-        fprintf(stderr, "%s: out of memory for a %dx%d image\n", s->path, s->width, s->height);
+        fprintf(stderr, "%s: out of memory for a %dx%d frame (image, depth and %lu bytes of "
+                "per-vertex scratch)\n", s->path, s->width, s->height, (unsigned long)scratch_bytes);
         rc = EXIT_BAD_INPUT;
     } else {
         sl_framebuffer_init(&fb, s->width, s->height, *rgb, depth);
