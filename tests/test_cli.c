@@ -130,6 +130,65 @@ static void test_tess_from_the_command_line(void **state)
     remove("out/test-tmp/tess1.ppm");
 }
 
+/* With --terms the run writes six images; when one fails none is left
+ * new: an image there before is kept as it was, and nothing pending stays. */
+static void test_outputs_all_or_none(void **state)
+{
+    char *old;
+    (void)state;
+    write_text("out/test-tmp/keep.ppm", "old");
+    assert_int_equal(run("render models/sphere.scene --size 16x16 --terms out/test-tmp/no/such/p "
+                         "-o out/test-tmp/keep.ppm"), 1);
+    assert_non_null(strstr(err_text, "out/test-tmp/no/such/p_ambient.ppm"));
+    old = tu_read_file("out/test-tmp/keep.ppm", NULL);
+    assert_non_null(old);
+    assert_string_equal(old, "old");
+    free(old);
+    assert_int_equal(system("ls out/test-tmp | grep -q 'keep.ppm.'"), 256); /* no pending file */
+    assert_int_equal(run("render models/sphere.scene --size 16x16 --terms out/test-tmp/t "
+                         "-o out/test-tmp/keep.ppm"), 0);
+    assert_true(tu_exists("out/test-tmp/t_ambient.ppm") && tu_exists("out/test-tmp/t_depth.ppm"));
+    old = tu_read_file("out/test-tmp/keep.ppm", NULL);
+    assert_non_null(old);
+    assert_true(strncmp(old, "P6", 2) == 0);
+    free(old);
+    /* past a file-size limit: an error, not a kill, and no file */
+    remove("out/test-tmp/fsz.ppm");
+    assert_int_equal(system("ulimit -f 4 && " CLI " render models/sphere.scene --size 64x64 "
+                            "-o out/test-tmp/fsz.ppm 2>out/test-tmp/fsz.txt"), 256);
+    old = tu_read_file("out/test-tmp/fsz.txt", NULL);
+    assert_non_null(old);
+    assert_non_null(strstr(old, "out/test-tmp/fsz.ppm"));
+    free(old);
+    assert_int_equal(system("ls out/test-tmp | grep -q 'fsz.ppm'"), 256);
+}
+
+/* Killed (SIGTERM) while it writes, render leaves nothing behind: neither
+ * the image nor its pending or temporary file. */
+static void test_killed_while_writing(void **state)
+{
+    const char *ext = sl_png_available() ? "png" : "ppm";
+    char cmd[2048], *status;
+    (void)state;
+    write_text("out/test-tmp/big.scene",
+               "size 4096 4096\nbackground 0.3 0.2 0.1\nlight point 2 2 5\nsphere tess 16\n"
+               "shading flat\n");
+    snprintf(cmd, sizeof cmd,
+             "f=out/test-tmp/killed.%s; rm -f $f*; %s render out/test-tmp/big.scene -o $f 2>/dev/null & "
+             "pid=$!; i=0; seen=0; "
+             "while [ $i -lt 60000 ] && kill -0 $pid 2>/dev/null; do "
+             "  if [ -e $f.part.$pid.%s.tmp.$pid ]; then seen=1; break; fi; sleep 0.01; i=$((i+1)); "
+             "done; kill -TERM $pid; wait $pid; echo \"$seen $?\" >out/test-tmp/killed.txt; "
+             "ls out/test-tmp | grep -c '^killed\\.%s' >>out/test-tmp/killed.txt; true",
+             ext, CLI, ext, ext);
+    assert_int_equal(system(cmd), 0);
+    status = tu_read_file("out/test-tmp/killed.txt", NULL);
+    assert_non_null(status);
+    /* seen writing, died of SIGTERM (143), and no killed.* file is left */
+    assert_string_equal(status, "1 143\n0\n");
+    free(status);
+}
+
 static void test_usage_errors(void **state)
 {
     (void)state;
@@ -217,6 +276,8 @@ int main(void)
         cmocka_unit_test(test_bad_scene_keeps_old_output),
         cmocka_unit_test(test_unwritable_output),
         cmocka_unit_test(test_tess_from_the_command_line),
+        cmocka_unit_test(test_outputs_all_or_none),
+        cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_help),
         cmocka_unit_test(test_compare_against_truth),

@@ -36,6 +36,14 @@ int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats)
 /* The same, and the coverage mask (1 where a fragment was written). */
 int cli_render_scanlit_masked(const sl_scene *s, uint8_t **rgb, uint8_t *mask);
 void cli_print_error(const sl_error *e);
+/* staged.c: a run's images written all or none.  cli_stage_image writes
+ * one under a pending name (removed on SIGINT, SIGTERM, SIGHUP);
+ * cli_stage_commit renames them all to their names; cli_stage_abort
+ * removes them.  Each prints its error and returns 0 or the exit status;
+ * a failed cli_stage_image has aborted the others already. */
+int cli_stage_image(const char *path, int width, int height, const uint8_t *rgb);
+int cli_stage_commit(void);
+void cli_stage_abort(void);
 /* The file name of path without its folder and extension
  * ("models/sphere.scene" -> "sphere"), into buf. */
 void cli_base_name(const char *path, char *buf, size_t size);

@@ -47,7 +47,6 @@ int cmd_render(int argc, char **argv)
     char outbuf[1024];
     sl_scene s;
     sl_render_stats stats;
-    sl_error err;
     uint8_t *rgb = NULL;
     int i, rc;
 
@@ -93,12 +92,15 @@ int cmd_render(int argc, char **argv)
         rc = render_gl(&s, &rgb);
     else
         rc = cli_render_scanlit(&s, &rgb, &stats);
-    if (!rc && sl_image_write(o.output, s.width, s.height, rgb, &err) != SL_OK) {
-        cli_print_error(&err);
-        rc = EXIT_BAD_INPUT;
-    }
+    /* the image and its terms: all written, or none */
+    if (!rc)
+        rc = cli_stage_image(o.output, s.width, s.height, rgb);
     if (!rc && terms)
         rc = cli_write_terms(&s, terms, o.output);
+    if (!rc)
+        rc = cli_stage_commit();
+    else
+        cli_stage_abort();
     free(rgb);
     sl_scene_release(&s);
     return rc;

@@ -153,16 +153,11 @@ static int write_one(const char *prefix, const char *name, const char *ext, cons
                      const uint8_t *rgb)
 {
     char path[1200];
-    sl_error err;
     if ((size_t)snprintf(path, sizeof path, "%s_%s.%s", prefix, name, ext) >= sizeof path) {
         fprintf(stderr, "scanlit: --terms: the prefix is too long\n");
         return EXIT_USAGE;
     }
-    if (sl_image_write(path, s->width, s->height, rgb, &err) != SL_OK) {
-        cli_print_error(&err);
-        return EXIT_BAD_INPUT;
-    }
-    return 0;
+    return cli_stage_image(path, s->width, s->height, rgb);
 }
 
 int cli_write_terms(const sl_scene *s, const char *prefix, const char *output)
