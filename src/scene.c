@@ -184,22 +184,47 @@ static int auto_slices(const sl_scene *s, const sl_object *o, float radius)
     return n + (n & 1);
 }
 
-static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
+/* A procedural shape's divisions at `tess` (0: auto): sphere stacks a and
+ * slices b, torus rings a and sides b, plane a x a quads; returns the
+ * triangles they make (12 for a cube, 0 for a mesh). */
+static long long shape_dims(const sl_scene *s, const sl_object *o, int tess, int *a, int *b)
 {
-    int a, b;
     switch (o->kind) {
     case SL_OBJ_SPHERE:
-        b = tess ? 2 * tess : auto_slices(s, o, o->radius);
-        a = tess ? tess : b / 2;
-        return sl_mesh_sphere(&o->mesh, o->radius, a, b, err);
+        *b = tess ? 2 * tess : auto_slices(s, o, o->radius);
+        *a = tess ? tess : *b / 2;
+        return 2LL * *b * (*a - 1); /* two pole fans and the bands between */
     case SL_OBJ_TORUS:
-        a = tess ? 2 * tess : auto_slices(s, o, o->radius + o->minor_radius);
-        b = tess ? tess : auto_slices(s, o, o->minor_radius);
-        return sl_mesh_torus(&o->mesh, o->radius, o->minor_radius, a, b, err);
+        *a = tess ? 2 * tess : auto_slices(s, o, o->radius + o->minor_radius);
+        *b = tess ? tess : auto_slices(s, o, o->minor_radius);
+        return 2LL * *a * *b;
     case SL_OBJ_PLANE:
         /* auto: one quad.  Gouraud under a point light would show the light
          * better with more, but nothing of the plane's shape needs them. */
-        return sl_mesh_plane(&o->mesh, o->size, tess ? tess : 1, err);
+        *a = *b = tess ? tess : 1;
+        return 2LL * *a * *a;
+    default:
+        *a = *b = 0;
+        return o->kind == SL_OBJ_CUBE ? 12 : 0; /* a mesh is counted once loaded */
+    }
+}
+
+static int object_tess(const sl_scene *s, const sl_object *o)
+{
+    return s->tess_override >= 0 ? s->tess_override : o->tess;
+}
+
+static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
+{
+    int a, b;
+    shape_dims(s, o, tess, &a, &b);
+    switch (o->kind) {
+    case SL_OBJ_SPHERE:
+        return sl_mesh_sphere(&o->mesh, o->radius, a, b, err);
+    case SL_OBJ_TORUS:
+        return sl_mesh_torus(&o->mesh, o->radius, o->minor_radius, a, b, err);
+    case SL_OBJ_PLANE:
+        return sl_mesh_plane(&o->mesh, o->size, a, err);
     case SL_OBJ_CUBE:
         return sl_mesh_cube(&o->mesh, o->size, err);
     case SL_OBJ_MESH:
@@ -217,7 +242,7 @@ static const char *kind_name(sl_object_kind k)
 static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
 {
     static const int min_tess[] = { 2, 3, 1 }; /* sphere, torus, plane */
-    int tess = s->tess_override >= 0 ? s->tess_override : o->tess;
+    int tess = object_tess(s, o);
     sl_error e;
     if (o->kind <= SL_OBJ_PLANE && tess != 0 && (tess < min_tess[o->kind] || tess > SL_MAX_TESS))
         return sl_error_set(err, s->path, o->line, "%s %d is outside %d..%d for a %s",
@@ -248,14 +273,31 @@ static void release_meshes(sl_scene *s)
     }
 }
 
+static int too_many(const sl_scene *s, const sl_object *o, long long n, sl_error *err)
+{
+    return sl_error_set(err, s->path, o->line, "the objects up to this one make %lld triangles, "
+                        "more than the limit of %d for a scene", n, SL_MAX_SCENE_TRIANGLES);
+}
+
 int sl_scene_build(sl_scene *s, sl_error *err)
 {
-    int i;
+    long long total = 0;
+    int i, a, b;
     if (!s)
         return sl_error_set(err, "", 0, "no scene");
     release_meshes(s); /* building again, e.g. with another tess_override */
+    /* the procedural shapes' count is known before anything is allocated */
     for (i = 0; i < s->nobjects; i++) {
-        if (build_object(s, &s->objects[i], err) != SL_OK) {
+        int tess = object_tess(s, &s->objects[i]);
+        if (tess >= 0 && tess <= SL_MAX_TESS)
+            total += shape_dims(s, &s->objects[i], tess, &a, &b);
+        if (total > SL_MAX_SCENE_TRIANGLES)
+            return too_many(s, &s->objects[i], total, err);
+    }
+    for (i = 0, total = 0; i < s->nobjects; i++) {
+        if (build_object(s, &s->objects[i], err) != SL_OK ||
+            ((total += s->objects[i].mesh.ntris) > SL_MAX_SCENE_TRIANGLES &&
+             too_many(s, &s->objects[i], total, err))) {
             release_meshes(s);
             return SL_FAIL;
         }

@@ -571,6 +571,9 @@ static void test_build_errors(void **state)
         { "size 8 8\nsphere radius 1e38\n", 2, "sphere: radius must be positive and at most 1e30 (got 1e+38)" },
         { "size 8 8\ncube\ntorus radius 3e38 tube 1e38\n", 3, "torus: radii must be positive and at most 1e30" },
         { "plane size 2e30\n", 1, "plane: size must be positive and at most 1e30" },
+        /* refused before any of the 50 M triangles is allocated */
+        { "tess 2048\nsphere\ncube\nsphere\nsphere\n", 5,
+          "the objects up to this one make 50307084 triangles, more than the limit of 33554432" },
     };
     size_t i;
     (void)state;

@@ -17,6 +17,10 @@
 #endif
 #ifndef SL_MAX_OBJECTS
 #define SL_MAX_OBJECTS 1024
+/* All the objects' triangles together (two meshes of the largest size):
+ * sl_scene_build refuses more, with an error, before it allocates the
+ * procedural ones. */
+#define SL_MAX_SCENE_TRIANGLES (1 << 25)
 #endif
 
 typedef enum sl_object_kind {
