@@ -18,7 +18,7 @@ CALLGRIND_SCENE ?= models/sphere.scene
 CALLGRIND_TESS  ?= 64
 CALLGRIND_DIR   ?= $(OUT)/callgrind
 # the front's tessellations and scanlit methods (default: every method)
-CALLGRIND_FRONT_TESS    ?= 8 16 32 64 96 128
+CALLGRIND_FRONT_TESS    ?= 8 12 16 24 32 48 64 96 128
 CALLGRIND_FRONT_METHODS ?=
 
 .PHONY: bench bench-callgrind bench-callgrind-front
