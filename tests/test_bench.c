@@ -378,6 +378,37 @@ static void test_probe_matches_the_sweep(void **state)
     assert_int_equal(run("bench --callgrind-probe gl-flat models/sphere.scene", "bench_x.txt"), 2);
 }
 
+/* The instruction front of `make bench-callgrind-front` from a points
+ * file: per llvmpipe point the cheapest scanlit point as accurate, or none,
+ * and the least ratio. */
+static void test_callgrind_front(void **state)
+{
+    char *out;
+    (void)state;
+    tu_tmp_path("x");
+    {
+        FILE *f = fopen("out/test-tmp/points.txt", "w");
+        assert_non_null(f);
+        fputs("8 scanlit flat 1000000 10.0\n8 scanlit gouraud 3000000 5.0\n"
+              "16 scanlit gouraud 5000000 2.0\n8 osmesa-llvmpipe gouraud 6000000 6.0\n"
+              "16 osmesa-llvmpipe gouraud 4000000 1.0\n8 osmesa-llvmpipe phong 20000000 2.0\n", f);
+        fclose(f);
+    }
+    assert_int_equal(system("sh tools/callgrind-front.sh --front out/test-tmp/points.txt "
+                            ">out/test-tmp/front.txt"), 0);
+    out = tu_read_file("out/test-tmp/front.txt", NULL);
+    assert_non_null(out);
+    assert_string_equal(out,
+        "front: llvmpipe gouraud tess 8: 6.00 M instructions, rmse 6.0; scanlit gouraud tess 8: "
+        "3.00 M, rmse 5.0; 2.00x\n"
+        "front: llvmpipe gouraud tess 16: rmse 1.0; no scanlit point is as accurate\n"
+        "front: llvmpipe phong tess 8: 20.00 M instructions, rmse 2.0; scanlit gouraud tess 16: "
+        "5.00 M, rmse 2.0; 4.00x\n"
+        "front: the least instruction ratio at the same or lower RMSE is 2.00x (llvmpipe gouraud "
+        "tess 8)\n");
+    free(out);
+}
+
 static void test_usage_errors(void **state)
 {
     char *err;
@@ -460,6 +491,7 @@ int main(void)
         cmocka_unit_test(test_methods_listed_by_the_library),
         cmocka_unit_test(test_probe_counts_fragments),
         cmocka_unit_test(test_probe_matches_the_sweep),
+        cmocka_unit_test(test_callgrind_front),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_no_gl_to_stdout),
         cmocka_unit_test(test_rounds_merge),

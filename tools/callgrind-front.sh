@@ -12,7 +12,39 @@
 # scanlit point with the fewest instructions at the same or lower RMSE, and
 # the least of those ratios.  Counts, unlike times, are the same on every
 # run of the same binaries.
+# callgrind-front.sh --front POINTS prints the front of a points file
+# ("tess renderer method Ir rmse" lines) and measures nothing.
 set -eu
+
+front() {
+awk '
+$2 == "scanlit" { n++; ir[n] = $4; e[n] = $5; what[n] = $3 " tess " $1 }
+$2 != "scanlit" { g++; gir[g] = $4; ge[g] = $5; gwhat[g] = $3 " tess " $1 }
+END {
+    least = 0
+    for (i = 1; i <= g; i++) {
+        best = 0
+        for (k = 1; k <= n; k++)
+            if (e[k] <= ge[i] && (best == 0 || ir[k] < ir[best]))
+                best = k
+        if (best == 0) {
+            printf "front: llvmpipe %s: rmse %s; no scanlit point is as accurate\n", gwhat[i], ge[i]
+            continue
+        }
+        r = gir[i] / ir[best]
+        printf "front: llvmpipe %s: %.2f M instructions, rmse %s; scanlit %s: %.2f M, rmse %s; %.2fx\n",
+               gwhat[i], gir[i] / 1e6, ge[i], what[best], ir[best] / 1e6, e[best], r
+        if (least == 0 || r < least) { least = r; at = gwhat[i] }
+    }
+    if (least > 0)
+        printf "front: the least instruction ratio at the same or lower RMSE is %.2fx (llvmpipe %s)\n", least, at
+}' "$1"
+}
+
+if [ "$1" = "--front" ]; then
+    front "$2"
+    exit 0
+fi
 cli=$1 scene=$2 dir=$3 tess=$4 methods=$5
 command -v valgrind >/dev/null 2>&1 || { echo "needs valgrind (apt-get install valgrind)" >&2; exit 1; }
 mkdir -p "$dir"
@@ -42,25 +74,4 @@ for t in $tess; do
     probe gl-phong sl_gl_probe_frame "$t"
 done
 
-awk '
-$2 == "scanlit" { n++; ir[n] = $4; e[n] = $5; what[n] = $3 " tess " $1 }
-$2 != "scanlit" { g++; gir[g] = $4; ge[g] = $5; gwhat[g] = $3 " tess " $1 }
-END {
-    least = 0
-    for (i = 1; i <= g; i++) {
-        best = 0
-        for (k = 1; k <= n; k++)
-            if (e[k] <= ge[i] && (best == 0 || ir[k] < ir[best]))
-                best = k
-        if (best == 0) {
-            printf "front: llvmpipe %s: rmse %s; no scanlit point is as accurate\n", gwhat[i], ge[i]
-            continue
-        }
-        r = gir[i] / ir[best]
-        printf "front: llvmpipe %s: %.2f M instructions, rmse %s; scanlit %s: %.2f M, rmse %s; %.2fx\n",
-               gwhat[i], gir[i] / 1e6, ge[i], what[best], ir[best] / 1e6, e[best], r
-        if (least == 0 || r < least) { least = r; at = gwhat[i] }
-    }
-    if (least > 0)
-        printf "front: the least instruction ratio at the same or lower RMSE is %.2fx (llvmpipe %s)\n", least, at
-}' "$points"
+front "$points"
