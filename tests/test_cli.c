@@ -79,13 +79,23 @@ static void test_options_override_scene(void **state)
     free(b);
 }
 
+/* `scanlit render ARGS -o OUT` is bad input: exit 1, `words` in the error,
+ * and no OUT. */
+static void fails_without_output(const char *args, const char *out, const char *words)
+{
+    char cmd[1024];
+    remove(out);
+    snprintf(cmd, sizeof cmd, "render %s -o %s", args, out);
+    assert_int_equal(run(cmd), 1);
+    if (!strstr(err_text, words))
+        fail_msg("'%s': want '%s' in: %s", cmd, words, err_text);
+    assert_false(tu_exists(out));
+}
+
 static void test_missing_scene(void **state)
 {
     (void)state;
-    remove("out/test-tmp/cli_missing.ppm");
-    assert_int_equal(run("render out/test-tmp/nosuch.scene -o out/test-tmp/cli_missing.ppm"), 1);
-    assert_non_null(strstr(err_text, "nosuch.scene"));
-    assert_false(tu_exists("out/test-tmp/cli_missing.ppm"));
+    fails_without_output("out/test-tmp/nosuch.scene", "out/test-tmp/cli_missing.ppm", "nosuch.scene");
 }
 
 /* A bad scene names file and line, exits 1, and leaves an existing output
@@ -121,10 +131,8 @@ static void test_unwritable_output(void **state)
 static void test_tess_from_the_command_line(void **state)
 {
     (void)state;
-    remove("out/test-tmp/tess1.ppm");
-    assert_int_equal(run("render models/sphere.scene --size 8x8 --tess 1 -o out/test-tmp/tess1.ppm"), 1);
-    assert_non_null(strstr(err_text, "models/sphere.scene:9: --tess 1 is outside 2..2048 for a sphere"));
-    assert_false(tu_exists("out/test-tmp/tess1.ppm"));
+    fails_without_output("models/sphere.scene --size 8x8 --tess 1", "out/test-tmp/tess1.ppm",
+                         "models/sphere.scene:9: --tess 1 is outside 2..2048 for a sphere");
     assert_int_equal(run("render models/gl/spot-edge.scene --size 8x8 --tess 1 -o out/test-tmp/tess1.ppm"), 0);
     assert_true(tu_exists("out/test-tmp/tess1.ppm"));
     remove("out/test-tmp/tess1.ppm");
