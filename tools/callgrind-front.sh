@@ -19,7 +19,7 @@ set -eu
 front() {
 awk '
 $2 == "scanlit" { n++; ir[n] = $4; e[n] = $5; what[n] = $3 " tess " $1 }
-$2 != "scanlit" { g++; gir[g] = $4; ge[g] = $5; gwhat[g] = $3 " tess " $1 }
+$2 != "scanlit" { g++; gir[g] = $4; ge[g] = $5; r = $2; sub(/^osmesa-/, "", r); gwhat[g] = r " " $3 " tess " $1 }
 END {
     least = 0
     for (i = 1; i <= g; i++) {
@@ -28,16 +28,16 @@ END {
             if (e[k] <= ge[i] && (best == 0 || ir[k] < ir[best]))
                 best = k
         if (best == 0) {
-            printf "front: llvmpipe %s: rmse %s; no scanlit point is as accurate\n", gwhat[i], ge[i]
+            printf "front: %s: rmse %s; no scanlit point is as accurate\n", gwhat[i], ge[i]
             continue
         }
         r = gir[i] / ir[best]
-        printf "front: llvmpipe %s: %.2f M instructions, rmse %s; scanlit %s: %.2f M, rmse %s; %.2fx\n",
+        printf "front: %s: %.2f M instructions, rmse %s; scanlit %s: %.2f M, rmse %s; %.2fx\n",
                gwhat[i], gir[i] / 1e6, ge[i], what[best], ir[best] / 1e6, e[best], r
         if (least == 0 || r < least) { least = r; at = gwhat[i] }
     }
     if (least > 0)
-        printf "front: the least instruction ratio at the same or lower RMSE is %.2fx (llvmpipe %s)\n", least, at
+        printf "front: the least instruction ratio at the same or lower RMSE is %.2fx (%s)\n", least, at
 }' "$1"
 }
 

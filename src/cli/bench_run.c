@@ -241,6 +241,12 @@ static void gl_opts(sl_scene *s, int gouraud)
         s->opts.specular = SL_SPECULAR_HALFWAY;
 }
 
+/* 1 when GL draws s's Gouraud with fixed function (not a shader). */
+static int gl_fixed_function(const sl_scene *s)
+{
+    return strncmp(sl_gl_method(s, SL_GL_AUTO), "fixed function", 14) == 0;
+}
+
 /* An OSMesa point: fixed-function Gouraud (halfway form, against the
  * halfway truth) or GLSL per-fragment Phong (the scene's own equation).
  * driver: "llvmpipe" or "softpipe", checked against GL_RENDERER.
@@ -258,7 +264,7 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
     snprintf(label, sizeof label, "osmesa-%s", driver);
     bench_progress(cfg, c->name, label, gouraud ? "gouraud" : "phong", tess);
     gl_opts(&c->s, gouraud);
-    if (gouraud && strncmp(sl_gl_method(&c->s, SL_GL_AUTO), "fixed function", 14) != 0) {
+    if (gouraud && !gl_fixed_function(&c->s)) {
         fprintf(stderr, "bench: %s: OpenGL would draw Gouraud with %s, not fixed function; "
                 "point skipped\n", c->name, sl_gl_method(&c->s, SL_GL_AUTO));
     } else if ((rc = build(c, tess, &err)) == SL_OK &&
@@ -407,14 +413,20 @@ int bench_run_softpipe(bench_config *cfg, bench_points *out)
 /* One frame of the probe: scanlit's whole frame (clear and draws, in
  * sl_scene_render) or OpenGL's (in sl_gl_probe_frame, after its warm-up),
  * the image left in c->rgb and c->mask. */
-static int probe_frame(scene_ctx *c, int gl, sl_render_stats *st, sl_error *err)
+static int probe_frame(scene_ctx *c, int gl, char *renderer, size_t size, sl_render_stats *st,
+                       sl_error *err)
 {
     size_t n = (size_t)c->s.width * (size_t)c->s.height, i;
     sl_framebuffer fb;
     memset(st, 0, sizeof *st);
-    if (gl)
-        return sl_gl_render(&c->s, c->rgb, c->mask, NULL, 0, err) == SL_OK ? sl_gl_probe(&c->s, err)
-                                                                         : SL_FAIL;
+    snprintf(renderer, size, "scanlit");
+    if (gl) {
+        char name[128] = "";
+        if (sl_gl_render(&c->s, c->rgb, c->mask, name, sizeof name, err) != SL_OK)
+            return SL_FAIL;
+        snprintf(renderer, size, "osmesa-%s", strstr(name, "softpipe") ? "softpipe" : "llvmpipe");
+        return sl_gl_probe(&c->s, err);
+    }
     sl_framebuffer_init(&fb, c->s.width, c->s.height, c->rgb, c->depth);
     if (sl_scene_render(&c->s, &fb, c->scratch, c->scratch_bytes, st, err) != SL_OK)
         return SL_FAIL;
@@ -430,6 +442,7 @@ int bench_probe(const char *scene, int method, int gl, int tess, int width, int 
     sl_render_stats st;
     sl_metrics m;
     sl_error err;
+    char renderer[32];
     int rc, truth, halfway = gl && method == SL_SHADE_GOURAUD;
     memset(&cfg, 0, sizeof cfg);
     cfg.scenes[0] = scene;
@@ -448,16 +461,16 @@ int bench_probe(const char *scene, int method, int gl, int tess, int width, int 
         gl_opts(&c.s, method == SL_SHADE_GOURAUD);
     else
         c.s.opts.shading = (sl_shading)method;
-    if (halfway && strncmp(sl_gl_method(&c.s, SL_GL_AUTO), "fixed function", 14) != 0) {
+    if (halfway && !gl_fixed_function(&c.s)) {
         sl_error_set(&err, c.s.path, 0, "OpenGL would draw Gouraud with %s, not fixed function",
                      sl_gl_method(&c.s, SL_GL_AUTO));
         goto fail;
     }
     if (build(&c, tess >= 0 ? tess : c.s.tess_override, &err) != SL_OK ||
-        probe_frame(&c, gl, &st, &err) != SL_OK)
+        probe_frame(&c, gl, renderer, sizeof renderer, &st, &err) != SL_OK)
         goto fail;
-    printf("renderer=%s\nmethod=%s\ntriangles=%ld\n", gl ? "osmesa-llvmpipe" : "scanlit",
-           sl_shading_name(c.s.opts.shading), triangles_of(&c.s));
+    printf("renderer=%s\nmethod=%s\ntriangles=%ld\n", renderer, sl_shading_name(c.s.opts.shading),
+           triangles_of(&c.s));
     if (!gl)
         printf("triangles_drawn=%ld\nfragments_tested=%ld\n", st.triangles_drawn,
                st.fragments_tested);
