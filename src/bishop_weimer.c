@@ -83,7 +83,9 @@ static void sample(const sl_tri *t, const sl_lighting *env, sl_vec3 P, sl_vec3 N
         sl_vec3 L = l->directional ? l->pos : sl_v3_normalize(toL);
         float NdotL = sl_v3_dot(N, L), dist = sl_v3_length(toL);
         d[i][k] = NdotL;
-        if (env->form == SL_SPECULAR_REFLECT)
+        if (!t->fl[i].spec)
+            s[i][k] = 0.0f; /* Ks*Is = 0: no highlight to fit */
+        else if (env->form == SL_SPECULAR_REFLECT)
             s[i][k] = 2.0f * NdotL * sl_v3_dot(N, V) - sl_v3_dot(L, V); /* R.V */
         else
             s[i][k] = sl_v3_dot(N, sl_v3_normalize(sl_v3_add(L, V)));  /* N.H */
@@ -341,7 +343,8 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl,
         }
         for (i = 0; i < t->nfl; i++) {
             fd_step(&dv[i]);
-            fd_step(&sv[i]);
+            if (t->fl[i].spec)
+                fd_step(&sv[i]);
             if (t->fl[i].varying_w)
                 fd_step(&wv[i]);
         }

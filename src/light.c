@@ -63,13 +63,16 @@ static sl_eye_light prepare_light(const sl_light *l, const sl_mat4 *view)
         e.pos = sl_v3_normalize(sl_mat4_mul_dir(view, l->position));
     else
         e.pos = sl_mat4_mul_point(view, l->position);
-    e.Ia = l->ambient;
-    e.IL = l->diffuse;
-    e.Is = l->specular;
     e.k0 = l->k0;
     e.k1 = l->k1;
     e.k2 = l->k2;
-    e.attenuated = !e.directional && !(l->k0 == 1.0f && l->k1 == 0.0f && l->k2 == 0.0f);
+    /* attenuation that does not depend on the distance is a constant of the
+     * light's colours: folded into them once, not evaluated per pixel */
+    e.w0 = !e.directional && l->k1 == 0.0f && l->k2 == 0.0f ? sl_attenuation(&e, 0.0f) : 1.0f;
+    e.attenuated = !e.directional && !(l->k1 == 0.0f && l->k2 == 0.0f);
+    e.Ia = sl_v3_scale(l->ambient, e.w0);
+    e.IL = sl_v3_scale(l->diffuse, e.w0);
+    e.Is = sl_v3_scale(l->specular, e.w0);
     e.spot = l->spot_cutoff != 180.0f;
     e.S = sl_v3_normalize(sl_mat4_mul_dir(view, l->spot_direction));
     e.spot_exponent = l->spot_exponent;
@@ -110,6 +113,12 @@ static sl_vec3 view_vector(const sl_lighting *env, sl_vec3 P)
     return sl_v3_normalize(sl_v3_neg(P));
 }
 
+static int has_specular(const sl_material *m, const sl_eye_light *l)
+{
+    return (m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
+           (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f);
+}
+
 static void light_terms(const sl_lighting *env, const sl_eye_light *l, const sl_material *m,
                         sl_vec3 P, sl_vec3 N, sl_vec3 V, sl_light_detail *d, sl_terms *acc)
 {
@@ -132,7 +141,9 @@ static void light_terms(const sl_lighting *env, const sl_eye_light *l, const sl_
     /* Ka*Ia + Kd*IL*max(N.L,0) */
     amb = sl_v3_scale(sl_v3_mul(m->ka, l->Ia), w);
     dif = sl_v3_scale(sl_v3_mul(m->kd, l->IL), w * (NdotL > 0.0f ? NdotL : 0.0f));
-    if (NdotL > 0.0f) { /* f_i: no highlight on a face turned from the light */
+    /* f_i: no highlight on a face turned from the light; none to compute
+     * where Ks*Is = 0 (but the probe, d, shows R and R.V all the same) */
+    if (NdotL > 0.0f && (d || has_specular(m, l))) {
         if (env->form == SL_SPECULAR_REFLECT) {
             R = sl_v3_sub(sl_v3_scale(N, 2.0f * NdotL), L); /* R = 2(N.L)N - L */
             base = sl_v3_dot(R, V);
@@ -149,7 +160,7 @@ static void light_terms(const sl_lighting *env, const sl_eye_light *l, const sl_
     if (d) {
         d->L = L; d->V = V; d->R = R; d->H = H;
         d->NdotL = NdotL; d->spec_base = base;
-        d->att = spot > 0.0f ? w / spot : w; d->spot = spot;
+        d->att = (spot > 0.0f ? w / spot : w) * l->w0; d->spot = spot;
         d->ambient = amb; d->diffuse = dif; d->specular = spe;
     }
 }

@@ -66,6 +66,7 @@ typedef struct sl_tri {
     float n;                  /* exponent in use (GL: clamped to 128) */
     sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
     int nfl;
+    int fast_spec;            /* phong-fast: some light has Ks*Is > 0 (V is needed) */
     int fast_sse2;            /* 1: phong-fast's SSE2 loop (simd, common, and no
                                  attenuated or spot light) */
     sl_fast_light fl[SL_MAX_LIGHTS];

@@ -5,8 +5,10 @@
  *  - R.V = 2(N.L)(N.V) - L.V, which needs no R vector;
  *  - sl_fast_pow for the exponent (relative error < 1.2e-5 on [1/2, 1));
  *  - only the terms the scene uses: constant ambient terms summed once per
- *    triangle, no attenuation or spot work for lights without them, no
- *    specular work where Ks*Is = 0, and no pow where the base is so small
+ *    triangle, no attenuation or spot work for lights without them (or with
+ *    a constant attenuation, which light.c folds into their colours), no
+ *    specular work where Ks*Is = 0 (nor V, when no light has one), and no
+ *    pow where the base is so small
  *    that Ks*Is*base^n < 1/16 of an 8-bit step (spec_min).
  * The result differs from exact Phong by less than 1/8 LSB before rounding
  * (tests/test_methods.c measures the images against each other).
@@ -34,6 +36,7 @@ void sl_fast_init(sl_tri *t, const sl_renderer *r)
     t->n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
     t->amb = sl_v3_add(m->ke, sl_v3_mul(m->ka, env->global_ambient)); /* Ke + Ka*Ig */
     t->nfl = env->nlights;
+    t->fast_spec = 0;
     for (i = 0; i < env->nlights; i++) {
         sl_fast_light *f = &t->fl[i];
         f->l = &env->light[i];
@@ -43,6 +46,7 @@ void sl_fast_init(sl_tri *t, const sl_renderer *r)
         f->KsIs = sl_v3_mul(m->ks, f->l->Is);
         f->spec = sl_v3_max(f->KsIs) > 0.0f;
         f->spec_min = spec_threshold(sl_v3_max(f->KsIs), t->n);
+        t->fast_spec |= f->spec;
         if (!f->varying_w)
             t->amb = sl_v3_add(t->amb, f->KaIa); /* Ka*Ia, constant */
     }
@@ -133,7 +137,7 @@ SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span
     n2 = sse_rsqrt_pos(sse_dot(N, N));
     for (k = 0; k < 3; k++)
         N[k] = _mm_mul_ps(N[k], n2);
-    if (env->viewer == SL_VIEWER_LOCAL) {
+    if (t->fast_spec && env->viewer == SL_VIEWER_LOCAL) { /* V: for the specular term only */
         __m128 p2 = sse_dot(P, P);
         __m128 vs = _mm_and_ps(_mm_cmpgt_ps(p2, zero), _mm_sub_ps(zero, sse_rsqrt(p2)));
         for (k = 0; k < 3; k++)
@@ -143,7 +147,7 @@ SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span
         V[1] = zero;
         V[2] = _mm_set1_ps(1.0f);
     }
-    NdotV = sse_dot(N, V);
+    NdotV = t->fast_spec ? sse_dot(N, V) : zero;
     c[0] = _mm_set1_ps(t->amb.x);
     c[1] = _mm_set1_ps(t->amb.y);
     c[2] = _mm_set1_ps(t->amb.z);
@@ -237,11 +241,11 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, in
             sl_phong_at(q, inv, sign, &P, &N);
             n2 = sl_v3_dot(N, N);
             N = sl_v3_scale(N, n2 > 0.0f ? sl_rsqrt(n2) : 0.0f);
-            if (env->viewer == SL_VIEWER_LOCAL) {
+            if (t->fast_spec && env->viewer == SL_VIEWER_LOCAL) { /* for the specular only */
                 float p2 = sl_v3_dot(P, P);
                 V = sl_v3_scale(P, p2 > 0.0f ? -sl_rsqrt(p2) : 0.0f);
             }
-            NdotV = sl_v3_dot(N, V);
+            NdotV = t->fast_spec ? sl_v3_dot(N, V) : 0.0f;
             for (i = 0; i < t->nfl; i++)
                 c = sl_v3_add(c, light_fast(t, &t->fl[i], env, P, N, V, NdotV));
             sl_span_store(s, x, c);

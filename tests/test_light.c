@@ -234,6 +234,38 @@ static void test_prepare_uses_view(void **state)
     near(e.light[0].pos.x, -1, 1e-6); /* world +z is eye -x for a camera on +x */
 }
 
+/* Attenuation that does not depend on the distance (k1 = k2 = 0) is a
+ * constant of the light: folded into its colours once, so that no method
+ * evaluates it per pixel, and lit exactly as a light of those colours.
+ * Directional lights are not attenuated at all (as in GL). */
+static void test_constant_attenuation_is_folded(void **state)
+{
+    sl_light l = point_at(2, 2, 5), half = point_at(2, 2, 5), d = directional(0, 0, 1);
+    sl_mat4 v = sl_mat4_look_at(sl_v3(0, 0, 3), sl_v3(0, 0, 0), sl_v3(0, 1, 0));
+    sl_material m = sl_material_default();
+    sl_lighting e, eh;
+    sl_terms a, b;
+    (void)state;
+    l.k0 = 2.0f;
+    half.ambient = half.diffuse = half.specular = sl_v3(0.5f, 0.5f, 0.5f);
+    sl_lighting_prepare(&e, &l, 1, &v, sl_v3(0, 0, 0), SL_SPECULAR_REFLECT, SL_VIEWER_LOCAL);
+    sl_lighting_prepare(&eh, &half, 1, &v, sl_v3(0, 0, 0), SL_SPECULAR_REFLECT, SL_VIEWER_LOCAL);
+    assert_int_equal(e.light[0].attenuated, 0);
+    assert_true(e.light[0].w0 == 0.5f);
+    assert_true(e.light[0].IL.x == 0.5f && e.light[0].Is.y == 0.5f && e.light[0].Ia.z == 0.5f);
+    sl_illuminate(&e, &m, sl_v3(0.1f, 0.2f, -2.0f), sl_v3(0.3f, 0.4f, 0.866f), &a);
+    sl_illuminate(&eh, &m, sl_v3(0.1f, 0.2f, -2.0f), sl_v3(0.3f, 0.4f, 0.866f), &b);
+    assert_memory_equal(&a, &b, sizeof a);
+    l.k1 = 0.1f; /* depends on the distance: evaluated, nothing folded */
+    sl_lighting_prepare(&e, &l, 1, &v, sl_v3(0, 0, 0), SL_SPECULAR_REFLECT, SL_VIEWER_LOCAL);
+    assert_int_equal(e.light[0].attenuated, 1);
+    assert_true(e.light[0].w0 == 1.0f && e.light[0].IL.x == 1.0f);
+    d.k0 = 2.0f;
+    sl_lighting_prepare(&e, &d, 1, &v, sl_v3(0, 0, 0), SL_SPECULAR_REFLECT, SL_VIEWER_LOCAL);
+    assert_int_equal(e.light[0].attenuated, 0);
+    assert_true(e.light[0].w0 == 1.0f && e.light[0].IL.x == 1.0f);
+}
+
 static void test_gl_shininess_cap(void **state)
 {
     sl_lighting e = env1(directional(1, 0, 1), SL_SPECULAR_HALFWAY, SL_VIEWER_INFINITE);
@@ -261,6 +293,7 @@ int main(void)
         cmocka_unit_test(test_attenuation_and_spot),
         cmocka_unit_test(test_sum_clamp_global_ambient_emission),
         cmocka_unit_test(test_prepare_uses_view),
+        cmocka_unit_test(test_constant_attenuation_is_folded),
         cmocka_unit_test(test_gl_shininess_cap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -56,9 +56,11 @@ typedef struct sl_material {
 typedef struct sl_eye_light {
     int directional;
     sl_vec3 pos;            /* point: eye-space position; directional: unit vector to light */
-    sl_vec3 Ia, IL, Is;
-    int attenuated;         /* 0 when k0 = 1, k1 = k2 = 0 (skip the work) */
+    sl_vec3 Ia, IL, Is;     /* times w0 */
+    int attenuated;         /* 0 when k1 = k2 = 0 (skip the work) */
     float k0, k1, k2;
+    float w0;               /* constant attenuation 1/k0 (k1 = k2 = 0), folded into
+                               Ia, IL, Is; 1 otherwise */
     int spot;               /* 0 when cutoff = 180 */
     sl_vec3 S;              /* unit spot direction, eye space */
     float spot_exponent, spot_cos_cutoff;
