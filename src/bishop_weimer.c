@@ -24,6 +24,10 @@
  * fits is shaded per pixel by phong-fast.  So are triangles under
  * BW_MIN_AREA pixels (where fitting costs more than per-pixel evaluation)
  * and triangles lit by a spotlight (whose cone edge no polynomial follows).
+ * The checks are at sample points, not everywhere, so the bound stated and
+ * measured is on the image: within 2 LSB of exact Phong at every pixel
+ * (tests/test_methods.c, coarse and fine meshes; 1 LSB on every scene
+ * tested so far).
  */
 #include <math.h>
 #include "shade.h"

@@ -10,8 +10,10 @@
  *    specular work where Ks*Is = 0 (nor V, when no light has one), and no
  *    pow where the base is so small
  *    that Ks*Is*base^n < 1/16 of an 8-bit step (spec_min).
- * The result differs from exact Phong by less than 1/8 LSB before rounding
- * (tests/test_methods.c measures the images against each other).
+ * The result differs from exact Phong by less than 1/8 LSB before rounding,
+ * so by at most 1 LSB after it (a value near a rounding boundary can fall
+ * the other way): tests/test_methods.c measures the images against each
+ * other, at most 1 LSB and at least 99.5% of the channels equal.
  */
 #include <math.h>
 #include "shade.h"
