@@ -58,6 +58,7 @@ float sl_spec_pow(float x, float n)
 static sl_eye_light prepare_light(const sl_light *l, const sl_mat4 *view)
 {
     sl_eye_light e;
+    int constant;
     e.directional = l->kind == SL_LIGHT_DIRECTIONAL;
     if (e.directional)
         e.pos = sl_v3_normalize(sl_mat4_mul_dir(view, l->position));
@@ -68,8 +69,9 @@ static sl_eye_light prepare_light(const sl_light *l, const sl_mat4 *view)
     e.k2 = l->k2;
     /* attenuation that does not depend on the distance is a constant of the
      * light's colours: folded into them once, not evaluated per pixel */
-    e.w0 = !e.directional && l->k1 == 0.0f && l->k2 == 0.0f ? sl_attenuation(&e, 0.0f) : 1.0f;
-    e.attenuated = !e.directional && !(l->k1 == 0.0f && l->k2 == 0.0f);
+    constant = l->k1 == 0.0f && l->k2 == 0.0f;
+    e.w0 = !e.directional && constant ? sl_attenuation(&e, 0.0f) : 1.0f;
+    e.attenuated = !e.directional && !constant;
     e.Ia = sl_v3_scale(l->ambient, e.w0);
     e.IL = sl_v3_scale(l->diffuse, e.w0);
     e.Is = sl_v3_scale(l->specular, e.w0);
@@ -113,6 +115,8 @@ static sl_vec3 view_vector(const sl_lighting *env, sl_vec3 P)
     return sl_v3_normalize(sl_v3_neg(P));
 }
 
+/* Ks and Is each above 0 in some channel; compares only, as this runs per
+ * light and fragment. */
 static int has_specular(const sl_material *m, const sl_eye_light *l)
 {
     return (m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&

@@ -121,12 +121,13 @@ static int st_camera(sl_parser *p)
         { "up", O_VEC3, &c.up, ANY_NUMBER },    { "fovy", O_NUM, &c.fovy_degrees, ANY_NUMBER },
         { "near", O_NUM, &c.znear, ANY_NUMBER }, { "far", O_NUM, &c.zfar, ANY_NUMBER },
     };
-    sl_vec3 dir, side;
+    sl_vec3 dir, up, side;
     unsigned seen = 0;
     if (options(p, "camera", opts, 6, &seen) != SL_OK)
         return SL_FAIL;
     dir = sl_v3_normalize(sl_v3_sub(c.at, c.eye));
-    side = sl_v3_cross(dir, sl_v3_normalize(c.up));
+    up = sl_v3_normalize(c.up);
+    side = sl_v3_cross(dir, up);
     if (!(c.fovy_degrees > 0.0f && c.fovy_degrees < 180.0f))
         return sl_parser_fail(p, "camera 'fovy' must be between 0 and 180 degrees, got %g",
                               (double)c.fovy_degrees);
@@ -138,8 +139,7 @@ static int st_camera(sl_parser *p)
     if (sl_v3_dot(dir, dir) == 0.0f) /* |at - eye|^2 overflows */
         return sl_parser_fail(p, "camera 'eye' and 'at' are too far apart for single precision "
                                  "(|at - eye| must stay under 1e19)");
-    if (sl_v3_dot(sl_v3_normalize(c.up), sl_v3_normalize(c.up)) == 0.0f &&
-        (c.up.x != 0.0f || c.up.y != 0.0f || c.up.z != 0.0f))
+    if (sl_v3_dot(up, up) == 0.0f && (c.up.x != 0.0f || c.up.y != 0.0f || c.up.z != 0.0f))
         return sl_parser_fail(p, "camera 'up' is too long for single precision (|up| must stay "
                                  "under 1e19)");
     if (!(sl_v3_length(side) > 1e-6f))

@@ -130,8 +130,9 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
  * pixels a step, chosen at run time by sl_renderer.simd.  They give the
  * same bytes as the scalar loops: every lane does the scalar loop's
  * operations in its order (no FMA: the build has -ffp-contract=off), and
- * min/max clamp as the scalar code does, NaN included.  On by default where SSE2 is (every x86-64) and the loops are
- * specialized; -DSL_SIMD=0 leaves it out. */
+ * min/max clamp as the scalar code does, NaN included.  On by default
+ * where SSE2 is (every x86-64) and the loops are specialized; -DSL_SIMD=0
+ * leaves it out. */
 #ifndef SL_SIMD
 #if SL_SPAN_SPECIALIZE && defined(__SSE2__)
 #define SL_SIMD 1

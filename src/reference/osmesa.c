@@ -206,7 +206,7 @@ static void time_frames(GLuint list, int repeat, double *t)
     }
 }
 
-/* The frame `make bench-callgrind` counts (--toggle-collect names it).  It
+/* The frame `make bench-callgrind-front` counts (--toggle-collect names it).  It
  * is called through a volatile pointer, so no compiler inlines it away. */
 static void sl_gl_probe_frame(GLuint list)
 {
