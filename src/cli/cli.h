@@ -18,9 +18,6 @@ typedef struct cli_render_opts {
     int width, height;          /* 0: from the scene */
     int shading, specular, viewer, interp, lighting, cull, two_sided, sep_spec; /* -1: scene's */
     int tess;                   /* -2: scene's; 0: auto; N */
-    const char *output;         /* -o */
-    int renderer_gl;            /* --renderer gl */
-    int for_render;             /* 1: -o and --renderer are taken (render only) */
 } cli_render_opts;
 
 void cli_render_opts_init(cli_render_opts *o);
@@ -28,6 +25,9 @@ void cli_render_opts_init(cli_render_opts *o);
  * one (advancing *i past its value), 0 if not, -1 on a bad value (after
  * printing a usage message). */
 int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i);
+/* *out = the index of val in the NULL-ended names: 1; or -1 after naming
+ * the values on stderr. */
+int cli_pick(const char *opt, const char *val, const char *const *names, int *out);
 /* Loads, overrides and builds the scene; prints the error and returns the
  * exit status on failure, 0 on success. */
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);

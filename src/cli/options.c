@@ -25,7 +25,7 @@ void cli_render_opts_init(cli_render_opts *o)
     o->tess = -2;
 }
 
-static int pick(const char *opt, const char *val, const char *const *names, int *out)
+int cli_pick(const char *opt, const char *val, const char *const *names, int *out)
 {
     int i;
     for (i = 0; names[i]; i++)
@@ -78,16 +78,12 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     static const char *const lighting[] = {"textbook", "gl", NULL};
     static const char *const cull[] = {"none", "back", NULL};
     static const char *const onoff[] = {"off", "on", NULL};
-    static const char *const renderer[] = {"scanlit", "gl", NULL};
-    static const char *const valued[] = {"-o", "--size", "--shading", "--specular", "--viewer",
-        "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
-        "--renderer", NULL};
+    static const char *const valued[] = {"--size", "--shading", "--specular", "--viewer",
+        "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular", NULL};
     const char *opt = argv[*i], *val;
     int k, known = 0;
     for (k = 0; valued[k]; k++)
         known |= strcmp(opt, valued[k]) == 0;
-    if (!o->for_render && (!strcmp(opt, "-o") || !strcmp(opt, "--renderer")))
-        known = 0; /* compare and probe write no image and have their own reference */
     if (!known)
         return 0;
     if (*i + 1 >= argc) {
@@ -95,8 +91,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
         return -1;
     }
     val = argv[*i + 1];
-    if (!strcmp(opt, "-o")) o->output = val;
-    else if (!strcmp(opt, "--size")) {
+    if (!strcmp(opt, "--size")) {
         if (!parse_size(val, &o->width, &o->height)) {
             fprintf(stderr, "scanlit: --size: '%s' is not WxH with sides 1..%d\n", val, SL_MAX_IMAGE_SIDE);
             return -1;
@@ -115,14 +110,13 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
             return -1;
         }
     }
-    else if (!strcmp(opt, "--specular")) { if (pick(opt, val, specular, &o->specular) < 0) return -1; }
-    else if (!strcmp(opt, "--viewer")) { if (pick(opt, val, viewer, &o->viewer) < 0) return -1; }
-    else if (!strcmp(opt, "--interp")) { if (pick(opt, val, interp, &o->interp) < 0) return -1; }
-    else if (!strcmp(opt, "--lighting")) { if (pick(opt, val, lighting, &o->lighting) < 0) return -1; }
-    else if (!strcmp(opt, "--cull")) { if (pick(opt, val, cull, &o->cull) < 0) return -1; }
-    else if (!strcmp(opt, "--two-sided")) { if (pick(opt, val, onoff, &o->two_sided) < 0) return -1; }
-    else if (!strcmp(opt, "--separate-specular")) { if (pick(opt, val, onoff, &o->sep_spec) < 0) return -1; }
-    else if (!strcmp(opt, "--renderer")) { if (pick(opt, val, renderer, &o->renderer_gl) < 0) return -1; }
+    else if (!strcmp(opt, "--specular")) { if (cli_pick(opt, val, specular, &o->specular) < 0) return -1; }
+    else if (!strcmp(opt, "--viewer")) { if (cli_pick(opt, val, viewer, &o->viewer) < 0) return -1; }
+    else if (!strcmp(opt, "--interp")) { if (cli_pick(opt, val, interp, &o->interp) < 0) return -1; }
+    else if (!strcmp(opt, "--lighting")) { if (cli_pick(opt, val, lighting, &o->lighting) < 0) return -1; }
+    else if (!strcmp(opt, "--cull")) { if (cli_pick(opt, val, cull, &o->cull) < 0) return -1; }
+    else if (!strcmp(opt, "--two-sided")) { if (cli_pick(opt, val, onoff, &o->two_sided) < 0) return -1; }
+    else if (!strcmp(opt, "--separate-specular")) { if (cli_pick(opt, val, onoff, &o->sep_spec) < 0) return -1; }
     *i += 1;
     return 1;
 }

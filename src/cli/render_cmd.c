@@ -40,18 +40,38 @@ static int render_gl(const sl_scene *s, uint8_t **rgb)
     return 0;
 }
 
+/* The options only render has: -o OUT and --renderer scanlit|gl (compare
+ * and probe write no image and have their own reference).  1 taken, 0 not
+ * ours, -1 bad. */
+static int parse_render_only(int argc, char **argv, int *i, const char **output, int *gl)
+{
+    static const char *const renderers[] = {"scanlit", "gl", NULL};
+    const char *opt = argv[*i];
+    if (strcmp(opt, "-o") && strcmp(opt, "--renderer"))
+        return 0;
+    if (*i + 1 >= argc) {
+        fprintf(stderr, "scanlit: %s needs a value\n", opt);
+        return -1;
+    }
+    *i += 1;
+    if (!strcmp(opt, "-o")) {
+        *output = argv[*i];
+        return 1;
+    }
+    return cli_pick(opt, argv[*i], renderers, gl);
+}
+
 int cmd_render(int argc, char **argv)
 {
     cli_render_opts o;
-    const char *scene_path = NULL, *terms = NULL;
+    const char *scene_path = NULL, *terms = NULL, *output = NULL;
     char outbuf[1024];
     sl_scene s;
     sl_render_stats stats;
     uint8_t *rgb = NULL;
-    int i, rc;
+    int i, rc, gl = 0;
 
     cli_render_opts_init(&o);
-    o.for_render = 1;
     for (i = 1; i < argc; i++) {
         int r;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -59,6 +79,8 @@ int cmd_render(int argc, char **argv)
             return 0;
         }
         r = cli_parse_render_opt(&o, argc, argv, &i);
+        if (r == 0)
+            r = parse_render_only(argc, argv, &i, &output, &gl);
         if (r == 0)
             r = cli_parse_terms_opt(argc, argv, &i, &terms);
         if (r < 0)
@@ -76,27 +98,27 @@ int cmd_render(int argc, char **argv)
         render_usage(stderr);
         return EXIT_USAGE;
     }
-    if (!o.output) {
+    if (!output) {
         default_output(scene_path, outbuf, sizeof outbuf);
-        o.output = outbuf;
+        output = outbuf;
     }
-    if (!sl_path_has_ext(o.output, ".png") && !sl_path_has_ext(o.output, ".ppm")) {
-        fprintf(stderr, "scanlit render: %s: the output must end in .png or .ppm\n", o.output);
+    if (!sl_path_has_ext(output, ".png") && !sl_path_has_ext(output, ".ppm")) {
+        fprintf(stderr, "scanlit render: %s: the output must end in .png or .ppm\n", output);
         return EXIT_USAGE;
     }
     if ((rc = cli_load_scene(&s, scene_path, &o)) != 0) {
         sl_scene_release(&s);
         return rc;
     }
-    if (o.renderer_gl)
+    if (gl)
         rc = render_gl(&s, &rgb);
     else
         rc = cli_render_scanlit(&s, &rgb, &stats);
     /* the image and its terms: all written, or none */
     if (!rc)
-        rc = cli_stage_image(o.output, s.width, s.height, rgb);
+        rc = cli_stage_image(output, s.width, s.height, rgb);
     if (!rc && terms)
-        rc = cli_write_terms(&s, terms, o.output);
+        rc = cli_write_terms(&s, terms, output);
     if (!rc)
         rc = cli_stage_commit();
     else
