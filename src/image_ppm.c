@@ -54,16 +54,19 @@ static int check_args(const char *path, int width, int height, const uint8_t *rg
     return SL_OK;
 }
 
+int sl_image_temp_name(const char *path, int attempt, char *buf, size_t size)
+{
+    if (attempt == 0)
+        return snprintf(buf, size, "%s.tmp.%ld", path, (long)getpid());
+    return snprintf(buf, size, "%s.tmp.%ld.%d", path, (long)getpid(), attempt);
+}
+
 /* Opens a fresh temporary file beside path (never an existing one). */
 static FILE *open_temp(const char *path, char *tmp, size_t size, sl_error *err)
 {
     int attempt;
     for (attempt = 0; attempt < 100; attempt++) {
-        int fd, n;
-        if (attempt == 0)
-            n = snprintf(tmp, size, "%s.tmp.%ld", path, (long)getpid());
-        else
-            n = snprintf(tmp, size, "%s.tmp.%ld.%d", path, (long)getpid(), attempt);
+        int fd, n = sl_image_temp_name(path, attempt, tmp, size);
         if (n < 0 || (size_t)n >= size) {
             sl_error_set(err, path, 0, "path too long");
             return NULL;

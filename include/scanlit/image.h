@@ -20,6 +20,11 @@ int sl_image_read(const char *path, int *width, int *height, uint8_t **rgb, sl_e
 int sl_image_read_ppm(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
 int sl_image_read_png(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
 int sl_png_available(void); /* 1 when built with libpng */
+/* The temporary a writer writes path's bytes to at its `attempt`-th try:
+ * "<path>.tmp.<pid>", then ".<attempt>" added while that name is taken;
+ * into buf, returning what snprintf does.  For a caller that removes it
+ * when interrupted. */
+int sl_image_temp_name(const char *path, int attempt, char *buf, size_t size);
 /* 1 if path ends in ext (case-insensitive), e.g. ".png" */
 int sl_path_has_ext(const char *path, const char *ext);
 

@@ -7,9 +7,10 @@
  * "<path>.part.<pid><ext>", and only when all are written are they renamed
  * to their names; a failure removes the pending ones.  So does SIGINT,
  * SIGTERM or SIGHUP meanwhile: the handler unlinks the pending names and
- * sl_image_write's temporary of each ("<pending>.tmp.<pid>"), then dies of
- * the signal as it would have.  SIGKILL cannot be caught.  SIGXFSZ is
- * ignored, so that a file-size limit is an error like any other write's.
+ * sl_image_write's temporary of each (sl_image_temp_name, first attempt),
+ * then dies of the signal as it would have.  SIGKILL cannot be caught.
+ * SIGXFSZ is ignored, so that a file-size limit is an error like any other
+ * write's.
  */
 #include <signal.h>
 #include <stdio.h>
@@ -73,7 +74,7 @@ int cli_stage_image(const char *path, int width, int height, const uint8_t *rgb)
         cli_stage_abort();
         return EXIT_USAGE;
     }
-    snprintf(temp[k], sizeof temp[k], "%s.tmp.%ld", pending[k], pid);
+    sl_image_temp_name(pending[k], 0, temp[k], sizeof temp[k]);
     install_handlers();
     nstaged = k + 1; /* before the write: a signal during it removes its files */
     if (sl_image_write(pending[k], width, height, rgb, &err) != SL_OK) {
