@@ -259,8 +259,19 @@ static int statement(sl_parser *p)
     if (p->ntok == 0)
         return SL_OK;
     parse = sl_statement_find(p->tok[0]);
-    if (!parse)
+    if (!parse) {
+        /* the command line spells two_sided and separate_specular with '-' */
+        char alt[32];
+        size_t i, n = strlen(p->tok[0]);
+        if (n < sizeof alt && strchr(p->tok[0], '-')) {
+            for (i = 0; i <= n; i++)
+                alt[i] = p->tok[0][i] == '-' ? '_' : p->tok[0][i];
+            if (sl_statement_find(alt))
+                return sl_parser_fail(p, "unknown keyword '%s' (a scene file spells it '%s')",
+                                      p->tok[0], alt);
+        }
         return sl_parser_fail(p, "unknown keyword '%s'", p->tok[0]);
+    }
     p->pos = 1;
     if (parse(p) != SL_OK)
         return SL_FAIL;

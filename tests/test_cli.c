@@ -206,6 +206,14 @@ static void test_usage_errors(void **state)
     assert_int_equal(run("render models/sphere.scene --shading fancy"), 2);
     assert_non_null(strstr(err_text, "fancy"));
     assert_int_equal(run("render models/sphere.scene --bogus"), 2);
+    assert_null(strstr(err_text, "spelt"));
+    /* the scene file's spelling of an option is pointed to the command line's */
+    assert_int_equal(run("render models/sphere.scene --two_sided on"), 2);
+    assert_non_null(strstr(err_text, "unexpected argument '--two_sided' (the option is spelt '--two-sided')"));
+    assert_int_equal(run("probe models/sphere.scene 1 1 --separate_specular on"), 2);
+    assert_non_null(strstr(err_text, "'--separate-specular'"));
+    assert_int_equal(run("render models/sphere.scene --bogus_option"), 2);
+    assert_null(strstr(err_text, "spelt"));
     assert_int_equal(run("render models/sphere.scene --size 0x5"), 2);
     assert_int_equal(run("render models/sphere.scene --size 20000x10"), 2);
     assert_int_equal(run("render models/sphere.scene --tess 0"), 2);

@@ -469,6 +469,8 @@ static void test_errors(void **state)
 {
     static const struct { const char *text; int line; const char *words; } bad[] = {
         { "spherre", 1, "unknown keyword 'spherre'" },
+        { "two-sided on", 1, "unknown keyword 'two-sided' (a scene file spells it 'two_sided')" },
+        { "separate-specular on", 1, "spells it 'separate_specular'" },
         { "# c\n\n  size 1 1 1", 3, "too many arguments for 'size'" },
         { "size 512", 1, "needs 2 numbers" },
         { "size 0 512", 1, "1..16384" },

@@ -25,6 +25,9 @@ void cli_render_opts_init(cli_render_opts *o);
  * one (advancing *i past its value), 0 if not, -1 on a bad value (after
  * printing a usage message). */
 int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i);
+/* "scanlit CMD: unexpected argument 'ARG'" on stderr, naming the option
+ * ARG stands for when it is a render option spelt with '_' for '-'. */
+void cli_unexpected(const char *cmd, const char *arg);
 /* *out = the index of val in the NULL-ended names: 1; or -1 after naming
  * the values on stderr. */
 int cli_pick(const char *opt, const char *val, const char *const *names, int *out);

@@ -190,7 +190,7 @@ int cmd_compare(int argc, char **argv)
         if (r == 1)
             continue;
         if (argv[i][0] == '-' || scene_path) {
-            fprintf(stderr, "scanlit compare: unexpected argument '%s'\n", argv[i]);
+            cli_unexpected("compare", argv[i]);
             compare_usage(stderr);
             return EXIT_USAGE;
         }

@@ -70,6 +70,33 @@ static int parse_tess(const char *val, int *tess)
     return 1;
 }
 
+static const char *const render_opt_names[] = {"--size", "--shading", "--specular", "--viewer",
+    "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular", NULL};
+
+static int render_opt_known(const char *opt)
+{
+    int k;
+    for (k = 0; render_opt_names[k]; k++)
+        if (strcmp(opt, render_opt_names[k]) == 0)
+            return 1;
+    return 0;
+}
+
+void cli_unexpected(const char *cmd, const char *arg)
+{
+    /* a scene file spells two_sided and separate_specular with '_' */
+    char alt[32];
+    size_t i, n = strlen(arg);
+    fprintf(stderr, "scanlit %s: unexpected argument '%s'", cmd, arg);
+    if (n < sizeof alt && arg[0] == '-' && strchr(arg, '_')) {
+        for (i = 0; i <= n; i++)
+            alt[i] = arg[i] == '_' ? '-' : arg[i];
+        if (render_opt_known(alt))
+            fprintf(stderr, " (the option is spelt '%s')", alt);
+    }
+    fprintf(stderr, "\n");
+}
+
 int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
 {
     static const char *const specular[] = {"reflect", "halfway", NULL};
@@ -78,13 +105,9 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     static const char *const lighting[] = {"textbook", "gl", NULL};
     static const char *const cull[] = {"none", "back", NULL};
     static const char *const onoff[] = {"off", "on", NULL};
-    static const char *const valued[] = {"--size", "--shading", "--specular", "--viewer",
-        "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular", NULL};
     const char *opt = argv[*i], *val;
-    int k, known = 0;
-    for (k = 0; valued[k]; k++)
-        known |= strcmp(opt, valued[k]) == 0;
-    if (!known)
+    int k;
+    if (!render_opt_known(opt))
         return 0;
     if (*i + 1 >= argc) {
         fprintf(stderr, "scanlit: %s needs a value\n", opt);

@@ -88,7 +88,7 @@ int cmd_probe(int argc, char **argv)
         if (r == 1)
             continue;
         if ((argv[i][0] == '-' && argv[i][1] && npos == 0) || npos == 3) {
-            fprintf(stderr, "scanlit probe: unexpected argument '%s'\n", argv[i]);
+            cli_unexpected("probe", argv[i]);
             probe_usage(stderr);
             return EXIT_USAGE;
         }

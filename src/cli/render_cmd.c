@@ -88,7 +88,7 @@ int cmd_render(int argc, char **argv)
         if (r == 1)
             continue;
         if (argv[i][0] == '-' || scene_path) {
-            fprintf(stderr, "scanlit render: unexpected argument '%s'\n", argv[i]);
+            cli_unexpected("render", argv[i]);
             render_usage(stderr);
             return EXIT_USAGE;
         }
