@@ -480,6 +480,42 @@ static void test_rounds_merge(void **state)
     free(text);
 }
 
+/* The note on llvmpipe's threads: LP_NUM_THREADS=0 rasterizes in the
+ * drawing thread (one thread, not "not single-threaded"); more than 1 is
+ * not single-threaded. */
+static void test_llvmpipe_threads_note(void **state)
+{
+    static const struct { const char *value, *want, *not_want; } cases[] = {
+        {"0", "LP_NUM_THREADS=0: llvmpipe rasterizes in the drawing thread", "not single-threaded"},
+        {"3", "LP_NUM_THREADS=3: llvmpipe is not single-threaded", "drawing thread"},
+        {"1", NULL, "LP_NUM_THREADS="},
+    };
+    const char *old = getenv("LP_NUM_THREADS");
+    char *saved = old ? strdup(old) : NULL;
+    size_t i;
+    (void)state;
+    if (!sl_gl_available())
+        skip();
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char *err;
+        setenv("LP_NUM_THREADS", cases[i].value, 1);
+        assert_int_equal(run("bench models/sphere.scene --size 16x16 --repeat 1 --tess 4 "
+                             "--methods flat", "bench_lp.csv"), 0);
+        err = tu_read_file(tu_tmp_path("bench_stderr.txt"), NULL);
+        assert_non_null(err);
+        if (cases[i].want && !strstr(err, cases[i].want))
+            fail_msg("LP_NUM_THREADS=%s: no '%s' in: %.300s", cases[i].value, cases[i].want, err);
+        if (strstr(err, cases[i].not_want))
+            fail_msg("LP_NUM_THREADS=%s: '%s' in: %.300s", cases[i].value, cases[i].not_want, err);
+        free(err);
+    }
+    if (saved)
+        setenv("LP_NUM_THREADS", saved, 1);
+    else
+        unsetenv("LP_NUM_THREADS");
+    free(saved);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -495,6 +531,7 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_no_gl_to_stdout),
         cmocka_unit_test(test_rounds_merge),
+        cmocka_unit_test(test_llvmpipe_threads_note),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

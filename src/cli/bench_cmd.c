@@ -319,7 +319,10 @@ static int run(bench_config *c, const char *csv, const char *svg)
         fprintf(stderr, "bench: OpenGL reference not built (OSMesa); OpenGL points skipped\n");
         c->gl = 0;
     }
-    if (c->gl && lp && strcmp(lp, "1") != 0)
+    if (c->gl && lp && strcmp(lp, "0") == 0)
+        fprintf(stderr, "bench: note: LP_NUM_THREADS=0: llvmpipe rasterizes in the drawing thread "
+                "(with 1, the default here, in one worker thread; docs/bench.md)\n");
+    else if (c->gl && lp && strcmp(lp, "1") != 0)
         fprintf(stderr, "bench: note: LP_NUM_THREADS=%s: llvmpipe is not single-threaded\n", lp);
     pick_softpipe_tess(c);
     c->total = c->nscenes * (c->rounds * (c->nmethods * c->ntess + (c->gl ? 2 * c->ntess : 0)) +
