@@ -127,6 +127,20 @@ static int ppm_body(FILE *f, const char *path, int width, int height, const uint
     return SL_OK;
 }
 
+int sl_image_write_ppm_stream(FILE *f, const char *name, int width, int height,
+                              const uint8_t *rgb, sl_error *err)
+{
+    if (check_args(name, width, height, rgb, err) != SL_OK)
+        return SL_FAIL;
+    if (!f)
+        return sl_error_set(err, name, 0, "no stream to write to");
+    if (ppm_body(f, name, width, height, rgb, err) != SL_OK)
+        return SL_FAIL;
+    if (fflush(f) != 0 || ferror(f))
+        return sl_error_set(err, name, 0, "write failed: %s", strerror(errno));
+    return SL_OK;
+}
+
 int sl_image_write_ppm(const char *path, int width, int height, const uint8_t *rgb, sl_error *err)
 {
     return sl_image_write_atomic(path, width, height, rgb, ppm_body, err);

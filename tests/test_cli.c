@@ -140,6 +140,38 @@ static void test_tess_from_the_command_line(void **state)
 
 /* With --terms the run writes six images; when one fails none is left
  * new: an image there before is kept as it was, and nothing pending stays. */
+/* -o -: the same bytes as -o FILE.ppm, on standard output; a stream that
+ * cannot be written is an error, and the terms staged with it are removed. */
+static void test_render_to_stdout(void **state)
+{
+    long n_file = 0, n_out = 0;
+    char *file, *out, *err;
+    (void)state;
+    assert_int_equal(run("render models/sphere.scene --size 24x16 -o out/test-tmp/cli_file.ppm"), 0);
+    assert_int_equal(run("render models/sphere.scene --size 24x16 -o -"), 0);
+    file = tu_read_file("out/test-tmp/cli_file.ppm", &n_file);
+    out = tu_read_file("out/test-tmp/cli_stdout.txt", &n_out);
+    assert_non_null(file);
+    assert_non_null(out);
+    assert_int_equal(n_out, n_file);
+    assert_memory_equal(out, file, (size_t)n_file);
+    free(file);
+    free(out);
+    /* the terms follow the image's format: PPM */
+    remove("out/test-tmp/so_ambient.ppm");
+    assert_int_equal(system(CLI " render models/sphere.scene --size 24x16 --terms out/test-tmp/so "
+                            "-o - >out/test-tmp/so.ppm 2>out/test-tmp/so.txt"), 0);
+    assert_true(tu_exists("out/test-tmp/so_ambient.ppm") && tu_exists("out/test-tmp/so_depth.ppm"));
+    assert_int_equal(system("rm -f out/test-tmp/so_*"), 0);
+    assert_int_equal(system(CLI " render models/sphere.scene --size 24x16 --terms out/test-tmp/so "
+                            "-o - >&- 2>out/test-tmp/so.txt"), 256);
+    err = tu_read_file("out/test-tmp/so.txt", NULL);
+    assert_non_null(err);
+    assert_non_null(strstr(err, "standard output: write failed"));
+    free(err);
+    assert_int_equal(system("ls out/test-tmp | grep -q '^so_'"), 256); /* no term, no pending file */
+}
+
 static void test_outputs_all_or_none(void **state)
 {
     char *old;
@@ -292,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_bad_scene_keeps_old_output),
         cmocka_unit_test(test_unwritable_output),
         cmocka_unit_test(test_tess_from_the_command_line),
+        cmocka_unit_test(test_render_to_stdout),
         cmocka_unit_test(test_outputs_all_or_none),
         cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),

@@ -11,11 +11,17 @@
 #define SCANLIT_IMAGE_H
 
 #include <stdint.h>
+#include <stdio.h>
 #include "scanlit/error.h"
 
 int sl_image_write(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
 int sl_image_write_ppm(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
 int sl_image_write_png(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
+/* A binary PPM written to the open stream f (standard output, a pipe),
+ * called `name` in errors, then flushed.  Not atomic: a stream cannot be
+ * taken back, so the caller writes only a finished image. */
+int sl_image_write_ppm_stream(FILE *f, const char *name, int width, int height,
+                              const uint8_t *rgb, sl_error *err);
 int sl_image_read(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
 int sl_image_read_ppm(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);
 int sl_image_read_png(const char *path, int *width, int *height, uint8_t **rgb, sl_error *err);

@@ -1,7 +1,9 @@
 /* render_cmd.c — `scanlit render SCENE [options]`. */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
 #include "scanlit/reference.h"
 #include "terms.h"
@@ -10,7 +12,7 @@ static void render_usage(FILE *f)
 {
     fprintf(f, "usage: scanlit render SCENE [options]\n"
                "Renders SCENE to an image; options override the scene file.\n"
-               "  -o OUT                      output image (.png or .ppm)\n%s"
+               "  -o OUT                      output image (.png or .ppm; - : PPM on standard output)\n%s"
                "  --renderer scanlit|gl       gl: render through the OpenGL reference\n%s"
                "Without -o the image is SCENE's name with .png (.ppm without libpng).\n",
             cli_render_opts_help, cli_terms_help);
@@ -61,6 +63,20 @@ static int parse_render_only(int argc, char **argv, int *i, const char **output,
     return cli_pick(opt, argv[*i], renderers, gl);
 }
 
+/* -o -: the image as a binary PPM on standard output.  SIGPIPE is
+ * ignored, so a reader that goes away is a write error (and the staged
+ * terms are removed), not a death. */
+static int write_stdout(int width, int height, const uint8_t *rgb)
+{
+    sl_error err;
+    signal(SIGPIPE, SIG_IGN);
+    if (sl_image_write_ppm_stream(stdout, "standard output", width, height, rgb, &err) != SL_OK) {
+        cli_print_error(&err);
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
 int cmd_render(int argc, char **argv)
 {
     cli_render_opts o;
@@ -69,7 +85,7 @@ int cmd_render(int argc, char **argv)
     sl_scene s;
     sl_render_stats stats;
     uint8_t *rgb = NULL;
-    int i, rc, gl = 0;
+    int i, rc, gl = 0, to_stdout;
 
     cli_render_opts_init(&o);
     for (i = 1; i < argc; i++) {
@@ -102,7 +118,14 @@ int cmd_render(int argc, char **argv)
         default_output(scene_path, outbuf, sizeof outbuf);
         output = outbuf;
     }
-    if (!sl_path_has_ext(output, ".png") && !sl_path_has_ext(output, ".ppm")) {
+    to_stdout = !strcmp(output, "-");
+    if (!strcmp(output, "-")) {
+        if (isatty(STDOUT_FILENO)) {
+            fprintf(stderr, "scanlit render: -o -: standard output is a terminal; "
+                            "redirect it, or give a file name\n");
+            return EXIT_USAGE;
+        }
+    } else if (!sl_path_has_ext(output, ".png") && !sl_path_has_ext(output, ".ppm")) {
         fprintf(stderr, "scanlit render: %s: the output must end in .png or .ppm\n", output);
         return EXIT_USAGE;
     }
@@ -114,11 +137,14 @@ int cmd_render(int argc, char **argv)
         rc = render_gl(&s, &rgb);
     else
         rc = cli_render_scanlit(&s, &rgb, &stats);
-    /* the image and its terms: all written, or none */
-    if (!rc)
+    /* the image and its terms: all written, or none (standard output,
+     * which cannot be taken back, is written last, once the terms are) */
+    if (!rc && !to_stdout)
         rc = cli_stage_image(output, s.width, s.height, rgb);
     if (!rc && terms)
         rc = cli_write_terms(&s, terms, output);
+    if (!rc && to_stdout)
+        rc = write_stdout(s.width, s.height, rgb);
     if (!rc)
         rc = cli_stage_commit();
     else

@@ -163,8 +163,9 @@ static int write_one(const char *prefix, const char *name, const char *ext, cons
 int cli_write_terms(const sl_scene *s, const char *prefix, const char *output)
 {
     size_t n = (size_t)s->width * (size_t)s->height, sb = sl_scene_scratch_bytes(s);
-    const char *ext = (output && sl_path_has_ext(output, ".ppm")) || !sl_png_available() ? "ppm"
-                                                                                         : "png";
+    /* the main image's format; "-" (standard output) is PPM */
+    const char *ext = (output && (sl_path_has_ext(output, ".ppm") || !strcmp(output, "-"))) ||
+                      !sl_png_available() ? "ppm" : "png";
     uint8_t *rgb = malloc(3 * n), *gray = malloc(3 * n);
     float *depth = malloc(n * sizeof *depth);
     void *scratch = sb ? malloc(sb) : NULL;
