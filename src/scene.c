@@ -53,26 +53,22 @@ void sl_scene_init(sl_scene *s)
     s->tess_override = -1;
 }
 
-/* The whole file in a malloc'd buffer with a terminating NUL. */
-static int read_text(const char *path, char **out, size_t *size, sl_error *err)
+/* All of stream f in a malloc'd buffer with a terminating NUL; `path`
+ * names it in messages. */
+static int read_text(FILE *f, const char *path, char **out, size_t *size, sl_error *err)
 {
-    FILE *f = fopen(path, "rb");
     size_t n = 0, cap = 8192, got;
     char *buf = NULL, *b;
-    if (!f)
-        return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
     do {
         if (!buf || cap - n < 2) {
             if (buf && cap >= (size_t)MAX_SCENE_BYTES) {
                 free(buf);
-                fclose(f);
                 return sl_error_set(err, path, 0, "file too large for a scene");
             }
             cap = buf ? 2 * cap : cap;
             b = realloc(buf, cap);
             if (!b) {
                 free(buf);
-                fclose(f);
                 return sl_error_set(err, path, 0, "out of memory");
             }
             buf = b;
@@ -83,10 +79,8 @@ static int read_text(const char *path, char **out, size_t *size, sl_error *err)
     if (ferror(f)) {
         int e = errno; /* EISDIR for a folder */
         free(buf);
-        fclose(f);
         return sl_error_set(err, path, 0, "read error: %s", strerror(e));
     }
-    fclose(f);
     buf[n] = 0;
     *out = buf;
     *size = n;
@@ -95,13 +89,28 @@ static int read_text(const char *path, char **out, size_t *size, sl_error *err)
 
 int sl_scene_load(sl_scene *s, const char *path, sl_error *err)
 {
-    char *text = NULL, *nul;
-    size_t size = 0;
+    FILE *f;
     int rc;
     if (!s || !path)
         return sl_error_set(err, path ? path : "", 0, "no scene or no path");
     sl_scene_init(s);
-    if (read_text(path, &text, &size, err) != SL_OK)
+    f = fopen(path, "rb");
+    if (!f)
+        return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
+    rc = sl_scene_load_stream(s, f, path, err);
+    fclose(f);
+    return rc;
+}
+
+int sl_scene_load_stream(sl_scene *s, FILE *f, const char *path, sl_error *err)
+{
+    char *text = NULL, *nul;
+    size_t size = 0;
+    int rc;
+    if (!s || !f || !path)
+        return sl_error_set(err, path ? path : "", 0, "no scene, stream or name");
+    sl_scene_init(s);
+    if (read_text(f, path, &text, &size, err) != SL_OK)
         return SL_FAIL;
     nul = memchr(text, 0, size);
     if (nul) {

@@ -172,6 +172,39 @@ static void test_render_to_stdout(void **state)
     assert_int_equal(system("ls out/test-tmp | grep -q '^so_'"), 256); /* no term, no pending file */
 }
 
+/* SCENE "-": the scene read from standard input, the same image as from a
+ * file; errors are named <stdin>; without -o there is no name to write to. */
+static void test_scene_from_stdin(void **state)
+{
+    long n_file = 0, n_in = 0;
+    char *file, *in;
+    (void)state;
+    /* a mesh named from standard input is found from the current folder;
+     * from a file, from the file's folder */
+    write_text("out/test-tmp/stdin.scene", "size 24 16\nlight point 2 2 5\nmesh models/cube.obj\n");
+    assert_int_equal(run("render - -o out/test-tmp/from_stdin.ppm <out/test-tmp/stdin.scene"), 0);
+    assert_int_equal(run("render out/test-tmp/stdin.scene -o out/test-tmp/from_file.ppm"), 1);
+    assert_non_null(strstr(err_text, "out/test-tmp/models/cube.obj"));
+    write_text("out/test-tmp/stdin.scene", "size 24 16\nlight point 2 2 5\nsphere tess 6\n");
+    assert_int_equal(run("render out/test-tmp/stdin.scene -o out/test-tmp/from_file.ppm"), 0);
+    assert_int_equal(run("render - -o out/test-tmp/from_stdin.ppm <out/test-tmp/stdin.scene"), 0);
+    file = tu_read_file("out/test-tmp/from_file.ppm", &n_file);
+    in = tu_read_file("out/test-tmp/from_stdin.ppm", &n_in);
+    assert_non_null(file);
+    assert_non_null(in);
+    assert_int_equal(n_in, n_file);
+    assert_memory_equal(in, file, (size_t)n_file);
+    free(file);
+    free(in);
+    write_text("out/test-tmp/stdin.scene", "size 8 8\nspherre\n");
+    assert_int_equal(run("render - -o out/test-tmp/from_stdin.ppm <out/test-tmp/stdin.scene"), 1);
+    assert_non_null(strstr(err_text, "<stdin>:2: unknown keyword 'spherre'"));
+    assert_int_equal(run("render - <out/test-tmp/stdin.scene"), 2);
+    assert_non_null(strstr(err_text, "needs -o"));
+    assert_int_equal(run("probe - 4 4 <out/test-tmp/stdin.scene"), 1);
+    assert_non_null(strstr(err_text, "<stdin>:2:"));
+}
+
 static void test_outputs_all_or_none(void **state)
 {
     char *old;
@@ -325,6 +358,7 @@ int main(void)
         cmocka_unit_test(test_unwritable_output),
         cmocka_unit_test(test_tess_from_the_command_line),
         cmocka_unit_test(test_render_to_stdout),
+        cmocka_unit_test(test_scene_from_stdin),
         cmocka_unit_test(test_outputs_all_or_none),
         cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),

@@ -428,6 +428,50 @@ static void test_files(void **state)
     assert_true(strlen(err.msg) > strlen("read error: "));
 }
 
+/* sl_scene_load_stream: the same scene as from the file, named as the
+ * caller says, relative paths from the current folder when the name has
+ * no folder; errors and NUL bytes as for a file. */
+static void test_load_stream(void **state)
+{
+    static const char text[] = "size 20 10\nmaterial m color 1 0 0\nmesh models/cube.obj material m\n";
+    sl_scene s, t;
+    sl_error err;
+    FILE *f = tmpfile();
+    (void)state;
+    assert_non_null(f);
+    fputs(text, f);
+    rewind(f);
+    assert_int_equal(sl_scene_load_stream(&s, f, "<stdin>", &err), SL_OK);
+    assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+    sl_scene_init(&t);
+    assert_int_equal(sl_scene_parse(&t, text, "t.scene", &err), SL_OK); /* the same folder */
+    assert_int_equal(sl_scene_build(&t, &err), SL_OK);
+    assert_int_equal(s.width, 20);
+    assert_int_equal(s.nobjects, 1);
+    assert_int_equal(s.objects[0].mesh.ntris, t.objects[0].mesh.ntris);
+    assert_true(s.objects[0].mesh.ntris == 12);
+    assert_string_equal(s.path, "<stdin>");
+    sl_scene_release(&s);
+    sl_scene_release(&t);
+    fclose(f);
+    f = tmpfile();
+    assert_non_null(f);
+    fputs("size 8 8\n\nspherre\n", f);
+    rewind(f);
+    assert_int_equal(sl_scene_load_stream(&s, f, "<stdin>", &err), SL_FAIL);
+    assert_string_equal(err.file, "<stdin>");
+    assert_int_equal(err.line, 3);
+    fclose(f);
+    f = tmpfile();
+    assert_non_null(f);
+    fwrite("size 8 8\nsph\0ere\n", 1, 18, f);
+    rewind(f);
+    assert_int_equal(sl_scene_load_stream(&s, f, "<stdin>", &err), SL_FAIL);
+    assert_int_equal(err.line, 2);
+    assert_non_null(strstr(err.msg, "NUL"));
+    fclose(f);
+}
+
 static void test_load_bytes(void **state)
 {
     char path[512], *text;
@@ -772,6 +816,7 @@ int main(void)
         cmocka_unit_test(test_files),
         cmocka_unit_test(test_load_bytes),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_load_stream),
         cmocka_unit_test(test_build_errors),
         cmocka_unit_test(test_error_limits),
         cmocka_unit_test(test_tessellation),

@@ -10,6 +10,7 @@
 #ifndef SCANLIT_SCENE_H
 #define SCANLIT_SCENE_H
 
+#include <stdio.h>
 #include "scanlit/render.h"
 
 #ifndef SL_MAX_MATERIALS
@@ -62,6 +63,10 @@ typedef struct sl_scene {
 /* Everything at its default: 512x512, black, the canonical camera, no lights. */
 void sl_scene_init(sl_scene *s);
 int sl_scene_load(sl_scene *s, const char *path, sl_error *err);
+/* The same from an open stream (standard input, a pipe), read to its end;
+ * `path` names it in messages and, as for a file, resolves the relative
+ * paths it names (no '/' in it: the current folder). */
+int sl_scene_load_stream(sl_scene *s, FILE *f, const char *path, sl_error *err);
 /* Parses scene text; `path` names it in messages and resolves relative paths. */
 int sl_scene_parse(sl_scene *s, const char *text, const char *path, sl_error *err);
 int sl_scene_build(sl_scene *s, sl_error *err);

@@ -189,7 +189,7 @@ int cmd_compare(int argc, char **argv)
             return EXIT_USAGE;
         if (r == 1)
             continue;
-        if (argv[i][0] == '-' || scene_path) {
+        if ((argv[i][0] == '-' && argv[i][1]) || scene_path) {
             cli_unexpected("compare", argv[i]);
             compare_usage(stderr);
             return EXIT_USAGE;

@@ -179,7 +179,8 @@ int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
 {
     sl_error err;
     sl_scene_init(s);
-    if (sl_scene_load(s, path, &err) != SL_OK) {
+    if ((!strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, &err)
+                            : sl_scene_load(s, path, &err)) != SL_OK) {
         cli_print_error(&err);
         return EXIT_BAD_INPUT;
     }

@@ -11,7 +11,8 @@
 static void render_usage(FILE *f)
 {
     fprintf(f, "usage: scanlit render SCENE [options]\n"
-               "Renders SCENE to an image; options override the scene file.\n"
+               "Renders SCENE (- : read from standard input) to an image; options override\n"
+               "the scene file.\n"
                "  -o OUT                      output image (.png or .ppm; - : PPM on standard output)\n%s"
                "  --renderer scanlit|gl       gl: render through the OpenGL reference\n%s"
                "Without -o the image is SCENE's name with .png (.ppm without libpng).\n",
@@ -103,7 +104,7 @@ int cmd_render(int argc, char **argv)
             return EXIT_USAGE;
         if (r == 1)
             continue;
-        if (argv[i][0] == '-' || scene_path) {
+        if ((argv[i][0] == '-' && argv[i][1]) || scene_path) {
             cli_unexpected("render", argv[i]);
             render_usage(stderr);
             return EXIT_USAGE;
@@ -112,6 +113,10 @@ int cmd_render(int argc, char **argv)
     }
     if (!scene_path) {
         render_usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (!output && !strcmp(scene_path, "-")) {
+        fprintf(stderr, "scanlit render: a scene read from standard input needs -o OUT\n");
         return EXIT_USAGE;
     }
     if (!output) {
