@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include "testutil.h"
 #include "scanlit/image.h"
+#include "scanlit/reference.h"
 
 #ifndef SL_BUILD_DIR
 #define SL_BUILD_DIR "build"
@@ -170,6 +171,47 @@ static void test_render_to_stdout(void **state)
     assert_non_null(strstr(err, "standard output: write failed"));
     free(err);
     assert_int_equal(system("ls out/test-tmp | grep -q '^so_'"), 256); /* no term, no pending file */
+}
+
+/* --stats: the counts of the render on stderr.  The sphere of N stacks has
+ * 4N^2 - 4N triangles; a convex mesh with back faces culled tests each
+ * covered pixel once, and every covered pixel is lit (ambient) while the
+ * background is black, so the fragments are the image's non-black pixels. */
+static void test_render_stats(void **state)
+{
+    long in, culled, clipped, drawn, empty, frags, lit = 0, i;
+    int w, h;
+    uint8_t *rgb = NULL;
+    sl_error err;
+    const char *at;
+    (void)state;
+    assert_int_equal(run("render models/sphere.scene --size 128x96 --tess 20 --shading gouraud "
+                         "--stats -o out/test-tmp/stats.ppm"), 0);
+    at = strstr(err_text, "models/sphere.scene: 128x96, gouraud: ");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at + strlen("models/sphere.scene: 128x96, gouraud: "),
+                            "%ld triangles in, %ld culled, %ld clipped, %ld drawn (%ld around no "
+                            "pixel centre); %ld fragments tested", &in, &culled, &clipped, &drawn,
+                            &empty, &frags), 6);
+    assert_non_null(strstr(err_text, " ms\n"));
+    assert_int_equal(in, 4 * 20 * 20 - 4 * 20);
+    assert_int_equal(clipped, 0);
+    assert_true(culled > in / 2 && drawn > 0 && culled + drawn + empty <= in);
+    assert_int_equal(sl_image_read_ppm("out/test-tmp/stats.ppm", &w, &h, &rgb, &err), SL_OK);
+    for (i = 0; i < (long)w * h; i++)
+        lit += rgb[3 * i] || rgb[3 * i + 1] || rgb[3 * i + 2];
+    free(rgb);
+    assert_true(lit > 1000);
+    assert_int_equal(frags, lit);
+    /* the OpenGL reference counts nothing; only the time is told */
+    if (sl_gl_available()) {
+        assert_int_equal(run("render models/sphere.scene --size 16x16 --renderer gl --stats "
+                             "-o out/test-tmp/stats_gl.ppm"), 0);
+        assert_non_null(strstr(err_text, "models/sphere.scene: 16x16, OpenGL reference; "));
+    }
+    /* without --stats, nothing */
+    assert_int_equal(run("render models/sphere.scene --size 16x16 -o out/test-tmp/stats.ppm"), 0);
+    assert_string_equal(err_text, "");
 }
 
 /* SCENE "-": the scene read from standard input, the same image as from a
@@ -359,6 +401,7 @@ int main(void)
         cmocka_unit_test(test_tess_from_the_command_line),
         cmocka_unit_test(test_render_to_stdout),
         cmocka_unit_test(test_scene_from_stdin),
+        cmocka_unit_test(test_render_stats),
         cmocka_unit_test(test_outputs_all_or_none),
         cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),

@@ -49,13 +49,6 @@ typedef struct scene_ctx {
     double *t;                    /* per-frame times */
 } scene_ctx;
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -195,9 +188,9 @@ static int time_frames(scene_ctx *c, sl_framebuffer *fb, int repeat, double *ms,
     if (sl_scene_render(&c->s, fb, c->scratch, c->scratch_bytes, NULL, err) != SL_OK)
         return SL_FAIL;
     for (i = 0; i < repeat; i++) {
-        double t0 = now_ms();
+        double t0 = cli_now_ms();
         int rc = sl_scene_render(&c->s, fb, c->scratch, c->scratch_bytes, NULL, err);
-        c->t[i] = now_ms() - t0;
+        c->t[i] = cli_now_ms() - t0;
         if (rc != SL_OK)
             return SL_FAIL;
     }

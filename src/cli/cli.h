@@ -50,6 +50,8 @@ void cli_print_error(const sl_error *e);
 int cli_stage_image(const char *path, int width, int height, const uint8_t *rgb);
 int cli_stage_commit(void);
 void cli_stage_abort(void);
+/* CLOCK_MONOTONIC in milliseconds. */
+double cli_now_ms(void);
 /* The file name of path without its folder and extension
  * ("models/sphere.scene" -> "sphere"), into buf. */
 void cli_base_name(const char *path, char *buf, size_t size);

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include "cli.h"
 
 const char *cli_render_opts_help =
@@ -142,6 +143,13 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     else if (!strcmp(opt, "--separate-specular")) { if (cli_pick(opt, val, onoff, &o->sep_spec) < 0) return -1; }
     *i += 1;
     return 1;
+}
+
+double cli_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
 void cli_base_name(const char *path, char *buf, size_t size)

@@ -14,7 +14,9 @@ static void render_usage(FILE *f)
                "Renders SCENE (- : read from standard input) to an image; options override\n"
                "the scene file.\n"
                "  -o OUT                      output image (.png or .ppm; - : PPM on standard output)\n%s"
-               "  --renderer scanlit|gl       gl: render through the OpenGL reference\n%s"
+               "  --renderer scanlit|gl       gl: render through the OpenGL reference\n"
+               "  --stats                     print what the render did (triangles, fragments,\n"
+               "                              time) on stderr\n%s"
                "Without -o the image is SCENE's name with .png (.ppm without libpng).\n",
             cli_render_opts_help, cli_terms_help);
 }
@@ -43,13 +45,18 @@ static int render_gl(const sl_scene *s, uint8_t **rgb)
     return 0;
 }
 
-/* The options only render has: -o OUT and --renderer scanlit|gl (compare
+/* The options only render has: -o OUT, --stats and --renderer scanlit|gl (compare
  * and probe write no image and have their own reference).  1 taken, 0 not
  * ours, -1 bad. */
-static int parse_render_only(int argc, char **argv, int *i, const char **output, int *gl)
+static int parse_render_only(int argc, char **argv, int *i, const char **output, int *gl,
+                             int *stats)
 {
     static const char *const renderers[] = {"scanlit", "gl", NULL};
     const char *opt = argv[*i];
+    if (!strcmp(opt, "--stats")) {
+        *stats = 1;
+        return 1;
+    }
     if (strcmp(opt, "-o") && strcmp(opt, "--renderer"))
         return 0;
     if (*i + 1 >= argc) {
@@ -62,6 +69,20 @@ static int parse_render_only(int argc, char **argv, int *i, const char **output,
         return 1;
     }
     return cli_pick(opt, argv[*i], renderers, gl);
+}
+
+/* --stats: one line on stderr.  The time is the render's, its
+ * framebuffer's allocation and first touch included. */
+static void print_stats(const sl_scene *s, const sl_render_stats *st, double ms)
+{
+    fprintf(stderr, "%s: %dx%d, %s", s->path, s->width, s->height,
+            st ? sl_shading_name(s->opts.shading) : "OpenGL reference");
+    if (st)
+        fprintf(stderr, ": %ld triangles in, %ld culled, %ld clipped, %ld drawn (%ld around no "
+                "pixel centre); %ld fragments tested", st->triangles_in, st->triangles_culled,
+                st->triangles_clipped, st->triangles_drawn, st->triangles_empty,
+                st->fragments_tested);
+    fprintf(stderr, "; %.3f ms\n", ms);
 }
 
 /* -o -: the image as a binary PPM on standard output.  SIGPIPE is
@@ -86,7 +107,8 @@ int cmd_render(int argc, char **argv)
     sl_scene s;
     sl_render_stats stats;
     uint8_t *rgb = NULL;
-    int i, rc, gl = 0, to_stdout;
+    int i, rc, gl = 0, to_stdout, want_stats = 0;
+    double t0;
 
     cli_render_opts_init(&o);
     for (i = 1; i < argc; i++) {
@@ -97,7 +119,7 @@ int cmd_render(int argc, char **argv)
         }
         r = cli_parse_render_opt(&o, argc, argv, &i);
         if (r == 0)
-            r = parse_render_only(argc, argv, &i, &output, &gl);
+            r = parse_render_only(argc, argv, &i, &output, &gl, &want_stats);
         if (r == 0)
             r = cli_parse_terms_opt(argc, argv, &i, &terms);
         if (r < 0)
@@ -138,10 +160,13 @@ int cmd_render(int argc, char **argv)
         sl_scene_release(&s);
         return rc;
     }
+    t0 = cli_now_ms();
     if (gl)
         rc = render_gl(&s, &rgb);
     else
         rc = cli_render_scanlit(&s, &rgb, &stats);
+    if (!rc && want_stats)
+        print_stats(&s, gl ? NULL : &stats, cli_now_ms() - t0);
     /* the image and its terms: all written, or none (standard output,
      * which cannot be taken back, is written last, once the terms are) */
     if (!rc && !to_stdout)
