@@ -13,7 +13,8 @@ static void render_usage(FILE *f)
     fprintf(f, "usage: scanlit render SCENE [options]\n"
                "Renders SCENE (- : read from standard input) to an image; options override\n"
                "the scene file.\n"
-               "  -o OUT                      output image (.png or .ppm; - : PPM on standard output)\n%s"
+               "  -o OUT                      output image (.png or .ppm; - : PPM on standard\n"
+               "                              output)\n%s"
                "  --renderer scanlit|gl       gl: render through the OpenGL reference\n"
                "  --stats                     print what the render did (triangles, fragments,\n"
                "                              time) on stderr\n%s"
@@ -146,7 +147,7 @@ int cmd_render(int argc, char **argv)
         output = outbuf;
     }
     to_stdout = !strcmp(output, "-");
-    if (!strcmp(output, "-")) {
+    if (to_stdout) {
         if (isatty(STDOUT_FILENO)) {
             fprintf(stderr, "scanlit render: -o -: standard output is a terminal; "
                             "redirect it, or give a file name\n");
