@@ -337,16 +337,28 @@ static void test_usage_errors(void **state)
     assert_int_equal(run("compare models/sphere.scene --max-mismatch 101"), 2);
 }
 
+/* Every help text names its options and fits an 80-column terminal. */
 static void test_help(void **state)
 {
-    char *out;
+    static const struct { const char *args, *names; } helps[] = {
+        {"--help", "render"}, {"render --help", "--shading"}, {"compare --help", "--against"},
+        {"probe --help", "X Y"}, {"bench --help", "--csv"},
+    };
+    size_t k;
     (void)state;
-    assert_int_equal(run("render --help"), 0);
-    out = tu_read_file("out/test-tmp/cli_stdout.txt", NULL);
-    assert_non_null(out);
-    assert_non_null(strstr(out, "--shading"));
-    free(out);
-    assert_int_equal(run("--help"), 0);
+    for (k = 0; k < sizeof helps / sizeof helps[0]; k++) {
+        char *out, *line, *save = NULL;
+        assert_int_equal(run(helps[k].args), 0);
+        out = tu_read_file("out/test-tmp/cli_stdout.txt", NULL);
+        assert_non_null(out);
+        if (!strstr(out, helps[k].names))
+            fail_msg("'scanlit %s' does not name %s", helps[k].args, helps[k].names);
+        for (line = strtok_r(out, "\n", &save); line; line = strtok_r(NULL, "\n", &save))
+            if (strlen(line) > 80)
+                fail_msg("'scanlit %s': a line of %lu columns: %s", helps[k].args,
+                         (unsigned long)strlen(line), line);
+        free(out);
+    }
 }
 
 /* The rmse= figure of the line `scanlit compare` printed. */

@@ -32,10 +32,11 @@ static void bench_usage(FILE *f)
 {
     fprintf(f,
         "usage: scanlit bench [SCENE...] [options]\n"
-        "Sweeps shading method x tessellation over each scene (default models/sphere.scene\n"
-        "and models/torus.scene), timing each render (median of N frames after a warm-up,\n"
-        "one thread) and measuring its error against the analytic truth; adds OpenGL\n"
-        "(OSMesa llvmpipe and softpipe) points.  One CSV row a point:\n"
+        "Sweeps shading method x tessellation over each scene (default\n"
+        "models/sphere.scene and models/torus.scene), timing each render (median of N\n"
+        "frames after a warm-up, one thread) and measuring its error against the\n"
+        "analytic truth; adds OpenGL (OSMesa llvmpipe and softpipe) points.  One CSV row\n"
+        "a point:\n"
         "  scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr,\n"
         "  within1,coverage_mismatch\n"
         "  --csv OUT.csv       write the rows there (default: stdout)\n"

@@ -23,8 +23,9 @@
 #include "terms.h"
 
 const char *cli_terms_help =
-    "  --terms PREFIX              also write PREFIX_ambient, _diffuse, _specular, _normal\n"
-    "                              and _depth images (the terms, N*0.5+0.5, the depth buffer)\n";
+    "  --terms PREFIX              also write PREFIX_ambient, _diffuse, _specular,\n"
+    "                              _normal and _depth images (the terms, N*0.5+0.5,\n"
+    "                              the depth buffer)\n";
 
 typedef enum term { T_AMBIENT = 0, T_DIFFUSE, T_SPECULAR, T_NORMAL, T_COUNT } term;
 
