@@ -139,25 +139,28 @@ static void test_tess_from_the_command_line(void **state)
     remove("out/test-tmp/tess1.ppm");
 }
 
-/* With --terms the run writes six images; when one fails none is left
- * new: an image there before is kept as it was, and nothing pending stays. */
+/* Files a and b hold the same bytes. */
+static void assert_same_file(const char *a, const char *b)
+{
+    long na = 0, nb = 0;
+    char *ta = tu_read_file(a, &na), *tb = tu_read_file(b, &nb);
+    if (!ta || !tb)
+        fail_msg("cannot read %s or %s", a, b);
+    if (na != nb || memcmp(ta, tb, (size_t)na) != 0)
+        fail_msg("%s (%ld bytes) and %s (%ld bytes) differ", a, na, b, nb);
+    free(ta);
+    free(tb);
+}
+
 /* -o -: the same bytes as -o FILE.ppm, on standard output; a stream that
  * cannot be written is an error, and the terms staged with it are removed. */
 static void test_render_to_stdout(void **state)
 {
-    long n_file = 0, n_out = 0;
-    char *file, *out, *err;
+    char *err;
     (void)state;
     assert_int_equal(run("render models/sphere.scene --size 24x16 -o out/test-tmp/cli_file.ppm"), 0);
     assert_int_equal(run("render models/sphere.scene --size 24x16 -o -"), 0);
-    file = tu_read_file("out/test-tmp/cli_file.ppm", &n_file);
-    out = tu_read_file("out/test-tmp/cli_stdout.txt", &n_out);
-    assert_non_null(file);
-    assert_non_null(out);
-    assert_int_equal(n_out, n_file);
-    assert_memory_equal(out, file, (size_t)n_file);
-    free(file);
-    free(out);
+    assert_same_file("out/test-tmp/cli_stdout.txt", "out/test-tmp/cli_file.ppm");
     /* the terms follow the image's format: PPM */
     remove("out/test-tmp/so_ambient.ppm");
     assert_int_equal(system(CLI " render models/sphere.scene --size 24x16 --terms out/test-tmp/so "
@@ -218,8 +221,6 @@ static void test_render_stats(void **state)
  * file; errors are named <stdin>; without -o there is no name to write to. */
 static void test_scene_from_stdin(void **state)
 {
-    long n_file = 0, n_in = 0;
-    char *file, *in;
     (void)state;
     /* a mesh named from standard input is found from the current folder;
      * from a file, from the file's folder */
@@ -230,14 +231,7 @@ static void test_scene_from_stdin(void **state)
     write_text("out/test-tmp/stdin.scene", "size 24 16\nlight point 2 2 5\nsphere tess 6\n");
     assert_int_equal(run("render out/test-tmp/stdin.scene -o out/test-tmp/from_file.ppm"), 0);
     assert_int_equal(run("render - -o out/test-tmp/from_stdin.ppm <out/test-tmp/stdin.scene"), 0);
-    file = tu_read_file("out/test-tmp/from_file.ppm", &n_file);
-    in = tu_read_file("out/test-tmp/from_stdin.ppm", &n_in);
-    assert_non_null(file);
-    assert_non_null(in);
-    assert_int_equal(n_in, n_file);
-    assert_memory_equal(in, file, (size_t)n_file);
-    free(file);
-    free(in);
+    assert_same_file("out/test-tmp/from_stdin.ppm", "out/test-tmp/from_file.ppm");
     write_text("out/test-tmp/stdin.scene", "size 8 8\nspherre\n");
     assert_int_equal(run("render - -o out/test-tmp/from_stdin.ppm <out/test-tmp/stdin.scene"), 1);
     assert_non_null(strstr(err_text, "<stdin>:2: unknown keyword 'spherre'"));
@@ -247,6 +241,8 @@ static void test_scene_from_stdin(void **state)
     assert_non_null(strstr(err_text, "<stdin>:2:"));
 }
 
+/* With --terms the run writes six images; when one fails none is left
+ * new: an image there before is kept as it was, and nothing pending stays. */
 static void test_outputs_all_or_none(void **state)
 {
     char *old;
