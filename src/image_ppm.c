@@ -90,6 +90,14 @@ static FILE *open_temp(const char *path, char *tmp, size_t size, sl_error *err)
     return NULL;
 }
 
+/* Flushes what a writer put in f: a failed or earlier-failed write is an error. */
+static int flush(FILE *f, const char *path, sl_error *err)
+{
+    if (fflush(f) != 0 || ferror(f))
+        return sl_error_set(err, path, 0, "write failed: %s", strerror(errno));
+    return SL_OK;
+}
+
 int sl_image_write_atomic(const char *path, int width, int height, const uint8_t *rgb,
                           sl_image_body_fn body, sl_error *err)
 {
@@ -102,8 +110,8 @@ int sl_image_write_atomic(const char *path, int width, int height, const uint8_t
     if (!f)
         return SL_FAIL;
     rc = body(f, path, width, height, rgb, err);
-    if (rc == SL_OK && (fflush(f) != 0 || ferror(f)))
-        rc = sl_error_set(err, path, 0, "write failed: %s", strerror(errno));
+    if (rc == SL_OK)
+        rc = flush(f, path, err);
     closed = fclose(f);
     if (rc == SL_OK && closed != 0)
         rc = sl_error_set(err, path, 0, "write failed: %s", strerror(errno));
@@ -136,9 +144,7 @@ int sl_image_write_ppm_stream(FILE *f, const char *name, int width, int height,
         return sl_error_set(err, name, 0, "no stream to write to");
     if (ppm_body(f, name, width, height, rgb, err) != SL_OK)
         return SL_FAIL;
-    if (fflush(f) != 0 || ferror(f))
-        return sl_error_set(err, name, 0, "write failed: %s", strerror(errno));
-    return SL_OK;
+    return flush(f, name, err);
 }
 
 int sl_image_write_ppm(const char *path, int width, int height, const uint8_t *rgb, sl_error *err)
