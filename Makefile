@@ -10,6 +10,7 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OUT     ?= out
 PKG_CONFIG ?= pkg-config
+NM      ?= nm
 
 WARN    := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes
 CFLAGS  ?= -O2 -g
@@ -39,7 +40,10 @@ ifneq ($(NO_OSMESA),1)
 endif
 LIBS = $(PNG_LIBS) $(OSMESA_LIBS) $(LDLIBS_BASE)
 
-LIB_SRC  := $(wildcard src/*.c) $(wildcard src/reference/*.c)
+# src/core is the allocation-free render path (what `make embedded` builds);
+# scene, io and reference stand on it, the CLI on all of them.
+CORE_SRC := $(wildcard src/core/*.c)
+LIB_SRC  := $(CORE_SRC) $(wildcard src/scene/*.c) $(wildcard src/io/*.c) $(wildcard src/reference/*.c)
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -47,7 +51,7 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libscanlit.a
 CLI      := $(BUILD)/scanlit
-HEADERS  := $(wildcard include/scanlit/*.h) $(wildcard src/*.h) $(wildcard src/reference/*.h) $(wildcard src/cli/*.h)
+HEADERS  := $(wildcard include/scanlit/*.h) $(wildcard src/*/*.h)
 
 # The objects depend on the flags as well as on the sources: $(BUILD)/flags
 # holds the compiler, flags and libraries of the last build and is rewritten
@@ -59,13 +63,20 @@ ifneq ($(BUILD_FLAGS),$(strip $(shell cat $(BUILD)/flags 2>/dev/null)))
   $(file >$(BUILD)/flags,$(BUILD_FLAGS))
 endif
 
-.PHONY: all run test check-deps install clean
+.PHONY: all run test check-deps check-core install clean
 
 all: $(LIB) $(CLI)
 
+# The core sees the public headers and its own, nothing above it: a call
+# from the core into scene, I/O or CLI code does not compile (and
+# `make check-core` checks the objects' symbols as well).
+$(BUILD)/src/core/%.o: src/core/%.c $(HEADERS) $(BUILD)/flags
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Isrc/core -c $< -o $@
+
 $(BUILD)/%.o: %.c $(HEADERS) $(BUILD)/flags
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) -Isrc -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
@@ -76,7 +87,7 @@ $(CLI): $(CLI_OBJ) $(LIB) $(BUILD)/flags
 
 $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/tests/testutil.o $(LIB) $(BUILD)/flags
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -Isrc -DSL_BUILD_DIR=\"$(BUILD)\" -DSL_SAN_FLAGS=\"$(SAN_LDFLAGS)\" -DSL_SANITIZE=\"$(SANITIZE)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
+	$(CC) $(ALL_CFLAGS) -Itests -Isrc -Isrc/core -DSL_BUILD_DIR=\"$(BUILD)\" -DSL_SAN_FLAGS=\"$(SAN_LDFLAGS)\" -DSL_SANITIZE=\"$(SANITIZE)\" -o $@ $< $(BUILD)/tests/testutil.o $(LIB) $(SAN_LDFLAGS) -lcmocka $(LIBS)
 
 $(BUILD)/tests/testutil.o: tests/testutil.c tests/testutil.h $(HEADERS) $(BUILD)/flags
 	@mkdir -p $(dir $@)
@@ -93,8 +104,12 @@ check-deps:
 # Each test binary runs from the top of the tree; failing image tests write
 # their images under $(OUT)/test-failures/.
 test: check-deps
-	@$(MAKE) --no-print-directory all-tests
+	@$(MAKE) --no-print-directory all-tests check-core
 	@LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 sh tools/run-tests.sh $(TEST_BIN)
+
+CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/%.o)
+check-core: $(CORE_OBJ)
+	@sh tools/check-core.sh $(NM) $(CORE_OBJ)
 
 .PHONY: all-tests
 all-tests: all $(TEST_BIN)

@@ -29,12 +29,11 @@ EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # about 10.6 KiB more; without them those modes shade as phong.
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
               -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
-              -Iinclude -Isrc
-# The render path: every shading method's span loop that is built (the
-# method is chosen at run time), no parsers, loaders, procedural meshes or
-# image writers.
-EMB_CORE  := math clip raster shade shade_fast bishop_weimer adaptive light framebuffer render error
-EMB_OBJ   := $(EMB_CORE:%=$(EMB_DIR)/%.o)
+              -Iinclude -Isrc/core
+# The render path is src/core/, whole: every shading method's span loop
+# that is built (the method is chosen at run time), no parsers, loaders,
+# procedural meshes or image writers.
+EMB_OBJ   := $(CORE_SRC:src/core/%.c=$(EMB_DIR)/%.o)
 EMB_LIB   := $(EMB_DIR)/libscanlit_core.a
 EMB_ELF   := $(EMB_DIR)/embedded_demo.elf
 EMB_MAP   := $(EMB_DIR)/embedded_demo.map
@@ -45,7 +44,7 @@ embedded:
 	@sh tools/install-arm-toolchain.sh $(EMB_CC)
 	@$(MAKE) --no-print-directory embedded-build
 
-$(EMB_DIR)/%.o: src/%.c $(HEADERS)
+$(EMB_DIR)/%.o: src/core/%.c $(HEADERS)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_CFLAGS) -c $< -o $@
 

@@ -39,9 +39,13 @@ fuzz: fuzz-build
 
 fuzz-build: $(FUZZ_BINS)
 
+$(FUZZ_BUILD)/src/core/%.o: src/core/%.c $(HEADERS)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Isrc/core -fsanitize=fuzzer-no-link -c $< -o $@
+
 $(FUZZ_BUILD)/%.o: %.c $(HEADERS)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Isrc -fsanitize=fuzzer-no-link -c $< -o $@
 
 $(FUZZ_BUILD)/libscanlit.a: $(FUZZ_LIB_OBJ)
 	@rm -f $@

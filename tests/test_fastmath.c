@@ -1,4 +1,4 @@
-/* test_fastmath.c — src/fastmath.h: the error bounds its comments state. */
+/* test_fastmath.c — src/core/fastmath.h: the error bounds its comments state. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>

@@ -79,11 +79,11 @@ static int compiled(const char *flags)
     char cmd[1024], *log;
     int yes;
     snprintf(cmd, sizeof cmd, "make --no-print-directory BUILD=out/test-tmp/flags-build "
-             "CFLAGS='%s' out/test-tmp/flags-build/src/error.o >out/test-tmp/flags.log 2>&1", flags);
+             "CFLAGS='%s' out/test-tmp/flags-build/src/core/error.o >out/test-tmp/flags.log 2>&1", flags);
     assert_int_equal(sh(cmd), 0);
     log = tu_read_file("out/test-tmp/flags.log", NULL);
     assert_non_null(log);
-    yes = strstr(log, "-c src/error.c") != NULL;
+    yes = strstr(log, "-c src/core/error.c") != NULL;
     free(log);
     return yes;
 }

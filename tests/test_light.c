@@ -1,4 +1,4 @@
-/* test_light.c — src/light.c against hand-computed textbook values.
+/* test_light.c — src/core/light.c against hand-computed textbook values.
  *
  * Every expected value below is worked out from the equation in the test
  * itself (in double), never copied from a run of the code under test. */

@@ -1,4 +1,4 @@
-/* test_math.c — src/math.c: matrices against their defining formulas. */
+/* test_math.c — src/core/math.c: matrices against their defining formulas. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>

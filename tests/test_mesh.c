@@ -1,4 +1,4 @@
-/* test_mesh.c — the procedural shapes of src/primitives.c: counts, unit and
+/* test_mesh.c — the procedural shapes of src/scene/primitives.c: counts, unit and
  * outward normals, counter-clockwise winding, closedness (each edge used
  * once in each direction), bounds, volume, argument checks, and the
  * screen-space tessellation rule. */

@@ -1,4 +1,4 @@
-/* test_metrics.c — image comparison (src/metrics.c): hand-computed cases on
+/* test_metrics.c — image comparison (src/reference/metrics.c): hand-computed cases on
  * tiny images, coverage from masks and from a background colour, the
  * summary line, the heat map, and a random case against a direct
  * evaluation of the definitions. */

@@ -1,4 +1,4 @@
-/* test_mtl.c — the MTL reader (src/mtl.c): colours as r g b or gray, Ns,
+/* test_mtl.c — the MTL reader (src/io/mtl.c): colours as r g b or gray, Ns,
  * defaults for what a material leaves out, ignored statements, appending
  * to a caller's array, and every kind of bad input with its file, line and
  * message, the array left as it was.

@@ -1,4 +1,4 @@
-/* test_obj.c — the OBJ loader (src/obj.c, src/obj_build.c) on good input:
+/* test_obj.c — the OBJ loader (src/io/obj.c, src/io/obj_build.c) on good input:
  * every statement and corner form, negative indices, fan triangulation,
  * generated normals (smoothing groups, crease angle, angle weighting),
  * vertex sharing, usemtl, and the shipped models.  Bad input:

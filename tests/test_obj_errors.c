@@ -1,4 +1,4 @@
-/* test_obj_errors.c — the OBJ loader (src/obj.c) on bad input: each kind
+/* test_obj_errors.c — the OBJ loader (src/io/obj.c) on bad input: each kind
  * of mistake must give one error naming the file and the line, with a
  * message that says what is wrong, and leave the mesh empty.
  *
@@ -18,8 +18,8 @@
 
 #define SL_MAX_MESH_VERTICES 20000
 #define SL_MAX_MESH_TRIANGLES 20000
-#include "../src/obj.c"
-#include "../src/mtl.c"
+#include "../src/io/obj.c"
+#include "../src/io/mtl.c"
 #include "obj_fixture.h"
 
 typedef struct bad_case {

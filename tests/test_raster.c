@@ -1,4 +1,4 @@
-/* test_raster.c — src/raster.c, src/clip.c, src/render.c: coverage, the
+/* test_raster.c — src/core/raster.c, src/core/clip.c, src/core/vertex.c: coverage, the
  * fill rule, snapping, culling, depth, clipping, bands.
  *
  * Most tests place vertices directly in window coordinates: the renderer's

@@ -1,5 +1,5 @@
-/* test_scene.c — the scene file and scenes (src/scene.c, src/scene_parse.c,
- * src/scene_stmt.c).
+/* test_scene.c — the scene file and scenes (src/scene/scene.c, src/scene/scene_parse.c,
+ * src/scene/scene_stmt.c).
  *
  * Every statement lands in the right fields, transforms compose in the
  * order written, tessellation overrides and `auto` resolve as documented,

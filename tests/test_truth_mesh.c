@@ -3,7 +3,7 @@
  * the analytic sphere, interpolated normals against barycentrics computed
  * here, per-pixel queries against the whole-image render, culling, clip
  * planes, two-sided lighting and per-triangle materials.  The meshes are
- * built here, so these tests do not depend on src/primitives.c. */
+ * built here, so these tests do not depend on src/scene/primitives.c. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>

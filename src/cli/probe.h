@@ -16,7 +16,7 @@
 
 #include "cli.h"
 #include "scanlit/truth.h"
-#include "../pipeline.h"
+#include "core/pipeline.h"
 
 #define PROBE_METHODS 3 /* flat, gouraud, phong: the methods retraced */
 

@@ -5,7 +5,7 @@
  * drawn with its own scratch buffer) it leaves every vertex as the vertex
  * stage made it: clip and eye position, unit normal.
  *
- * Then each triangle, in draw order, goes through what render.c and
+ * Then each triangle, in draw order, goes through what vertex.c and
  * raster.c do with it: outcodes and clipping (sl_clip_triangle), window
  * coordinates, snapping and culling (sl_setup_triangle), the counter-
  * clockwise swap, the span of the pixel's row from the exact edge
@@ -44,7 +44,7 @@ const sl_material *probe_material(const probe_ctx *c, int obj, int t, int side)
     return &c->r.default_material;
 }
 
-/* As the vertex stage lights a Gouraud vertex (render.c, light_vertex). */
+/* As the vertex stage lights a Gouraud vertex (vertex.c, light_vertex). */
 void probe_vertex_color(const probe_ctx *c, const sl_material *m, sl_vec3 P, sl_vec3 N,
                         sl_vec3 out[2])
 {
@@ -311,7 +311,7 @@ static void drawn_vertices(const probe_ctx *c, sl_shading mode, sl_cvert v[3], s
         v[k] = fan[order[k]];
 }
 
-/* Flat colour of one side (render.c, flat_color). */
+/* Flat colour of one side (vertex.c, flat_color). */
 static sl_vec3 flat_color(const probe_ctx *c, probe_shade *o)
 {
     const probe_frag *f = &c->hit;

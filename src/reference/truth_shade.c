@@ -1,5 +1,5 @@
 /* truth_shade.c — the illumination equation in double precision, for the
- * ground truth.  Written apart from src/light.c on purpose: the truth is
+ * ground truth.  Written apart from src/core/light.c on purpose: the truth is
  * an independent oracle for it.  Per light i, in eye space:
  *
  *     I = Ke + Ka*Ig + sum_i att_i*spot_i*( Ka*Ia_i + Kd*IL_i*max(N.L,0)

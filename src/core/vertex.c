@@ -1,4 +1,4 @@
-/* render.c — the vertex stage and triangle assembly.
+/* vertex.c — the vertex stage and triangle assembly.
  *
  * Vertex stage, per vertex: model -> eye (normals by the inverse transpose
  * of the model-view matrix, renormalized), eye -> clip, and for Gouraud

@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scene_parse.h"
-#include "grow.h"
+#include "io/grow.h"
 
 int sl_parser_fail(sl_parser *p, const char *fmt, ...)
 {

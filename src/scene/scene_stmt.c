@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scene_parse.h"
-#include "grow.h"
+#include "io/grow.h"
 
 /* ---- options: `name value...` words in any order, each at most once ---- */
 
