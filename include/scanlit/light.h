@@ -112,6 +112,14 @@ void sl_illuminate_light(const sl_lighting *env, int i, const sl_material *m, sl
                          sl_vec3 N, sl_light_detail *detail, sl_terms *acc);
 /* emission + ambient + diffuse + specular, clamped to [0,1]. */
 sl_vec3 sl_terms_sum(const sl_terms *t);
+/* GL_SEPARATE_SPECULAR_COLOR keeps two colours apart: the primary
+ * clamp(Ke + ambient + diffuse) and the secondary clamp(specular), summed
+ * only after interpolation (GL 2.1, section 2.14.1). */
+sl_vec3 sl_terms_primary(const sl_terms *t);
+sl_vec3 sl_terms_secondary(const sl_terms *t);
+/* The colour of the terms at one point: sl_terms_sum, or with separate
+ * specular primary + secondary (each clamped, the sum clamped when stored). */
+sl_vec3 sl_terms_color(const sl_terms *t, int separate_specular);
 /* Shorthand: sl_illuminate then sl_terms_sum. */
 sl_vec3 sl_shade_point(const sl_lighting *env, const sl_material *m, sl_vec3 P, sl_vec3 N);
 

@@ -193,6 +193,22 @@ sl_vec3 sl_terms_sum(const sl_terms *t)
     return sl_v3_clamp01(s);
 }
 
+sl_vec3 sl_terms_primary(const sl_terms *t)
+{
+    return sl_v3_clamp01(sl_v3_add(sl_v3_add(t->emission, t->ambient), t->diffuse));
+}
+
+sl_vec3 sl_terms_secondary(const sl_terms *t)
+{
+    return sl_v3_clamp01(t->specular);
+}
+
+sl_vec3 sl_terms_color(const sl_terms *t, int separate_specular)
+{
+    return separate_specular ? sl_v3_add(sl_terms_primary(t), sl_terms_secondary(t))
+                             : sl_terms_sum(t);
+}
+
 sl_vec3 sl_shade_point(const sl_lighting *env, const sl_material *m, sl_vec3 P, sl_vec3 N)
 {
     sl_terms t;

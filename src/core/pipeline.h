@@ -15,6 +15,15 @@
 
 #include "scanlit/render.h"
 
+#define SL_SUBPIXEL 256 /* vertices snap to 1/256 pixel: llvmpipe's FIXED_ORDER 8 */
+
+/* floor(a / b) for b > 0 (C's division truncates towards zero). */
+static inline int64_t sl_floor_div(int64_t a, int64_t b)
+{
+    int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
 #define SL_MAX_VARY 12
 /* 3 + one per clip plane (near, far, 4 guard band): clip.c adds at most one
  * vertex a plane, even when rounding makes the polygon non-convex. */

@@ -22,7 +22,7 @@
 #include "pipeline.h"
 #include "shade.h"
 
-#define SUBPIXEL 256 /* 1/256 pixel: llvmpipe's FIXED_ORDER 8 */
+#define SUBPIXEL SL_SUBPIXEL
 
 /* An edge as the walk uses it.  A non-horizontal edge bounds the span by
  * f(Y) = floor((B(Y) - bias) / D), D = 256|A|, B(Y) = E(0,Y): the first
@@ -39,11 +39,7 @@ typedef struct edge {
     int64_t D, rem, sq, sr;
 } edge;
 
-static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
-{
-    int64_t q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
-}
+#define floor_div sl_floor_div
 
 static int64_t edge_B(const edge *e, int64_t Y)
 {
@@ -124,43 +120,20 @@ static int64_t snap(float v)
     return r;
 }
 
-/* The triangle's shape, shared by all its planes. */
-typedef struct tri_shape {
-    float x0, y0, dx1, dy1, dx2, dy2, inv_area;
-} tri_shape;
-
-/* a(x,y) = a0 + dadx (x - x0) + dady (y - y0) through three vertices. */
-static void plane_setup(sl_plane *pl, const tri_shape *g, float a0, float a1, float a2)
-{
-    float da1 = a1 - a0, da2 = a2 - a0;
-    pl->dx = (da1 * g->dy2 - da2 * g->dy1) * g->inv_area;
-    pl->dy = (da2 * g->dx1 - da1 * g->dx2) * g->inv_area;
-    pl->a0 = a0 - pl->dx * g->x0 - pl->dy * g->y0;
-}
-
 static void setup_planes(sl_tri *t, const sl_renderer *r, const sl_prim *p,
                          const sl_cvert *v[3], const float *wx, const float *wy,
                          const float *wz, const float *iw, int side)
 {
-    float area = (wx[1] - wx[0]) * (wy[2] - wy[0]) - (wx[2] - wx[0]) * (wy[1] - wy[0]);
     int affine = r->opts.interp == SL_INTERP_AFFINE;
     int k, first = side ? p->side_offset : 0;
     float q0 = affine ? 1.0f : iw[0], q1 = affine ? 1.0f : iw[1], q2 = affine ? 1.0f : iw[2];
     const float *v0 = v[0]->v + first, *v1 = v[1]->v + first, *v2 = v[2]->v + first;
-    tri_shape g;
-    g.x0 = wx[0];
-    g.y0 = wy[0];
-    g.dx1 = wx[1] - wx[0];
-    g.dy1 = wy[1] - wy[0];
-    g.dx2 = wx[2] - wx[0];
-    g.dy2 = wy[2] - wy[0];
-    /* A sliver whose float area vanishes although its snapped one does not
-     * gets constant attributes (those of vertex 0) instead of NaN gradients. */
-    g.inv_area = (area > 1e-30f || area < -1e-30f) && area - area == 0.0f ? 1.0f / area : 0.0f;
-    plane_setup(&t->z, &g, wz[0], wz[1], wz[2]);
-    plane_setup(&t->w, &g, q0, q1, q2);
+    sl_tri_shape g;
+    sl_tri_shape_init(&g, wx, wy);
+    sl_plane_setup(&t->z, &g, wz[0], wz[1], wz[2]);
+    sl_plane_setup(&t->w, &g, q0, q1, q2);
     for (k = 0; k < t->nvary; k++) /* a/w */
-        plane_setup(&t->vary[k], &g, v0[k] * q0, v1[k] * q1, v2[k] * q2);
+        sl_plane_setup(&t->vary[k], &g, v0[k] * q0, v1[k] * q1, v2[k] * q2);
 }
 
 /* Rows of the GL window (y up) that the framebuffer band holds. */

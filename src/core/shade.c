@@ -213,13 +213,7 @@ static void span_phong(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr
             sl_terms terms;
             sl_phong_at(q, inv, sign, &P, &N);
             sl_illuminate(&r->env, t->mat, P, N, &terms);
-            if (t->sep_spec) {
-                terms.specular = sl_v3_clamp01(terms.specular);
-                c = sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(terms.emission, terms.ambient),
-                                                      terms.diffuse)), terms.specular);
-            } else {
-                c = sl_terms_sum(&terms);
-            }
+            c = sl_terms_color(&terms, t->sep_spec);
             sl_span_store(s, x, c);
         }
         for (k = 0; k < 6; k++)

@@ -18,6 +18,35 @@ static inline float sl_plane_at(const sl_plane *p, float x, float y)
     return p->a0 + p->dx * x + p->dy * y;
 }
 
+/* A triangle's shape in window coordinates, shared by all its planes. */
+typedef struct sl_tri_shape {
+    float x0, y0, dx1, dy1, dx2, dy2, inv_area;
+} sl_tri_shape;
+
+static inline void sl_tri_shape_init(sl_tri_shape *g, const float *wx, const float *wy)
+{
+    float area = (wx[1] - wx[0]) * (wy[2] - wy[0]) - (wx[2] - wx[0]) * (wy[1] - wy[0]);
+    g->x0 = wx[0];
+    g->y0 = wy[0];
+    g->dx1 = wx[1] - wx[0];
+    g->dy1 = wy[1] - wy[0];
+    g->dx2 = wx[2] - wx[0];
+    g->dy2 = wy[2] - wy[0];
+    /* A sliver whose float area vanishes although its snapped one does not
+     * gets constant attributes (those of vertex 0) instead of NaN gradients. */
+    g->inv_area = (area > 1e-30f || area < -1e-30f) && area - area == 0.0f ? 1.0f / area : 0.0f;
+}
+
+/* The plane a(x,y) = a0 + dadx x + dady y through the values a0, a1, a2
+ * at the shape's three vertices. */
+static inline void sl_plane_setup(sl_plane *pl, const sl_tri_shape *g, float a0, float a1, float a2)
+{
+    float da1 = a1 - a0, da2 = a2 - a0;
+    pl->dx = (da1 * g->dy2 - da2 * g->dy1) * g->inv_area;
+    pl->dy = (da2 * g->dx1 - da1 * g->dx2) * g->inv_area;
+    pl->a0 = a0 - pl->dx * g->x0 - pl->dy * g->y0;
+}
+
 /* f(X,Y) = A X^2 + B XY + C Y^2 + D X + E Y + F, X and Y measured from the
  * triangle's first vertex (bishop-weimer). */
 typedef struct sl_quad { float A, B, C, D, E, F; } sl_quad;

@@ -107,8 +107,8 @@ static void light_vertex(const draw *d, const sl_material *m, sl_vec3 N, int sid
     sl_terms t;
     sl_illuminate(&d->r->env, m, o->eye, N, &t);
     if (d->sep_spec) {
-        o->color[side] = sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse));
-        o->spec[side] = sl_v3_clamp01(t.specular);
+        o->color[side] = sl_terms_primary(&t);
+        o->spec[side] = sl_terms_secondary(&t);
     } else {
         o->color[side] = sl_terms_sum(&t);
         o->spec[side] = sl_v3(0.0f, 0.0f, 0.0f);
@@ -201,10 +201,7 @@ static sl_vec3 flat_color(const draw *d, const sl_xvertex *const xv[3], const sl
     if (side)
         N = sl_v3_neg(N);
     sl_illuminate(env, m, P, N, &t);
-    if (d->sep_spec)
-        return sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse)),
-                         sl_v3_clamp01(t.specular));
-    return sl_terms_sum(&t);
+    return sl_terms_color(&t, d->sep_spec);
 }
 
 static void put3(float *v, sl_vec3 a)
