@@ -78,10 +78,20 @@ int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const fl
 void sl_project_vertex(const sl_renderer *r, const float *clip, sl_wvert *out);
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
                   sl_setup *s);
+/* The set-up of a triangle that survived the cull (back: clockwise),
+ * with its pixel box. */
+void sl_setup_inside(const sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
+                     int back, sl_setup *s);
 /* 0 when the set-up triangle's bounding box holds no pixel centre of the
  * band (it can cover none: nothing to light or set up; counted in the
  * stats as empty), else 1. */
 int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s);
+
+/* The vertex stage into the scratch cache, four vertices at a time
+ * (vertex_simd.c, SSE2): the same values as the scalar stage.  Returns how
+ * many vertices it transformed (from the first; 0 without SSE2). */
+int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
+                      float gx, float gy, sl_xvertex *cache);
 
 /* Scan-converts a set-up triangle, vertices v (their varyings used). */
 void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,

@@ -21,76 +21,8 @@
 #include <stdint.h>
 #include "pipeline.h"
 #include "shade.h"
+#include "edge.h"
 
-#define SUBPIXEL SL_SUBPIXEL
-
-/* An edge as the walk uses it.  A non-horizontal edge bounds the span by
- * f(Y) = floor((B(Y) - bias) / D), D = 256|A|, B(Y) = E(0,Y): the first
- * column is -f on a left edge (A > 0), the last is f on a right edge
- * (A < 0).  f is stepped from row to row exactly, DDA-style: B grows by
- * 256*dx a row, split into a quotient sq and a remainder sr of D. */
-typedef struct edge {
-    /* f and rem, stepped together, are kept apart: next to each other,
-     * compilers pack their two updates into one 16-byte store that the
-     * next row's 8-byte loads of them cannot be forwarded from (a stall
-     * at every row) */
-    int64_t f, A, dx, dy, ax, ay;
-    int64_t bias;
-    int64_t D, rem, sq, sr;
-} edge;
-
-#define floor_div sl_floor_div
-
-static int64_t edge_B(const edge *e, int64_t Y)
-{
-    return e->dx * (Y - e->ay) + e->dy * e->ax;
-}
-
-/* Sets up edge a -> b and its bound at the first row Y0 (fixed point). */
-static void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t Y0)
-{
-    int owns;
-    e->A = ay - by;
-    e->dx = bx - ax;
-    e->dy = by - ay;
-    e->ax = ax;
-    e->ay = ay;
-    owns = e->A > 0 || (e->A == 0 && e->dx > 0); /* left edge, or bottom edge */
-    e->bias = owns ? 0 : 1;
-    if (e->A != 0) {
-        int64_t num = edge_B(e, Y0) - e->bias;
-        e->D = SUBPIXEL * (e->A > 0 ? e->A : -e->A);
-        e->f = floor_div(num, e->D);
-        e->rem = num - e->f * e->D;
-        e->sq = floor_div(SUBPIXEL * e->dx, e->D);
-        e->sr = SUBPIXEL * e->dx - e->sq * e->D;
-    }
-}
-
-static void edge_step(edge *e)
-{
-    /* the carry without a branch: it comes and goes with the edge's
-     * slope, which a predictor cannot follow */
-    int64_t carry;
-    e->rem += e->sr;
-    carry = e->rem >= e->D;
-    e->rem -= e->D & -carry;
-    e->f += e->sq + carry;
-}
-
-/* Narrows [*lo, *hi] to the columns of row Y that edge e admits. */
-static void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
-{
-    if (e->A > 0) {
-        if (-e->f > *lo)
-            *lo = -e->f;
-    } else if (e->A < 0) {
-        if (e->f < *hi)
-            *hi = e->f;
-    } else if (edge_B(e, Y) < e->bias) {
-        *hi = *lo - 1; /* a horizontal edge with the row outside */
-    }
-}
 
 /* (v - 1/2) * 256 rounded to nearest, ties to even, as llvmpipe's
  * cvtps2dq, in single precision and without a library call.  Vertices
@@ -271,9 +203,7 @@ void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
 int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
                   sl_setup *s)
 {
-    const sl_wvert *v[3];
     int64_t det;
-    int i;
     if (!(a->ok && b->ok && c->ok))
         return 0; /* a clipped vertex at w = 0, or overflow in clipping */
     det = (b->X - a->X) * (c->Y - a->Y) - (c->X - a->X) * (b->Y - a->Y);
@@ -284,7 +214,17 @@ int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl
         r->stats.triangles_culled++;
         return 0;
     }
+    sl_setup_inside(r, a, b, c, s->back, s);
+    return 1;
+}
+
+void sl_setup_inside(const sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl_wvert *c,
+                     int back, sl_setup *s)
+{
+    const sl_wvert *v[3];
+    int i;
     v[0] = a; v[1] = b; v[2] = c;
+    s->back = back;
     for (i = 0; i < 3; i++) {
         s->wx[i] = v[i]->wx;
         s->wy[i] = v[i]->wy;
@@ -294,7 +234,6 @@ int sl_setup_from(sl_renderer *r, const sl_wvert *a, const sl_wvert *b, const sl
         s->Y[i] = v[i]->Y;
     }
     pixel_box(r->fb, s->X, s->Y, s->box);
-    return 1;
 }
 
 int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
@@ -348,6 +287,10 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     }
 #endif
     r->stats.triangles_drawn++;
+    if (t.mode == SL_SHADE_FLAT || t.mode == SL_SHADE_GOURAUD) {
+        sl_raster_rows(r, &t, s->X, s->Y, box);
+        return;
+    }
     if (box[1] - box[0] < r->small_box)
         walk_small(r, &t, s->X, s->Y, box);
     else

@@ -198,6 +198,11 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side);
 /* Shades columns xl..xr of GL window row `row` (y up). */
 void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
 
+/* Flat and Gouraud triangles, found and shaded row by row (raster_rows.c);
+ * X, Y: the counter-clockwise snapped vertices, box: their pixel box. */
+void sl_raster_rows(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                    const int64_t *box);
+
 /* The six Phong interpolants (P/w, N/w) and 1/w at the first pixel
  * centre (xl + 1/2, y) of a span, and their steps along x. */
 void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw);

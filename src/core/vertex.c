@@ -302,36 +302,22 @@ static void draw_clipped(draw *d, const sl_prim *p, const sl_cvert cv[3], unsign
             sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
 }
 
-static void draw_triangle(draw *d, int t)
+/* What follows the cull: the triangle's material and lighting, its
+ * varyings, then clipping or the rasterizer.  s: its set-up when it lies
+ * inside the clip volume (NULL: it crosses a plane). */
+static void draw_culled(draw *d, int t, sl_xvertex *xo[3], const sl_setup *s)
 {
-    const sl_material *front, *back;
-    sl_xvertex local[3], *xo[3];
+    const sl_material *front = tri_material(d, t), *back = d->back ? d->back : front;
     const sl_xvertex *xv[3];
     sl_cvert cv[3];
     sl_prim p;
-    sl_setup s;
-    unsigned code[3];
+    sl_setup sc;
     int c, small = 0;
-
-    fetch_corners(d, t, local, xo);
-    /* one by one: a loop here is packed into one 16-byte load of xo[0..1]
-     * just after their 8-byte stores, which stalls every triangle */
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
-    for (c = 0; c < 3; c++)
-        code[c] = xv[c]->code;
-    if ((code[0] & code[1] & code[2]) || ((code[0] | code[1] | code[2]) & SL_CLIP_NONFINITE))
-        return;                               /* wholly outside one plane, or NaN/Inf */
-    if (!(code[0] | code[1] | code[2]) &&     /* inside: cull before any lighting */
-        (!sl_setup_from(d->r, &xv[0]->win, &xv[1]->win, &xv[2]->win, &s) ||
-         !sl_setup_has_pixels(d->r, &s)))
-        return;
-    front = tri_material(d, t);
-    back = d->back ? d->back : front;
 #if SL_FAST_METHODS
-    small = d->r->opts.shading == SL_SHADE_ADAPTIVE && !(code[0] | code[1] | code[2]) &&
-            adaptive_too_small(&s);
+    small = s && d->r->opts.shading == SL_SHADE_ADAPTIVE && adaptive_too_small(s);
 #endif
     if (d->gouraud && !small)
         light_corners(d, front, back, xo);
@@ -344,10 +330,67 @@ static void draw_triangle(draw *d, int t)
     prim_setup(d, xv, front, back, small, &p);
     for (c = 0; c < 3; c++)
         corner_varyings(d, p.mode, xv[c], &cv[c]);
-    if (code[0] | code[1] | code[2])
-        draw_clipped(d, &p, cv, code[0] | code[1] | code[2]);
-    else
-        sl_raster_triangle(d->r, &p, &cv[0], &cv[1], &cv[2], &s);
+    if (!s) {
+        draw_clipped(d, &p, cv, xv[0]->code | xv[1]->code | xv[2]->code);
+        return;
+    }
+    sc = *s;
+    sl_raster_triangle(d->r, &p, &cv[0], &cv[1], &cv[2], &sc);
+}
+
+/* One triangle whose corners were transformed into local[]. */
+static void draw_triangle(draw *d, int t)
+{
+    sl_xvertex local[3], *xo[3];
+    sl_setup s;
+    unsigned any;
+    fetch_corners(d, t, local, xo);
+    any = xo[0]->code | xo[1]->code | xo[2]->code;
+    if ((xo[0]->code & xo[1]->code & xo[2]->code) || (any & SL_CLIP_NONFINITE))
+        return;                               /* wholly outside one plane, or NaN/Inf */
+    if (!any) {                               /* inside: cull before any lighting */
+        if (!sl_setup_from(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, &s) ||
+            !sl_setup_has_pixels(d->r, &s))
+            return;
+        draw_culled(d, t, xo, &s);
+        return;
+    }
+    draw_culled(d, t, xo, NULL);
+}
+
+/* The triangles of a mesh whose vertices are all in the cache: the trivial
+ * reject and the back-face cull on the snapped positions first, in one
+ * tight loop, and only what survives goes on. */
+static void draw_cached(draw *d)
+{
+    const uint32_t *ix = d->mesh->tri;
+    sl_xvertex *cache = d->cache, *xo[3];
+    sl_renderer *r = d->r;
+    int t, cull = r->opts.cull_back;
+    for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
+        sl_xvertex *a = cache + ix[0], *b = cache + ix[1], *c = cache + ix[2];
+        unsigned any = a->code | b->code | c->code;
+        int64_t det;
+        sl_setup s;
+        xo[0] = a; xo[1] = b; xo[2] = c;
+        if (any) {
+            if (!(a->code & b->code & c->code) && !(any & SL_CLIP_NONFINITE))
+                draw_culled(d, t, xo, NULL);
+            continue;
+        }
+        if (!(a->win.ok && b->win.ok && c->win.ok))
+            continue;
+        det = (b->win.X - a->win.X) * (c->win.Y - a->win.Y) - (c->win.X - a->win.X) * (b->win.Y - a->win.Y);
+        if (det == 0)
+            continue;
+        if (det < 0 && cull) {
+            r->stats.triangles_culled++;
+            continue;
+        }
+        sl_setup_inside(r, &a->win, &b->win, &c->win, det < 0, &s);
+        if (sl_setup_has_pixels(r, &s))
+            draw_culled(d, t, xo, &s);
+    }
 }
 
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
@@ -374,10 +417,15 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.gy = SL_GUARD_BAND / (0.5f * (float)r->fb->full_height);
     if (r->scratch && r->scratch_bytes >= sl_scratch_bytes_for(mesh->nverts)) {
         d.cache = (sl_xvertex *)r->scratch;
-        for (i = 0; i < mesh->nverts; i++)
+        i = r->simd ? sl_transform_sse2(r, &d.mv, &d.nm, mesh, d.gx, d.gy, d.cache) : 0;
+        for (; i < mesh->nverts; i++)
             transform_vertex(&d, i, &d.cache[i]);
     }
     r->stats.triangles_in += mesh->ntris;
+    if (d.cache) {
+        draw_cached(&d);
+        return SL_OK;
+    }
     for (t = 0; t < mesh->ntris; t++)
         draw_triangle(&d, t);
     return SL_OK;

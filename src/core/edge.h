@@ -1,0 +1,83 @@
+/* edge.h — the edges of a set-up triangle, as the scanline walk steps them
+ * (internal; raster.c and the fused row loops of raster_rows.c).
+ *
+ * Coordinates are fixed point, 1/SL_SUBPIXEL pixel, relative to the pixel
+ * centres.  An edge a -> b of a counter-clockwise triangle has the edge
+ * function E(X,Y) = (bx-ax)(Y-ay) - (by-ay)(X-ax), > 0 inside; a centre
+ * with E = 0 is in when the edge is a left or a horizontal bottom edge
+ * (bias 0), out on the others (bias 1).
+ */
+#ifndef SCANLIT_EDGE_H
+#define SCANLIT_EDGE_H
+
+#include "pipeline.h"
+
+#define SUBPIXEL SL_SUBPIXEL
+
+/* An edge as the walk uses it.  A non-horizontal edge bounds the span by
+ * f(Y) = floor((B(Y) - bias) / D), D = 256|A|, B(Y) = E(0,Y): the first
+ * column is -f on a left edge (A > 0), the last is f on a right edge
+ * (A < 0).  f is stepped from row to row exactly, DDA-style: B grows by
+ * 256*dx a row, split into a quotient sq and a remainder sr of D. */
+typedef struct edge {
+    /* f and rem, stepped together, are kept apart: next to each other,
+     * compilers pack their two updates into one 16-byte store that the
+     * next row's 8-byte loads of them cannot be forwarded from (a stall
+     * at every row) */
+    int64_t f, A, dx, dy, ax, ay;
+    int64_t bias;
+    int64_t D, rem, sq, sr;
+} edge;
+
+static inline int64_t edge_B(const edge *e, int64_t Y)
+{
+    return e->dx * (Y - e->ay) + e->dy * e->ax;
+}
+
+/* Sets up edge a -> b and its bound at the first row Y0 (fixed point). */
+static inline void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t Y0)
+{
+    int owns;
+    e->A = ay - by;
+    e->dx = bx - ax;
+    e->dy = by - ay;
+    e->ax = ax;
+    e->ay = ay;
+    owns = e->A > 0 || (e->A == 0 && e->dx > 0); /* left edge, or bottom edge */
+    e->bias = owns ? 0 : 1;
+    if (e->A != 0) {
+        int64_t num = edge_B(e, Y0) - e->bias;
+        e->D = SUBPIXEL * (e->A > 0 ? e->A : -e->A);
+        e->f = sl_floor_div(num, e->D);
+        e->rem = num - e->f * e->D;
+        e->sq = sl_floor_div(SUBPIXEL * e->dx, e->D);
+        e->sr = SUBPIXEL * e->dx - e->sq * e->D;
+    }
+}
+
+static inline void edge_step(edge *e)
+{
+    /* the carry without a branch: it comes and goes with the edge's
+     * slope, which a predictor cannot follow */
+    int64_t carry;
+    e->rem += e->sr;
+    carry = e->rem >= e->D;
+    e->rem -= e->D & -carry;
+    e->f += e->sq + carry;
+}
+
+/* Narrows [*lo, *hi] to the columns of row Y that edge e admits. */
+static inline void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
+{
+    if (e->A > 0) {
+        if (-e->f > *lo)
+            *lo = -e->f;
+    } else if (e->A < 0) {
+        if (e->f < *hi)
+            *hi = e->f;
+    } else if (edge_B(e, Y) < e->bias) {
+        *hi = *lo - 1; /* a horizontal edge with the row outside */
+    }
+}
+
+#endif

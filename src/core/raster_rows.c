@@ -1,0 +1,350 @@
+/* raster_rows.c — flat and Gouraud triangles, found and shaded row by row.
+ *
+ * Each attribute is a plane a(x,y) = a0 + dx x + dy y (shade.h), and at
+ * the pixel centre (xc, yc) these loops evaluate it as
+ *     a = (a0 + dy*yc) + dx*xc
+ * a row's part first, then the column's: a function of the pixel alone,
+ * so a row shaded in pieces, four columns at a time or in bands gets the
+ * same bytes.  Gouraud's colour is (colour/w) / (1/w) there (perspective-
+ * correct; with affine interpolation 1/w is 1), depth is clamped to [0,1]
+ * and tested "less" before the colour is computed.
+ *
+ * The portable loop takes any framebuffer.  The SSE2 loops (SL_SIMD, the
+ * common framebuffer: RGB888 with float depth) do the same operations in
+ * each of four lanes and give the same bytes; with the triangle's planes
+ * held in registers they cost no call and no set-up per row.  Rows of a
+ * triangle at most four columns wide are found from the edge functions
+ * themselves, four centres at once in exact 64-bit lanes; wider ones with
+ * the walk's edge DDA (edge.h).
+ */
+#include <string.h>
+#include "shade.h"
+#include "edge.h"
+#include "simd.h"
+
+/* ---- portable: any framebuffer ------------------------------------------ */
+
+/* The depth test "less" of depth z at column x of a band row (depth rows
+ * zb or zb16, or neither: no test); writes depth when it passes. */
+static inline int depth_pass_at(float *zb, uint16_t *zb16, int x, float z)
+{
+    if (zb) {
+        if (!(z < zb[x]))
+            return 0;
+        zb[x] = z;
+    } else if (zb16) {
+        uint16_t q = (uint16_t)(z * 65535.0f + 0.5f); /* z in [0,1]: rounded */
+        if (!(q < zb16[x]))
+            return 0;
+        zb16[x] = q;
+    }
+    return 1;
+}
+
+/* Gouraud's colour at column centre xc from the row's parts cr[] of the
+ * colour planes (and specular ones, with separate specular) and of 1/w. */
+static sl_vec3 gouraud_at(const sl_tri *t, const float *cr, float wr, float xc)
+{
+    float inv = 1.0f / (wr + t->w.dx * xc);
+    sl_vec3 c = sl_v3((cr[0] + t->vary[0].dx * xc) * inv, (cr[1] + t->vary[1].dx * xc) * inv,
+                      (cr[2] + t->vary[2].dx * xc) * inv);
+    if (t->sep_spec) { /* primary and secondary clamped apart, then summed */
+        sl_vec3 sp = sl_v3((cr[3] + t->vary[3].dx * xc) * inv, (cr[4] + t->vary[4].dx * xc) * inv,
+                           (cr[5] + t->vary[5].dx * xc) * inv);
+        c = sl_v3_add(sl_v3_clamp01(c), sl_v3_clamp01(sp));
+    }
+    return c;
+}
+
+/* Columns x..hi of GL row `row`, one by one. */
+static void row_portable(sl_renderer *r, const sl_tri *t, int row, int x, int hi)
+{
+    const sl_framebuffer *fb = r->fb;
+    size_t br = (size_t)(fb->full_height - 1 - row - fb->y0);
+    float *zb = fb->depth ? fb->depth + br * (size_t)fb->full_width : NULL;
+    uint16_t *zb16 = fb->depth16 ? fb->depth16 + br * (size_t)fb->full_width : NULL;
+    uint8_t *crow = fb->color + br * fb->stride;
+    size_t n = (size_t)t->flat_bytes;
+    float yc = (float)row + 0.5f, zr = t->z.a0 + t->z.dy * yc, wr = t->w.a0 + t->w.dy * yc, cr[6];
+    int k;
+    for (k = 0; k < t->nvary; k++)
+        cr[k] = t->vary[k].a0 + t->vary[k].dy * yc;
+    for (; x <= hi; x++) {
+        float xc = (float)x + 0.5f;
+        if (!depth_pass_at(zb, zb16, x, sl_clampf(zr + t->z.dx * xc, 0.0f, 1.0f)))
+            continue;
+        if (t->mode == SL_SHADE_FLAT)
+            memcpy(crow + n * (size_t)x, t->flat_px, n);
+        else
+            sl_row_store(crow, fb->format, x, gouraud_at(t, cr, wr, xc));
+    }
+}
+
+#if SL_SIMD
+
+/* ---- SSE2: the common framebuffer ---------------------------------------- */
+
+typedef struct rows {
+    sl_renderer *r;
+    const sl_tri *t;
+    __m128 a0, dy;                /* gouraud: planes [1/w, r/w, g/w, b/w]: a0 and dy */
+    __m128 dw, dr, dg, db, dz;    /* x steps of 1/w, r/w, g/w, b/w and depth, in all lanes */
+    uint32_t px[4];               /* flat: the pixel, in each lane's low 3 bytes */
+    float *depth;
+    uint8_t *color;
+    size_t stride;
+    int width, gl_top;            /* band row of GL row `row`: gl_top - row */
+    long fragments;
+} rows;
+
+static void rows_init(rows *k, sl_renderer *r, const sl_tri *t)
+{
+    const sl_framebuffer *fb = r->fb;
+    int i;
+    k->r = r;
+    k->t = t;
+    k->a0 = _mm_setr_ps(t->w.a0, t->vary[0].a0, t->vary[1].a0, t->vary[2].a0);
+    k->dy = _mm_setr_ps(t->w.dy, t->vary[0].dy, t->vary[1].dy, t->vary[2].dy);
+    k->dw = _mm_set1_ps(t->w.dx);
+    k->dr = _mm_set1_ps(t->vary[0].dx);
+    k->dg = _mm_set1_ps(t->vary[1].dx);
+    k->db = _mm_set1_ps(t->vary[2].dx);
+    k->dz = _mm_set1_ps(t->z.dx);
+    for (i = 0; i < 4; i++)
+        k->px[i] = (uint32_t)t->flat_px[0] | (uint32_t)t->flat_px[1] << 8 |
+                   (uint32_t)t->flat_px[2] << 16;
+    k->depth = fb->depth;
+    k->color = fb->color;
+    k->stride = fb->stride;
+    k->width = fb->full_width;
+    k->gl_top = fb->full_height - 1 - fb->y0;
+    k->fragments = 0;
+}
+
+/* A row's parts of the planes: depth in all lanes, and 1/w, r/w, g/w, b/w
+ * each in all lanes of its own vector. */
+typedef struct row_base { __m128 z, w, r, g, b; } row_base;
+
+SL_SPAN_LOOP void row_base_at(const rows *k, int row, row_base *o, int gouraud)
+{
+    float yc = (float)row + 0.5f;
+    o->z = _mm_set1_ps(k->t->z.a0 + k->t->z.dy * yc);
+    if (gouraud) {
+        __m128 q = _mm_add_ps(k->a0, _mm_mul_ps(k->dy, _mm_set1_ps(yc)));
+        o->w = _mm_shuffle_ps(q, q, 0x00);
+        o->r = _mm_shuffle_ps(q, q, 0x55);
+        o->g = _mm_shuffle_ps(q, q, 0xaa);
+        o->b = _mm_shuffle_ps(q, q, 0xff);
+    }
+}
+
+/* Stores the 3-byte pixels of the mask's lanes at p: as store3, lane by
+ * lane only for the lanes set. */
+static inline void store_lanes(uint8_t *p, __m128i rgb, int m)
+{
+    uint32_t px[4];
+    _mm_storeu_si128((__m128i *)(void *)px, rgb);
+    if (m == 15) {
+        store3(p, px, m);
+        return;
+    }
+    while (m) {
+        int l = __builtin_ctz((unsigned)m);
+        memcpy(p + 3 * l, &px[l], 3);
+        m &= m - 1;
+    }
+}
+
+/* Four columns from x (centres xc), the lanes of `live` only: depth test,
+ * then colour.  zx, wx, ...: the planes' column parts dx*xc. */
+SL_SPAN_LOOP void shade4(const rows *k, const row_base *b, float *zb, uint8_t *p, __m128 live,
+                         __m128 xc, int gouraud)
+{
+    __m128 z = sse_clamp01(_mm_add_ps(b->z, _mm_mul_ps(k->dz, xc)));
+    __m128 old = _mm_loadu_ps(zb), pass = _mm_and_ps(_mm_cmplt_ps(z, old), live);
+    int m = _mm_movemask_ps(pass);
+    if (!m)
+        return;
+    _mm_storeu_ps(zb, sse_select(pass, z, old));
+    if (gouraud) {
+        __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(b->w, _mm_mul_ps(k->dw, xc)));
+        __m128i r8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(b->r, _mm_mul_ps(k->dr, xc)), inv));
+        __m128i g8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(b->g, _mm_mul_ps(k->dg, xc)), inv));
+        __m128i b8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(b->b, _mm_mul_ps(k->db, xc)), inv));
+        store_lanes(p, _mm_or_si128(r8, _mm_or_si128(_mm_slli_epi32(g8, 8), _mm_slli_epi32(b8, 16))), m);
+    } else {
+        store3(p, k->px, m);
+    }
+}
+
+static inline __m128 centres(int x)
+{
+    return _mm_add_ps(_mm_set1_ps((float)x + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
+}
+
+/* Columns lo..hi of GL row `row`. */
+SL_SPAN_LOOP void shade_row(rows *k, int row, int lo, int hi, int gouraud)
+{
+    size_t br = (size_t)(k->gl_top - row);
+    float *zb = k->depth + br * (size_t)k->width;
+    uint8_t *crow = k->color + br * k->stride;
+    row_base b;
+    int x;
+    row_base_at(k, row, &b, gouraud);
+    k->fragments += hi - lo + 1;
+    for (x = lo; x <= hi; x += 4) {
+        if (x + 3 >= k->width) { /* a step would pass the row's end */
+            row_portable(k->r, k->t, row, x, hi);
+            return;
+        }
+        shade4(k, &b, zb + x, crow + 3 * (size_t)x,
+               _mm_cmplt_ps(_mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), _mm_set1_ps((float)(hi - x + 1))),
+               centres(x), gouraud);
+    }
+}
+
+/* One edge's functions at the four centres of the box's first row, minus
+ * the bias (>= 0: inside), as two vectors of 64-bit lanes (columns 0-1,
+ * 2-3), and their step from row to row. */
+static inline void edge_lanes(const int64_t *X, const int64_t *Y, const int64_t *box, int i,
+                              __m128i *lo, __m128i *hi, __m128i *ey)
+{
+    int j = i == 2 ? 0 : i + 1;
+    int64_t A = Y[i] - Y[j], dx = X[j] - X[i], ex = SUBPIXEL * A;
+    int64_t bias = (A > 0 || (A == 0 && dx > 0)) ? 0 : 1;
+    int64_t F = dx * (box[2] * SUBPIXEL - Y[i]) + A * (box[0] * SUBPIXEL - X[i]) - bias;
+    *lo = _mm_set_epi64x(F + ex, F);
+    *hi = _mm_set_epi64x(F + 3 * ex, F + 2 * ex);
+    *ey = _mm_set1_epi64x(SUBPIXEL * dx);
+}
+
+/* The lanes whose four-bit count a narrow row adds to the fragments. */
+static const unsigned char bits4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+
+/* A triangle at most four columns wide whose box ends at least four
+ * columns before the row's end: every row is one four-column step at the
+ * box's first column.  A lane is covered when no edge function is
+ * negative there: the sign bits of the three edges' OR. */
+SL_SPAN_LOOP void rows_narrow(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
+                              int gouraud)
+{
+    __m128i lo0, hi0, ey0, lo1, hi1, ey1, lo2, hi2, ey2;
+    int x0 = (int)box[0], row;
+    __m128 xc = centres(x0), cols;
+    cols = _mm_cmplt_ps(_mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), _mm_set1_ps((float)(box[1] - box[0] + 1)));
+    edge_lanes(X, Y, box, 0, &lo0, &hi0, &ey0);
+    edge_lanes(X, Y, box, 1, &lo1, &hi1, &ey1);
+    edge_lanes(X, Y, box, 2, &lo2, &hi2, &ey2);
+    for (row = (int)box[2]; row <= (int)box[3]; row++) {
+        __m128i a = _mm_or_si128(_mm_or_si128(lo0, lo1), lo2);
+        __m128i c = _mm_or_si128(_mm_or_si128(hi0, hi1), hi2);
+        __m128 out = _mm_shuffle_ps(_mm_castsi128_ps(a), _mm_castsi128_ps(c), 0xdd);
+        __m128 in = _mm_andnot_ps(_mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(out), 31)), cols);
+        int m = _mm_movemask_ps(in);
+        if (m) {
+            size_t br = (size_t)(k->gl_top - row);
+            row_base b;
+            row_base_at(k, row, &b, gouraud);
+            k->fragments += bits4[m];
+            shade4(k, &b, k->depth + br * (size_t)k->width + x0, k->color + br * k->stride + 3 * (size_t)x0,
+                   in, xc, gouraud);
+        }
+        lo0 = _mm_add_epi64(lo0, ey0);
+        hi0 = _mm_add_epi64(hi0, ey0);
+        lo1 = _mm_add_epi64(lo1, ey1);
+        hi1 = _mm_add_epi64(hi1, ey1);
+        lo2 = _mm_add_epi64(lo2, ey2);
+        hi2 = _mm_add_epi64(hi2, ey2);
+    }
+}
+
+/* A wider triangle: each row's first and last column from the edges' DDA,
+ * as raster.c's walk finds them. */
+SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
+                            int gouraud)
+{
+    edge e[3];
+    int64_t row, wmax = k->width - 1;
+    int i;
+    for (i = 0; i < 3; i++)
+        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
+    for (row = box[2]; row <= box[3]; row++) {
+        int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
+        for (i = 0; i < 3; i++) {
+            edge_span(&e[i], Yf, &lo, &hi);
+            if (e[i].A != 0)
+                edge_step(&e[i]);
+        }
+        if (lo <= hi)
+            shade_row(k, (int)row, (int)lo, (int)hi, gouraud);
+    }
+}
+
+static void rows_gouraud(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box)
+{
+    if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
+        rows_narrow(k, X, Y, box, 1);
+    else
+        rows_walk(k, X, Y, box, 1);
+}
+
+static void rows_flat(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box)
+{
+    if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
+        rows_narrow(k, X, Y, box, 0);
+    else
+        rows_walk(k, X, Y, box, 0);
+}
+
+/* 1 when the SSE2 loops drew the triangle. */
+static int rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                     const int64_t *box)
+{
+    rows k;
+    if (!(t->simd && t->common && !t->sep_spec))
+        return 0;
+    rows_init(&k, r, t);
+    if (t->mode == SL_SHADE_GOURAUD)
+        rows_gouraud(&k, X, Y, box);
+    else
+        rows_flat(&k, X, Y, box);
+    r->stats.fragments_tested += k.fragments;
+    return 1;
+}
+
+#endif
+
+/* ---- the walk, portable -------------------------------------------------- */
+
+/* Each row's first and last column (edge.h), shaded one by one. */
+static void walk_portable(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                          const int64_t *box)
+{
+    edge e[3];
+    int64_t row, wmax = r->fb->full_width - 1;
+    int i;
+    for (i = 0; i < 3; i++)
+        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
+    for (row = box[2]; row <= box[3]; row++) {
+        int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
+        for (i = 0; i < 3; i++) {
+            edge_span(&e[i], Yf, &lo, &hi);
+            if (e[i].A != 0)
+                edge_step(&e[i]);
+        }
+        if (lo <= hi) {
+            r->stats.fragments_tested += hi - lo + 1;
+            row_portable(r, t, (int)row, (int)lo, (int)hi);
+        }
+    }
+}
+
+void sl_raster_rows(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                    const int64_t *box)
+{
+#if SL_SIMD
+    if (rows_sse2(r, t, X, Y, box))
+        return;
+#endif
+    walk_portable(r, t, X, Y, box);
+}
