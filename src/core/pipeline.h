@@ -97,6 +97,12 @@ int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
 void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
                         const sl_cvert *v1, const sl_cvert *v2, sl_setup *s);
 
+/* A flat or Gouraud triangle inside the clip volume, straight from its
+ * transformed (and, for Gouraud, lit) corners; flat: the colours of its
+ * front and back face.  The same pixels as sl_raster_triangle. */
+void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_setup *s,
+                      const sl_vec3 flat[2]);
+
 /* Stores one colour at column x of the row of pixels that starts at p. */
 static inline void sl_row_store(uint8_t *p, sl_pixel_format format, int x, sl_vec3 c)
 {
@@ -122,6 +128,12 @@ static inline void sl_row_store(uint8_t *p, sl_pixel_format format, int x, sl_ve
         break;
     }
 }
+
+/* A flat or Gouraud triangle inside the clip volume, straight from its
+ * transformed (and, for Gouraud, lit) corners; flat: the colours of its
+ * front and back face.  The same pixels as sl_raster_triangle. */
+void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_setup *s,
+                      const sl_vec3 flat[2]);
 
 /* Stores one colour at column x of band row `row` (0 = the band's top). */
 static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)

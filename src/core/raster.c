@@ -296,3 +296,60 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     else
         walk(r, &t, s->X, s->Y, box);
 }
+
+/* The planes of r/w, g/w, b/w of the corners' colours (spec 0) or
+ * specular parts (spec 1) of one side. */
+static void colour_planes(sl_plane pl[3], const sl_tri_shape *g, const sl_xvertex *const v[3],
+                          int spec, int side, const float iw[3])
+{
+    sl_vec3 c0 = spec ? v[0]->spec[side] : v[0]->color[side];
+    sl_vec3 c1 = spec ? v[1]->spec[side] : v[1]->color[side];
+    sl_vec3 c2 = spec ? v[2]->spec[side] : v[2]->color[side];
+    sl_plane_setup(&pl[0], g, c0.x * iw[0], c1.x * iw[1], c2.x * iw[2]);
+    sl_plane_setup(&pl[1], g, c0.y * iw[0], c1.y * iw[1], c2.y * iw[2]);
+    sl_plane_setup(&pl[2], g, c0.z * iw[0], c1.z * iw[1], c2.z * iw[2]);
+}
+
+/* A flat or Gouraud triangle inside the clip volume, from its cached
+ * corners (lit, for Gouraud): what sl_raster_triangle does with their
+ * varyings, without building them. */
+void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_setup *s,
+                      const sl_vec3 flat[2])
+{
+    const sl_xvertex *v[3];
+    float wx[3], wy[3], iw[3], a[3];
+    int64_t X[3], Y[3];
+    int i, k, affine = r->opts.interp == SL_INTERP_AFFINE;
+    sl_tri_shape g;
+    sl_tri t;
+    v[0] = xv[0];
+    v[1] = s->back ? xv[2] : xv[1]; /* counter-clockwise */
+    v[2] = s->back ? xv[1] : xv[2];
+    t.mode = r->opts.shading;
+    t.side = s->back && r->opts.two_sided;
+    t.sep_spec = r->opts.separate_specular != 0;
+    t.nvary = t.mode == SL_SHADE_FLAT ? 0 : t.sep_spec ? 6 : 3;
+    t.common = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
+    t.simd = SL_SIMD && r->simd;
+    t.flat_bytes = 0;
+    if (t.mode == SL_SHADE_FLAT) {
+        t.flat = flat[t.side];
+        t.flat_bytes = (int)sl_pixel_bytes(r->fb->format);
+        sl_row_store(t.flat_px, r->fb->format, 0, t.flat);
+    }
+    for (i = 0; i < 3; i++) {
+        wx[i] = v[i]->win.wx;
+        wy[i] = v[i]->win.wy;
+        iw[i] = affine ? 1.0f : v[i]->win.iw;
+        X[i] = v[i]->win.X;
+        Y[i] = v[i]->win.Y;
+        a[i] = v[i]->win.wz;
+    }
+    sl_tri_shape_init(&g, wx, wy);
+    sl_plane_setup(&t.z, &g, a[0], a[1], a[2]);
+    sl_plane_setup(&t.w, &g, iw[0], iw[1], iw[2]);
+    for (k = 0; k < t.nvary; k += 3) /* colour/w, then specular/w */
+        colour_planes(&t.vary[k], &g, v, k ? 1 : 0, t.side, iw);
+    r->stats.triangles_drawn++;
+    sl_raster_rows(r, &t, X, Y, s->box);
+}

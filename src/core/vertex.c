@@ -99,6 +99,7 @@ typedef struct draw {
     sl_xvertex *cache;      /* NULL: transform per corner */
     float gx, gy;           /* guard band in clip-space units of w */
     int gouraud, two_sided, sep_spec;
+    int plain;              /* flat or Gouraud: sl_raster_cached draws them */
 } draw;
 
 /* Gouraud colour of one side, clamped per vertex. */
@@ -321,6 +322,15 @@ static void draw_culled(draw *d, int t, sl_xvertex *xo[3], const sl_setup *s)
 #endif
     if (d->gouraud && !small)
         light_corners(d, front, back, xo);
+    if (s && d->plain) { /* flat or Gouraud, nothing to clip */
+        sl_vec3 flat[2];
+        if (d->r->opts.shading == SL_SHADE_FLAT) {
+            flat[0] = flat_color(d, xv, front, 0);
+            flat[1] = d->two_sided ? flat_color(d, xv, back, 1) : flat[0];
+        }
+        sl_raster_cached(d->r, xv, s, flat);
+        return;
+    }
     for (c = 0; c < 3; c++) {
         cv[c].clip[0] = xv[c]->clip.x;
         cv[c].clip[1] = xv[c]->clip.y;
@@ -411,6 +421,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.back = back;
     d.gouraud = r->opts.shading == SL_SHADE_GOURAUD ||
                 (SL_FAST_METHODS && r->opts.shading == SL_SHADE_ADAPTIVE);
+    d.plain = r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD;
     d.two_sided = r->opts.two_sided != 0;
     d.sep_spec = r->opts.separate_specular != 0;
     d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);
