@@ -80,9 +80,20 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
     r->simd = 1;
 }
 
+/* What the cull reads of a cached vertex, packed: the snapped window
+ * position and the outcode, with NOT_OK set for a vertex inside the clip
+ * volume whose window position is unusable. */
+typedef struct cull_vert {
+    int32_t X, Y;
+    uint32_t code;
+} cull_vert;
+#define NOT_OK 0x100u
+
+/* The scratch: the transformed vertices (sl_xvertex, what the probe
+ * reads back), then their packed cull data. */
 size_t sl_scratch_bytes_for(int nverts)
 {
-    return nverts > 0 ? (size_t)nverts * sizeof(sl_xvertex) : 0;
+    return nverts > 0 ? (size_t)nverts * (sizeof(sl_xvertex) + sizeof(cull_vert)) : 0;
 }
 
 void sl_renderer_set_scratch(sl_renderer *r, void *scratch, size_t bytes)
@@ -375,29 +386,41 @@ static void draw_cached(draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
     sl_xvertex *cache = d->cache, *xo[3];
+    cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
     sl_renderer *r = d->r;
-    int t, cull = r->opts.cull_back;
+    int t, i, cull = r->opts.cull_back;
+    for (i = 0; i < d->mesh->nverts; i++) {
+        const sl_xvertex *x = &cache[i];
+        cv[i].code = x->code;
+        if (!x->code) {
+            cv[i].X = (int32_t)x->win.X;
+            cv[i].Y = (int32_t)x->win.Y;
+            cv[i].code = x->win.ok ? 0u : NOT_OK;
+        }
+    }
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
-        sl_xvertex *a = cache + ix[0], *b = cache + ix[1], *c = cache + ix[2];
-        unsigned any = a->code | b->code | c->code;
+        const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
+        unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
         int64_t det;
         sl_setup s;
-        xo[0] = a; xo[1] = b; xo[2] = c;
-        if (any) {
-            if (!(a->code & b->code & c->code) && !(any & SL_CLIP_NONFINITE))
+        if (clip) { /* crosses a plane, unless wholly outside one, or NaN/Inf */
+            if (!(a->code & b->code & c->code & ~NOT_OK) && !(clip & SL_CLIP_NONFINITE)) {
+                xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
                 draw_culled(d, t, xo, NULL);
+            }
             continue;
         }
-        if (!(a->win.ok && b->win.ok && c->win.ok))
+        if (any) /* a vertex whose window position is unusable */
             continue;
-        det = (b->win.X - a->win.X) * (c->win.Y - a->win.Y) - (c->win.X - a->win.X) * (b->win.Y - a->win.Y);
+        det = (int64_t)(b->X - a->X) * (c->Y - a->Y) - (int64_t)(c->X - a->X) * (b->Y - a->Y);
         if (det == 0)
             continue;
         if (det < 0 && cull) {
             r->stats.triangles_culled++;
             continue;
         }
-        sl_setup_inside(r, &a->win, &b->win, &c->win, det < 0, &s);
+        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);
         if (sl_setup_has_pixels(r, &s))
             draw_culled(d, t, xo, &s);
     }
