@@ -1,0 +1,178 @@
+/* draw.c — triangle assembly: a mesh's triangles from the vertex stage to
+ * the rasterizer.
+ *
+ * Each triangle is first rejected when it lies wholly outside one clip
+ * plane, then, when it lies inside the clip volume, culled on its snapped
+ * window positions (zero area, or a back face) before anything is lit.
+ * What survives gets its material and (Gouraud) its lit corners; a
+ * triangle that crosses a plane is clipped and drawn as a fan.
+ */
+#include <string.h>
+#include "draw.h"
+
+/* The triangle crosses a clip plane: clip, then draw the polygon as a fan. */
+static void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)
+{
+    sl_cvert poly[SL_MAX_CLIP_VERTS];
+    const sl_cvert *in[3];
+    sl_setup s;
+    int c, n;
+    in[0] = &cv[0]; in[1] = &cv[1]; in[2] = &cv[2];
+    n = sl_clip_triangle(in, outside_any, p->nvary, d->gx, d->gy, poly);
+    d->r->stats.triangles_clipped++;
+    for (c = 1; c + 1 < n; c++)
+        if (sl_setup_triangle(d->r, poly[0].clip, poly[c].clip, poly[c + 1].clip, &s) &&
+            sl_setup_has_pixels(d->r, &s))
+            sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
+}
+
+/* What follows the cull: the triangle's material and lighting, its
+ * varyings, then clipping or the rasterizer.  s: its set-up when it lies
+ * inside the clip volume (NULL: it crosses a plane). */
+static void draw_culled(sl_draw *d, int t, sl_xvertex *xo[3], const sl_setup *s)
+{
+    const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
+    const sl_xvertex *xv[3];
+    sl_cvert cv[3];
+    sl_prim p;
+    sl_setup sc;
+    int c, small = 0;
+    xv[0] = xo[0];
+    xv[1] = xo[1];
+    xv[2] = xo[2];
+#if SL_FAST_METHODS
+    small = s && d->r->opts.shading == SL_SHADE_ADAPTIVE && sl_adaptive_too_small(s);
+#endif
+    if (d->gouraud && !small)
+        sl_vertex_light_corners(d, front, back, xo);
+    if (s && d->plain) { /* flat or Gouraud, nothing to clip */
+        sl_vec3 flat[2];
+        if (d->r->opts.shading == SL_SHADE_FLAT) {
+            flat[0] = sl_flat_color(d, xv, front, 0);
+            flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
+        }
+        sl_raster_cached(d->r, xv, s, flat);
+        return;
+    }
+    for (c = 0; c < 3; c++) {
+        cv[c].clip[0] = xv[c]->clip.x;
+        cv[c].clip[1] = xv[c]->clip.y;
+        cv[c].clip[2] = xv[c]->clip.z;
+        cv[c].clip[3] = xv[c]->clip.w;
+    }
+    sl_prim_setup(d, xv, front, back, small, &p);
+    for (c = 0; c < 3; c++)
+        sl_corner_varyings(d, p.mode, xv[c], &cv[c]);
+    if (!s) {
+        draw_clipped(d, &p, cv, xv[0]->code | xv[1]->code | xv[2]->code);
+        return;
+    }
+    sc = *s;
+    sl_raster_triangle(d->r, &p, &cv[0], &cv[1], &cv[2], &sc);
+}
+
+/* One triangle whose corners were transformed into local[]. */
+static void draw_triangle(sl_draw *d, int t)
+{
+    sl_xvertex local[3], *xo[3];
+    sl_setup s;
+    unsigned any;
+    sl_vertex_corners(d, t, local, xo);
+    any = xo[0]->code | xo[1]->code | xo[2]->code;
+    if ((xo[0]->code & xo[1]->code & xo[2]->code) || (any & SL_CLIP_NONFINITE))
+        return;                               /* wholly outside one plane, or NaN/Inf */
+    if (!any) {                               /* inside: cull before any lighting */
+        if (!sl_setup_from(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, &s) ||
+            !sl_setup_has_pixels(d->r, &s))
+            return;
+        draw_culled(d, t, xo, &s);
+        return;
+    }
+    draw_culled(d, t, xo, NULL);
+}
+
+/* The triangles of a mesh whose vertices are all in the cache: the trivial
+ * reject and the back-face cull on the snapped positions first, in one
+ * tight loop, and only what survives goes on. */
+static void draw_cached(sl_draw *d)
+{
+    const uint32_t *ix = d->mesh->tri;
+    sl_xvertex *cache = d->cache, *xo[3];
+    cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
+    sl_renderer *r = d->r;
+    int t, i, cull = r->opts.cull_back;
+    for (i = 0; i < d->mesh->nverts; i++) {
+        const sl_xvertex *x = &cache[i];
+        cv[i].code = x->code;
+        if (!x->code) {
+            cv[i].X = (int32_t)x->win.X;
+            cv[i].Y = (int32_t)x->win.Y;
+            cv[i].code = x->win.ok ? 0u : NOT_OK;
+        }
+    }
+    for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
+        const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
+        unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
+        int64_t det;
+        sl_setup s;
+        if (clip) { /* crosses a plane, unless wholly outside one, or NaN/Inf */
+            if (!(a->code & b->code & c->code & ~NOT_OK) && !(clip & SL_CLIP_NONFINITE)) {
+                xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+                draw_culled(d, t, xo, NULL);
+            }
+            continue;
+        }
+        if (any) /* a vertex whose window position is unusable */
+            continue;
+        det = (int64_t)(b->X - a->X) * (c->Y - a->Y) - (int64_t)(c->X - a->X) * (b->Y - a->Y);
+        if (det == 0)
+            continue;
+        if (det < 0 && cull) {
+            r->stats.triangles_culled++;
+            continue;
+        }
+        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);
+        if (sl_setup_has_pixels(r, &s))
+            draw_culled(d, t, xo, &s);
+    }
+}
+
+int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
+                 const sl_material *front, const sl_material *back, sl_error *err)
+{
+    sl_draw d;
+    int t, i;
+    for (t = 0; t < 3 * mesh->ntris; t++)
+        if (mesh->tri[t] >= (uint32_t)mesh->nverts)
+            return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
+                                (unsigned long)mesh->tri[t], mesh->nverts);
+    memset(&d, 0, sizeof d);
+    d.r = r;
+    d.mesh = mesh;
+    d.mv = sl_mat4_mul(&r->view, model);
+    d.nm = sl_mat4_normal_matrix(&d.mv);
+    d.front = front;
+    d.back = back;
+    d.gouraud = r->opts.shading == SL_SHADE_GOURAUD ||
+                (SL_FAST_METHODS && r->opts.shading == SL_SHADE_ADAPTIVE);
+    d.plain = r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD;
+    d.two_sided = r->opts.two_sided != 0;
+    d.sep_spec = r->opts.separate_specular != 0;
+    d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);
+    d.gy = SL_GUARD_BAND / (0.5f * (float)r->fb->full_height);
+    if (r->scratch && r->scratch_bytes >= sl_scratch_bytes_for(mesh->nverts)) {
+        d.cache = (sl_xvertex *)r->scratch;
+        i = r->simd ? sl_transform_sse2(r, &d.mv, &d.nm, mesh, d.gx, d.gy, d.cache) : 0;
+        for (; i < mesh->nverts; i++)
+            sl_vertex_transform(&d, i, &d.cache[i]);
+    }
+    r->stats.triangles_in += mesh->ntris;
+    if (d.cache) {
+        draw_cached(&d);
+        return SL_OK;
+    }
+    for (t = 0; t < mesh->ntris; t++)
+        draw_triangle(&d, t);
+    return SL_OK;
+}

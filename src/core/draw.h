@@ -1,0 +1,50 @@
+/* draw.h — one mesh's draw, as the vertex stage (vertex.c) and triangle
+ * assembly (draw.c) share it (internal).
+ *
+ * The scratch the caller gives the renderer holds, for a mesh of n
+ * vertices: n sl_xvertex (the transformed vertices: what scanlit probe
+ * reads back) and n cull_vert (what the cull reads of them, packed).
+ */
+#ifndef SCANLIT_DRAW_H
+#define SCANLIT_DRAW_H
+
+#include "pipeline.h"
+
+/* What the cull reads of a cached vertex, packed: the snapped window
+ * position and the outcode, with NOT_OK set for a vertex inside the clip
+ * volume whose window position is unusable. */
+typedef struct cull_vert {
+    int32_t X, Y;
+    uint32_t code;
+} cull_vert;
+#define NOT_OK 0x100u
+
+typedef struct sl_draw {
+    sl_renderer *r;
+    const sl_mesh *mesh;
+    sl_mat4 mv, nm;
+    const sl_material *front, *back;
+    sl_xvertex *cache;      /* NULL: transform per corner */
+    float gx, gy;           /* guard band in clip-space units of w */
+    int gouraud, two_sided, sep_spec;
+    int plain;              /* flat or Gouraud: sl_raster_cached draws them */
+} sl_draw;
+
+/* The vertex stage (vertex.c). */
+void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o);
+/* The three corners of triangle t: from the cache, or transformed into
+ * local[]. */
+void sl_vertex_corners(const sl_draw *d, int t, sl_xvertex local[3], sl_xvertex *xv[3]);
+/* Gouraud: lights the corners not yet lit with material front. */
+void sl_vertex_light_corners(const sl_draw *d, const sl_material *front, const sl_material *back,
+                             sl_xvertex *const xv[3]);
+const sl_material *sl_tri_material(const sl_draw *d, int t);
+sl_vec3 sl_flat_color(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *m, int side);
+void sl_corner_varyings(const sl_draw *d, sl_shading mode, const sl_xvertex *x, sl_cvert *o);
+void sl_prim_setup(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *front,
+                   const sl_material *back, int small, sl_prim *p);
+#if SL_FAST_METHODS
+int sl_adaptive_too_small(const sl_setup *s);
+#endif
+
+#endif
