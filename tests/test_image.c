@@ -1,4 +1,4 @@
-/* test_image.c — PPM and PNG writing and reading (src/io/image_ppm.c, image_png.c).
+/* test_image.c — PPM and PNG writing and reading (src/io/image.c, image_ppm.c, image_png.c).
  *
  * Round trips through both formats, extension dispatch, the atomic-write
  * promise (a failed write leaves an existing file byte-identical and no

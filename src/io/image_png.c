@@ -1,10 +1,10 @@
 /* image_png.c — PNG files through libpng (when built with SL_HAVE_PNG).
  *
  * The writer makes 8-bit RGB, non-interlaced PNGs through the atomic
- * writer of image_ppm.c.  The reader accepts any PNG libpng reads and
+ * writer of image.c.  The reader accepts any PNG libpng reads and
  * converts it to 8-bit RGB: palettes and grey are expanded, 16-bit samples
  * are reduced, alpha is dropped (not composited).  Sides are limited to
- * SL_IMAGE_MAX_SIDE.  libpng reports errors by longjmp: its messages are
+ * SL_MAX_IMAGE_SIDE.  libpng reports errors by longjmp: its messages are
  * kept in a context struct and warnings are discarded, since the library
  * never prints.  Without libpng every call fails with a message saying so.
  */
@@ -13,14 +13,8 @@
 #include <string.h>
 #include <errno.h>
 #include "scanlit/image.h"
-
-#define SL_IMAGE_MAX_SIDE 16384
-
-/* From image_ppm.c. */
-typedef int (*sl_image_body_fn)(FILE *f, const char *path, int width, int height,
-                                const uint8_t *rgb, sl_error *err);
-int sl_image_write_atomic(const char *path, int width, int height, const uint8_t *rgb,
-                          sl_image_body_fn body, sl_error *err);
+#include "scanlit/render.h"
+#include "image_write.h"
 
 #if defined(SL_HAVE_PNG) && SL_HAVE_PNG
 
@@ -129,7 +123,7 @@ static int png_decode(FILE *f, const char *path, int *width, int *height, uint8_
         png_destroy_read_struct(&png, &info, NULL);
         return sl_error_set(err, path, 0, "bad PNG: %s", ctx.msg);
     }
-    png_set_user_limits(png, SL_IMAGE_MAX_SIDE, SL_IMAGE_MAX_SIDE);
+    png_set_user_limits(png, SL_MAX_IMAGE_SIDE, SL_MAX_IMAGE_SIDE);
     png_init_io(png, f);
     png_read_info(png, info);
     want_rgb8(png, info);
