@@ -58,7 +58,8 @@ typedef struct bench_config {
     int done, total;          /* progress counter */
 } bench_config;
 
-/* 0 on success, -1 out of memory. */
+/* bench_util.c: the helpers the other bench files share.
+ * bench_points_add: 0 on success, -1 out of memory. */
 int bench_points_add(bench_points *l, const bench_point *p);
 void bench_points_free(bench_points *l);
 
@@ -69,6 +70,12 @@ void bench_progress_end(const bench_config *cfg);
 
 /* The median of t[0..n-1] (sorts t). */
 double bench_median(double *t, int n);
+
+/* Writes text through a temporary file renamed over path when complete. */
+FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err);
+int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
+/* "auto" or the number. */
+const char *bench_tess_name(int tess, char *buf, size_t size);
 
 /* bench_run.c: measures every point of one scene (scanlit methods x
  * tessellations, then the llvmpipe points when cfg->gl; in odd rounds the
@@ -85,9 +92,6 @@ int bench_probe(const char *scene, int method, int gl, int tess, int width, int 
 
 /* bench_svg.c: the chart, one panel per scene.  0 on success, else fills err. */
 int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err);
-/* Writes text through a temporary file renamed over path when complete. */
-FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err);
-int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
 
 /* bench_front.c: for OpenGL point gl, the fastest scanlit point of the
  * same scene with the same or lower RMSE (-1: none); and every such pair
@@ -95,9 +99,6 @@ int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
  * each ("front: ..."). */
 int bench_front_match(const bench_point *v, int n, int gl);
 void bench_front_print(FILE *f, const bench_point *v, int n);
-
-/* "auto" or the number. */
-const char *bench_tess_name(int tess, char *buf, size_t size);
 
 int cmd_bench(int argc, char **argv);
 

@@ -49,18 +49,6 @@ typedef struct scene_ctx {
     double *t;                    /* per-frame times */
 } scene_ctx;
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-double bench_median(double *t, int n)
-{
-    qsort(t, (size_t)n, sizeof *t, cmp_double);
-    return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-}
-
 static void ctx_free(scene_ctx *c)
 {
     free(c->truth[0]);

@@ -34,7 +34,7 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
 /* The name a scene read from standard input (SCENE "-") has in messages;
  * the files it names are found from the current folder. */
 #define CLI_STDIN_NAME "<stdin>"
-/* Loads ("-": from standard input), overrides and builds the scene;
+/* render_scene.c: loads ("-": from standard input), overrides and builds the scene;
  * prints the error and returns the exit status on failure, 0 on success. */
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);
 /* Renders a built scene with scanlit into a malloc'd RGB888 buffer. */

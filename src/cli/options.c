@@ -1,12 +1,20 @@
-/* options.c — render options shared by the subcommands, scene loading. */
+/* options.c — the render options every rendering subcommand takes (parsed
+ * into a cli_render_opts, and their --help text), and the small helpers
+ * the subcommands share: the clock, a file's base name, printing an error.
+ * Loading and rendering the scene with these options: render_scene.c.
+ */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include "cli.h"
 
+/* The value of macro m as a string literal. */
+#define STR_(m) #m
+#define STR(m) STR_(m)
+
 const char *cli_render_opts_help =
-    "  --size WxH                  image size (1..16384 per side)\n"
+    "  --size WxH                  image size (1.." STR(SL_MAX_IMAGE_SIDE) " per side)\n"
     "  --shading METHOD            flat, gouraud, phong, phong-fast, bishop-weimer,\n"
     "                              adaptive (README: Shading methods)\n"
     "  --specular reflect|halfway  (R.V)^n or (N.H)^n\n"
@@ -168,80 +176,4 @@ void cli_print_error(const sl_error *e)
 {
     char buf[600];
     fprintf(stderr, "%s\n", sl_error_format(e, buf, sizeof buf));
-}
-
-static void apply(const cli_render_opts *o, sl_scene *s)
-{
-    if (o->width) { s->width = o->width; s->height = o->height; }
-    if (o->shading >= 0) s->opts.shading = (sl_shading)o->shading;
-    if (o->specular >= 0) s->opts.specular = (sl_specular_form)o->specular;
-    if (o->viewer >= 0) s->opts.viewer = (sl_viewer)o->viewer;
-    if (o->interp >= 0) s->opts.interp = (sl_interp)o->interp;
-    if (o->lighting >= 0) s->opts.lighting = (sl_lighting_model)o->lighting;
-    if (o->cull >= 0) s->opts.cull_back = o->cull;
-    if (o->two_sided >= 0) s->opts.two_sided = o->two_sided;
-    if (o->sep_spec >= 0) s->opts.separate_specular = o->sep_spec;
-    if (o->tess >= -1) s->tess_override = o->tess;
-}
-
-int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
-{
-    sl_error err;
-    sl_scene_init(s);
-    if ((!strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, &err)
-                            : sl_scene_load(s, path, &err)) != SL_OK) {
-        cli_print_error(&err);
-        return EXIT_BAD_INPUT;
-    }
-    apply(o, s);
-    if (sl_scene_build(s, &err) != SL_OK) {
-        cli_print_error(&err);
-        return EXIT_BAD_INPUT;
-    }
-    return 0;
-}
-
-static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_render_stats *stats);
-
-int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats)
-{
-    return render_into(s, rgb, NULL, stats);
-}
-
-int cli_render_scanlit_masked(const sl_scene *s, uint8_t **rgb, uint8_t *mask)
-{
-    return render_into(s, rgb, mask, NULL);
-}
-
-/* Coverage: depth starts at 1 and every written fragment has z < 1. */
-static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_render_stats *stats)
-{
-    size_t n = (size_t)s->width * (size_t)s->height, i;
-    size_t scratch_bytes = sl_scene_scratch_bytes(s);
-    float *depth = malloc(n * sizeof *depth);
-    void *scratch = scratch_bytes ? malloc(scratch_bytes) : NULL;
-    sl_framebuffer fb;
-    sl_error err;
-    int rc = 0;
-    *rgb = malloc(n * 3);
-    if (!*rgb || !depth || (scratch_bytes && !scratch)) {
-        fprintf(stderr, "%s: out of memory for a %dx%d frame (image, depth and %lu bytes of "
-                "per-vertex scratch)\n", s->path, s->width, s->height, (unsigned long)scratch_bytes);
-        rc = EXIT_BAD_INPUT;
-    } else {
-        sl_framebuffer_init(&fb, s->width, s->height, *rgb, depth);
-        if (sl_scene_render(s, &fb, scratch, scratch_bytes, stats, &err) != SL_OK) {
-            cli_print_error(&err);
-            rc = EXIT_BAD_INPUT;
-        }
-        for (i = 0; mask && i < n; i++)
-            mask[i] = depth[i] < 1.0f;
-    }
-    free(depth);
-    free(scratch);
-    if (rc) {
-        free(*rgb);
-        *rgb = NULL;
-    }
-    return rc;
 }
