@@ -8,7 +8,7 @@ nm=$1; shift
 def=$(mktemp); und=$(mktemp); trap 'rm -f "$def" "$und"' EXIT
 "$nm" --defined-only "$@" | awk 'NF == 3 { print $3 }' | sort -u > "$def"
 "$nm" -u "$@" | awk 'NF >= 2 { print $2 }' | sort -u > "$und"
-bad=$(comm -23 "$und" "$def" | grep -E '^(sl_|SL_|tr_|cli_|bench_)' || true)
+bad=$(comm -23 "$und" "$def" | grep -E '^(sl_|SL_|cli_|bench_)' || true)
 if [ -n "$bad" ]; then
     echo "src/core uses symbols defined outside it:"; echo "$bad"; exit 1
 fi

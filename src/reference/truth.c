@@ -23,7 +23,7 @@ static const char *kind_name(sl_object_kind k)
     return "unknown object";
 }
 
-void tr_mat_mul(const double *a, const double *b, double *out)
+void sl_tr_mat_mul(const double *a, const double *b, double *out)
 {
     int r, c, k;
     for (c = 0; c < 4; c++)
@@ -35,21 +35,21 @@ void tr_mat_mul(const double *a, const double *b, double *out)
         }
 }
 
-void tr_xform_point(const double *m, const double p[3], double out[3])
+void sl_tr_xform_point(const double *m, const double p[3], double out[3])
 {
     double x = p[0], y = p[1], z = p[2];
     tr_set(out, m[0] * x + m[4] * y + m[8] * z + m[12], m[1] * x + m[5] * y + m[9] * z + m[13],
            m[2] * x + m[6] * y + m[10] * z + m[14]);
 }
 
-void tr_xform_dir(const double *m, const double d[3], double out[3])
+void sl_tr_xform_dir(const double *m, const double d[3], double out[3])
 {
     double x = d[0], y = d[1], z = d[2];
     tr_set(out, m[0] * x + m[4] * y + m[8] * z, m[1] * x + m[5] * y + m[9] * z,
            m[2] * x + m[6] * y + m[10] * z);
 }
 
-void tr_xform_normal(const double *inv, const double n[3], double out[3])
+void sl_tr_xform_normal(const double *inv, const double n[3], double out[3])
 {
     /* (M^-1)^T n: row i of the transpose is column i of inv */
     tr_set(out, inv[0] * n[0] + inv[1] * n[1] + inv[2] * n[2],
@@ -82,17 +82,17 @@ static int look_at(const sl_camera *cam, double m[16])
     return 1;
 }
 
-static void prepare_light(const tr_ctx *c, const sl_light *l, tr_light *e)
+static void prepare_light(const sl_tr_ctx *c, const sl_light *l, sl_tr_light *e)
 {
     double p[3], S[3];
     tr_set(p, l->position.x, l->position.y, l->position.z);
     tr_set(S, l->spot_direction.x, l->spot_direction.y, l->spot_direction.z);
     e->directional = l->kind == SL_LIGHT_DIRECTIONAL;
     if (e->directional) {
-        tr_xform_dir(c->view, p, e->pos);
+        sl_tr_xform_dir(c->view, p, e->pos);
         tr_normalize(e->pos);
     } else {
-        tr_xform_point(c->view, p, e->pos);
+        sl_tr_xform_point(c->view, p, e->pos);
     }
     tr_set(e->Ia, l->ambient.x, l->ambient.y, l->ambient.z);
     tr_set(e->IL, l->diffuse.x, l->diffuse.y, l->diffuse.z);
@@ -101,7 +101,7 @@ static void prepare_light(const tr_ctx *c, const sl_light *l, tr_light *e)
     e->k1 = l->k1;
     e->k2 = l->k2;
     e->spot = l->spot_cutoff != 180.0f;
-    tr_xform_dir(c->view, S, e->S);
+    sl_tr_xform_dir(c->view, S, e->S);
     tr_normalize(e->S);
     e->spot_exponent = l->spot_exponent;
     e->spot_cos_cutoff = cos((double)l->spot_cutoff * (SL_PI / 180.0));
@@ -113,7 +113,7 @@ static uint8_t unorm8(double v)
     return (uint8_t)(v * 255.0 + 0.5);
 }
 
-static int init_camera(tr_ctx *c, const sl_scene *s, sl_error *err)
+static int init_camera(sl_tr_ctx *c, const sl_scene *s, sl_error *err)
 {
     const sl_camera *cam = &s->camera;
     double fovy = cam->fovy_degrees;
@@ -163,7 +163,7 @@ static int check_object(const sl_scene *s, const sl_object *o, sl_truth_mode mod
     return SL_OK;
 }
 
-int tr_ctx_init(tr_ctx *c, const sl_scene *s, sl_truth_mode mode, sl_error *err)
+int sl_tr_ctx_init(sl_tr_ctx *c, const sl_scene *s, sl_truth_mode mode, sl_error *err)
 {
     int i;
     memset(c, 0, sizeof *c);
@@ -195,13 +195,13 @@ int tr_ctx_init(tr_ctx *c, const sl_scene *s, sl_truth_mode mode, sl_error *err)
 /* mv = view * model, and its inverse.  mv is affine: with c0 c1 c2 the
  * columns of its 3x3, the rows of the inverse 3x3 are c1 x c2, c2 x c0,
  * c0 x c1 over det = c0 . (c1 x c2); the translation is -A^-1 t. */
-void tr_object_xform(const tr_ctx *c, const sl_object *o, tr_xform *x)
+void sl_tr_object_xform(const sl_tr_ctx *c, const sl_object *o, sl_tr_xform *x)
 {
     double model[16], col[3][3], row[3][3], det, t[3];
     int i, k;
     for (i = 0; i < 16; i++)
         model[i] = o->model.m[i];
-    tr_mat_mul(c->view, model, x->mv);
+    sl_tr_mat_mul(c->view, model, x->mv);
     for (k = 0; k < 3; k++)
         tr_set(col[k], x->mv[4 * k], x->mv[4 * k + 1], x->mv[4 * k + 2]);
     tr_cross(col[1], col[2], row[0]);
@@ -216,14 +216,14 @@ void tr_object_xform(const tr_ctx *c, const sl_object *o, tr_xform *x)
         for (k = 0; k < 3; k++)
             x->inv[4 * k + i] = row[i][k] / det;
     tr_set(t, x->mv[12], x->mv[13], x->mv[14]);
-    tr_xform_dir(x->inv, t, t);
+    sl_tr_xform_dir(x->inv, t, t);
     x->inv[12] = -t[0];
     x->inv[13] = -t[1];
     x->inv[14] = -t[2];
     x->inv[15] = 1.0;
 }
 
-void tr_pixel_ray(const tr_ctx *c, int x, int y, double d[3])
+void sl_tr_pixel_ray(const sl_tr_ctx *c, int x, int y, double d[3])
 {
     double xw = x + 0.5, yw = c->h - (y + 0.5);
     double xn = 2.0 * xw / c->w - 1.0, yn = 2.0 * yw / c->h - 1.0;
@@ -231,17 +231,17 @@ void tr_pixel_ray(const tr_ctx *c, int x, int y, double d[3])
 }
 
 /* Nearest analytic hit over all objects; xf may be NULL (computed here). */
-static int analytic_hit(const tr_ctx *c, const tr_xform *xf, const double d[3], tr_hit *best)
+static int analytic_hit(const sl_tr_ctx *c, const sl_tr_xform *xf, const double d[3], sl_tr_hit *best)
 {
     const sl_scene *s = c->s;
     int i, found = 0;
     for (i = 0; i < s->nobjects; i++) {
-        tr_xform local;
-        tr_hit h;
-        const tr_xform *x = xf ? &xf[i] : &local;
+        sl_tr_xform local;
+        sl_tr_hit h;
+        const sl_tr_xform *x = xf ? &xf[i] : &local;
         if (!xf)
-            tr_object_xform(c, &s->objects[i], &local);
-        if (!x->ok || !tr_intersect_shape(c, &s->objects[i], x, d, s->opts.cull_back, &h))
+            sl_tr_object_xform(c, &s->objects[i], &local);
+        if (!x->ok || !sl_tr_intersect_shape(c, &s->objects[i], x, d, s->opts.cull_back, &h))
             continue;
         if (!found || h.t < best->t) {
             *best = h;
@@ -252,10 +252,10 @@ static int analytic_hit(const tr_ctx *c, const tr_xform *xf, const double d[3], 
     return found;
 }
 
-static int analytic_render(const tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err)
+static int analytic_render(const sl_tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err)
 {
     const sl_scene *s = c->s;
-    tr_xform *xf = NULL;
+    sl_tr_xform *xf = NULL;
     sl_truth_sample *sm = malloc(sizeof *sm);
     int x, y, i;
     if (s->nobjects > 0)
@@ -266,14 +266,14 @@ static int analytic_render(const tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_erro
         return sl_error_set(err, s->path, 0, "truth: out of memory");
     }
     for (i = 0; i < s->nobjects; i++)
-        tr_object_xform(c, &s->objects[i], &xf[i]);
+        sl_tr_object_xform(c, &s->objects[i], &xf[i]);
     for (y = 0; y < c->h; y++)
         for (x = 0; x < c->w; x++) {
             size_t p = (size_t)y * (size_t)c->w + (size_t)x;
             double d[3];
-            tr_hit h;
-            tr_pixel_ray(c, x, y, d);
-            tr_shade(c, analytic_hit(c, xf, d, &h) ? &h : NULL, d, sm);
+            sl_tr_hit h;
+            sl_tr_pixel_ray(c, x, y, d);
+            sl_tr_shade(c, analytic_hit(c, xf, d, &h) ? &h : NULL, d, sm);
             memcpy(rgb + 3 * p, sm->rgb, 3);
             if (mask)
                 mask[p] = (uint8_t)sm->hit;
@@ -285,43 +285,43 @@ static int analytic_render(const tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_erro
 
 int sl_truth_available(const sl_scene *s, sl_truth_mode mode, sl_error *err)
 {
-    tr_ctx c;
+    sl_tr_ctx c;
     if (!s) {
         sl_error_set(err, "", 0, "truth: no scene");
         return 0;
     }
-    return tr_ctx_init(&c, s, mode, err) == SL_OK;
+    return sl_tr_ctx_init(&c, s, mode, err) == SL_OK;
 }
 
 int sl_truth_render(const sl_scene *s, sl_truth_mode mode, uint8_t *rgb, uint8_t *mask,
                     sl_error *err)
 {
-    tr_ctx c;
+    sl_tr_ctx c;
     if (!s || !rgb)
         return sl_error_set(err, "", 0, "truth: missing scene or image");
-    if (tr_ctx_init(&c, s, mode, err) != SL_OK)
+    if (sl_tr_ctx_init(&c, s, mode, err) != SL_OK)
         return SL_FAIL;
     if (mode == SL_TRUTH_MESH)
-        return tr_mesh_render(&c, rgb, mask, err);
+        return sl_tr_mesh_render(&c, rgb, mask, err);
     return analytic_render(&c, rgb, mask, err);
 }
 
 int sl_truth_pixel(const sl_scene *s, sl_truth_mode mode, int x, int y, sl_truth_sample *out,
                    sl_error *err)
 {
-    tr_ctx c;
+    sl_tr_ctx c;
     double d[3];
-    tr_hit h;
+    sl_tr_hit h;
     if (!s || !out)
         return sl_error_set(err, "", 0, "truth: missing scene or sample");
-    if (tr_ctx_init(&c, s, mode, err) != SL_OK)
+    if (sl_tr_ctx_init(&c, s, mode, err) != SL_OK)
         return SL_FAIL;
     if (x < 0 || y < 0 || x >= c.w || y >= c.h)
         return sl_error_set(err, s->path, 0, "truth: pixel (%d,%d) outside the %dx%d image", x, y,
                             c.w, c.h);
     if (mode == SL_TRUTH_MESH)
-        return tr_mesh_pixel(&c, x, y, out);
-    tr_pixel_ray(&c, x, y, d);
-    tr_shade(&c, analytic_hit(&c, NULL, d, &h) ? &h : NULL, d, out);
+        return sl_tr_mesh_pixel(&c, x, y, out);
+    sl_tr_pixel_ray(&c, x, y, d);
+    sl_tr_shade(&c, analytic_hit(&c, NULL, d, &h) ? &h : NULL, d, out);
     return SL_OK;
 }

@@ -13,7 +13,7 @@
 #include "scanlit/truth.h"
 
 /* A light in eye space, double. */
-typedef struct tr_light {
+typedef struct sl_tr_light {
     int directional;
     double pos[3];      /* point: position; directional: unit vector to the light */
     double Ia[3], IL[3], Is[3];
@@ -21,15 +21,15 @@ typedef struct tr_light {
     int spot;           /* 0: cutoff = 180 */
     double S[3];        /* unit spot direction */
     double spot_exponent, spot_cos_cutoff;
-} tr_light;
+} sl_tr_light;
 
 /* An object's transforms: mv object -> eye, inv eye -> object. */
-typedef struct tr_xform {
+typedef struct sl_tr_xform {
     int ok;             /* 0: singular model matrix, the object is invisible */
     double mv[16], inv[16];
-} tr_xform;
+} sl_tr_xform;
 
-typedef struct tr_ctx {
+typedef struct sl_tr_ctx {
     const sl_scene *s;
     int w, h;
     double tan_half, aspect, znear, zfar;
@@ -39,42 +39,43 @@ typedef struct tr_ctx {
     int gl;             /* SL_LIGHTING_GL: halfway form, n clamped to [0,128] */
     double Ig[3];
     int nlights;
-    tr_light light[SL_MAX_LIGHTS];
+    sl_tr_light light[SL_MAX_LIGHTS];
     uint8_t bg[3];
     double bgc[3];
-} tr_ctx;
+} sl_tr_ctx;
 
 /* A ray-surface hit, before lighting. */
-typedef struct tr_hit {
+typedef struct sl_tr_hit {
     int object, triangle;
     double t;
     double P[3], P_object[3];
     double N[3];        /* unit normal, the surface's own orientation (0 if degenerate) */
     double bary[3];
     int back;           /* the geometric normal points away from the eye */
-} tr_hit;
+} sl_tr_hit;
 
 /* truth.c */
-int tr_ctx_init(tr_ctx *c, const sl_scene *s, sl_truth_mode mode, sl_error *err);
-void tr_object_xform(const tr_ctx *c, const sl_object *o, tr_xform *x);
-void tr_pixel_ray(const tr_ctx *c, int x, int y, double d[3]);
-void tr_mat_mul(const double *a, const double *b, double *out);
-void tr_xform_point(const double *m, const double p[3], double out[3]);
-void tr_xform_dir(const double *m, const double d[3], double out[3]);
+int sl_tr_ctx_init(sl_tr_ctx *c, const sl_scene *s, sl_truth_mode mode, sl_error *err);
+void sl_tr_object_xform(const sl_tr_ctx *c, const sl_object *o, sl_tr_xform *x);
+void sl_tr_pixel_ray(const sl_tr_ctx *c, int x, int y, double d[3]);
+void sl_tr_mat_mul(const double *a, const double *b, double *out);
+void sl_tr_xform_point(const double *m, const double p[3], double out[3]);
+void sl_tr_xform_dir(const double *m, const double d[3], double out[3]);
 /* Normal to eye space: transpose of inv's upper 3x3 times n, normalised. */
-void tr_xform_normal(const double *inv, const double n[3], double out[3]);
+void sl_tr_xform_normal(const double *inv, const double n[3], double out[3]);
 
 /* truth_shapes.c: nearest accepted hit of ray t*d (eye space) on an
  * analytic object, znear <= t <= zfar, back hits skipped when cull. */
-int tr_intersect_shape(const tr_ctx *c, const sl_object *o, const tr_xform *x, const double d[3],
-                       int cull, tr_hit *hit);
+int sl_tr_intersect_shape(const sl_tr_ctx *c, const sl_object *o, const sl_tr_xform *x,
+                          const double d[3], int cull, sl_tr_hit *hit);
 
 /* truth_shade.c: fills out from the hit (or the background when hit is NULL). */
-void tr_shade(const tr_ctx *c, const tr_hit *hit, const double ray[3], sl_truth_sample *out);
+void sl_tr_shade(const sl_tr_ctx *c, const sl_tr_hit *hit, const double ray[3],
+                 sl_truth_sample *out);
 
 /* truth_mesh.c */
-int tr_mesh_render(const tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err);
-int tr_mesh_pixel(const tr_ctx *c, int x, int y, sl_truth_sample *out);
+int sl_tr_mesh_render(const sl_tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err);
+int sl_tr_mesh_pixel(const sl_tr_ctx *c, int x, int y, sl_truth_sample *out);
 
 static inline double tr_dot(const double a[3], const double b[3])
 {

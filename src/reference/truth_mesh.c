@@ -42,18 +42,18 @@ typedef struct mframe {
     int *list;
 } mframe;
 
-static void eye_vertex(const tr_xform *x, const sl_mesh *m, uint32_t i, double p[3])
+static void eye_vertex(const sl_tr_xform *x, const sl_mesh *m, uint32_t i, double p[3])
 {
     double q[3];
     tr_set(q, m->pos[i].x, m->pos[i].y, m->pos[i].z);
-    tr_xform_point(x->mv, q, p);
+    sl_tr_xform_point(x->mv, q, p);
 }
 
-static void eye_normal(const tr_xform *x, const sl_mesh *m, uint32_t i, double n[3])
+static void eye_normal(const sl_tr_xform *x, const sl_mesh *m, uint32_t i, double n[3])
 {
     double q[3];
     tr_set(q, m->nrm[i].x, m->nrm[i].y, m->nrm[i].z);
-    tr_xform_normal(x->inv, q, n);
+    sl_tr_xform_normal(x->inv, q, n);
 }
 
 /* 0 when the triangle is edge-on, degenerate, or culled. */
@@ -96,7 +96,7 @@ static int tri_intersect(const mtri *t, const double d[3], double znear, double 
 
 /* The hit record: position on the flat triangle, normal interpolated. */
 static void make_hit(const mtri *t, const sl_mesh *m, double n[3][3], const double d[3],
-                     double tt, double u, double v, tr_hit *h)
+                     double tt, double u, double v, sl_tr_hit *h)
 {
     const uint32_t *idx = m->tri + 3 * (size_t)t->local;
     double p[3][3];
@@ -118,7 +118,7 @@ static void make_hit(const mtri *t, const sl_mesh *m, double n[3][3], const doub
 
 /* Pixel rows and columns whose centres the triangle can cover: 0 if none.
  * The triangle is clipped to -z >= znear first, so all it keeps projects. */
-static int tri_box(const tr_ctx *c, double v[3][3], int box[4])
+static int tri_box(const sl_tr_ctx *c, double v[3][3], int box[4])
 {
     double poly[4][3], x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     double sx = 0.5 * c->w / (c->aspect * c->tan_half), sy = 0.5 * c->h / c->tan_half;
@@ -162,14 +162,14 @@ static void frame_free(mframe *f)
 
 /* Eye-space normals and triangles of every object; pos is scratch for
  * the eye-space positions.  Triangles that cannot show get object -1. */
-static void frame_triangles(const tr_ctx *c, mframe *f, double *pos)
+static void frame_triangles(const sl_tr_ctx *c, mframe *f, double *pos)
 {
     const sl_scene *s = c->s;
     int i, j, k, nv = 0, nt = 0;
     for (i = 0; i < s->nobjects; i++) {
         const sl_mesh *m = &s->objects[i].mesh;
-        tr_xform x;
-        tr_object_xform(c, &s->objects[i], &x);
+        sl_tr_xform x;
+        sl_tr_object_xform(c, &s->objects[i], &x);
         f->vbase[i] = nv;
         for (j = 0; j < m->nverts; j++) {
             eye_vertex(&x, m, (uint32_t)j, pos + 3 * (size_t)(nv + j));
@@ -188,7 +188,7 @@ static void frame_triangles(const tr_ctx *c, mframe *f, double *pos)
 }
 
 /* Tile lists: count, offsets, fill (boxes kept from the count pass). */
-static int frame_tiles(const tr_ctx *c, mframe *f, const double *pos, int *boxes, sl_error *err)
+static int frame_tiles(const sl_tr_ctx *c, mframe *f, const double *pos, int *boxes, sl_error *err)
 {
     size_t ntiles = (size_t)f->tw * (size_t)f->th, k, *cur;
     int i, tx, ty;
@@ -234,7 +234,7 @@ static int frame_tiles(const tr_ctx *c, mframe *f, const double *pos, int *boxes
     return SL_OK;
 }
 
-static int frame_build(const tr_ctx *c, mframe *f, sl_error *err)
+static int frame_build(const sl_tr_ctx *c, mframe *f, sl_error *err)
 {
     const sl_scene *s = c->s;
     size_t nv = 0, nt = 0;
@@ -276,13 +276,13 @@ static void frame_normals(const mframe *f, const sl_mesh *m, const mtri *t, doub
     }
 }
 
-static void frame_pixel(const tr_ctx *c, const mframe *f, int x, int y, sl_truth_sample *out)
+static void frame_pixel(const sl_tr_ctx *c, const mframe *f, int x, int y, sl_truth_sample *out)
 {
     size_t tile = (size_t)(y / TILE) * f->tw + (size_t)(x / TILE), e;
     const mtri *best = NULL;
     double d[3], bt = 0.0, bu = 0.0, bv = 0.0, n[3][3];
-    tr_hit h;
-    tr_pixel_ray(c, x, y, d);
+    sl_tr_hit h;
+    sl_tr_pixel_ray(c, x, y, d);
     for (e = f->start[tile]; e < f->start[tile + 1]; e++) {
         const mtri *t = &f->tri[f->list[e]];
         double tt, u, v;
@@ -296,10 +296,10 @@ static void frame_pixel(const tr_ctx *c, const mframe *f, int x, int y, sl_truth
         frame_normals(f, m, best, n);
         make_hit(best, m, n, d, bt, bu, bv, &h);
     }
-    tr_shade(c, best ? &h : NULL, d, out);
+    sl_tr_shade(c, best ? &h : NULL, d, out);
 }
 
-int tr_mesh_render(const tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err)
+int sl_tr_mesh_render(const sl_tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err)
 {
     mframe f;
     sl_truth_sample *sm = malloc(sizeof *sm);
@@ -326,18 +326,18 @@ int tr_mesh_render(const tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err)
 
 /* One pixel, every triangle tested (no lists): the same arithmetic as
  * the render, so the same result. */
-int tr_mesh_pixel(const tr_ctx *c, int x, int y, sl_truth_sample *out)
+int sl_tr_mesh_pixel(const sl_tr_ctx *c, int x, int y, sl_truth_sample *out)
 {
     const sl_scene *s = c->s;
     double d[3], bt = 0.0, bu = 0.0, bv = 0.0;
     mtri best;
-    tr_xform bx;
+    sl_tr_xform bx;
     int i, j, k, found = 0;
-    tr_pixel_ray(c, x, y, d);
+    sl_tr_pixel_ray(c, x, y, d);
     for (i = 0; i < s->nobjects; i++) {
         const sl_mesh *m = &s->objects[i].mesh;
-        tr_xform xf;
-        tr_object_xform(c, &s->objects[i], &xf);
+        sl_tr_xform xf;
+        sl_tr_object_xform(c, &s->objects[i], &xf);
         for (j = 0; xf.ok && j < m->ntris; j++) {
             double v[3][3], tt, u, w;
             mtri t;
@@ -357,13 +357,13 @@ int tr_mesh_pixel(const tr_ctx *c, int x, int y, sl_truth_sample *out)
     if (found) {
         const sl_mesh *m = &s->objects[best.object].mesh;
         double n[3][3];
-        tr_hit h;
+        sl_tr_hit h;
         for (k = 0; k < 3; k++)
             eye_normal(&bx, m, m->tri[3 * (size_t)best.local + k], n[k]);
         make_hit(&best, m, n, d, bt, bu, bv, &h);
-        tr_shade(c, &h, d, out);
+        sl_tr_shade(c, &h, d, out);
         return SL_OK;
     }
-    tr_shade(c, NULL, d, out);
+    sl_tr_shade(c, NULL, d, out);
     return SL_OK;
 }

@@ -33,7 +33,7 @@ static double spec_pow(double x, double n)
     return pow(x, n);
 }
 
-static const sl_material *front_material(const tr_ctx *c, const tr_hit *h)
+static const sl_material *front_material(const sl_tr_ctx *c, const sl_tr_hit *h)
 {
     const sl_object *o = &c->s->objects[h->object];
     const sl_mesh *m = &o->mesh;
@@ -53,8 +53,9 @@ static void vec_of(sl_vec3 v, double o[3])
 }
 
 /* One light's share at P with unit normal N (or 0) and viewer V. */
-static void light_share(const tr_ctx *c, const tr_light *l, const sl_material *mat, double n,
-                        const double P[3], const double N[3], const double V[3], sl_truth_light *o)
+static void light_share(const sl_tr_ctx *c, const sl_tr_light *l, const sl_material *mat,
+                        double n, const double P[3], const double N[3], const double V[3],
+                        sl_truth_light *o)
 {
     double Ka[3], Kd[3], Ks[3], w, base = 0.0;
     int k;
@@ -100,7 +101,7 @@ static double clamp01(double v)
     return v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0; /* NaN -> 0 */
 }
 
-static void sum_terms(const tr_ctx *c, sl_truth_sample *out)
+static void sum_terms(const sl_tr_ctx *c, sl_truth_sample *out)
 {
     int k;
     for (k = 0; k < 3; k++) {
@@ -113,7 +114,7 @@ static void sum_terms(const tr_ctx *c, sl_truth_sample *out)
     }
 }
 
-static void shade_miss(const tr_ctx *c, sl_truth_sample *out)
+static void shade_miss(const sl_tr_ctx *c, sl_truth_sample *out)
 {
     int k;
     out->object = out->triangle = -1;
@@ -123,7 +124,8 @@ static void shade_miss(const tr_ctx *c, sl_truth_sample *out)
     }
 }
 
-void tr_shade(const tr_ctx *c, const tr_hit *hit, const double ray[3], sl_truth_sample *out)
+void sl_tr_shade(const sl_tr_ctx *c, const sl_tr_hit *hit, const double ray[3],
+                 sl_truth_sample *out)
 {
     const sl_material *mat;
     const sl_object *o;

@@ -185,8 +185,8 @@ static int shape_roots(const sl_object *o, const double oc[3], const double u[3]
 }
 
 /* Fills hit from object-space parameter s (measured from oc along u). */
-static void make_hit(const sl_object *o, const tr_xform *x, const double oc[3], const double u[3],
-                     double s, double t, const double d[3], tr_hit *hit)
+static void make_hit(const sl_object *o, const sl_tr_xform *x, const double oc[3],
+                     const double u[3], double s, double t, const double d[3], sl_tr_hit *hit)
 {
     double n[3];
     hit->triangle = -1;
@@ -194,18 +194,18 @@ static void make_hit(const sl_object *o, const tr_xform *x, const double oc[3], 
     tr_set(hit->P, t * d[0], t * d[1], t * d[2]);
     tr_set(hit->P_object, oc[0] + s * u[0], oc[1] + s * u[1], oc[2] + s * u[2]);
     shape_normal(o, hit->P_object, n);
-    tr_xform_normal(x->inv, n, hit->N);
+    sl_tr_xform_normal(x->inv, n, hit->N);
     tr_set(hit->bary, 0.0, 0.0, 0.0);
     hit->back = tr_dot(hit->N, d) > 0.0;
 }
 
-int tr_intersect_shape(const tr_ctx *c, const sl_object *o, const tr_xform *x, const double d[3],
-                       int cull, tr_hit *hit)
+int sl_tr_intersect_shape(const sl_tr_ctx *c, const sl_object *o, const sl_tr_xform *x,
+                          const double d[3], int cull, sl_tr_hit *hit)
 {
     double eo[3], u[3], oc[3], roots[MAX_ROOTS], len, s0;
     int i, n;
     tr_set(eo, x->inv[12], x->inv[13], x->inv[14]); /* the eye in object space */
-    tr_xform_dir(x->inv, d, u);
+    sl_tr_xform_dir(x->inv, d, u);
     len = tr_normalize(u);
     if (len == 0.0)
         return 0;
