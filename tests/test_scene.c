@@ -683,6 +683,25 @@ static int ntris(const sl_scene *s, int i)
     return s->objects[i].mesh.ntris;
 }
 
+/* Each kind's keyword and least tessellation, from the one table the
+ * parser and sl_scene_build both read. */
+static void test_object_kinds(void **state)
+{
+    static const struct { sl_object_kind k; const char *name; int least; } kinds[] = {
+        { SL_OBJ_SPHERE, "sphere", 2 }, { SL_OBJ_TORUS, "torus", 3 }, { SL_OBJ_PLANE, "plane", 1 },
+        { SL_OBJ_CUBE, "cube", 0 },     { SL_OBJ_MESH, "mesh", 0 },
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
+        assert_string_equal(sl_object_kind_name(kinds[i].k), kinds[i].name);
+        assert_int_equal(sl_object_min_tess(kinds[i].k), kinds[i].least);
+    }
+    assert_null(sl_object_kind_name((sl_object_kind)5));
+    assert_null(sl_object_kind_name((sl_object_kind)-1));
+    assert_int_equal(sl_object_min_tess((sl_object_kind)5), 0);
+}
+
 static void test_tessellation(void **state)
 {
     sl_scene s;
@@ -819,6 +838,7 @@ int main(void)
         cmocka_unit_test(test_load_stream),
         cmocka_unit_test(test_build_errors),
         cmocka_unit_test(test_error_limits),
+        cmocka_unit_test(test_object_kinds),
         cmocka_unit_test(test_tessellation),
         cmocka_unit_test(test_screen_radius),
         cmocka_unit_test(test_camera_matrices),

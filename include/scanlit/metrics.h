@@ -43,7 +43,7 @@ typedef struct sl_metrics {
  * (see above).  With no pixel covered by both, the colour statistics are
  * those of a perfect match (exact = within1 = 100%, max = 0, rmse = 0,
  * psnr = SL_PSNR_CAP): read coverage_mismatch as well.  Fails on a NULL
- * image or a size outside 1..16384. */
+ * image or a size outside 1..SL_MAX_IMAGE_SIDE (scanlit/render.h). */
 int sl_metrics_compute(int width, int height, const uint8_t *a, const uint8_t *mask_a,
                        const uint8_t *b, const uint8_t *mask_b, const uint8_t bg[3],
                        sl_metrics *out, sl_error *err);

@@ -28,6 +28,13 @@ typedef enum sl_object_kind {
     SL_OBJ_SPHERE = 0, SL_OBJ_TORUS, SL_OBJ_PLANE, SL_OBJ_CUBE, SL_OBJ_MESH
 } sl_object_kind;
 
+/* The kind's keyword in a scene file ("sphere", "torus", "plane", "cube",
+ * "mesh"); NULL for a value outside the enum. */
+const char *sl_object_kind_name(sl_object_kind k);
+/* The least tessellation the kind takes: sphere 2, torus 3, plane 1; 0 for
+ * the cube and meshes, which take none. */
+int sl_object_min_tess(sl_object_kind k);
+
 typedef struct sl_object {
     sl_object_kind kind;
     char path[512];       /* SL_OBJ_MESH: OBJ file, resolved against the scene's folder */

@@ -142,13 +142,13 @@ static void print_coverage(const probe_ctx *c)
 {
     const probe_frag *f = &c->hit;
     const sl_object *o = &c->scene->objects[f->object];
-    const char *kinds[] = {"sphere", "torus", "plane", "cube", "mesh"};
+    const char *kind = sl_object_kind_name(o->kind);
     int k;
     printf("\n== coverage\n");
     printf("fragments at this pixel: %ld; %ld passed the depth test \"less\" when drawn; "
            "the last to pass is visible\n", c->nfrags, c->npassed);
     printf("hit: object %d (%s, scene line %d), triangle %d of %d, %s face%s\n", f->object,
-           (unsigned)o->kind < 5 ? kinds[o->kind] : "?", o->line, f->triangle, o->mesh.ntris,
+           kind ? kind : "?", o->line, f->triangle, o->mesh.ntris,
            f->back ? "back" : "front", f->side ? ", lit as the back side" : "");
     if (f->clipped)
         printf("  clipped: fan piece %d of a %d-vertex polygon (vertices made by clipping "

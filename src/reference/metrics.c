@@ -1,21 +1,21 @@
 /* metrics.c — image comparison: coverage, exact / within-1 shares, max
  * error, RMSE, PSNR, and the error heat map.  See scanlit/metrics.h.
  *
- * Sums are exact integers (uint64_t: 255^2 * 3 * 16384^2 < 2^46), so the
- * result does not depend on the order pixels are visited in.
+ * Sums are exact integers (uint64_t: 255^2 * 3 * SL_MAX_IMAGE_SIDE^2, under
+ * 2^46 at the default side of 16384), so the result does not depend on the
+ * order pixels are visited in.
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "scanlit/metrics.h"
-
-#define MAX_SIDE 16384
+#include "scanlit/render.h"
 
 static int check_args(int width, int height, const uint8_t *a, const uint8_t *b, sl_error *err)
 {
     if (!a || !b)
         return sl_error_set(err, "", 0, "compare: missing image");
-    if (width < 1 || height < 1 || width > MAX_SIDE || height > MAX_SIDE)
+    if (width < 1 || height < 1 || width > SL_MAX_IMAGE_SIDE || height > SL_MAX_IMAGE_SIDE)
         return sl_error_set(err, "", 0, "compare: bad image size %dx%d", width, height);
     return SL_OK;
 }

@@ -13,14 +13,8 @@
 
 static const char *kind_name(sl_object_kind k)
 {
-    switch (k) {
-    case SL_OBJ_SPHERE: return "sphere";
-    case SL_OBJ_TORUS: return "torus";
-    case SL_OBJ_PLANE: return "plane";
-    case SL_OBJ_CUBE: return "cube";
-    case SL_OBJ_MESH: return "mesh";
-    }
-    return "unknown object";
+    const char *name = sl_object_kind_name(k);
+    return name ? name : "unknown object";
 }
 
 void sl_tr_mat_mul(const double *a, const double *b, double *out)

@@ -242,20 +242,43 @@ static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
     return sl_error_set(err, s->path, o->line, "unknown object kind %d", (int)o->kind);
 }
 
+/* Each object kind's scene-file keyword and the least tessellation it
+ * takes (0: none, for the cube and OBJ meshes), in the enum's order. */
+static const struct object_kind {
+    const char *name;
+    int min_tess;
+} object_kinds[] = {
+    { "sphere", 2 }, /* 2 stacks x 4 slices */
+    { "torus", 3 },  /* 6 rings x 3 sides */
+    { "plane", 1 },  /* one quad */
+    { "cube", 0 },
+    { "mesh", 0 },
+};
+#define NKINDS ((unsigned)(sizeof object_kinds / sizeof object_kinds[0]))
+
+const char *sl_object_kind_name(sl_object_kind k)
+{
+    return (unsigned)k < NKINDS ? object_kinds[k].name : NULL;
+}
+
+int sl_object_min_tess(sl_object_kind k)
+{
+    return (unsigned)k < NKINDS ? object_kinds[k].min_tess : 0;
+}
+
 static const char *kind_name(sl_object_kind k)
 {
-    static const char *const names[] = { "sphere", "torus", "plane", "cube", "mesh" };
-    return (unsigned)k < 5 ? names[k] : "object";
+    const char *name = sl_object_kind_name(k);
+    return name ? name : "object";
 }
 
 static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
 {
-    static const int min_tess[] = { 2, 3, 1 }; /* sphere, torus, plane */
-    int tess = object_tess(s, o);
+    int tess = object_tess(s, o), least = sl_object_min_tess(o->kind);
     sl_error e;
-    if (o->kind <= SL_OBJ_PLANE && tess != 0 && (tess < min_tess[o->kind] || tess > SL_MAX_TESS))
+    if (least > 0 && tess != 0 && (tess < least || tess > SL_MAX_TESS))
         return sl_error_set(err, s->path, o->line, "%s %d is outside %d..%d for a %s",
-                            s->tess_override >= 0 ? "--tess" : "tess", tess, min_tess[o->kind],
+                            s->tess_override >= 0 ? "--tess" : "tess", tess, least,
                             SL_MAX_TESS, kind_name(o->kind));
     if (o->material >= s->nmaterials || o->back_material >= s->nmaterials)
         return sl_error_set(err, s->path, o->line, "material index out of range");

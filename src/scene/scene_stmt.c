@@ -289,7 +289,7 @@ static int object_options(sl_object *o, option *opts)
         opts[n++] = (option){ "tube", O_NUM, &o->minor_radius, 0.0f, FLT_MAX, 1 };
     if (k == SL_OBJ_PLANE || k == SL_OBJ_CUBE)
         opts[n++] = (option){ "size", O_NUM, &o->size, 0.0f, FLT_MAX, 1 };
-    if (k == SL_OBJ_SPHERE || k == SL_OBJ_TORUS || k == SL_OBJ_PLANE)
+    if (sl_object_min_tess(k) > 0) /* the procedural shapes */
         opts[n++] = (option){ "tess", O_TESS, &o->tess, ANY_NUMBER };
     if (k == SL_OBJ_MESH)
         opts[n++] = (option){ "crease", O_NUM, &o->crease_degrees, 0.0f, 180.0f, 0 };
@@ -326,15 +326,13 @@ static int add_object(sl_parser *p, const sl_object *o)
 
 static int st_object(sl_parser *p)
 {
-    static const char *const kinds[] = { "sphere", "torus", "plane", "cube", "mesh" };
-    static const int min_tess[] = { 2, 3, 1 }; /* sphere, torus, plane */
     const char *kw = p->tok[0], *t;
     sl_object o;
     option opts[8];
     unsigned seen = 0;
     int n, rc;
     sl_object_kind kind = SL_OBJ_SPHERE;
-    while (strcmp(kinds[kind], kw) != 0)
+    while (strcmp(sl_object_kind_name(kind), kw) != 0) /* kw is one of them */
         kind++;
     if (p->s->nobjects >= SL_MAX_OBJECTS)
         return sl_parser_fail(p, "too many objects (at most %d)", SL_MAX_OBJECTS);
@@ -352,9 +350,9 @@ static int st_object(sl_parser *p)
         if (rc == 0)
             return sl_parser_fail(p, "unknown option '%s' for '%s'", t, kw);
     }
-    if (kind <= SL_OBJ_PLANE && o.tess != 0 && o.tess < min_tess[kind])
+    if (o.tess != 0 && o.tess < sl_object_min_tess(kind))
         return sl_parser_fail(p, "'tess %d' is too coarse for a %s (at least %d)", o.tess, kw,
-                              min_tess[kind]);
+                              sl_object_min_tess(kind));
     if (kind == SL_OBJ_TORUS && !(o.minor_radius < o.radius))
         return sl_parser_fail(p, "torus 'tube' (%g) must be smaller than 'radius' (%g)",
                               (double)o.minor_radius, (double)o.radius);
