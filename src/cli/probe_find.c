@@ -19,14 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "probe.h"
-
-#define SUBPIXEL 256
-
-static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
-{
-    int64_t q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
-}
+#include "core/shade.h"
 
 const sl_material *probe_material(const probe_ctx *c, int obj, int t, int side)
 {
@@ -51,8 +44,8 @@ void probe_vertex_color(const probe_ctx *c, const sl_material *m, sl_vec3 P, sl_
     sl_terms t;
     sl_illuminate(&c->r.env, m, P, N, &t);
     if (c->r.opts.separate_specular) {
-        out[0] = sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse));
-        out[1] = sl_v3_clamp01(t.specular);
+        out[0] = sl_terms_primary(&t);
+        out[1] = sl_terms_secondary(&t);
     } else {
         out[0] = sl_terms_sum(&t);
         out[1] = sl_v3(0.0f, 0.0f, 0.0f);
@@ -109,33 +102,6 @@ static int corners(const probe_ctx *c, sl_shading mode, int obj, int t, sl_cvert
     return per_side * (two ? 2 : 1);
 }
 
-/* a(x,y) = a0 + dx x + dy y, as shade.h's planes. */
-typedef struct plane { float a0, dx, dy; } plane;
-
-/* The plane through three vertices (raster.c, plane_setup). */
-static void plane_setup(plane *pl, const float *wx, const float *wy, float a0, float a1,
-                        float a2, float inv_area)
-{
-    float dx1 = wx[1] - wx[0], dy1 = wy[1] - wy[0];
-    float dx2 = wx[2] - wx[0], dy2 = wy[2] - wy[0];
-    float da1 = a1 - a0, da2 = a2 - a0;
-    pl->dx = (da1 * dy2 - da2 * dy1) * inv_area;
-    pl->dy = (da2 * dx1 - da1 * dx2) * inv_area;
-    pl->a0 = a0 - pl->dx * wx[0] - pl->dy * wy[0];
-}
-
-static float plane_at(const plane *p, float x, float y)
-{
-    return p->a0 + p->dx * x + p->dy * y;
-}
-
-static float inv_area_of(const sl_setup *s)
-{
-    const float *wx = s->wx, *wy = s->wy;
-    float area = (wx[1] - wx[0]) * (wy[2] - wy[0]) - (wx[2] - wx[0]) * (wy[1] - wy[0]);
-    return (area > 1e-30f || area < -1e-30f) && area - area == 0.0f ? 1.0f / area : 0.0f;
-}
-
 /* Makes the set-up triangle counter-clockwise as sl_raster_triangle does. */
 static void orient(sl_setup *s, int order[3])
 {
@@ -161,14 +127,14 @@ static void orient(sl_setup *s, int order[3])
  * the first column of that row's span. */
 static int span_covers(const probe_ctx *c, const sl_setup *s, int *xl)
 {
-    int64_t Y = (int64_t)c->row * SUBPIXEL, lo = 0, hi = c->scene->width - 1;
+    int64_t Y = (int64_t)c->row * SL_SUBPIXEL, lo = 0, hi = c->scene->width - 1;
     int64_t ymin = s->Y[0], ymax = s->Y[0];
     int i;
     for (i = 1; i < 3; i++) {
         ymin = s->Y[i] < ymin ? s->Y[i] : ymin;
         ymax = s->Y[i] > ymax ? s->Y[i] : ymax;
     }
-    if (c->row < -floor_div(-ymin, SUBPIXEL) || c->row > floor_div(ymax, SUBPIXEL))
+    if (c->row < -sl_floor_div(-ymin, SL_SUBPIXEL) || c->row > sl_floor_div(ymax, SL_SUBPIXEL))
         return 0;
     for (i = 0; i < 3; i++) {
         int j = (i + 1) % 3;
@@ -176,7 +142,7 @@ static int span_covers(const probe_ctx *c, const sl_setup *s, int *xl)
         int64_t bias = (A > 0 || (A == 0 && dx > 0)) ? 0 : 1;
         int64_t B = dx * (Y - s->Y[i]) + dy * s->X[i];
         if (A != 0) {
-            int64_t f = floor_div(B - bias, SUBPIXEL * (A > 0 ? A : -A));
+            int64_t f = sl_floor_div(B - bias, SL_SUBPIXEL * (A > 0 ? A : -A));
             if (A > 0 && -f > lo)
                 lo = -f;
             if (A < 0 && f < hi)
@@ -195,7 +161,7 @@ static int span_covers(const probe_ctx *c, const sl_setup *s, int *xl)
 static void weights(const probe_ctx *c, probe_frag *f)
 {
     const sl_setup *s = &f->s;
-    int64_t X = (int64_t)c->x * SUBPIXEL, Y = (int64_t)c->row * SUBPIXEL;
+    int64_t X = (int64_t)c->x * SL_SUBPIXEL, Y = (int64_t)c->row * SL_SUBPIXEL;
     double px = c->x + 0.5, py = c->row + 0.5, sum = 0.0, e[3], area = 0.0;
     int i;
     f->area2 = 0;
@@ -221,10 +187,12 @@ static void weights(const probe_ctx *c, probe_frag *f)
  * span's first centre plus (x - xl) steps (sl_span_z). */
 static float depth_at(const probe_ctx *c, const sl_setup *s, int xl)
 {
-    plane z;
+    sl_tri_shape g;
+    sl_plane z;
     float y = (float)c->row + 0.5f;
-    plane_setup(&z, s->wx, s->wy, s->wz[0], s->wz[1], s->wz[2], inv_area_of(s));
-    return plane_at(&z, (float)xl + 0.5f, y) + z.dx * (float)(c->x - xl);
+    sl_tri_shape_init(&g, s->wx, s->wy);
+    sl_plane_setup(&z, &g, s->wz[0], s->wz[1], s->wz[2]);
+    return sl_plane_at(&z, (float)xl + 0.5f, y) + z.dx * (float)(c->x - xl);
 }
 
 /* One candidate: a set-up triangle (or fan piece); joins the depth test. */
@@ -333,10 +301,7 @@ static sl_vec3 flat_color(const probe_ctx *c, probe_shade *o)
     if (f->side)
         o->face_N = sl_v3_neg(o->face_N);
     sl_illuminate(&c->r.env, o->mat, o->face_P, o->face_N, &t);
-    if (c->r.opts.separate_specular)
-        return sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse)),
-                         sl_v3_clamp01(t.specular));
-    return sl_terms_sum(&t);
+    return sl_terms_color(&t, c->r.opts.separate_specular);
 }
 
 /* The colour from the interpolants (shade.c, gouraud_loop and
@@ -355,12 +320,7 @@ static sl_vec3 fragment_color(const probe_ctx *c, probe_shade *o)
     o->P = a;
     o->N = sl_v3(o->q[3] * inv * sign, o->q[4] * inv * sign, o->q[5] * inv * sign);
     sl_illuminate(&c->r.env, o->mat, o->P, o->N, &t);
-    if (c->r.opts.separate_specular) {
-        t.specular = sl_v3_clamp01(t.specular);
-        return sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(t.emission, t.ambient), t.diffuse)),
-                         t.specular);
-    }
-    return sl_terms_sum(&t);
+    return sl_terms_color(&t, c->r.opts.separate_specular);
 }
 
 /* Shades the visible fragment with `mode` as the span loop would. */
@@ -369,8 +329,9 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
     const probe_frag *f = &c->hit;
     sl_cvert v[3];
     sl_setup s;
-    plane w, q;
-    float y = (float)c->row + 0.5f, x0, inv_area, iw[3];
+    sl_tri_shape g;
+    sl_plane w, q;
+    float y = (float)c->row + 0.5f, x0, iw[3];
     int off, k, i, x, affine = c->r.opts.interp == SL_INTERP_AFFINE;
     int sep = c->r.opts.separate_specular != 0;
     memset(o, 0, sizeof *o);
@@ -378,12 +339,12 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
     o->mat = probe_material(c, f->object, f->triangle, f->side);
     drawn_vertices(c, mode, v, &s, &off);
     o->nvary = mode == SL_SHADE_GOURAUD ? (sep ? 6 : 3) : mode == SL_SHADE_PHONG ? 6 : 0;
-    inv_area = inv_area_of(&s);
+    sl_tri_shape_init(&g, s.wx, s.wy);
     x0 = (float)f->xl + 0.5f;
     for (i = 0; i < 3; i++)
         iw[i] = affine ? 1.0f : s.iw[i];
-    plane_setup(&w, s.wx, s.wy, iw[0], iw[1], iw[2], inv_area);
-    o->w = plane_at(&w, x0, y);
+    sl_plane_setup(&w, &g, iw[0], iw[1], iw[2]);
+    o->w = sl_plane_at(&w, x0, y);
     for (k = 0; k < o->nvary; k++) {
         float a[3];
         int first = f->side ? off : 0;
@@ -391,8 +352,8 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
             o->vert[i][k] = v[i].v[first + k];
             a[i] = v[i].v[first + k] * iw[i];
         }
-        plane_setup(&q, s.wx, s.wy, a[0], a[1], a[2], inv_area);
-        o->q[k] = plane_at(&q, x0, y);
+        sl_plane_setup(&q, &g, a[0], a[1], a[2]);
+        o->q[k] = sl_plane_at(&q, x0, y);
         if (mode == SL_SHADE_GOURAUD) /* at the column: start + i * step */
             o->q[k] = o->q[k] + q.dx * (float)(c->x - f->xl);
         else /* Phong: stepped pixel by pixel */

@@ -103,14 +103,11 @@ static sl_vec3 print_lighting(const probe_ctx *c, const sl_material *m, sl_vec3 
     sum = sl_v3_add(sl_v3_add(acc.emission, acc.ambient), sl_v3_add(acc.diffuse, acc.specular));
     printf("%ssum of terms     = ", ind);
     pv("", sum);
-    if (c->r.opts.separate_specular) {
-        col = sl_v3_add(sl_v3_clamp01(sl_v3_add(sl_v3_add(acc.emission, acc.ambient), acc.diffuse)),
-                        sl_v3_clamp01(acc.specular));
+    col = sl_terms_color(&acc, c->r.opts.separate_specular);
+    if (c->r.opts.separate_specular)
         printf("%sclamp(Ke+amb+diff) + clamp(spec) = ", ind);
-    } else {
-        col = sl_terms_sum(&acc);
+    else
         printf("%sclamped to [0,1] = ", ind);
-    }
     pv("", col);
     return col;
 }
