@@ -63,9 +63,10 @@ ifneq ($(BUILD_FLAGS),$(strip $(shell cat $(BUILD)/flags 2>/dev/null)))
   $(file >$(BUILD)/flags,$(BUILD_FLAGS))
 endif
 
-.PHONY: all run test check-deps check-core install clean
+.PHONY: all lib run test check-deps check-core check-options install clean
 
 all: $(LIB) $(CLI)
+lib: $(LIB)
 
 # The core sees the public headers and its own, nothing above it: a call
 # from the core into scene, I/O or CLI code does not compile (and
@@ -110,6 +111,11 @@ test: check-deps
 CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/%.o)
 check-core: $(CORE_OBJ)
 	@sh tools/check-core.sh $(NM) $(CORE_OBJ)
+
+# Every build-time option of README.md's table against the sources, and
+# the library compiled with each (tools/check-options.sh).
+check-options:
+	@sh tools/check-options.sh $(OUT)/test-tmp/options
 
 .PHONY: all-tests
 all-tests: all $(TEST_BIN)

@@ -2,7 +2,9 @@
  * CLI, libscanlit.a, the headers under include/scanlit/ and scanlit.pc,
  * with which a program outside the tree compiles, links and runs (plain
  * `pkg-config --libs`: the library is static only, so scanlit.pc's Libs
- * name its dependencies).  And the build follows its flags. */
+ * name its dependencies).  And the build follows its flags, compiles with
+ * every build-time option changed, and `make check-core` catches a core
+ * object that calls code outside the core. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -103,11 +105,61 @@ static void test_objects_follow_the_flags(void **state)
     assert_int_equal(sh("rm -rf out/test-tmp/flags-build"), 0);
 }
 
+/* Each build-time option of README.md's table, and only those, is tested
+ * in the sources, and the library compiles with each changed from its
+ * default (tools/check-options.sh; the log is out/test-tmp/options.log). */
+static void test_every_build_option_compiles(void **state)
+{
+    char *log;
+    int rc;
+    (void)state;
+    tu_tmp_path("x");
+    rc = sh("sh tools/check-options.sh out/test-tmp/options >out/test-tmp/options.log 2>&1");
+    log = tu_read_file("out/test-tmp/options.log", NULL);
+    assert_non_null(log);
+    if (rc != 0)
+        fprintf(stderr, "%s", log);
+    assert_int_equal(rc, 0);
+    assert_non_null(strstr(log, "SL_MAX_OBJECTS: -DSL_MAX_OBJECTS=64: the library builds"));
+    assert_null(strstr(log, "does not build"));
+    free(log);
+}
+
+/* tools/check-core.sh passes the core's own objects and fails, naming the
+ * symbol, when one more object calls the scene loader. */
+static void test_check_core_catches_a_call_out(void **state)
+{
+    char cmd[1024], *log;
+    FILE *f;
+    (void)state;
+    tu_tmp_path("x");
+    f = fopen("out/test-tmp/calls_out.c", "w");
+    assert_non_null(f);
+    fputs("#include \"scanlit/scene.h\"\n"
+          "int calls_out(sl_scene *s, sl_error *e);\n"
+          "int calls_out(sl_scene *s, sl_error *e) { return sl_scene_load(s, \"x\", e); }\n", f);
+    fclose(f);
+    assert_int_equal(sh("cc -std=c99 -Iinclude -c out/test-tmp/calls_out.c "
+                        "-o out/test-tmp/calls_out.o"), 0);
+    snprintf(cmd, sizeof cmd, "sh tools/check-core.sh nm %s/src/core/*.o >out/test-tmp/core.log 2>&1",
+             SL_BUILD_DIR);
+    assert_int_equal(sh(cmd), 0);
+    snprintf(cmd, sizeof cmd, "sh tools/check-core.sh nm %s/src/core/*.o out/test-tmp/calls_out.o "
+             ">out/test-tmp/core.log 2>&1", SL_BUILD_DIR);
+    assert_int_not_equal(sh(cmd), 0);
+    log = tu_read_file("out/test-tmp/core.log", NULL);
+    assert_non_null(log);
+    assert_non_null(strstr(log, "sl_scene_load"));
+    free(log);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_install_and_use),
         cmocka_unit_test(test_objects_follow_the_flags),
+        cmocka_unit_test(test_every_build_option_compiles),
+        cmocka_unit_test(test_check_core_catches_a_call_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -18,9 +18,11 @@
 #endif
 #ifndef SL_MAX_OBJECTS
 #define SL_MAX_OBJECTS 1024
+#endif
 /* All the objects' triangles together (two meshes of the largest size):
  * sl_scene_build refuses more, with an error, before it allocates the
  * procedural ones. */
+#ifndef SL_MAX_SCENE_TRIANGLES
 #define SL_MAX_SCENE_TRIANGLES (1 << 25)
 #endif
 
