@@ -1,7 +1,7 @@
 #!/bin/sh
 # pixel-hashes.sh [SCANLIT] — one line per render: scene, options, and the
 # md5 of the image's bytes.  Two builds drew the same pixels when their
-# outputs are equal (diff them); tests/test_pixels.c and refactors use it:
+# outputs are equal (diff them); refactors use it:
 #   sh tools/pixel-hashes.sh old/scanlit > a; sh tools/pixel-hashes.sh > b; diff a b
 # Covers the canonical scene, the torus, the teapot, the OpenGL feature
 # scenes and every stress scene (the gallery's), under every shading method,
