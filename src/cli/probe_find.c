@@ -9,8 +9,9 @@
  * raster.c do with it: outcodes and clipping (sl_clip_triangle), window
  * coordinates, snapping and culling (sl_setup_triangle), the counter-
  * clockwise swap, the span of the pixel's row from the exact edge
- * functions and the fill rule, the depth plane stepped along the span from
- * its first column, and the depth test "less" against what the pixel holds.
+ * functions and the fill rule, the depth plane at the pixel's centre
+ * (sl_plane_at_centre), and the depth test "less" against what the pixel
+ * holds.
  * The last fragment to pass is the one visible.  Its triangle is then
  * shaded with the span loop's arithmetic (shade.c): the same planes, the
  * same stepping, the same illumination calls.
@@ -183,16 +184,15 @@ static void weights(const probe_ctx *c, probe_frag *f)
         f->persp[i] = sum != 0.0 ? f->bary[i] * s->iw[i] / sum : 0.0;
 }
 
-/* Depth of the set-up (oriented) triangle at the pixel: its value at the
- * span's first centre plus (x - xl) steps (sl_span_z). */
-static float depth_at(const probe_ctx *c, const sl_setup *s, int xl)
+/* Depth of the set-up (oriented) triangle at the pixel's centre, as
+ * every span and row loop evaluates it (sl_plane_at_centre). */
+static float depth_at(const probe_ctx *c, const sl_setup *s)
 {
     sl_tri_shape g;
     sl_plane z;
-    float y = (float)c->row + 0.5f;
     sl_tri_shape_init(&g, s->wx, s->wy);
     sl_plane_setup(&z, &g, s->wz[0], s->wz[1], s->wz[2]);
-    return sl_plane_at(&z, (float)xl + 0.5f, y) + z.dx * (float)(c->x - xl);
+    return sl_plane_at_centre(&z, (float)c->x + 0.5f, (float)c->row + 0.5f);
 }
 
 /* One candidate: a set-up triangle (or fan piece); joins the depth test. */
@@ -206,7 +206,7 @@ static void candidate(probe_ctx *c, int obj, int t, int clipped, int piece, int 
     orient(&f.s, f.order);
     if (!span_covers(c, &f.s, &f.xl))
         return;
-    f.z = depth_at(c, &f.s, f.xl);
+    f.z = depth_at(c, &f.s);
     c->nfrags++;
     if (!(f.z < *zbuf))
         return;
@@ -304,8 +304,8 @@ static sl_vec3 flat_color(const probe_ctx *c, probe_shade *o)
     return sl_terms_color(&t, c->r.opts.separate_specular);
 }
 
-/* The colour from the interpolants (shade.c, gouraud_loop and
- * span_phong): a = (a/w) / (1/w). */
+/* The colour from the interpolants (raster_rows.c, gouraud_at, and
+ * shade.c, span_phong): a = (a/w) / (1/w). */
 static sl_vec3 fragment_color(const probe_ctx *c, probe_shade *o)
 {
     float inv = 1.0f / o->w, sign = c->hit.side ? -1.0f : 1.0f;
@@ -353,15 +353,16 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
             a[i] = v[i].v[first + k] * iw[i];
         }
         sl_plane_setup(&q, &g, a[0], a[1], a[2]);
-        o->q[k] = sl_plane_at(&q, x0, y);
-        if (mode == SL_SHADE_GOURAUD) /* at the column: start + i * step */
-            o->q[k] = o->q[k] + q.dx * (float)(c->x - f->xl);
-        else /* Phong: stepped pixel by pixel */
+        if (mode == SL_SHADE_GOURAUD) { /* at the pixel's centre (raster_rows.c) */
+            o->q[k] = sl_plane_at_centre(&q, (float)c->x + 0.5f, y);
+        } else { /* Phong: from the span's first centre, stepped pixel by pixel */
+            o->q[k] = sl_plane_at(&q, x0, y);
             for (x = f->xl; x < c->x; x++)
                 o->q[k] += q.dx;
+        }
     }
     if (mode == SL_SHADE_GOURAUD)
-        o->w = o->w + w.dx * (float)(c->x - f->xl);
+        o->w = sl_plane_at_centre(&w, (float)c->x + 0.5f, y);
     else
         for (x = f->xl; x < c->x; x++)
             o->w += w.dx;

@@ -59,8 +59,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
     s.zb16 = fb->depth16 ? fb->depth16 + (size_t)s.row * (size_t)fb->full_width : NULL;
     s.crow = fb->color + (size_t)s.row * fb->stride;
     s.format = fb->format;
-    s.x0 = xl;
-    s.z = sl_plane_at(&t->z, (float)xl + 0.5f, y);
+    s.zr = t->z.a0 + t->z.dy * y;
     s.dz = t->z.dx;
     r->stats.fragments_tested += xr - xl + 1;
     t->span(r, t, &s, xl, xr, y);

@@ -18,6 +18,15 @@ static inline float sl_plane_at(const sl_plane *p, float x, float y)
     return p->a0 + p->dx * x + p->dy * y;
 }
 
+/* The plane at pixel centre (xc, yc) as every row loop and the depth test
+ * take it: the row's part first, then the column's.  A function of the
+ * pixel alone, so a row shaded in pieces, four columns at a time or in
+ * bands gets the same values. */
+static inline float sl_plane_at_centre(const sl_plane *p, float xc, float yc)
+{
+    return (p->a0 + p->dy * yc) + p->dx * xc;
+}
+
 /* A triangle's shape in window coordinates, shared by all its planes. */
 typedef struct sl_tri_shape {
     float x0, y0, dx1, dy1, dx2, dy2, inv_area;
@@ -68,8 +77,7 @@ typedef struct sl_span {
     uint8_t *crow;            /* colour row */
     sl_pixel_format format;
     int row;                  /* band row */
-    int x0;                   /* the span's first column */
-    float z, dz;              /* depth at x0's centre, and its x step */
+    float zr, dz;             /* depth plane: the row's part, and its x step */
 } sl_span;
 
 struct sl_tri;
@@ -104,12 +112,10 @@ typedef struct sl_tri {
 } sl_tri;
 
 
-/* Depth at the centre of column x: a function of x alone (not stepped
- * pixel by pixel), so that a span shaded in pieces, or four pixels at a
- * time, gets the same depth at every pixel. */
+/* Depth at the centre of column x (sl_plane_at_centre). */
 static inline float sl_span_z(const sl_span *s, int x)
 {
-    return s->z + s->dz * (float)(x - s->x0);
+    return s->zr + s->dz * ((float)x + 0.5f);
 }
 
 /* Depth test "less" at column x; writes depth when it passes.  Depth is

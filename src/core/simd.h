@@ -36,8 +36,8 @@ static inline __m128i sse_unorm8(__m128 c)
 /* Depth at the centres of columns x .. x+3, clamped (sl_depth_pass_k). */
 static inline __m128 sse_span_z(const sl_span *s, int x, __m128 lanes)
 {
-    __m128 fz = _mm_add_ps(_mm_set1_ps((float)(x - s->x0)), lanes);
-    return sse_clamp01(_mm_add_ps(_mm_set1_ps(s->z), _mm_mul_ps(_mm_set1_ps(s->dz), fz)));
+    __m128 xc = _mm_add_ps(_mm_set1_ps((float)x + 0.5f), lanes);
+    return sse_clamp01(_mm_add_ps(_mm_set1_ps(s->zr), _mm_mul_ps(_mm_set1_ps(s->dz), xc)));
 }
 
 /* The depth test of columns x .. x+3 (sl_depth_pass_k, common): writes
