@@ -9,17 +9,35 @@
 #                   double-precision arithmetic reaches the link; says
 #                   whether malloc does, and why.  Installs gcc-arm-none-eabi
 #                   through apt-get when it is missing.  See docs/embedded.md.
+#   make embedded-run
+#                   builds the test firmware examples/embedded_check.c for
+#                   QEMU's mps2-an386 (Cortex-M4F), boots it under
+#                   qemu-system-arm -icount shift=0, checks that its bands are
+#                   byte for byte those of the same source built for the host,
+#                   and prints instructions per frame and per shaded pixel and
+#                   the stack's high-water mark for every case.
 #   make examples   builds the host examples into $(BUILD)/examples/.
 #
-# The link has no startup code or linker script of a real board
+# The demo's link has no startup code or linker script of a real board
 # (-nostartfiles; the demo's _start is the entry): it exists to measure what
-# the core costs in flash, not to run.
+# the core costs in flash, not to run.  The test firmware has both
+# (examples/cm4/).
+#
+# Budgets, each failing the build or run that breaks it: the core's .text
+# in the demo link at most EMB_TEXT_MAX bytes (default methods only; the
+# fast methods are measured, not budgeted), no malloc, no double-precision
+# arithmetic linked, and the stack's high-water mark at most EMB_STACK_MAX
+# bytes in every case of the emulated run.
 
 EMB_CC    ?= arm-none-eabi-gcc
 EMB_SIZE  ?= arm-none-eabi-size
 EMB_AR    ?= arm-none-eabi-ar
 EMB_NM    ?= arm-none-eabi-nm
 EMB_FAST  ?= 0
+EMB_TEXT_MAX  ?= 16384
+# The deepest the render path reaches today is 4 424 bytes (sl_draw_mesh's
+# and sl_raster_triangle's frames are 3.4 KiB of it; see docs/embedded.md).
+EMB_STACK_MAX ?= 4608
 # The two builds keep their objects apart: switching EMB_FAST must not link
 # objects compiled for the other setting.
 EMB_DIR   := $(BUILD)/embedded$(if $(filter 1,$(EMB_FAST)),-fast)
@@ -28,7 +46,7 @@ EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # EMB_FAST=1 adds phong-fast, bishop-weimer and adaptive (SL_FAST_METHODS):
 # about 10.6 KiB more; without them those modes shade as phong.
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
-              -Wpedantic -Werror -Wdouble-promotion -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
+              -Wpedantic -Werror -Wdouble-promotion -ffp-contract=off -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
               -Iinclude -Isrc/core
 # The render path is src/core/, whole: every shading method's span loop
 # that is built (the method is chosen at run time), no parsers, loaders,
@@ -64,11 +82,71 @@ embedded-build: $(EMB_ELF)
 	@echo "== core objects as compiled (every function, before --gc-sections)"
 	@$(EMB_SIZE) -t $(EMB_OBJ)
 	@echo "== in the Cortex-M4 link of examples/embedded_demo.c (after --gc-sections)"
-	@sh tools/embedded-size.sh $(EMB_MAP) libscanlit_core.a
+	@sh tools/embedded-budget.sh $(EMB_NM) $(EMB_MAP) $(EMB_ELF) \
+	    $(if $(filter 1,$(EMB_FAST)),0,$(EMB_TEXT_MAX))
 	@$(EMB_SIZE) $(EMB_ELF)
-	@if $(EMB_NM) $(EMB_ELF) | grep -E ' __aeabi_(d[a-z]+|f2d|[il]2d|ui2d|ul2d)$$'; then \
-	    echo "embedded: double-precision arithmetic was linked"; exit 1; \
-	 else echo "double precision: none linked"; fi
+
+# The test firmware: the scenes as const arrays (made on the host by
+# src/tools/flash_scene.c at FW_SIDE x FW_SIDE), reset code and linker
+# script for mps2-an386, and the same source built for the host.
+FW_SIDE    ?= 64
+FW_SCENES  := sphere=models/sphere.scene teapot=models/teapot.scene
+FW_GEN     := $(BUILD)/tools/flash_scene
+FW_C       := $(BUILD)/firmware/fw_scenes.c
+FW_ELF     := $(EMB_DIR)/embedded_check.elf
+FW_HOST    := $(BUILD)/examples/embedded_check$(if $(filter 1,$(EMB_FAST)),-fast)
+FW_RUN     := $(EMB_DIR)/embedded_check.out
+FW_CFLAGS  := -Iexamples -DFW_SIDE=$(FW_SIDE) -DFW_STACK_MAX=$(EMB_STACK_MAX)
+FW_HDRS    := examples/fw_scene.h examples/cm4/cm4.h $(HEADERS)
+
+.PHONY: embedded-run firmware firmware-build
+
+$(FW_GEN): src/tools/flash_scene.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Iexamples -o $@ $< $(LIB) $(SAN_LDFLAGS) $(LIBS)
+
+$(FW_C): $(FW_GEN) $(wildcard models/*.scene models/*.obj)
+	@mkdir -p $(dir $@)
+	$(FW_GEN) --size $(FW_SIDE)x$(FW_SIDE) -o $@ $(FW_SCENES)
+
+$(EMB_DIR)/embedded_check.o: examples/embedded_check.c $(FW_HDRS)
+	@mkdir -p $(dir $@)
+	$(EMB_CC) $(EMB_CFLAGS) $(FW_CFLAGS) -DSL_DEMO_FIRMWARE -c $< -o $@
+
+$(EMB_DIR)/startup.o: examples/cm4/startup.c examples/cm4/cm4.h
+	@mkdir -p $(dir $@)
+	$(EMB_CC) $(EMB_CFLAGS) -c $< -o $@
+
+$(EMB_DIR)/fw_scenes.o: $(FW_C) $(FW_HDRS)
+	$(EMB_CC) $(EMB_CFLAGS) -Iexamples -c $< -o $@
+
+$(FW_ELF): $(EMB_DIR)/startup.o $(EMB_DIR)/embedded_check.o $(EMB_DIR)/fw_scenes.o $(EMB_LIB) \
+           examples/cm4/mps2_an386.ld
+	$(EMB_CC) $(EMB_ARCH) -nostartfiles --specs=nano.specs --specs=nosys.specs \
+	    -Wl,--gc-sections -T examples/cm4/mps2_an386.ld -Wl,-Map=$(EMB_DIR)/embedded_check.map \
+	    -o $@ $(filter %.o,$^) $(EMB_LIB) -lm
+
+$(FW_HOST): examples/embedded_check.c $(FW_C) $(FW_HDRS) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Wdouble-promotion $(FW_CFLAGS) -DSL_FAST_METHODS=$(EMB_FAST) \
+	    -o $@ $< $(FW_C) $(LIB) $(SAN_LDFLAGS) $(LIBS)
+
+# Both builds of the test firmware; the budgets of its link.
+firmware-build: $(FW_ELF) $(FW_HOST)
+	@sh tools/embedded-budget.sh $(EMB_NM) $(EMB_DIR)/embedded_check.map $(FW_ELF) 0 >/dev/null
+
+# What `make test` builds: the firmware when the cross compiler and QEMU
+# are there, else a line saying the emulated check is skipped.
+firmware:
+	@if command -v $(EMB_CC) >/dev/null 2>&1 && command -v qemu-system-arm >/dev/null 2>&1; then \
+	    $(MAKE) --no-print-directory firmware-build; \
+	 else echo "embedded check: skipped ($(EMB_CC) or qemu-system-arm is missing)"; fi
+
+embedded-run:
+	@sh tools/install-arm-toolchain.sh $(EMB_CC) qemu
+	@$(MAKE) --no-print-directory firmware-build
+	@st=0; sh tools/qemu-run.sh $(FW_ELF) $(FW_RUN) || st=$$?; \
+	 $(FW_HOST) | sh tools/embedded-table.sh $(FW_RUN) $(EMB_STACK_MAX) && exit $$st
 
 # Host examples, linked against the full library.
 EXAMPLES := $(BUILD)/examples/embedded_demo
