@@ -104,7 +104,7 @@ check-deps:
 # Each test binary runs from the top of the tree; failing image tests write
 # their images under $(OUT)/test-failures/.
 test: check-deps
-	@$(MAKE) --no-print-directory all-tests check-core
+	@$(MAKE) --no-print-directory all-tests check-core firmware
 	@LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 sh tools/run-tests.sh $(TEST_BIN)
 
 CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/%.o)
