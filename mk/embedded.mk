@@ -37,7 +37,10 @@ EMB_FAST  ?= 0
 EMB_TEXT_MAX  ?= 16384
 # The deepest the render path reaches today is 4 424 bytes (sl_draw_mesh's
 # and sl_raster_triangle's frames are 3.4 KiB of it; see docs/embedded.md).
-EMB_STACK_MAX ?= 4608
+# bishop-weimer (EMB_FAST=1) reaches 5 012.
+EMB_STACK_MAX ?= $(if $(filter 1,$(EMB_FAST)),5120,4608)
+# The test firmware's image is FW_SIDE x FW_SIDE pixels.
+FW_SIDE       ?= 64
 # The two builds keep their objects apart: switching EMB_FAST must not link
 # objects compiled for the other setting.
 EMB_DIR   := $(BUILD)/embedded$(if $(filter 1,$(EMB_FAST)),-fast)
@@ -52,6 +55,14 @@ EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall
 # that is built (the method is chosen at run time), no parsers, loaders,
 # procedural meshes or image writers.
 EMB_OBJ   := $(CORE_SRC:src/core/%.c=$(EMB_DIR)/%.o)
+# As $(BUILD)/flags for the host: the cross-compiled objects depend on the
+# flags they were built with, rewritten here when they change.
+FW_CFLAGS  = -Iexamples -DFW_SIDE=$(FW_SIDE) -DFW_STACK_MAX=$(EMB_STACK_MAX)
+EMB_FLAGS := $(EMB_DIR)/flags
+ifneq ($(strip $(EMB_CC) $(EMB_CFLAGS) $(FW_CFLAGS)),$(strip $(shell cat $(EMB_FLAGS) 2>/dev/null)))
+  $(shell mkdir -p $(EMB_DIR))
+  $(file >$(EMB_FLAGS),$(EMB_CC) $(EMB_CFLAGS) $(FW_CFLAGS))
+endif
 EMB_LIB   := $(EMB_DIR)/libscanlit_core.a
 EMB_ELF   := $(EMB_DIR)/embedded_demo.elf
 EMB_MAP   := $(EMB_DIR)/embedded_demo.map
@@ -62,7 +73,7 @@ embedded:
 	@sh tools/install-arm-toolchain.sh $(EMB_CC)
 	@$(MAKE) --no-print-directory embedded-build
 
-$(EMB_DIR)/%.o: src/core/%.c $(HEADERS)
+$(EMB_DIR)/%.o: src/core/%.c $(HEADERS) $(EMB_FLAGS)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_CFLAGS) -c $< -o $@
 
@@ -70,7 +81,7 @@ $(EMB_LIB): $(EMB_OBJ)
 	@rm -f $@
 	$(EMB_AR) rcs $@ $^
 
-$(EMB_DIR)/embedded_demo.o: examples/embedded_demo.c $(HEADERS)
+$(EMB_DIR)/embedded_demo.o: examples/embedded_demo.c $(HEADERS) $(EMB_FLAGS)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_CFLAGS) -DSL_DEMO_FIRMWARE -c $< -o $@
 
@@ -89,15 +100,13 @@ embedded-build: $(EMB_ELF)
 # The test firmware: the scenes as const arrays (made on the host by
 # src/tools/flash_scene.c at FW_SIDE x FW_SIDE), reset code and linker
 # script for mps2-an386, and the same source built for the host.
-FW_SIDE    ?= 64
 FW_SCENES  := sphere=models/sphere.scene teapot=models/teapot.scene
 FW_GEN     := $(BUILD)/tools/flash_scene
 FW_C       := $(BUILD)/firmware/fw_scenes.c
 FW_ELF     := $(EMB_DIR)/embedded_check.elf
 FW_HOST    := $(BUILD)/examples/embedded_check$(if $(filter 1,$(EMB_FAST)),-fast)
 FW_RUN     := $(EMB_DIR)/embedded_check.out
-FW_CFLAGS  := -Iexamples -DFW_SIDE=$(FW_SIDE) -DFW_STACK_MAX=$(EMB_STACK_MAX)
-FW_HDRS    := examples/fw_scene.h examples/cm4/cm4.h $(HEADERS)
+FW_HDRS    := examples/fw_scene.h examples/cm4/cm4.h $(HEADERS) $(EMB_FLAGS)
 
 .PHONY: embedded-run firmware firmware-build
 
@@ -113,7 +122,7 @@ $(EMB_DIR)/embedded_check.o: examples/embedded_check.c $(FW_HDRS)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_CFLAGS) $(FW_CFLAGS) -DSL_DEMO_FIRMWARE -c $< -o $@
 
-$(EMB_DIR)/startup.o: examples/cm4/startup.c examples/cm4/cm4.h
+$(EMB_DIR)/startup.o: examples/cm4/startup.c examples/cm4/cm4.h $(EMB_FLAGS)
 	@mkdir -p $(dir $@)
 	$(EMB_CC) $(EMB_CFLAGS) -c $< -o $@
 
@@ -137,7 +146,7 @@ firmware-build: $(FW_ELF) $(FW_HOST)
 
 # What `make test` builds: the firmware when the cross compiler and QEMU
 # are there, else a line saying the emulated check is skipped.
-firmware:
+firmware: $(LIB)
 	@if command -v $(EMB_CC) >/dev/null 2>&1 && command -v qemu-system-arm >/dev/null 2>&1; then \
 	    $(MAKE) --no-print-directory firmware-build; \
 	 else echo "embedded check: skipped ($(EMB_CC) or qemu-system-arm is missing)"; fi
