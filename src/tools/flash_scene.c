@@ -221,6 +221,18 @@ static int load(sl_scene *s, const char *path, int w, int h)
     return -1;
 }
 
+/* 1 if "NAME=PATH" has a NAME that can name C arrays. */
+static int good_name(const char *arg)
+{
+    const char *p = arg;
+    if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || *p == '_'))
+        return 0;
+    while (*p && *p != '=' && ((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+                               (*p >= '0' && *p <= '9') || *p == '_') && p - arg < 32)
+        p++;
+    return *p == '=' && p[1] != '\0';
+}
+
 /* Writes the scenes args[0..n) ("NAME=PATH") to f; -1 on a failure. */
 static int write_scenes(FILE *f, char **args, int n, int w, int h)
 {
@@ -260,17 +272,18 @@ int main(int argc, char **argv)
                 first = -1;
         } else if (!strcmp(argv[i], "-o") && i + 1 < argc) {
             out = argv[++i];
-        } else if (strchr(argv[i], '=') && argv[i][0] != '=') {
+        } else if (good_name(argv[i])) {
             first = i;
         } else {
             first = -1;
         }
     }
     for (i = first > 0 ? first : argc; i < argc; i++)
-        if (!strchr(argv[i], '=') || argv[i][0] == '=')
+        if (!good_name(argv[i]))
             first = -1;
     if (first <= 0 || !out || argc - first > 8) {
-        fprintf(stderr, "usage: flash_scene --size WxH -o OUT.c NAME=SCENE... (at most 8)\n");
+        fprintf(stderr, "usage: flash_scene --size WxH -o OUT.c NAME=SCENE... (at most 8; each "
+                        "NAME a C identifier of at most 31 characters)\n");
         return 2;
     }
     if (!(f = fopen(out, "w"))) {
