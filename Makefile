@@ -15,7 +15,7 @@ NM      ?= nm
 WARN    := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes
 CFLAGS  ?= -O2 -g
 ALL_CFLAGS = $(WARN) $(CFLAGS) -ffp-contract=off -Iinclude -D_POSIX_C_SOURCE=200809L
-LDLIBS_BASE := -lm
+LDLIBS_BASE := -lm -pthread
 
 ifeq ($(SANITIZE),1)
   BUILD := build-san

@@ -138,6 +138,19 @@ typedef struct sl_xvertex {
 
 #define SL_SMALL_BOX 4
 
+/* Jobs: how the caller lets a draw run in parallel.  run(ctx, n, job, arg)
+ * calls job(arg, k) once for every k in [0, n), in any order and on any
+ * of its threads, and returns when all have returned.  threads: how many
+ * can run at once; a frame is cut into that many bands.  The library
+ * makes no thread itself (sl_jobs_start in scanlit/scene.h makes POSIX
+ * ones); the images are the same bytes for every thread count. */
+typedef void (*sl_job_fn)(void *arg, int k);
+typedef struct sl_jobs {
+    void (*run)(void *ctx, int n, sl_job_fn job, void *arg);
+    void *ctx;
+    int threads;
+} sl_jobs;
+
 /* Per-frame state.  Fill with sl_renderer_init; no heap. */
 typedef struct sl_renderer {
     sl_framebuffer *fb;
@@ -152,6 +165,8 @@ typedef struct sl_renderer {
                                pixels; sl_renderer_init sets SL_SMALL_BOX, 0 = never) */
     int simd;               /* 1 (sl_renderer_init): SSE2 span loops where built in
                                (same pixels); 0: the scalar loops */
+    const sl_jobs *jobs;    /* NULL (sl_renderer_init): one thread */
+    int count_only;         /* internal: count the triangles, draw nothing */
     sl_render_stats stats;
 } sl_renderer;
 
@@ -161,6 +176,12 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
 /* Optional: memory for nverts transformed vertices of the largest mesh. */
 void sl_renderer_set_scratch(sl_renderer *r, void *scratch, size_t bytes);
 size_t sl_scratch_bytes_for(int nverts);
+/* The scratch that also lets a mesh of ntris triangles be drawn by jobs
+ * (sl_renderer_set_jobs); with less, it is drawn on the caller's thread. */
+size_t sl_scratch_bytes_for_mesh(int nverts, int ntris);
+/* Draws in parallel through jobs (NULL or threads <= 1: on the caller's
+ * thread).  The render path still allocates nothing. */
+void sl_renderer_set_jobs(sl_renderer *r, const sl_jobs *jobs);
 
 /* Draws a mesh with model matrix `model`.  front: material for the whole
  * mesh (NULL: the mesh's own per-triangle materials, else the default).

@@ -83,8 +83,23 @@ int sl_scene_build(sl_scene *s, sl_error *err);
  * scratch may be NULL. */
 int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
                     sl_render_stats *stats, sl_error *err);
-/* Bytes of scratch that let sl_scene_render transform each vertex once. */
+/* The same, drawn by jobs (NULL: on the caller's thread; scanlit/render.h,
+ * sl_jobs): the same bytes for every thread count. */
+int sl_scene_render_jobs(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
+                         const sl_jobs *jobs, sl_render_stats *stats, sl_error *err);
+/* Bytes of scratch that let sl_scene_render transform each vertex once,
+ * and draw by jobs. */
 size_t sl_scene_scratch_bytes(const sl_scene *s);
+
+/* A pool of POSIX threads that runs sl_jobs (jobs.c): `threads` in all,
+ * the caller's included.  Fills *jobs; returns NULL (and sets *jobs to
+ * one thread) when threads <= 1 or no thread could be made.  Stop it with
+ * sl_jobs_stop. */
+typedef struct sl_thread_pool sl_thread_pool;
+sl_thread_pool *sl_jobs_start(sl_jobs *jobs, int threads);
+void sl_jobs_stop(sl_thread_pool *pool);
+/* The processors online (at least 1). */
+int sl_cpu_count(void);
 void sl_scene_release(sl_scene *s);
 
 /* Pixels the object's bounding sphere covers in radius on screen (for

@@ -18,6 +18,7 @@ typedef struct cli_render_opts {
     int width, height;          /* 0: from the scene */
     int shading, specular, viewer, interp, lighting, cull, two_sided, sep_spec; /* -1: scene's */
     int tess;                   /* -2: scene's; 0: auto; N */
+    int threads;                /* 0: the processors */
 } cli_render_opts;
 
 void cli_render_opts_init(cli_render_opts *o);
@@ -37,7 +38,9 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
 /* render_scene.c: loads ("-": from standard input), overrides and builds the scene;
  * prints the error and returns the exit status on failure, 0 on success. */
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);
-/* Renders a built scene with scanlit into a malloc'd RGB888 buffer. */
+/* Renders a built scene with scanlit into a malloc'd RGB888 buffer, with
+ * the threads cli_load_scene was given (--threads; default: the
+ * processors). */
 int cli_render_scanlit(const sl_scene *s, uint8_t **rgb, sl_render_stats *stats);
 /* The same, and the coverage mask (1 where a fragment was written). */
 int cli_render_scanlit_masked(const sl_scene *s, uint8_t **rgb, uint8_t *mask);

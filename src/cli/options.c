@@ -25,7 +25,9 @@ const char *cli_render_opts_help =
     "  --lighting textbook|gl      lecture-notes equation or OpenGL fixed function\n"
     "  --cull back|none            back-face culling\n"
     "  --two-sided on|off          light back faces with -N and the back material\n"
-    "  --separate-specular on|off  GL_SEPARATE_SPECULAR_COLOR\n";
+    "  --separate-specular on|off  GL_SEPARATE_SPECULAR_COLOR\n"
+    "  --threads N                 draw with N threads (default: the processors;\n"
+    "                              the same image for every N)\n";
 
 void cli_render_opts_init(cli_render_opts *o)
 {
@@ -81,7 +83,8 @@ static int parse_tess(const char *val, int *tess)
 }
 
 static const char *const render_opt_names[] = {"--size", "--shading", "--specular", "--viewer",
-    "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular", NULL};
+    "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
+    "--threads", NULL};
 
 static int render_opt_known(const char *opt)
 {
@@ -134,6 +137,14 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
             fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 1..%d\n", val, SL_MAX_TESS);
             return -1;
         }
+    } else if (!strcmp(opt, "--threads")) {
+        char *end;
+        long n = strtol(val, &end, 10);
+        if (end == val || *end || n < 1 || n > 256) {
+            fprintf(stderr, "scanlit: --threads: '%s' is not a whole number 1..256\n", val);
+            return -1;
+        }
+        o->threads = (int)n;
     } else if (!strcmp(opt, "--shading")) {
         if ((o->shading = sl_shading_parse(val)) < 0) {
             fprintf(stderr, "scanlit: --shading: unknown method '%s' (one of:", val);

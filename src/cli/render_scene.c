@@ -8,8 +8,32 @@
 #include <string.h>
 #include "cli.h"
 
+/* The threads renders draw with: --threads, else the processors; the
+ * pool is made at the first render and kept to the end. */
+static int threads_wanted;
+static sl_jobs pool_jobs;
+static sl_thread_pool *pool;
+static int pool_made;
+
+static void stop_pool(void)
+{
+    sl_jobs_stop(pool);
+}
+
+static const sl_jobs *render_jobs(void)
+{
+    if (!pool_made) {
+        pool = sl_jobs_start(&pool_jobs, threads_wanted > 0 ? threads_wanted : sl_cpu_count());
+        pool_made = 1;
+        if (pool)
+            atexit(stop_pool);
+    }
+    return pool ? &pool_jobs : NULL;
+}
+
 static void apply(const cli_render_opts *o, sl_scene *s)
 {
+    if (o->threads) threads_wanted = o->threads;
     if (o->width) { s->width = o->width; s->height = o->height; }
     if (o->shading >= 0) s->opts.shading = (sl_shading)o->shading;
     if (o->specular >= 0) s->opts.specular = (sl_specular_form)o->specular;
@@ -68,7 +92,7 @@ static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_rende
         rc = EXIT_BAD_INPUT;
     } else {
         sl_framebuffer_init(&fb, s->width, s->height, *rgb, depth);
-        if (sl_scene_render(s, &fb, scratch, scratch_bytes, stats, &err) != SL_OK) {
+        if (sl_scene_render_jobs(s, &fb, scratch, scratch_bytes, render_jobs(), stats, &err) != SL_OK) {
             cli_print_error(&err);
             rc = EXIT_BAD_INPUT;
         }

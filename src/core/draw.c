@@ -26,10 +26,7 @@ static void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], uns
             sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
 }
 
-/* What follows the cull: the triangle's material and lighting, its
- * varyings, then clipping or the rasterizer.  s: its set-up when it lies
- * inside the clip volume (NULL: it crosses a plane). */
-static void draw_culled(sl_draw *d, int t, sl_xvertex *xo[3], const sl_setup *s)
+void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *s)
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
     const sl_xvertex *xv[3];
@@ -85,10 +82,26 @@ static void draw_triangle(sl_draw *d, int t)
         if (!sl_setup_from(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, &s) ||
             !sl_setup_has_pixels(d->r, &s))
             return;
-        draw_culled(d, t, xo, &s);
+        sl_draw_culled(d, t, xo, &s);
         return;
     }
-    draw_culled(d, t, xo, NULL);
+    sl_draw_culled(d, t, xo, NULL);
+}
+
+void sl_cull_verts(const sl_draw *d)
+{
+    const sl_xvertex *cache = d->cache;
+    cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
+    int i;
+    for (i = 0; i < d->mesh->nverts; i++) {
+        const sl_xvertex *x = &cache[i];
+        cv[i].code = x->code;
+        if (!x->code) {
+            cv[i].X = (int32_t)x->win.X;
+            cv[i].Y = (int32_t)x->win.Y;
+            cv[i].code = x->win.ok ? 0u : NOT_OK;
+        }
+    }
 }
 
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
@@ -100,16 +113,8 @@ static void draw_cached(sl_draw *d)
     sl_xvertex *cache = d->cache, *xo[3];
     cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
     sl_renderer *r = d->r;
-    int t, i, cull = r->opts.cull_back;
-    for (i = 0; i < d->mesh->nverts; i++) {
-        const sl_xvertex *x = &cache[i];
-        cv[i].code = x->code;
-        if (!x->code) {
-            cv[i].X = (int32_t)x->win.X;
-            cv[i].Y = (int32_t)x->win.Y;
-            cv[i].code = x->win.ok ? 0u : NOT_OK;
-        }
-    }
+    int t, cull = r->opts.cull_back;
+    sl_cull_verts(d);
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
         const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
         unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
@@ -118,7 +123,7 @@ static void draw_cached(sl_draw *d)
         if (clip) { /* crosses a plane, unless wholly outside one, or NaN/Inf */
             if (!(a->code & b->code & c->code & ~NOT_OK) && !(clip & SL_CLIP_NONFINITE)) {
                 xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-                draw_culled(d, t, xo, NULL);
+                sl_draw_culled(d, t, xo, NULL);
             }
             continue;
         }
@@ -134,15 +139,24 @@ static void draw_cached(sl_draw *d)
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
         sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);
         if (sl_setup_has_pixels(r, &s))
-            draw_culled(d, t, xo, &s);
+            sl_draw_culled(d, t, xo, &s);
     }
+}
+
+void sl_transform_range(const sl_draw *d, int first, int end)
+{
+    sl_renderer *r = d->r;
+    int i = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, first, end, d->gx, d->gy, d->cache)
+                    : first;
+    for (; i < end; i++)
+        sl_vertex_transform(d, i, &d->cache[i]);
 }
 
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
     sl_draw d;
-    int t, i;
+    int t;
     for (t = 0; t < 3 * mesh->ntris; t++)
         if (mesh->tri[t] >= (uint32_t)mesh->nverts)
             return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
@@ -161,13 +175,13 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.sep_spec = r->opts.separate_specular != 0;
     d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);
     d.gy = SL_GUARD_BAND / (0.5f * (float)r->fb->full_height);
+    r->stats.triangles_in += mesh->ntris;
     if (r->scratch && r->scratch_bytes >= sl_scratch_bytes_for(mesh->nverts)) {
         d.cache = (sl_xvertex *)r->scratch;
-        i = r->simd ? sl_transform_sse2(r, &d.mv, &d.nm, mesh, d.gx, d.gy, d.cache) : 0;
-        for (; i < mesh->nverts; i++)
-            sl_vertex_transform(&d, i, &d.cache[i]);
+        if (sl_draw_by_jobs(&d))
+            return SL_OK;
+        sl_transform_range(&d, 0, mesh->nverts);
     }
-    r->stats.triangles_in += mesh->ntris;
     if (d.cache) {
         draw_cached(&d);
         return SL_OK;

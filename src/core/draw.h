@@ -35,6 +35,10 @@ void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o);
 /* The three corners of triangle t: from the cache, or transformed into
  * local[]. */
 void sl_vertex_corners(const sl_draw *d, int t, sl_xvertex local[3], sl_xvertex *xv[3]);
+/* Gouraud: lights one vertex with the front (and, two-sided, the back)
+ * material. */
+void sl_vertex_light(const sl_draw *d, const sl_material *front, const sl_material *back,
+                     sl_xvertex *o);
 /* Gouraud: lights the corners not yet lit with material front. */
 void sl_vertex_light_corners(const sl_draw *d, const sl_material *front, const sl_material *back,
                              sl_xvertex *const xv[3]);
@@ -46,5 +50,18 @@ void sl_prim_setup(const sl_draw *d, const sl_xvertex *const xv[3], const sl_mat
 #if SL_FAST_METHODS
 int sl_adaptive_too_small(const sl_setup *s);
 #endif
+
+/* Triangle assembly (draw.c). */
+/* Vertices [first, end) into the cache. */
+void sl_transform_range(const sl_draw *d, int first, int end);
+/* The cull's packed copy of the cached vertices. */
+void sl_cull_verts(const sl_draw *d);
+/* What follows the cull: the triangle's material and lighting, its
+ * varyings, then clipping or the rasterizer.  s: its set-up when it lies
+ * inside the clip volume (NULL: it crosses a plane). */
+void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *s);
+/* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
+ * (no jobs, too little scratch, ...): then the caller draws it. */
+int sl_draw_by_jobs(sl_draw *d);
 
 #endif

@@ -266,6 +266,10 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     const sl_cvert *v[3];
     const int64_t *box = s->box;
     sl_tri t;
+    if (r->count_only) {
+        r->stats.triangles_drawn++;
+        return;
+    }
     v[0] = v0; v[1] = v1; v[2] = v2;
     if (s->back) { /* make it counter-clockwise; attributes travel with vertices */
         v[1] = v2;
@@ -322,6 +326,10 @@ void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_se
     int i, k, affine = r->opts.interp == SL_INTERP_AFFINE;
     sl_tri_shape g;
     sl_tri t;
+    if (r->count_only) {
+        r->stats.triangles_drawn++;
+        return;
+    }
     v[0] = xv[0];
     v[1] = s->back ? xv[2] : xv[1]; /* counter-clockwise */
     v[2] = s->back ? xv[1] : xv[2];

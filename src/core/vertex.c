@@ -88,6 +88,18 @@ size_t sl_scratch_bytes_for(int nverts)
     return nverts > 0 ? (size_t)nverts * (sizeof(sl_xvertex) + sizeof(cull_vert)) : 0;
 }
 
+size_t sl_scratch_bytes_for_mesh(int nverts, int ntris)
+{
+    /* the cache, one mark a vertex (lit by the jobs), the visible list */
+    size_t n = sl_scratch_bytes_for(nverts);
+    return n ? n + (size_t)nverts + sizeof(uint32_t) * (size_t)(ntris > 0 ? ntris : 0) + 8 : 0;
+}
+
+void sl_renderer_set_jobs(sl_renderer *r, const sl_jobs *jobs)
+{
+    r->jobs = jobs;
+}
+
 void sl_renderer_set_scratch(sl_renderer *r, void *scratch, size_t bytes)
 {
     r->scratch = scratch;
@@ -127,8 +139,8 @@ void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o)
     }
 }
 
-static void light_both(const sl_draw *d, const sl_material *front, const sl_material *back,
-                       sl_xvertex *o)
+void sl_vertex_light(const sl_draw *d, const sl_material *front, const sl_material *back,
+                     sl_xvertex *o)
 {
     light_vertex(d, front, o->n, 0, o);
     if (d->two_sided)
@@ -174,7 +186,7 @@ void sl_vertex_light_corners(const sl_draw *d, const sl_material *front, const s
     int c;
     for (c = 0; c < 3; c++)
         if (xv[c]->lit != front)
-            light_both(d, front, back, xv[c]);
+            sl_vertex_light(d, front, back, xv[c]);
 }
 
 /* Flat colour of one side.  Textbook: the face lit once at its centroid with

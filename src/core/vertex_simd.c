@@ -162,11 +162,11 @@ static void store_lane(const sl_renderer *r, const lanes *l, int k, int slow, sl
 }
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      float gx, float gy, sl_xvertex *cache)
+                      int first, int end, float gx, float gy, sl_xvertex *cache)
 {
-    int i, k, n = mesh->nverts & ~3;
+    int i, k, n = first + ((end - first) & ~3);
     lanes l;
-    for (i = 0; i < n; i += 4) {
+    for (i = first; i < n; i += 4) {
         int slow = transform4(r, mv, nm, mesh->pos + i, mesh->nrm + i, gx, gy, &l);
         for (k = 0; k < 4; k++)
             store_lane(r, &l, k, slow, &cache[i + k]);
@@ -177,10 +177,10 @@ int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
 #else
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      float gx, float gy, sl_xvertex *cache)
+                      int first, int end, float gx, float gy, sl_xvertex *cache)
 {
-    (void)r; (void)mv; (void)nm; (void)mesh; (void)gx; (void)gy; (void)cache;
-    return 0;
+    (void)r; (void)mv; (void)nm; (void)mesh; (void)end; (void)gx; (void)gy; (void)cache;
+    return first;
 }
 
 #endif
