@@ -20,7 +20,7 @@ typedef struct frame {
     sl_render_stats st;
 } frame;
 
-static void draw(const sl_scene *s, const sl_jobs *jobs, frame *f)
+static void draw(sl_scene *s, const sl_jobs *jobs, frame *f)
 {
     size_t n = (size_t)s->width * (size_t)s->height, sb = sl_scene_scratch_bytes(s);
     void *scratch = sb ? malloc(sb) : NULL;
@@ -32,7 +32,8 @@ static void draw(const sl_scene *s, const sl_jobs *jobs, frame *f)
     assert_non_null(f->depth);
     assert_true(!sb || scratch);
     sl_framebuffer_init(&fb, s->width, s->height, f->rgb, f->depth);
-    assert_int_equal(sl_scene_render_jobs(s, &fb, scratch, sb, jobs, &f->st, &err), SL_OK);
+    s->jobs = jobs;
+    assert_int_equal(sl_scene_render(s, &fb, scratch, sb, &f->st, &err), SL_OK);
     free(scratch);
 }
 

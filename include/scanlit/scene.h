@@ -67,6 +67,8 @@ typedef struct sl_scene {
     sl_object *objects;
     sl_render_opts opts;
     int tess_override;    /* -1: none; 0: auto; N: stacks for every procedural object */
+    const sl_jobs *jobs;  /* how sl_scene_render draws: NULL (sl_scene_init) on the caller's
+                             thread, else by these jobs (the same bytes for any count) */
 } sl_scene;
 
 /* Everything at its default: 512x512, black, the canonical camera, no lights. */
@@ -83,10 +85,6 @@ int sl_scene_build(sl_scene *s, sl_error *err);
  * scratch may be NULL. */
 int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
                     sl_render_stats *stats, sl_error *err);
-/* The same, drawn by jobs (NULL: on the caller's thread; scanlit/render.h,
- * sl_jobs): the same bytes for every thread count. */
-int sl_scene_render_jobs(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
-                         const sl_jobs *jobs, sl_render_stats *stats, sl_error *err);
 /* Bytes of scratch that let sl_scene_render transform each vertex once,
  * and draw by jobs. */
 size_t sl_scene_scratch_bytes(const sl_scene *s);

@@ -56,6 +56,7 @@ int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
         return EXIT_BAD_INPUT;
     }
     apply(o, s);
+    s->jobs = render_jobs();
     if (sl_scene_build(s, &err) != SL_OK) {
         cli_print_error(&err);
         return EXIT_BAD_INPUT;
@@ -92,7 +93,7 @@ static int render_into(const sl_scene *s, uint8_t **rgb, uint8_t *mask, sl_rende
         rc = EXIT_BAD_INPUT;
     } else {
         sl_framebuffer_init(&fb, s->width, s->height, *rgb, depth);
-        if (sl_scene_render_jobs(s, &fb, scratch, scratch_bytes, render_jobs(), stats, &err) != SL_OK) {
+        if (sl_scene_render(s, &fb, scratch, scratch_bytes, stats, &err) != SL_OK) {
             cli_print_error(&err);
             rc = EXIT_BAD_INPUT;
         }

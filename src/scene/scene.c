@@ -351,12 +351,6 @@ size_t sl_scene_scratch_bytes(const sl_scene *s)
 int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
                     sl_render_stats *stats, sl_error *err)
 {
-    return sl_scene_render_jobs(s, fb, scratch, scratch_bytes, NULL, stats, err);
-}
-
-int sl_scene_render_jobs(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
-                         const sl_jobs *jobs, sl_render_stats *stats, sl_error *err)
-{
     sl_renderer r;
     int i;
     if (stats)
@@ -367,7 +361,7 @@ int sl_scene_render_jobs(const sl_scene *s, sl_framebuffer *fb, void *scratch, s
     sl_renderer_init(&r, fb, &s->camera, s->lights, s->nlights, s->global_ambient, &s->opts);
     if (scratch && scratch_bytes > 0)
         sl_renderer_set_scratch(&r, scratch, scratch_bytes);
-    sl_renderer_set_jobs(&r, jobs);
+    sl_renderer_set_jobs(&r, s->jobs);
     for (i = 0; i < s->nobjects; i++) {
         const sl_object *o = &s->objects[i];
         const sl_material *front = o->material >= 0 ? &s->materials[o->material] : NULL;
