@@ -31,7 +31,7 @@
 #include "scanlit/error.h"
 
 /* SL_FAST_METHODS 0 leaves phong-fast, bishop-weimer and adaptive out of
- * the build (about 7.6 KiB of Cortex-M4 code); those modes then shade as
+ * the build (about 10.6 KiB of Cortex-M4 code, docs/embedded.md); those modes then shade as
  * phong and sl_shading_count() lists only flat, gouraud and phong. */
 #ifndef SL_FAST_METHODS
 #define SL_FAST_METHODS 1

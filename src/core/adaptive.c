@@ -19,7 +19,8 @@
  * the vertices, which contain L and V over the triangle (they are positive
  * combinations of the vertex vectors), with H approximated by its vertex
  * cone.  Triangles whose lit colour clamps, whose N.L changes sign, or that
- * are two-sided are always shaded by Phong.
+ * are two-sided never pass: they are shaded by phong-fast (as are those
+ * too small for the test to repay, vertex.c).
  */
 #include <math.h>
 #include "pipeline.h"

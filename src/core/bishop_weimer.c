@@ -220,7 +220,7 @@ static void fd_step(fd *v)
     v->df += v->ddf;
 }
 
-/* One light without attenuation or spot (the common case): w = 1, so
+/* One light without attenuation or spot (the usual case): w = 1, so
  * its polynomial is not evaluated and the products by it are left out
  * (exact: 1 * v = v).  Here d and s are evaluated at each column, not
  * forward-differenced: on a row, f(X) = (A X + k1) X + k0 with
@@ -237,7 +237,7 @@ static bw_row bw_row_of(const sl_quad *q, float Y)
 }
 
 #if SL_SIMD
-/* Columns xl.. four at a time (the common framebuffer); returns the
+/* Columns xl.. four at a time (the RGB888 + float depth framebuffer); returns the
  * first column left to the scalar loop. */
 static int one_light_sse2(const sl_tri *t, sl_span *s, int xl, int xr, float X0, bw_row rd, bw_row rs)
 {
@@ -279,7 +279,7 @@ static int one_light_sse2(const sl_tri *t, sl_span *s, int xl, int xr, float X0,
 #endif
 
 SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, float X0, float Y,
-                                 int common)
+                                 int rgb888_zf32)
 {
     const sl_fast_light *f = &t->fl[0];
     bw_row rd = bw_row_of(&f->d, Y), rs = bw_row_of(&f->s, Y);
@@ -287,11 +287,11 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
     float n = t->n, spec_min = f->spec_min, Ad = f->d.A, As = f->s.A;
     int x = xl, spec = f->spec;
 #if SL_SIMD
-    if (common && t->simd)
+    if (rgb888_zf32 && t->simd)
         x = one_light_sse2(t, s, xl, xr, X0, rd, rs);
 #endif
     for (; x <= xr; x++) {
-        if (sl_depth_pass_k(s, x, common)) {
+        if (sl_depth_pass_k(s, x, rgb888_zf32)) {
             float X = X0 + (float)(x - xl), d = (Ad * X + rd.k1) * X + rd.k0;
             sl_vec3 c = amb;
             if (d > 0.0f) {
@@ -299,7 +299,7 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
                 if (spec)
                     c = sl_v3_add(c, sl_v3_scale(ks, sl_fast_spec((As * X + rs.k1) * X + rs.k0, n, spec_min)));
             }
-            sl_span_store_k(s, x, c, common);
+            sl_span_store_k(s, x, c, rgb888_zf32);
         }
     }
 }
@@ -307,7 +307,7 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
 static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, float X, float Y)
 {
     sl_span sp = *s0;
-    if (t->common)
+    if (t->rgb888_zf32)
         one_light_loop(t, &sp, xl, xr, X, Y, 1);
     else
         one_light_loop(t, &sp, xl, xr, X, Y, 0);

@@ -20,10 +20,7 @@
  * (A < 0).  f is stepped from row to row exactly, DDA-style: B grows by
  * 256*dx a row, split into a quotient sq and a remainder sr of D. */
 typedef struct edge {
-    /* f and rem, stepped together, are kept apart: next to each other,
-     * compilers pack their two updates into one 16-byte store that the
-     * next row's 8-byte loads of them cannot be forwarded from (a stall
-     * at every row) */
+    /* f and rem are kept apart in memory (docs/bench.md: store forwarding) */
     int64_t f, A, dx, dy, ax, ay;
     int64_t bias;
     int64_t D, rem, sq, sr;
@@ -57,8 +54,7 @@ static inline void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64
 
 static inline void edge_step(edge *e)
 {
-    /* the carry without a branch: it comes and goes with the edge's
-     * slope, which a predictor cannot follow */
+    /* the carry without a branch */
     int64_t carry;
     e->rem += e->sr;
     carry = e->rem >= e->D;

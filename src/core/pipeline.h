@@ -1,9 +1,24 @@
 /* pipeline.h — what the render stages hand each other (internal).
  *
- * A triangle leaves the vertex stage as three sl_cvert: a clip-space
- * position and a row of varyings (floats interpolated across the triangle,
- * perspective-correctly unless the interpolation is affine).  Their layout
- * depends on the shading mode:
+ * A triangle's way through the core, and what carries it at each step:
+ *
+ *   vertex        sl_xvertex  (render.h) a transformed vertex, in the scratch cache:
+ *                             clip position, outcode, window position, eye P and N,
+ *                             Gouraud's lit colours
+ *                 sl_wvert    (render.h) its window position, snapped to 1/256 px
+ *                 cull_vert   (draw.h)   the 12 bytes of it the cull reads
+ *   assembly      sl_draw     (draw.h)   one mesh's draw: matrices, materials, cache
+ *                 sl_cvert    (here)     a clip-space corner with its varyings, what
+ *                                        clipping interpolates
+ *                 sl_prim     (here)     a triangle's constants: method, varying
+ *                                        layout, flat colours, materials
+ *   set-up        sl_setup    (here)     window x, y, depth, 1/w of the corners,
+ *                                        snapped positions, pixel box, facing
+ *   shading       sl_tri      (shade.h)  what the loops read: planes of depth, 1/w
+ *                                        and varyings, the side shown, the loop
+ *                 sl_span     (shade.h)  one span: its depth and colour rows
+ *
+ * The varyings of a corner depend on the shading mode:
  *   flat     none (the colour is in sl_prim.flat)
  *   gouraud  front colour rgb [, front specular rgb] [, back ... when two-sided]
  *   phong    eye-space position xyz, eye-space normal xyz

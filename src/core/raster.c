@@ -38,8 +38,7 @@ static int64_t snap(float v)
     if (t > -4194304.0f && t < 4194304.0f) {
         /* |t| < 2^22 (every vertex within 16384 px): adding 1.5 * 2^23
          * rounds t to an integer, to nearest, ties to even (the default
-         * rounding mode), without the branches on its fraction, which no
-         * predictor can guess */
+         * rounding mode), with no branch on its fraction */
         u = t + 12582912.0f;
         return (int32_t)(u - 12582912.0f);
     }
@@ -50,22 +49,6 @@ static int64_t snap(float v)
     else if (f < -0.5f || (f == -0.5f && (r & 1)))
         r--;
     return r;
-}
-
-static void setup_planes(sl_tri *t, const sl_renderer *r, const sl_prim *p,
-                         const sl_cvert *v[3], const float *wx, const float *wy,
-                         const float *wz, const float *iw, int side)
-{
-    int affine = r->opts.interp == SL_INTERP_AFFINE;
-    int k, first = side ? p->side_offset : 0;
-    float q0 = affine ? 1.0f : iw[0], q1 = affine ? 1.0f : iw[1], q2 = affine ? 1.0f : iw[2];
-    const float *v0 = v[0]->v + first, *v1 = v[1]->v + first, *v2 = v[2]->v + first;
-    sl_tri_shape g;
-    sl_tri_shape_init(&g, wx, wy);
-    sl_plane_setup(&t->z, &g, wz[0], wz[1], wz[2]);
-    sl_plane_setup(&t->w, &g, q0, q1, q2);
-    for (k = 0; k < t->nvary; k++) /* a/w */
-        sl_plane_setup(&t->vary[k], &g, v0[k] * q0, v1[k] * q1, v2[k] * q2);
 }
 
 /* Rows of the GL window (y up) that the framebuffer band holds. */
@@ -281,15 +264,7 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
         swap_f(&s->wz[1], &s->wz[2]);
         swap_f(&s->iw[1], &s->iw[2]);
     }
-    sl_tri_init(&t, r, p, s->back && r->opts.two_sided);
-    setup_planes(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, t.side);
-#if SL_FAST_METHODS
-    if (t.mode == SL_SHADE_BISHOP_WEIMER) {
-        const float *vary[3];
-        vary[0] = v[0]->v; vary[1] = v[1]->v; vary[2] = v[2]->v;
-        t.bw = sl_bw_setup(&t, r, s->wx, s->wy, s->iw, vary);
-    }
-#endif
+    sl_tri_setup(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, s->back && r->opts.two_sided);
     r->stats.triangles_drawn++;
     if (t.mode == SL_SHADE_FLAT || t.mode == SL_SHADE_GOURAUD) {
         sl_raster_rows(r, &t, s->X, s->Y, box);
@@ -337,7 +312,7 @@ void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_se
     t.side = s->back && r->opts.two_sided;
     t.sep_spec = r->opts.separate_specular != 0;
     t.nvary = t.mode == SL_SHADE_FLAT ? 0 : t.sep_spec ? 6 : 3;
-    t.common = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
+    t.rgb888_zf32 = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
     t.simd = SL_SIMD && r->simd;
     t.flat_bytes = 0;
     if (t.mode == SL_SHADE_FLAT) {

@@ -10,7 +10,7 @@
  * and tested "less" before the colour is computed.
  *
  * The portable loop takes any framebuffer.  The SSE2 loops (SL_SIMD, the
- * common framebuffer: RGB888 with float depth) do the same operations in
+ * RGB888 framebuffer with float depth) do the same operations in
  * each of four lanes and give the same bytes; with the triangle's planes
  * held in registers they cost no call and no set-up per row.  Rows of a
  * triangle at most four columns wide are found from the edge functions
@@ -82,7 +82,7 @@ static void row_portable(sl_renderer *r, const sl_tri *t, int row, int x, int hi
 
 #if SL_SIMD
 
-/* ---- SSE2: the common framebuffer ---------------------------------------- */
+/* ---- SSE2: the RGB888 + float depth framebuffer ---------------------------------------- */
 
 typedef struct rows {
     sl_renderer *r;
@@ -301,7 +301,7 @@ static int rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const in
                      const int64_t *box)
 {
     rows k;
-    if (!(t->simd && t->common && !t->sep_spec))
+    if (!(t->simd && t->rgb888_zf32 && !t->sep_spec))
         return 0;
     rows_init(&k, r, t);
     if (t->mode == SL_SHADE_GOURAUD)

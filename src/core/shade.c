@@ -1,34 +1,21 @@
-/* shade.c — the span loops, one per shading mode.
+/* shade.c — the triangle's shading set-up and exact Phong's span loop.
  *
- * Every loop tests depth first ("less", then writes depth) and shades only
- * the fragments that pass.  Depth and Gouraud's interpolants are evaluated
- * at each column as start + i * step (i pixels from the span's first
- * centre), as are phong-fast's (shade_fast.c); exact Phong's interpolants
- * are stepped by their x gradient.  Which loop shades a triangle's spans
- * is decided once, in sl_tri_init.
+ * sl_tri_setup turns a set-up triangle into what the span loops read:
+ * its constants and the planes of depth, 1/w and varyings.  Every loop
+ * tests depth first ("less", then writes depth) and shades only the
+ * fragments that pass; exact Phong steps its interpolants by their x
+ * gradient from the span's first centre.  Flat and Gouraud are drawn row
+ * by row (raster_rows.c), the fast methods in shade_fast.c and
+ * bishop_weimer.c; the loop of a triangle is chosen once, by its method.
  */
 #include "shade.h"
 
 #include <string.h>
 #include "simd.h"
 
-typedef sl_span span;
-
-void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw)
-{
-    float x0 = (float)xl + 0.5f;
-    int k;
-    for (k = 0; k < 6; k++) {
-        q[k] = sl_plane_at(&t->vary[k], x0, y);
-        dq[k] = t->vary[k].dx;
-    }
-    *w = sl_plane_at(&t->w, x0, y);
-    *dw = t->w.dx;
-}
-
 /* Phong: P and N interpolated, N renormalized (sl_illuminate does it), the
  * illumination equation evaluated at every fragment. */
-static void span_phong(sl_renderer *r, const sl_tri *t, span *s0, int xl, int xr, float y)
+static void span_phong(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
 {
     sl_span sp = *s0, *s = &sp;
     float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
@@ -53,7 +40,7 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
 {
     sl_framebuffer *fb = r->fb;
     float y = (float)row + 0.5f;
-    span s;
+    sl_span s;
     s.row = fb->full_height - 1 - row - fb->y0;
     s.zb = fb->depth ? fb->depth + (size_t)s.row * (size_t)fb->full_width : NULL;
     s.zb16 = fb->depth16 ? fb->depth16 + (size_t)s.row * (size_t)fb->full_width : NULL;
@@ -67,8 +54,8 @@ void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr)
 
 #if SL_FAST_METHODS
 /* bishop-weimer: the triangle's quadratics where they fit (t->bw, set up
- * after sl_tri_init), else span fits along x, else phong-fast. */
-static void span_bw(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, float y)
+ * after tri_init), else span fits along x, else phong-fast. */
+static void span_bw(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
 {
     if (t->bw)
         sl_span_bishop_weimer(r, t, s, xl, xr, y);
@@ -79,23 +66,15 @@ static void span_bw(sl_renderer *r, const sl_tri *t, span *s, int xl, int xr, fl
 }
 #endif
 
-static sl_span_fn choose_span(const sl_tri *t)
-{
-    int common = t->common;
-    (void)common; /* unused when the loops are not specialized */
-    switch (t->mode) {
-    case SL_SHADE_FLAT:
-    case SL_SHADE_GOURAUD:
-        return NULL; /* raster_rows.c draws them */
+/* The span loop of each method (flat and Gouraud are drawn row by row in
+ * raster_rows.c; adaptive has chosen one of the others per triangle). */
+static const sl_span_fn span_loops[] = {
+    NULL, NULL, span_phong,
 #if SL_FAST_METHODS
-    case SL_SHADE_PHONG_FAST: return sl_span_phong_fast;
-    case SL_SHADE_BISHOP_WEIMER: return span_bw;
+    sl_span_phong_fast, span_bw, NULL
 #endif
-    default: return span_phong;
-    }
-}
-
-void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
+};
+static void tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
 {
     t->mode = p->mode;
     t->side = side;
@@ -109,7 +88,7 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
         sl_row_store(t->flat_px, r->fb->format, 0, t->flat);
     }
     t->mat = p->mat[side];
-    t->common = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
+    t->rgb888_zf32 = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
     t->simd = SL_SIMD && r->simd;
     t->bw = 0;
     t->nfl = 0;
@@ -120,6 +99,37 @@ void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side)
     if (t->mode > SL_SHADE_PHONG)
         t->mode = SL_SHADE_PHONG;
 #endif
-    t->span = choose_span(t);
+    t->span = span_loops[t->mode];
 }
 
+
+/* a(x,y) through the vertices' values (a/w for varyings). */
+static void setup_planes(sl_tri *t, const sl_renderer *r, const sl_prim *p,
+                         const sl_cvert *const v[3], const float *wx, const float *wy,
+                         const float *wz, const float *iw)
+{
+    int affine = r->opts.interp == SL_INTERP_AFFINE;
+    int k, first = t->side ? p->side_offset : 0;
+    float q0 = affine ? 1.0f : iw[0], q1 = affine ? 1.0f : iw[1], q2 = affine ? 1.0f : iw[2];
+    const float *v0 = v[0]->v + first, *v1 = v[1]->v + first, *v2 = v[2]->v + first;
+    sl_tri_shape g;
+    sl_tri_shape_init(&g, wx, wy);
+    sl_plane_setup(&t->z, &g, wz[0], wz[1], wz[2]);
+    sl_plane_setup(&t->w, &g, q0, q1, q2);
+    for (k = 0; k < t->nvary; k++) /* a/w */
+        sl_plane_setup(&t->vary[k], &g, v0[k] * q0, v1[k] * q1, v2[k] * q2);
+}
+
+void sl_tri_setup(sl_tri *t, const sl_renderer *r, const sl_prim *p, const sl_cvert *const v[3],
+                  const float *wx, const float *wy, const float *wz, const float *iw, int side)
+{
+    tri_init(t, r, p, side);
+    setup_planes(t, r, p, v, wx, wy, wz, iw);
+#if SL_FAST_METHODS
+    if (t->mode == SL_SHADE_BISHOP_WEIMER) {
+        const float *vary[3];
+        vary[0] = v[0]->v; vary[1] = v[1]->v; vary[2] = v[2]->v;
+        t->bw = sl_bw_setup(t, r, wx, wy, iw, vary);
+    }
+#endif
+}

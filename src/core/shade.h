@@ -94,7 +94,7 @@ typedef struct sl_tri {
     sl_vec3 flat;             /* flat colour of this side */
     uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
     int flat_bytes;
-    int common;               /* 1: the framebuffer is RGB888 with float depth, and the
+    int rgb888_zf32;               /* 1: the framebuffer is RGB888 with float depth, and the
                                  loops specialized for it are built (SL_SPAN_SPECIALIZE) */
     int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
@@ -104,7 +104,7 @@ typedef struct sl_tri {
     sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
     int nfl;
     int fast_spec;            /* phong-fast: some light has Ks*Is > 0 (V is needed) */
-    int fast_sse2;            /* 1: phong-fast's SSE2 loop (simd, common, and no
+    int fast_sse2;            /* 1: phong-fast's SSE2 loop (simd, RGB888 + float depth, and no
                                  attenuated or spot light) */
     sl_fast_light fl[SL_MAX_LIGHTS];
     int bw;                   /* 1: bishop-weimer quadratics set up */
@@ -144,9 +144,9 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
     sl_row_store(s->crow, s->format, x, c);
 }
 
-/* The hot span loops are written once, as functions of a flag `common`
+/* The hot span loops are written once, as functions of a flag rgb888_zf32
  * that is 1 for the framebuffer sl_framebuffer_init makes (RGB888, float
- * depth) and 0 for any other, and compiled for both values: with common
+ * depth) and 0 for any other, and compiled for both values: with it
  * known to be 1 the compiler drops the per-pixel tests of the pixel format
  * and the depth buffer's kind.  The pixels are the same either way.
  * SL_SPAN_SPECIALIZE 0 (the default without the fast methods, for small
@@ -161,7 +161,7 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #endif
 
 /* SL_SIMD 1: the flat, Gouraud, phong-fast and one-light bishop-weimer
- * loops for the common framebuffer also exist as SSE2 loops (simd.h), four
+ * loops for the RGB888 + float depth framebuffer also exist as SSE2 loops (simd.h), four
  * pixels a step, chosen at run time by sl_renderer.simd.  They give the
  * same bytes as the scalar loops: every lane does the scalar loop's
  * operations in its order (no FMA: the build has -ffp-contract=off), and
@@ -176,9 +176,9 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #endif
 #endif
 
-static inline int sl_depth_pass_k(sl_span *s, int x, int common)
+static inline int sl_depth_pass_k(sl_span *s, int x, int rgb888_zf32)
 {
-    if (common) {
+    if (rgb888_zf32) {
         float z = sl_clampf(sl_span_z(s, x), 0.0f, 1.0f);
         if (!(z < s->zb[x]))
             return 0;
@@ -188,9 +188,9 @@ static inline int sl_depth_pass_k(sl_span *s, int x, int common)
     return sl_depth_pass(s, x);
 }
 
-static inline void sl_span_store_k(const sl_span *s, int x, sl_vec3 c, int common)
+static inline void sl_span_store_k(const sl_span *s, int x, sl_vec3 c, int rgb888_zf32)
 {
-    if (common) {
+    if (rgb888_zf32) {
         uint8_t *p = s->crow + 3 * (size_t)x;
         p[0] = sl_unorm8(c.x);
         p[1] = sl_unorm8(c.y);
@@ -200,7 +200,12 @@ static inline void sl_span_store_k(const sl_span *s, int x, sl_vec3 c, int commo
     }
 }
 
-void sl_tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side);
+/* The triangle's shading set-up, in one call: its constants for the side
+ * it shows, the planes of depth, 1/w and its varyings through the
+ * counter-clockwise vertices v (window x, y, depth, 1/w of each in wx ...
+ * iw), and for bishop-weimer its quadratics. */
+void sl_tri_setup(sl_tri *t, const sl_renderer *r, const sl_prim *p, const sl_cvert *const v[3],
+                  const float *wx, const float *wy, const float *wz, const float *iw, int side);
 /* Shades columns xl..xr of GL window row `row` (y up). */
 void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
 
@@ -211,7 +216,18 @@ void sl_raster_rows(sl_renderer *r, const sl_tri *t, const int64_t *X, const int
 
 /* The six Phong interpolants (P/w, N/w) and 1/w at the first pixel
  * centre (xl + 1/2, y) of a span, and their steps along x. */
-void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6], float *w, float *dw);
+static inline void sl_phong_start(const sl_tri *t, int xl, float y, float q[6], float dq[6],
+                                  float *w, float *dw)
+{
+    float x0 = (float)xl + 0.5f;
+    int k;
+    for (k = 0; k < 6; k++) {
+        q[k] = sl_plane_at(&t->vary[k], x0, y);
+        dq[k] = t->vary[k].dx;
+    }
+    *w = sl_plane_at(&t->w, x0, y);
+    *dw = t->w.dx;
+}
 /* P and N at a fragment from the interpolants q (P/w, N/w) and inv = w,
  * N negated (sign -1) on a back face. */
 static inline void sl_phong_at(const float q[6], float inv, float sign, sl_vec3 *P, sl_vec3 *N)

@@ -54,7 +54,7 @@ void sl_fast_init(sl_tri *t, const sl_renderer *r)
     }
     t->fast_sse2 = 0;
 #if SL_SIMD
-    t->fast_sse2 = t->simd && t->common;
+    t->fast_sse2 = t->simd && t->rgb888_zf32;
     for (i = 0; i < t->nfl; i++)
         if (t->fl[i].varying_w)
             t->fast_sse2 = 0;
@@ -115,22 +115,66 @@ static sl_vec3 light_fast(const sl_tri *t, const sl_fast_light *f, const sl_ligh
 }
 
 #if SL_SIMD
-/* Columns x .. x+3, the lanes of `live` (for the common framebuffer and
- * lights without attenuation or spot, t->fast_sse2): lane by lane the
- * operations of the scalar loop below, in its order. */
-SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span *s, int x,
-                                  int xl, const float q0[6], const float dq[6], float w0,
-                                  float dw, __m128 live)
+/* light_fast of four lanes (the light without attenuation or spot): its
+ * diffuse and specular, 0 in the lanes the light does not reach. */
+SL_SPAN_LOOP void light_fast4(const sl_tri *t, const sl_fast_light *f, const sl_lighting *env,
+                              const __m128 P[3], const __m128 N[3], const __m128 V[3],
+                              __m128 NdotV, __m128 c[3])
 {
-    const sl_lighting *env = &r->env;
-    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), zero = _mm_setzero_ps();
-    const __m128 sign = _mm_set1_ps(t->side ? -1.0f : 1.0f);
-    __m128 fi, inv, P[3], N[3], V[3], c[3], n2, NdotV;
-    int k, i, m = sse_depth_pass_live(s, x, lanes, live);
-    if (!m)
-        return;
-    fi = _mm_add_ps(_mm_set1_ps((float)(x - xl)), lanes);
-    inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(_mm_set1_ps(w0), _mm_mul_ps(_mm_set1_ps(dw), fi)));
+    const sl_eye_light *l = f->l;
+    const __m128 zero = _mm_setzero_ps();
+    __m128 L[3], NdotL, lit, cl[3];
+    int k;
+    if (l->directional) {
+        L[0] = _mm_set1_ps(l->pos.x);
+        L[1] = _mm_set1_ps(l->pos.y);
+        L[2] = _mm_set1_ps(l->pos.z);
+    } else {
+        __m128 toL[3], rl;
+        toL[0] = _mm_sub_ps(_mm_set1_ps(l->pos.x), P[0]);
+        toL[1] = _mm_sub_ps(_mm_set1_ps(l->pos.y), P[1]);
+        toL[2] = _mm_sub_ps(_mm_set1_ps(l->pos.z), P[2]);
+        rl = sse_rsqrt_pos(sse_dot(toL, toL));
+        for (k = 0; k < 3; k++)
+            L[k] = _mm_mul_ps(toL[k], rl);
+    }
+    NdotL = sse_dot(N, L);
+    lit = _mm_cmpgt_ps(NdotL, zero);
+    if (!_mm_movemask_ps(lit))
+        return; /* the scalar loop adds (0, 0, 0) */
+    cl[0] = _mm_add_ps(zero, _mm_mul_ps(_mm_set1_ps(f->KdIL.x), NdotL));
+    cl[1] = _mm_add_ps(zero, _mm_mul_ps(_mm_set1_ps(f->KdIL.y), NdotL));
+    cl[2] = _mm_add_ps(zero, _mm_mul_ps(_mm_set1_ps(f->KdIL.z), NdotL));
+    if (f->spec) {
+        __m128 base, sp;
+        if (env->form == SL_SPECULAR_REFLECT) {
+            base = _mm_sub_ps(_mm_mul_ps(_mm_mul_ps(_mm_set1_ps(2.0f), NdotL), NdotV), sse_dot(L, V));
+        } else {
+            __m128 H[3], h2;
+            for (k = 0; k < 3; k++)
+                H[k] = _mm_add_ps(L[k], V[k]);
+            h2 = sse_dot(H, H);
+            base = _mm_and_ps(_mm_cmpgt_ps(h2, zero), _mm_mul_ps(sse_dot(N, H), sse_rsqrt(h2)));
+        }
+        sp = sse_fast_spec(_mm_and_ps(lit, base), t->n, f->spec_min);
+        cl[0] = _mm_add_ps(cl[0], _mm_mul_ps(_mm_set1_ps(f->KsIs.x), sp));
+        cl[1] = _mm_add_ps(cl[1], _mm_mul_ps(_mm_set1_ps(f->KsIs.y), sp));
+        cl[2] = _mm_add_ps(cl[2], _mm_mul_ps(_mm_set1_ps(f->KsIs.z), sp));
+    }
+    for (k = 0; k < 3; k++)
+        c[k] = _mm_add_ps(c[k], _mm_and_ps(lit, cl[k]));
+}
+
+/* P and unit N of four lanes from the interpolants at i = x - xl, and V
+ * (for the specular term only). */
+SL_SPAN_LOOP void fragment4(const sl_tri *t, const sl_lighting *env, __m128 fi, const float q0[6],
+                            const float dq[6], float w0, float dw, __m128 P[3], __m128 N[3],
+                            __m128 V[3])
+{
+    const __m128 zero = _mm_setzero_ps(), sign = _mm_set1_ps(t->side ? -1.0f : 1.0f);
+    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(_mm_set1_ps(w0), _mm_mul_ps(_mm_set1_ps(dw), fi)));
+    __m128 n2;
+    int k;
     for (k = 0; k < 3; k++) {
         P[k] = _mm_mul_ps(_mm_add_ps(_mm_set1_ps(q0[k]), _mm_mul_ps(_mm_set1_ps(dq[k]), fi)), inv);
         N[k] = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(_mm_set1_ps(q0[3 + k]),
@@ -139,7 +183,7 @@ SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span
     n2 = sse_rsqrt_pos(sse_dot(N, N));
     for (k = 0; k < 3; k++)
         N[k] = _mm_mul_ps(N[k], n2);
-    if (t->fast_spec && env->viewer == SL_VIEWER_LOCAL) { /* V: for the specular term only */
+    if (t->fast_spec && env->viewer == SL_VIEWER_LOCAL) {
         __m128 p2 = sse_dot(P, P);
         __m128 vs = _mm_and_ps(_mm_cmpgt_ps(p2, zero), _mm_sub_ps(zero, sse_rsqrt(p2)));
         for (k = 0; k < 3; k++)
@@ -149,53 +193,28 @@ SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span
         V[1] = zero;
         V[2] = _mm_set1_ps(1.0f);
     }
-    NdotV = t->fast_spec ? sse_dot(N, V) : zero;
+}
+
+/* Columns x .. x+3, the lanes of `live` (for the RGB888 + float depth framebuffer and
+ * lights without attenuation or spot, t->fast_sse2): lane by lane the
+ * operations of the scalar loop below, in its order. */
+SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span *s, int x,
+                                  int xl, const float q0[6], const float dq[6], float w0,
+                                  float dw, __m128 live)
+{
+    const sl_lighting *env = &r->env;
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+    __m128 P[3], N[3], V[3], c[3], NdotV;
+    int i, m = sse_depth_pass_live(s, x, lanes, live);
+    if (!m)
+        return;
+    fragment4(t, env, _mm_add_ps(_mm_set1_ps((float)(x - xl)), lanes), q0, dq, w0, dw, P, N, V);
+    NdotV = t->fast_spec ? sse_dot(N, V) : _mm_setzero_ps();
     c[0] = _mm_set1_ps(t->amb.x);
     c[1] = _mm_set1_ps(t->amb.y);
     c[2] = _mm_set1_ps(t->amb.z);
-    for (i = 0; i < t->nfl; i++) {
-        const sl_fast_light *f = &t->fl[i];
-        const sl_eye_light *l = f->l;
-        __m128 L[3], NdotL, lit, cl[3];
-        if (l->directional) {
-            L[0] = _mm_set1_ps(l->pos.x);
-            L[1] = _mm_set1_ps(l->pos.y);
-            L[2] = _mm_set1_ps(l->pos.z);
-        } else {
-            __m128 toL[3], rl;
-            toL[0] = _mm_sub_ps(_mm_set1_ps(l->pos.x), P[0]);
-            toL[1] = _mm_sub_ps(_mm_set1_ps(l->pos.y), P[1]);
-            toL[2] = _mm_sub_ps(_mm_set1_ps(l->pos.z), P[2]);
-            rl = sse_rsqrt_pos(sse_dot(toL, toL));
-            for (k = 0; k < 3; k++)
-                L[k] = _mm_mul_ps(toL[k], rl);
-        }
-        NdotL = sse_dot(N, L);
-        lit = _mm_cmpgt_ps(NdotL, zero);
-        if (!_mm_movemask_ps(lit))
-            continue; /* the scalar loop adds (0, 0, 0) */
-        cl[0] = _mm_add_ps(zero, _mm_mul_ps(_mm_set1_ps(f->KdIL.x), NdotL));
-        cl[1] = _mm_add_ps(zero, _mm_mul_ps(_mm_set1_ps(f->KdIL.y), NdotL));
-        cl[2] = _mm_add_ps(zero, _mm_mul_ps(_mm_set1_ps(f->KdIL.z), NdotL));
-        if (f->spec) {
-            __m128 base, sp;
-            if (env->form == SL_SPECULAR_REFLECT) {
-                base = _mm_sub_ps(_mm_mul_ps(_mm_mul_ps(_mm_set1_ps(2.0f), NdotL), NdotV), sse_dot(L, V));
-            } else {
-                __m128 H[3], h2;
-                for (k = 0; k < 3; k++)
-                    H[k] = _mm_add_ps(L[k], V[k]);
-                h2 = sse_dot(H, H);
-                base = _mm_and_ps(_mm_cmpgt_ps(h2, zero), _mm_mul_ps(sse_dot(N, H), sse_rsqrt(h2)));
-            }
-            sp = sse_fast_spec(_mm_and_ps(lit, base), t->n, f->spec_min);
-            cl[0] = _mm_add_ps(cl[0], _mm_mul_ps(_mm_set1_ps(f->KsIs.x), sp));
-            cl[1] = _mm_add_ps(cl[1], _mm_mul_ps(_mm_set1_ps(f->KsIs.y), sp));
-            cl[2] = _mm_add_ps(cl[2], _mm_mul_ps(_mm_set1_ps(f->KsIs.z), sp));
-        }
-        for (k = 0; k < 3; k++)
-            c[k] = _mm_add_ps(c[k], _mm_and_ps(lit, cl[k]));
-    }
+    for (i = 0; i < t->nfl; i++)
+        light_fast4(t, &t->fl[i], env, P, N, V, NdotV, c);
     sse_store_rgb(s, x, sse_unorm8(c[0]), sse_unorm8(c[1]), sse_unorm8(c[2]), m);
 }
 

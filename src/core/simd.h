@@ -40,7 +40,7 @@ static inline __m128 sse_span_z(const sl_span *s, int x, __m128 lanes)
     return sse_clamp01(_mm_add_ps(_mm_set1_ps(s->zr), _mm_mul_ps(_mm_set1_ps(s->dz), xc)));
 }
 
-/* The depth test of columns x .. x+3 (sl_depth_pass_k, common): writes
+/* The depth test of columns x .. x+3 (sl_depth_pass_k, rgb888_zf32): writes
  * the passing lanes' depth and returns their mask (bit k: column x+k). */
 static inline int sse_depth_pass(const sl_span *s, int x, __m128 lanes)
 {

@@ -1,6 +1,6 @@
 /* vertex_simd.c — the vertex stage, four vertices at a time (SSE2).
  *
- * The same values as vertex.c's transform_vertex, lane by lane: model ->
+ * The same values as vertex.c's sl_vertex_transform, lane by lane: model ->
  * eye by the model-view matrix, the normal by its inverse transpose and
  * renormalized, eye -> clip, the clip outcode, and for vertices inside the
  * clip volume the window position, snapped to 1/256 pixel.  Every lane
