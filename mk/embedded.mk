@@ -49,7 +49,7 @@ EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # EMB_FAST=1 adds phong-fast, bishop-weimer and adaptive (SL_FAST_METHODS):
 # about 10.6 KiB more; without them those modes shade as phong.
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
-              -Wpedantic -Werror -Wdouble-promotion -ffp-contract=off -DSL_NO_STDIO -DSL_FAST_METHODS=$(EMB_FAST) \
+              -Wpedantic -Werror -Wdouble-promotion -ffp-contract=off -DSL_NO_STDIO -DSL_JOBS=0 -DSL_FAST_METHODS=$(EMB_FAST) \
               -Iinclude -Isrc/core
 # The render path is src/core/, whole: every shading method's span loop
 # that is built (the method is chosen at run time), no parsers, loaders,

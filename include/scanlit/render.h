@@ -36,6 +36,11 @@
 #ifndef SL_FAST_METHODS
 #define SL_FAST_METHODS 1
 #endif
+/* SL_JOBS 0 leaves drawing by jobs (threads) out of the core: a draw
+ * with jobs is drawn on the caller's thread. */
+#ifndef SL_JOBS
+#define SL_JOBS 1
+#endif
 #ifndef SL_MAX_IMAGE_SIDE
 #define SL_MAX_IMAGE_SIDE 16384
 #endif

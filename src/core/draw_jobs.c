@@ -17,6 +17,8 @@
 #include <string.h>
 #include "draw.h"
 
+#if SL_JOBS
+
 #define SL_MAX_JOBS 64
 
 typedef struct jobs_draw {
@@ -177,3 +179,13 @@ int sl_draw_by_jobs(sl_draw *d)
         r->stats.fragments_tested += j.fragments[k];
     return 1;
 }
+
+#else
+
+int sl_draw_by_jobs(sl_draw *d)
+{
+    (void)d;
+    return 0;
+}
+
+#endif

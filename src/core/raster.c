@@ -152,6 +152,15 @@ static void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_
     }
 }
 
+/* The walk, or centre by centre for a narrow triangle: the same pixels. */
+static void scan(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y, const int64_t *box)
+{
+    if (box[1] - box[0] < r->small_box)
+        walk_small(r, t, X, Y, box);
+    else
+        walk(r, t, X, Y, box);
+}
+
 int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s)
 {
     if (s->box[0] <= s->box[1] && s->box[2] <= s->box[3])
@@ -266,14 +275,10 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     }
     sl_tri_setup(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, s->back && r->opts.two_sided);
     r->stats.triangles_drawn++;
-    if (t.mode == SL_SHADE_FLAT || t.mode == SL_SHADE_GOURAUD) {
-        sl_raster_rows(r, &t, s->X, s->Y, box);
+    if ((t.mode == SL_SHADE_FLAT || t.mode == SL_SHADE_GOURAUD) &&
+        sl_raster_rows_sse2(r, &t, s->X, s->Y, box))
         return;
-    }
-    if (box[1] - box[0] < r->small_box)
-        walk_small(r, &t, s->X, s->Y, box);
-    else
-        walk(r, &t, s->X, s->Y, box);
+    scan(r, &t, s->X, s->Y, box);
 }
 
 /* The planes of r/w, g/w, b/w of the corners' colours (spec 0) or
@@ -333,6 +338,8 @@ void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_se
     sl_plane_setup(&t.w, &g, iw[0], iw[1], iw[2]);
     for (k = 0; k < t.nvary; k += 3) /* colour/w, then specular/w */
         colour_planes(&t.vary[k], &g, v, k ? 1 : 0, t.side, iw);
+    t.span = sl_span_rows;
     r->stats.triangles_drawn++;
-    sl_raster_rows(r, &t, X, Y, s->box);
+    if (!sl_raster_rows_sse2(r, &t, X, Y, s->box))
+        scan(r, &t, X, Y, s->box);
 }

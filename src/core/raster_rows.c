@@ -1,4 +1,4 @@
-/* raster_rows.c — flat and Gouraud triangles, found and shaded row by row.
+/* raster_rows.c — flat and Gouraud, row by row.
  *
  * Each attribute is a plane a(x,y) = a0 + dx x + dy y (shade.h), and at
  * the pixel centre (xc, yc) these loops evaluate it as
@@ -9,7 +9,8 @@
  * correct; with affine interpolation 1/w is 1), depth is clamped to [0,1]
  * and tested "less" before the colour is computed.
  *
- * The portable loop takes any framebuffer.  The SSE2 loops (SL_SIMD, the
+ * The portable loop (sl_span_rows, a span loop of the walk) takes any
+ * framebuffer.  The SSE2 loops (SL_SIMD, the
  * RGB888 framebuffer with float depth) do the same operations in
  * each of four lanes and give the same bytes; with the triangle's planes
  * held in registers they cost no call and no set-up per row.  Rows of a
@@ -56,16 +57,13 @@ static sl_vec3 gouraud_at(const sl_tri *t, const float *cr, float wr, float xc)
     return c;
 }
 
-/* Columns x..hi of GL row `row`, one by one. */
-static void row_portable(sl_renderer *r, const sl_tri *t, int row, int x, int hi)
+/* Columns x..hi of one row, one by one: its depth and colour rows, the
+ * pixel format, the row's centre yc. */
+static void row_pixels(const sl_tri *t, float *zb, uint16_t *zb16, uint8_t *crow,
+                       sl_pixel_format format, float yc, int x, int hi)
 {
-    const sl_framebuffer *fb = r->fb;
-    size_t br = (size_t)(fb->full_height - 1 - row - fb->y0);
-    float *zb = fb->depth ? fb->depth + br * (size_t)fb->full_width : NULL;
-    uint16_t *zb16 = fb->depth16 ? fb->depth16 + br * (size_t)fb->full_width : NULL;
-    uint8_t *crow = fb->color + br * fb->stride;
     size_t n = (size_t)t->flat_bytes;
-    float yc = (float)row + 0.5f, zr = t->z.a0 + t->z.dy * yc, wr = t->w.a0 + t->w.dy * yc, cr[6];
+    float zr = t->z.a0 + t->z.dy * yc, wr = t->w.a0 + t->w.dy * yc, cr[6];
     int k;
     for (k = 0; k < t->nvary; k++)
         cr[k] = t->vary[k].a0 + t->vary[k].dy * yc;
@@ -76,8 +74,14 @@ static void row_portable(sl_renderer *r, const sl_tri *t, int row, int x, int hi
         if (t->mode == SL_SHADE_FLAT)
             memcpy(crow + n * (size_t)x, t->flat_px, n);
         else
-            sl_row_store(crow, fb->format, x, gouraud_at(t, cr, wr, xc));
+            sl_row_store(crow, format, x, gouraud_at(t, cr, wr, xc));
     }
+}
+
+void sl_span_rows(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
+{
+    (void)r;
+    row_pixels(t, s->zb, s->zb16, s->crow, s->format, y, xl, xr);
 }
 
 #if SL_SIMD
@@ -85,7 +89,6 @@ static void row_portable(sl_renderer *r, const sl_tri *t, int row, int x, int hi
 /* ---- SSE2: the RGB888 + float depth framebuffer ---------------------------------------- */
 
 typedef struct rows {
-    sl_renderer *r;
     const sl_tri *t;
     __m128 a0, dy;                /* gouraud: planes [1/w, r/w, g/w, b/w]: a0 and dy */
     __m128 dw, dr, dg, db, dz;    /* x steps of 1/w, r/w, g/w, b/w and depth, in all lanes */
@@ -101,7 +104,6 @@ static void rows_init(rows *k, sl_renderer *r, const sl_tri *t)
 {
     const sl_framebuffer *fb = r->fb;
     int i;
-    k->r = r;
     k->t = t;
     k->a0 = _mm_setr_ps(t->w.a0, t->vary[0].a0, t->vary[1].a0, t->vary[2].a0);
     k->dy = _mm_setr_ps(t->w.dy, t->vary[0].dy, t->vary[1].dy, t->vary[2].dy);
@@ -194,7 +196,7 @@ SL_SPAN_LOOP void shade_row(rows *k, int row, int lo, int hi, int gouraud)
     k->fragments += hi - lo + 1;
     for (x = lo; x <= hi; x += 4) {
         if (x + 3 >= k->width) { /* a step would pass the row's end */
-            row_portable(k->r, k->t, row, x, hi);
+            row_pixels(k->t, zb, NULL, crow, SL_RGB888, (float)row + 0.5f, x, hi);
             return;
         }
         shade4(k, &b, zb + x, crow + 3 * (size_t)x,
@@ -296,9 +298,8 @@ static void rows_flat(rows *k, const int64_t *X, const int64_t *Y, const int64_t
         rows_walk(k, X, Y, box, 0);
 }
 
-/* 1 when the SSE2 loops drew the triangle. */
-static int rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
-                     const int64_t *box)
+int sl_raster_rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                        const int64_t *box)
 {
     rows k;
     if (!(t->simd && t->rgb888_zf32 && !t->sep_spec))
@@ -312,39 +313,13 @@ static int rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const in
     return 1;
 }
 
-#endif
+#else
 
-/* ---- the walk, portable -------------------------------------------------- */
-
-/* Each row's first and last column (edge.h), shaded one by one. */
-static void walk_portable(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
-                          const int64_t *box)
+int sl_raster_rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                        const int64_t *box)
 {
-    edge e[3];
-    int64_t row, wmax = r->fb->full_width - 1;
-    int i;
-    for (i = 0; i < 3; i++)
-        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
-    for (row = box[2]; row <= box[3]; row++) {
-        int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
-        for (i = 0; i < 3; i++) {
-            edge_span(&e[i], Yf, &lo, &hi);
-            if (e[i].A != 0)
-                edge_step(&e[i]);
-        }
-        if (lo <= hi) {
-            r->stats.fragments_tested += hi - lo + 1;
-            row_portable(r, t, (int)row, (int)lo, (int)hi);
-        }
-    }
+    (void)r; (void)t; (void)X; (void)Y; (void)box;
+    return 0;
 }
 
-void sl_raster_rows(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
-                    const int64_t *box)
-{
-#if SL_SIMD
-    if (rows_sse2(r, t, X, Y, box))
-        return;
 #endif
-    walk_portable(r, t, X, Y, box);
-}

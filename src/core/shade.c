@@ -66,10 +66,10 @@ static void span_bw(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr,
 }
 #endif
 
-/* The span loop of each method (flat and Gouraud are drawn row by row in
- * raster_rows.c; adaptive has chosen one of the others per triangle). */
+/* The span loop of each method (adaptive has chosen one of the others per
+ * triangle). */
 static const sl_span_fn span_loops[] = {
-    NULL, NULL, span_phong,
+    sl_span_rows, sl_span_rows, span_phong,
 #if SL_FAST_METHODS
     sl_span_phong_fast, span_bw, NULL
 #endif

@@ -209,10 +209,13 @@ void sl_tri_setup(sl_tri *t, const sl_renderer *r, const sl_prim *p, const sl_cv
 /* Shades columns xl..xr of GL window row `row` (y up). */
 void sl_shade_span(sl_renderer *r, const sl_tri *t, int row, int xl, int xr);
 
-/* Flat and Gouraud triangles, found and shaded row by row (raster_rows.c);
- * X, Y: the counter-clockwise snapped vertices, box: their pixel box. */
-void sl_raster_rows(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
-                    const int64_t *box);
+/* Flat and Gouraud (raster_rows.c): the span loop of any framebuffer,
+ * and the SSE2 raster of the RGB888 + float depth one, which finds and
+ * shades the triangle's rows itself (X, Y: the counter-clockwise snapped
+ * vertices, box: their pixel box); 0 when it does not apply. */
+void sl_span_rows(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
+int sl_raster_rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
+                        const int64_t *box);
 
 /* The six Phong interpolants (P/w, N/w) and 1/w at the first pixel
  * centre (xl + 1/2, y) of a span, and their steps along x. */
