@@ -26,6 +26,23 @@ static void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], uns
             sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
 }
 
+void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
+{
+    const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
+    const sl_xvertex *xv[3];
+    sl_vec3 flat[2];
+    xv[0] = xo[0];
+    xv[1] = xo[1];
+    xv[2] = xo[2];
+    if (d->gouraud) {
+        sl_vertex_light_corners(d, front, back, xo);
+    } else {
+        flat[0] = sl_flat_color(d, xv, front, 0);
+        flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
+    }
+    sl_raster_cached(d->r, xv, back_face, box, flat);
+}
+
 void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *s)
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
@@ -40,17 +57,12 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *
 #if SL_FAST_METHODS
     small = s && d->r->opts.shading == SL_SHADE_ADAPTIVE && sl_adaptive_too_small(s);
 #endif
-    if (d->gouraud && !small)
-        sl_vertex_light_corners(d, front, back, xo);
     if (s && d->plain) { /* flat or Gouraud, nothing to clip */
-        sl_vec3 flat[2];
-        if (d->r->opts.shading == SL_SHADE_FLAT) {
-            flat[0] = sl_flat_color(d, xv, front, 0);
-            flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
-        }
-        sl_raster_cached(d->r, xv, s, flat);
+        sl_draw_plain(d, t, xo, s->back, s->box);
         return;
     }
+    if (d->gouraud && !small)
+        sl_vertex_light_corners(d, front, back, xo);
     for (c = 0; c < 3; c++) {
         cv[c].clip[0] = xv[c]->clip.x;
         cv[c].clip[1] = xv[c]->clip.y;
@@ -137,6 +149,17 @@ static void draw_cached(sl_draw *d)
             continue;
         }
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        if (d->plain) {
+            int64_t X[3], Y[3], box[4];
+            X[0] = a->X; X[1] = b->X; X[2] = c->X;
+            Y[0] = a->Y; Y[1] = b->Y; Y[2] = c->Y;
+            sl_pixel_box(r->fb, X, Y, box);
+            if (box[0] <= box[1] && box[2] <= box[3])
+                sl_draw_plain(d, t, xo, det < 0, box);
+            else
+                r->stats.triangles_empty++;
+            continue;
+        }
         sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);
         if (sl_setup_has_pixels(r, &s))
             sl_draw_culled(d, t, xo, &s);

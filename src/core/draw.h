@@ -60,6 +60,9 @@ void sl_cull_verts(const sl_draw *d);
  * varyings, then clipping or the rasterizer.  s: its set-up when it lies
  * inside the clip volume (NULL: it crosses a plane). */
 void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *s);
+/* A flat or Gouraud triangle inside the clip volume, culled, with its
+ * pixel box: lit and drawn straight from its corners. */
+void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4]);
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
  * (no jobs, too little scratch, ...): then the caller draws it. */
 int sl_draw_by_jobs(sl_draw *d);

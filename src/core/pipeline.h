@@ -114,10 +114,14 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
                         const sl_cvert *v1, const sl_cvert *v2, sl_setup *s);
 
 /* A flat or Gouraud triangle inside the clip volume, straight from its
- * transformed (and, for Gouraud, lit) corners; flat: the colours of its
- * front and back face.  The same pixels as sl_raster_triangle. */
-void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_setup *s,
+ * transformed (and, for Gouraud, lit) corners; back: clockwise; box: its
+ * pixel box; flat: the colours of its front and back face.  The same
+ * pixels as sl_raster_triangle. */
+void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], int back, const int64_t box[4],
                       const sl_vec3 flat[2]);
+/* The pixel centres of the band that the box of snapped vertices X, Y
+ * holds: columns box[0..1], GL rows box[2..3] (empty when one is reversed). */
+void sl_pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t *Y, int64_t box[4]);
 
 /* Stores one colour at column x of the row of pixels that starts at p. */
 static inline void sl_row_store(uint8_t *p, sl_pixel_format format, int x, sl_vec3 c)
@@ -146,10 +150,14 @@ static inline void sl_row_store(uint8_t *p, sl_pixel_format format, int x, sl_ve
 }
 
 /* A flat or Gouraud triangle inside the clip volume, straight from its
- * transformed (and, for Gouraud, lit) corners; flat: the colours of its
- * front and back face.  The same pixels as sl_raster_triangle. */
-void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_setup *s,
+ * transformed (and, for Gouraud, lit) corners; back: clockwise; box: its
+ * pixel box; flat: the colours of its front and back face.  The same
+ * pixels as sl_raster_triangle. */
+void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], int back, const int64_t box[4],
                       const sl_vec3 flat[2]);
+/* The pixel centres of the band that the box of snapped vertices X, Y
+ * holds: columns box[0..1], GL rows box[2..3] (empty when one is reversed). */
+void sl_pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t *Y, int64_t box[4]);
 
 /* Stores one colour at column x of band row `row` (0 = the band's top). */
 static inline void sl_fb_store(sl_framebuffer *fb, int x, int row, sl_vec3 c)

@@ -68,21 +68,23 @@ static int64_t max3(int64_t a, int64_t b, int64_t c)
     return a > b ? (a > c ? a : c) : (b > c ? b : c);
 }
 
-/* floor(a / 256) and ceil(a / 256), without a division instruction. */
+/* floor(a / 256) and ceil(a / 256) of a snapped coordinate (|a| < 2^24,
+ * snap): shifted while positive, so without a division or a branch. */
+#define PX_BIAS ((int64_t)1 << 30)
 static int64_t floor_px(int64_t a)
 {
-    return a >= 0 ? a / SUBPIXEL : -((SUBPIXEL - 1 - a) / SUBPIXEL);
+    return ((a + PX_BIAS) >> 8) - (PX_BIAS >> 8);
 }
 
 static int64_t ceil_px(int64_t a)
 {
-    return -floor_px(-a);
+    return ((a + PX_BIAS + SUBPIXEL - 1) >> 8) - (PX_BIAS >> 8);
 }
 
 /* The pixel centres a set-up triangle's bounding box holds, clipped to the
  * framebuffer band: columns [b[0], b[1]], rows [b[2], b[3]] (GL rows, y up).
  * Empty when b[0] > b[1] or b[2] > b[3]. */
-static void pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t *Y, int64_t b[4])
+void sl_pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t *Y, int64_t b[4])
 {
     int64_t rlo, rhi;
     band_rows(fb, &rlo, &rhi);
@@ -225,7 +227,7 @@ void sl_setup_inside(const sl_renderer *r, const sl_wvert *a, const sl_wvert *b,
         s->X[i] = v[i]->X;
         s->Y[i] = v[i]->Y;
     }
-    pixel_box(r->fb, s->X, s->Y, s->box);
+    sl_pixel_box(r->fb, s->X, s->Y, s->box);
 }
 
 int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,
@@ -297,7 +299,7 @@ static void colour_planes(sl_plane pl[3], const sl_tri_shape *g, const sl_xverte
 /* A flat or Gouraud triangle inside the clip volume, from its cached
  * corners (lit, for Gouraud): what sl_raster_triangle does with their
  * varyings, without building them. */
-void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_setup *s,
+void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], int back, const int64_t box[4],
                       const sl_vec3 flat[2])
 {
     const sl_xvertex *v[3];
@@ -311,10 +313,10 @@ void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_se
         return;
     }
     v[0] = xv[0];
-    v[1] = s->back ? xv[2] : xv[1]; /* counter-clockwise */
-    v[2] = s->back ? xv[1] : xv[2];
+    v[1] = back ? xv[2] : xv[1]; /* counter-clockwise */
+    v[2] = back ? xv[1] : xv[2];
     t.mode = r->opts.shading;
-    t.side = s->back && r->opts.two_sided;
+    t.side = back && r->opts.two_sided;
     t.sep_spec = r->opts.separate_specular != 0;
     t.nvary = t.mode == SL_SHADE_FLAT ? 0 : t.sep_spec ? 6 : 3;
     t.rgb888_zf32 = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
@@ -340,6 +342,6 @@ void sl_raster_cached(sl_renderer *r, const sl_xvertex *const xv[3], const sl_se
         colour_planes(&t.vary[k], &g, v, k ? 1 : 0, t.side, iw);
     t.span = sl_span_rows;
     r->stats.triangles_drawn++;
-    if (!sl_raster_rows_sse2(r, &t, X, Y, s->box))
-        scan(r, &t, X, Y, s->box);
+    if (!sl_raster_rows_sse2(r, &t, X, Y, box))
+        scan(r, &t, X, Y, box);
 }

@@ -29,19 +29,31 @@ static void load3(const sl_vec3 *p, __m128 *x, __m128 *y, __m128 *z)
                         _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 0, 0)), _MM_SHUFFLE(2, 0, 2, 0));
 }
 
-/* sl_mat4_mul_xyzw lane by lane: ((m0 x + m4 y) + m8 z) + m12 w per row. */
-static v4 mul4(const sl_mat4 *a, __m128 x, __m128 y, __m128 z, __m128 w)
+/* A matrix with each element in all four lanes, column-major as sl_mat4. */
+typedef struct m4 { __m128 m[16]; } m4;
+
+static void broadcast(const sl_mat4 *a, m4 *o)
 {
-    const float *m = a->m;
+    int i;
+    for (i = 0; i < 16; i++)
+        o->m[i] = _mm_set1_ps(a->m[i]);
+}
+
+/* sl_mat4_mul_xyzw lane by lane: ((m0 x + m4 y) + m8 z) + m12 w per row. */
+static inline __m128 row4(const m4 *a, int r, __m128 x, __m128 y, __m128 z, __m128 w)
+{
+    return _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a->m[r], x), _mm_mul_ps(a->m[4 + r], y)),
+                                 _mm_mul_ps(a->m[8 + r], z)),
+                      _mm_mul_ps(a->m[12 + r], w));
+}
+
+static inline v4 mul4(const m4 *a, __m128 x, __m128 y, __m128 z, __m128 w)
+{
     v4 o;
-    __m128 *out[4];
-    int r;
-    out[0] = &o.x; out[1] = &o.y; out[2] = &o.z; out[3] = &o.w;
-    for (r = 0; r < 4; r++)
-        *out[r] = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(m[r]), x),
-                                                   _mm_mul_ps(_mm_set1_ps(m[4 + r]), y)),
-                                        _mm_mul_ps(_mm_set1_ps(m[8 + r]), z)),
-                             _mm_mul_ps(_mm_set1_ps(m[12 + r]), w));
+    o.x = row4(a, 0, x, y, z, w);
+    o.y = row4(a, 1, x, y, z, w);
+    o.z = row4(a, 2, x, y, z, w);
+    o.w = row4(a, 3, x, y, z, w);
     return o;
 }
 
@@ -96,8 +108,11 @@ typedef struct lanes {
     int32_t code[4], X[4], Y[4];
 } lanes;
 
+/* The model-view, normal and projection matrices, broadcast. */
+typedef struct mats { m4 mv, nm, proj; } mats;
+
 /* Vertex positions pos[0..3] (normals nrm) into l. */
-static int transform4(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_vec3 *pos,
+static int transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
                       const sl_vec3 *nrm, float gx, float gy, lanes *l)
 {
     const sl_framebuffer *fb = r->fb;
@@ -106,11 +121,11 @@ static int transform4(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
     v4 e, n, c;
     int slow = 0;
     load3(pos, &x, &y, &z);
-    e = mul4(mv, x, y, z, one);
+    e = mul4(&mt->mv, x, y, z, one);
     load3(nrm, &x, &y, &z);
-    n = mul4(nm, x, y, z, _mm_setzero_ps());
+    n = mul4(&mt->nm, x, y, z, _mm_setzero_ps());
     normalize4(&n.x, &n.y, &n.z);
-    c = mul4(&r->proj, e.x, e.y, e.z, e.w);
+    c = mul4(&mt->proj, e.x, e.y, e.z, e.w);
     _mm_storeu_ps(l->eye[0], e.x); _mm_storeu_ps(l->eye[1], e.y); _mm_storeu_ps(l->eye[2], e.z);
     _mm_storeu_ps(l->n[0], n.x); _mm_storeu_ps(l->n[1], n.y); _mm_storeu_ps(l->n[2], n.z);
     _mm_storeu_ps(l->clip[0], c.x); _mm_storeu_ps(l->clip[1], c.y);
@@ -166,8 +181,12 @@ int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
 {
     int i, k, n = first + ((end - first) & ~3);
     lanes l;
+    mats mt;
+    broadcast(mv, &mt.mv);
+    broadcast(nm, &mt.nm);
+    broadcast(&r->proj, &mt.proj);
     for (i = first; i < n; i += 4) {
-        int slow = transform4(r, mv, nm, mesh->pos + i, mesh->nrm + i, gx, gy, &l);
+        int slow = transform4(r, &mt, mesh->pos + i, mesh->nrm + i, gx, gy, &l);
         for (k = 0; k < 4; k++)
             store_lane(r, &l, k, slow, &cache[i + k]);
     }
