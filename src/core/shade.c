@@ -90,9 +90,9 @@ static void tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side
     t->mat = p->mat[side];
     t->rgb888_zf32 = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
     t->simd = SL_SIMD && r->simd;
+#if SL_FAST_METHODS
     t->bw = 0;
     t->nfl = 0;
-#if SL_FAST_METHODS
     if (t->mode == SL_SHADE_PHONG_FAST || t->mode == SL_SHADE_BISHOP_WEIMER)
         sl_fast_init(t, r);
 #else

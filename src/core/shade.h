@@ -94,12 +94,12 @@ typedef struct sl_tri {
     sl_vec3 flat;             /* flat colour of this side */
     uint8_t flat_px[3];       /* ... as the framebuffer stores it, flat_bytes of them */
     int flat_bytes;
-    int rgb888_zf32;               /* 1: the framebuffer is RGB888 with float depth, and the
+    int rgb888_zf32;          /* 1: the framebuffer is RGB888 with float depth, and the
                                  loops specialized for it are built (SL_SPAN_SPECIALIZE) */
     int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
     const sl_material *mat;   /* phong: material of this side */
-    /* fast methods */
+#if SL_FAST_METHODS           /* (a small stack for the embedded build) */
     float n;                  /* exponent in use (GL: clamped to 128) */
     sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
     int nfl;
@@ -109,6 +109,7 @@ typedef struct sl_tri {
     sl_fast_light fl[SL_MAX_LIGHTS];
     int bw;                   /* 1: bishop-weimer quadratics set up */
     float x0, y0;             /* their origin (window coordinates) */
+#endif
 } sl_tri;
 
 
