@@ -35,10 +35,10 @@ EMB_AR    ?= arm-none-eabi-ar
 EMB_NM    ?= arm-none-eabi-nm
 EMB_FAST  ?= 0
 EMB_TEXT_MAX  ?= 16384
-# The deepest the render path reaches today is 4 424 bytes (sl_draw_mesh's
-# and sl_raster_triangle's frames are 3.4 KiB of it; see docs/embedded.md).
-# bishop-weimer (EMB_FAST=1) reaches 5 012.
-EMB_STACK_MAX ?= $(if $(filter 1,$(EMB_FAST)),5120,4608)
+# The deepest the render path reaches today is 2 080 bytes (Phong; flat and
+# Gouraud 1 504; see docs/embedded.md), the firmware's own frames included;
+# the faster variants (EMB_FAST=1) reach more (bishop-weimer's quadratics).
+EMB_STACK_MAX ?= $(if $(filter 1,$(EMB_FAST)),4096,2304)
 # The test firmware's image is FW_SIDE x FW_SIDE pixels.
 FW_SIDE       ?= 64
 # The two builds keep their objects apart: switching EMB_FAST must not link

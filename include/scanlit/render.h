@@ -180,6 +180,10 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
                       const sl_render_opts *opts);
 /* Optional: memory for nverts transformed vertices of the largest mesh. */
 void sl_renderer_set_scratch(sl_renderer *r, void *scratch, size_t bytes);
+/* Scratch bytes a vertex takes (sl_scratch_bytes_for is nverts times it):
+ * its sl_xvertex and the 12 bytes of it the cull reads, packed.  A
+ * constant, for scratch memory sized at compile time. */
+#define SL_SCRATCH_VERTEX_BYTES (sizeof(sl_xvertex) + 3 * sizeof(int32_t))
 size_t sl_scratch_bytes_for(int nverts);
 /* The scratch that also lets a mesh of ntris triangles be drawn by jobs
  * (sl_renderer_set_jobs); with less, it is drawn on the caller's thread. */

@@ -54,6 +54,8 @@ typedef struct bench_config {
     int soft_tess[BENCH_MAX_TESS]; /* the softpipe subset of tess[] */
     int nsoft_tess;
     int gl;                   /* 1: add the OSMesa points */
+    int threads;              /* scanlit's threads (--threads; 1: the caller's alone) */
+    const sl_jobs *jobs;      /* ... their pool, NULL for one */
     int progress;             /* 1: progress line on stderr */
     int done, total;          /* progress counter */
 } bench_config;

@@ -49,7 +49,9 @@ static void bench_usage(FILE *f)
         "  --methods a,b,...   shading methods (default: all)\n"
         "  --tess 4,8,...,auto tessellations, stacks (default 4,6,8,12,...,192,256,auto:\n"
         "                      4 to 256 in steps of about 1.5x, and auto)\n"
-        "  --no-gl             leave out the OpenGL points\n");
+        "  --no-gl             leave out the OpenGL points\n"
+        "  --threads N         time scanlit drawing with N threads (default 1); run\n"
+        "                      once with 1 and once with N for the speed-up\n");
 }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -126,6 +128,7 @@ static int parse_valued(bench_config *c, const char **csv, const char **svg, con
     else if (!strcmp(opt, "--size")) ok = parse_size(val, &c->width, &c->height);
     else if (!strcmp(opt, "--repeat")) ok = parse_int(val, 1, BENCH_MAX_REPEAT, &c->repeat);
     else if (!strcmp(opt, "--rounds")) ok = parse_int(val, 1, BENCH_MAX_ROUNDS, &c->rounds);
+    else if (!strcmp(opt, "--threads")) ok = parse_int(val, 1, 256, &c->threads);
     else if (!strcmp(opt, "--methods"))
         ok = parse_list(val, c->methods, &c->nmethods, BENCH_MAX_METHODS, one_method);
     else ok = parse_list(val, c->tess, &c->ntess, BENCH_MAX_TESS, one_tess);
@@ -161,6 +164,7 @@ static void config_defaults(bench_config *c)
     c->repeat = 9;
     c->rounds = 1;
     c->gl = 1;
+    c->threads = 1;
     for (k = 0; k < sl_shading_count() && k < BENCH_MAX_METHODS; k++)
         c->methods[c->nmethods++] = k;
     for (k = 0; k < (int)(sizeof default_tess / sizeof default_tess[0]); k++)
@@ -251,6 +255,8 @@ static int run(bench_config *c, const char *csv, const char *svg)
     bench_points l = {NULL, 0, 0};
     int i, rc = 0;
     const char *lp = getenv("LP_NUM_THREADS");
+    sl_thread_pool *pool;
+    sl_jobs jobs;
     if (c->gl && !sl_gl_available()) {
         fprintf(stderr, "bench: OpenGL reference not built (OSMesa); OpenGL points skipped\n");
         c->gl = 0;
@@ -265,10 +271,14 @@ static int run(bench_config *c, const char *csv, const char *svg)
                              (c->gl ? 2 * c->nsoft_tess : 0));
     c->progress = isatty(STDERR_FILENO);
     rc = bench_run_softpipe(c, &l); /* first: before this process makes a GL context */
+    pool = c->threads > 1 ? sl_jobs_start(&jobs, c->threads) : NULL; /* after the fork */
+    c->jobs = pool ? &jobs : NULL;
     for (c->round = 0; c->round < c->rounds && !rc; c->round++)
         for (i = 0; i < c->nscenes && !rc; i++)
             rc = bench_run_scene(c, i, &l);
     bench_progress_end(c);
+    sl_jobs_stop(pool);
+    c->jobs = NULL;
     merge_rounds(&l);
     sl_gl_shutdown();
     if (!rc)
@@ -310,7 +320,7 @@ static int probe_main(int argc, char **argv)
 int cmd_bench(int argc, char **argv)
 {
     static const char *const valued[] = {"--csv", "--svg", "--size", "--repeat", "--rounds",
-                                         "--methods", "--tess", NULL};
+                                         "--methods", "--tess", "--threads", NULL};
     bench_config c;
     const char *csv = NULL, *svg = NULL;
     int i, k;

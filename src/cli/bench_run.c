@@ -98,6 +98,7 @@ static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c
     sl_scene_init(&c->s);
     if (sl_scene_load(&c->s, path, &err) != SL_OK)
         goto fail;
+    c->s.jobs = cfg->jobs;
     if (cfg->width) {
         c->s.width = cfg->width;
         c->s.height = cfg->height;

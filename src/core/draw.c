@@ -11,7 +11,7 @@
 #include "draw.h"
 
 /* The triangle crosses a clip plane: clip, then draw the polygon as a fan. */
-static void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)
+static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)
 {
     sl_cvert poly[SL_MAX_CLIP_VERTS];
     const sl_cvert *in[3];
@@ -43,13 +43,12 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
     sl_raster_cached(d->r, xv, back_face, box, flat);
 }
 
-void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *s)
+void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s)
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
     const sl_xvertex *xv[3];
     sl_cvert cv[3];
     sl_prim p;
-    sl_setup sc;
     int c, small = 0;
     xv[0] = xo[0];
     xv[1] = xo[1];
@@ -76,12 +75,11 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *
         draw_clipped(d, &p, cv, xv[0]->code | xv[1]->code | xv[2]->code);
         return;
     }
-    sc = *s;
-    sl_raster_triangle(d->r, &p, &cv[0], &cv[1], &cv[2], &sc);
+    sl_raster_triangle(d->r, &p, &cv[0], &cv[1], &cv[2], s);
 }
 
 /* One triangle whose corners were transformed into local[]. */
-static void draw_triangle(sl_draw *d, int t)
+static SL_NOINLINE void draw_triangle(sl_draw *d, int t)
 {
     sl_xvertex local[3], *xo[3];
     sl_setup s;
@@ -114,6 +112,22 @@ void sl_cull_verts(const sl_draw *d)
             cv[i].code = x->win.ok ? 0u : NOT_OK;
         }
     }
+}
+
+/* A plain triangle from the cull: its pixel box, then sl_draw_plain (out
+ * of line: the box is on the stack only while it is drawn). */
+static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo[3],
+                                         const cull_vert *a, const cull_vert *b,
+                                         const cull_vert *c, int back)
+{
+    int64_t X[3], Y[3], box[4];
+    X[0] = a->X; X[1] = b->X; X[2] = c->X;
+    Y[0] = a->Y; Y[1] = b->Y; Y[2] = c->Y;
+    sl_pixel_box(d->r->fb, X, Y, box);
+    if (box[0] <= box[1] && box[2] <= box[3])
+        sl_draw_plain(d, t, xo, back, box);
+    else
+        d->r->stats.triangles_empty++;
 }
 
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
@@ -150,14 +164,7 @@ static void draw_cached(sl_draw *d)
         }
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
         if (d->plain) {
-            int64_t X[3], Y[3], box[4];
-            X[0] = a->X; X[1] = b->X; X[2] = c->X;
-            Y[0] = a->Y; Y[1] = b->Y; Y[2] = c->Y;
-            sl_pixel_box(r->fb, X, Y, box);
-            if (box[0] <= box[1] && box[2] <= box[3])
-                sl_draw_plain(d, t, xo, det < 0, box);
-            else
-                r->stats.triangles_empty++;
+            draw_plain_boxed(d, t, xo, a, b, c, det < 0);
             continue;
         }
         sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);

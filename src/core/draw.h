@@ -18,6 +18,8 @@ typedef struct cull_vert {
     uint32_t code;
 } cull_vert;
 #define NOT_OK 0x100u
+/* SL_SCRATCH_VERTEX_BYTES (render.h) counts it as 12 bytes */
+typedef char sl_cull_vert_is_12_bytes[sizeof(cull_vert) == 3 * sizeof(int32_t) ? 1 : -1];
 
 typedef struct sl_draw {
     sl_renderer *r;
@@ -58,8 +60,9 @@ void sl_transform_range(const sl_draw *d, int first, int end);
 void sl_cull_verts(const sl_draw *d);
 /* What follows the cull: the triangle's material and lighting, its
  * varyings, then clipping or the rasterizer.  s: its set-up when it lies
- * inside the clip volume (NULL: it crosses a plane). */
-void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_setup *s);
+ * inside the clip volume (NULL: it crosses a plane), which the rasterizer
+ * reorders. */
+void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s);
 /* A flat or Gouraud triangle inside the clip volume, culled, with its
  * pixel box: lit and drawn straight from its corners. */
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4]);

@@ -20,35 +20,37 @@
  * (A < 0).  f is stepped from row to row exactly, DDA-style: B grows by
  * 256*dx a row, split into a quotient sq and a remainder sr of D. */
 typedef struct edge {
-    /* f and rem are kept apart in memory (docs/bench.md: store forwarding) */
-    int64_t f, A, dx, dy, ax, ay;
-    int64_t bias;
+    /* f and rem are kept apart in memory (docs/bench.md: store forwarding);
+     * the snapped coordinates and their differences fit 32 bits (|X| <
+     * 2^24, snap), their products do not */
+    int64_t f;
+    int32_t A, dx, dy, ax, ay, bias;
     int64_t D, rem, sq, sr;
 } edge;
 
 static inline int64_t edge_B(const edge *e, int64_t Y)
 {
-    return e->dx * (Y - e->ay) + e->dy * e->ax;
+    return (int64_t)e->dx * (Y - e->ay) + (int64_t)e->dy * e->ax;
 }
 
 /* Sets up edge a -> b and its bound at the first row Y0 (fixed point). */
 static inline void edge_setup(edge *e, int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t Y0)
 {
     int owns;
-    e->A = ay - by;
-    e->dx = bx - ax;
-    e->dy = by - ay;
-    e->ax = ax;
-    e->ay = ay;
+    e->A = (int32_t)(ay - by);
+    e->dx = (int32_t)(bx - ax);
+    e->dy = (int32_t)(by - ay);
+    e->ax = (int32_t)ax;
+    e->ay = (int32_t)ay;
     owns = e->A > 0 || (e->A == 0 && e->dx > 0); /* left edge, or bottom edge */
     e->bias = owns ? 0 : 1;
     if (e->A != 0) {
         int64_t num = edge_B(e, Y0) - e->bias;
-        e->D = SUBPIXEL * (e->A > 0 ? e->A : -e->A);
+        e->D = (int64_t)SUBPIXEL * (e->A > 0 ? e->A : -e->A);
         e->f = sl_floor_div(num, e->D);
         e->rem = num - e->f * e->D;
-        e->sq = sl_floor_div(SUBPIXEL * e->dx, e->D);
-        e->sr = SUBPIXEL * e->dx - e->sq * e->D;
+        e->sq = sl_floor_div((int64_t)SUBPIXEL * e->dx, e->D);
+        e->sr = (int64_t)SUBPIXEL * e->dx - e->sq * e->D;
     }
 }
 

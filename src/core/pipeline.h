@@ -30,6 +30,15 @@
 
 #include "scanlit/render.h"
 
+/* SL_NOINLINE: a function kept out of its callers, so that its large
+ * locals (a clipped polygon, transformed corners) are on the stack only
+ * while it runs: the embedded build's stack budget. */
+#if defined(__GNUC__) || defined(__clang__)
+#define SL_NOINLINE __attribute__((noinline))
+#else
+#define SL_NOINLINE
+#endif
+
 #define SL_SUBPIXEL 256 /* vertices snap to 1/256 pixel: llvmpipe's FIXED_ORDER 8 */
 
 /* floor(a / b) for b > 0 (C's division truncates towards zero). */

@@ -103,7 +103,8 @@ void sl_pixel_box(const sl_framebuffer *fb, const int64_t *X, const int64_t *Y, 
 }
 
 /* The edge walk: each row's first and last column from the edges' DDA. */
-static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y, const int64_t *box)
+static SL_NOINLINE void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y,
+                             const int64_t *box)
 {
     edge e[3];
     int64_t row, wmax = r->fb->full_width - 1;
@@ -126,7 +127,7 @@ static void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y, 
  * edge functions (E >= bias, the same test the walk solves in closed
  * form), E stepped by its exact integer increments; no division.  A
  * triangle is convex, so a row's centres inside are consecutive. */
-static void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y,
+static SL_NOINLINE void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y,
                        const int64_t *box)
 {
     int64_t E[3], ex[3], ey[3], bias[3], row;
@@ -155,7 +156,8 @@ static void walk_small(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_
 }
 
 /* The walk, or centre by centre for a narrow triangle: the same pixels. */
-static void scan(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y, const int64_t *box)
+static inline void scan(sl_renderer *r, sl_tri *t, const int64_t *X, const int64_t *Y,
+                        const int64_t *box)
 {
     if (box[1] - box[0] < r->small_box)
         walk_small(r, t, X, Y, box);

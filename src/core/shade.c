@@ -15,9 +15,8 @@
 
 /* Phong: P and N interpolated, N renormalized (sl_illuminate does it), the
  * illumination equation evaluated at every fragment. */
-static void span_phong(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
+static void span_phong(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
 {
-    sl_span sp = *s0, *s = &sp;
     float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
     int k, x;
     sl_phong_start(t, xl, y, q, dq, &w, &dw);

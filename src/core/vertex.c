@@ -85,7 +85,7 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
  * reads back), then their packed cull data. */
 size_t sl_scratch_bytes_for(int nverts)
 {
-    return nverts > 0 ? (size_t)nverts * (sizeof(sl_xvertex) + sizeof(cull_vert)) : 0;
+    return nverts > 0 ? (size_t)nverts * SL_SCRATCH_VERTEX_BYTES : 0;
 }
 
 size_t sl_scratch_bytes_for_mesh(int nverts, int ntris)

@@ -256,7 +256,10 @@ static int write_scenes(FILE *f, char **args, int n, int w, int h)
         sl_scene_release(&s[i]);
     }
     fprintf(f, "};\nconst int fw_nscenes = %d;\n\n", n);
-    fprintf(f, "/* The largest mesh has %d vertices. */\nsl_xvertex fw_scratch[%d];\n"
+    fprintf(f, "/* The largest mesh has %d vertices: sl_scratch_bytes_for's bytes,\n"
+               " * in sl_xvertex for their alignment. */\n"
+               "sl_xvertex fw_scratch[(%d * SL_SCRATCH_VERTEX_BYTES + sizeof(sl_xvertex) - 1) /\n"
+               "                      sizeof(sl_xvertex)];\n"
                "const size_t fw_scratch_bytes = sizeof fw_scratch;\n", max_verts, max_verts);
     return 0;
 }
