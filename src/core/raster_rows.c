@@ -105,16 +105,19 @@ static void rows_init(rows *k, sl_renderer *r, const sl_tri *t)
     const sl_framebuffer *fb = r->fb;
     int i;
     k->t = t;
-    k->a0 = _mm_setr_ps(t->w.a0, t->vary[0].a0, t->vary[1].a0, t->vary[2].a0);
-    k->dy = _mm_setr_ps(t->w.dy, t->vary[0].dy, t->vary[1].dy, t->vary[2].dy);
-    k->dw = _mm_set1_ps(t->w.dx);
-    k->dr = _mm_set1_ps(t->vary[0].dx);
-    k->dg = _mm_set1_ps(t->vary[1].dx);
-    k->db = _mm_set1_ps(t->vary[2].dx);
     k->dz = _mm_set1_ps(t->z.dx);
-    for (i = 0; i < 4; i++)
-        k->px[i] = (uint32_t)t->flat_px[0] | (uint32_t)t->flat_px[1] << 8 |
-                   (uint32_t)t->flat_px[2] << 16;
+    if (t->mode == SL_SHADE_GOURAUD) {
+        k->a0 = _mm_setr_ps(t->w.a0, t->vary[0].a0, t->vary[1].a0, t->vary[2].a0);
+        k->dy = _mm_setr_ps(t->w.dy, t->vary[0].dy, t->vary[1].dy, t->vary[2].dy);
+        k->dw = _mm_set1_ps(t->w.dx);
+        k->dr = _mm_set1_ps(t->vary[0].dx);
+        k->dg = _mm_set1_ps(t->vary[1].dx);
+        k->db = _mm_set1_ps(t->vary[2].dx);
+    } else {
+        for (i = 0; i < 4; i++)
+            k->px[i] = (uint32_t)t->flat_px[0] | (uint32_t)t->flat_px[1] << 8 |
+                       (uint32_t)t->flat_px[2] << 16;
+    }
     k->depth = fb->depth;
     k->color = fb->color;
     k->stride = fb->stride;
