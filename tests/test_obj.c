@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "scanlit/mesh.h"
 #include "obj_fixture.h"
 
@@ -225,7 +226,7 @@ static void test_angle_weighting(void **state)
     sl_mesh_release(&m);
 }
 
-/* A cone of n triangles around an apex: smooth there up to 4096 corners. */
+/* A cone of n triangles around an apex: smooth there up to 1024 corners. */
 static void cone(sl_mesh *m, int n)
 {
     char *t = malloc((size_t)n * 80 + 64);
@@ -255,7 +256,7 @@ static void test_high_valence(void **state)
         }
     assert_int_equal(apex, 64);
     sl_mesh_release(&m);
-    cone(&m, 4097);
+    cone(&m, 1025);
     for (t = 0; t < m.ntris; t++)
         assert_true(near3(tnrm(&m, t, 0), face_normal_d(&m, t), 1e-6f));
     sl_mesh_release(&m);
@@ -313,6 +314,37 @@ static void test_mtllib_without_usemtl(void **state)
     assert_int_equal(m.tri_material[0], 2);
     assert_true(near3(m.materials[m.tri_material[0]].kd, sl_v3(0, 1, 0), 1e-7f));
     sl_mesh_release(&m);
+}
+
+/* A file named again, on one line or another, by another path or through
+ * a link, is read once: its materials count once towards the 65535, and
+ * of two materials of one name usemtl finds the first. */
+static void test_mtllib_read_once(void **state)
+{
+    const int n = 40000;
+    char *mtl = malloc((size_t)n * 24 + 64);
+    size_t len = 0;
+    sl_mesh m;
+    int i;
+    (void)state;
+    assert_non_null(mtl);
+    len += (size_t)sprintf(mtl, "newmtl twice\nKd 1 0 0\n");
+    for (i = 0; i < n; i++)
+        len += (size_t)sprintf(mtl + len, "newmtl m%d\n", i);
+    len += (size_t)sprintf(mtl + len, "newmtl twice\nKd 0 0 1\n");
+    write_bytes("big.mtl", mtl, len);
+    unlink(tmp_path("big_link.mtl"));
+    assert_int_equal(symlink("big.mtl", tmp_path("big_link.mtl")), 0);
+    load_ok(&m, "again.obj",
+            "mtllib big.mtl big.mtl ./big.mtl\nmtllib big_link.mtl\n" V3
+            "usemtl m39999\nf 1 2 3\nmtllib big.mtl\nusemtl twice\nf 1 2 3\n",
+            30.0f);
+    assert_int_equal(m.nmaterials, n + 3);
+    assert_string_equal(m.materials[m.tri_material[0]].name, "m39999");
+    assert_int_equal(m.tri_material[1], 1);
+    assert_true(near3(m.materials[1].kd, sl_v3(1, 0, 0), 1e-7f));
+    sl_mesh_release(&m);
+    free(mtl);
 }
 
 static void test_syntax_tolerance(void **state)
@@ -478,6 +510,7 @@ int main(void)
         cmocka_unit_test(test_high_valence),
         cmocka_unit_test(test_materials),
         cmocka_unit_test(test_mtllib_without_usemtl),
+        cmocka_unit_test(test_mtllib_read_once),
         cmocka_unit_test(test_syntax_tolerance),
         cmocka_unit_test(test_welding),
         cmocka_unit_test(test_model_cube),

@@ -7,7 +7,8 @@
  *          of a face with a normal, or none), fan-triangulated from its
  *          first corner; s N, s off, s 0; usemtl NAME; mtllib FILE...
  *          (each resolved beside the OBJ file, read at once: a material is
- *          known from its mtllib line on).
+ *          known from its mtllib line on; a file named again, by any path,
+ *          is not read again).
  * Ignored: o, g, vp, and the display attributes bevel, c_interp, d_interp,
  *          lod, mg, usemap, maplib, shadow_obj, trace_obj.
  * Refused: the other element and free-form keywords (l, p, curv, curv2,
@@ -30,6 +31,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "scanlit/mesh.h"
 #include "obj_build.h"
 #include "objtext.h"
@@ -224,20 +226,87 @@ static int parse_s(sl_objtext *t, sl_obj_data *d, sl_error *err)
     return SL_OK;
 }
 
+/* FNV-1a, then a final mix so that the low bits depend on every byte. */
+static uint32_t name_hash(const char *s)
+{
+    uint64_t h = 0xcbf29ce484222325u;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 0x100000001b3u;
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdu;
+    h ^= h >> 33;
+    return (uint32_t)h;
+}
+
+/* The slot of name in the table: its material, or the empty slot for it. */
+static int *name_slot(const sl_obj_data *d, const char *name)
+{
+    uint32_t mask = (uint32_t)d->cap_names - 1, h = name_hash(name) & mask;
+    while (d->names[h] >= 0 && strcmp(d->mats[d->names[h]].name, name) != 0)
+        h = (h + 1) & mask;
+    return &d->names[h];
+}
+
+/* Adds mats[from..nmats) to the name table, the first of equal names kept
+ * (as a linear search would find it); the table stays under half full. */
+static int index_names(sl_obj_data *d, int from)
+{
+    int i;
+    if (2 * d->nmats > d->cap_names) {
+        int cap = 64, *t;
+        while (cap < 2 * d->nmats)
+            cap *= 2;
+        if (!(t = malloc((size_t)cap * sizeof *t)))
+            return SL_FAIL;
+        free(d->names);
+        d->names = t;
+        d->cap_names = cap;
+        memset(t, 0xff, (size_t)cap * sizeof *t);
+        from = 1;
+    }
+    for (i = from; i < d->nmats; i++) {
+        int *slot = name_slot(d, d->mats[i].name);
+        if (*slot < 0)
+            *slot = i;
+    }
+    return SL_OK;
+}
+
 static int parse_usemtl(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
     int i;
     if (t->ntok != 2)
         return sl_objtext_fail(t, err, "usemtl takes one name, got %d words", t->ntok - 1);
-    for (i = 1; i < d->nmats; i++) {
-        if (strcmp(d->mats[i].name, t->tok[1]) == 0) {
-            d->material = i;
-            d->used_mtl = 1;
-            return SL_OK;
-        }
+    i = d->names ? *name_slot(d, t->tok[1]) : -1;
+    if (i >= 1) {
+        d->material = i;
+        d->used_mtl = 1;
+        return SL_OK;
     }
     return sl_objtext_fail(t, err, "usemtl '%.60s': no such material in any mtllib above",
                            t->tok[1]);
+}
+
+/* An MTL file read already, known by its device and inode. */
+struct sl_obj_lib {
+    dev_t dev;
+    ino_t ino;
+};
+
+/* 1 when the file at path was read already, else 0 and it is noted. */
+static int read_before(sl_obj_data *d, const struct stat *st)
+{
+    struct sl_obj_lib *l;
+    int i;
+    for (i = 0; i < d->nlibs; i++)
+        if (d->libs[i].dev == st->st_dev && d->libs[i].ino == st->st_ino)
+            return 1;
+    if (!(l = grow(d->libs, &d->cap_libs, d->nlibs + 1, sizeof *l)))
+        return SL_FAIL;
+    d->libs = l;
+    l[d->nlibs].dev = st->st_dev;
+    l[d->nlibs++].ino = st->st_ino;
+    return 0;
 }
 
 static int parse_mtllib(sl_objtext *t, sl_obj_data *d, sl_error *err)
@@ -251,18 +320,24 @@ static int parse_mtllib(sl_objtext *t, sl_obj_data *d, sl_error *err)
     for (i = 1; i < t->ntok; i++) {
         const char *name = t->tok[i];
         size_t n = name[0] == '/' ? 0 : dir, len = strlen(name);
-        FILE *f;
+        struct stat st;
+        int from = d->nmats, seen;
         if (n + len + 1 > sizeof path)
             return sl_objtext_fail(t, err, "mtllib path too long");
         memcpy(path, t->path, n);
         memcpy(path + n, name, len + 1);
-        f = fopen(path, "rb");
-        if (!f)
+        if (stat(path, &st) != 0)
             return sl_objtext_fail(t, err, "mtllib: cannot open '%.100s': %s", path,
                                    strerror(errno));
-        fclose(f);
+        if ((seen = read_before(d, &st)) != 0) {
+            if (seen < 0)
+                return sl_objtext_fail(t, err, "out of memory");
+            continue; /* its materials are known: reading it again adds none usemtl finds */
+        }
         if (sl_material_load_mtl(&d->mats, &d->nmats, path, err))
             return SL_FAIL;
+        if (index_names(d, from))
+            return sl_objtext_fail(t, err, "out of memory");
     }
     return SL_OK;
 }
@@ -369,6 +444,8 @@ static void obj_data_free(sl_obj_data *d)
     free(d->c);
     free(d->f);
     free(d->mats);
+    free(d->names);
+    free(d->libs);
 }
 
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err)

@@ -5,11 +5,16 @@
  * smoothing group, like an `s 1` at the top of the file.  Within a group, a
  * corner's normal is the angle-weighted mean of the normals of the faces
  * around its position whose angle to this face's normal is below
- * crease_degrees (the face itself always counts).  Face normals come from
- * Newell's formula, so n-gons count once, not once per fan triangle.  A
- * position shared by more than 4096 such corners (a pathological fan) is
- * left flat, which bounds the work to 4096 steps a corner.  A degenerate
- * face (zero normal) takes the mean of its group around each corner.
+ * crease_degrees (the face itself, and any face whose normal is the same
+ * bit for bit, always counts).  Face normals come from Newell's formula, so
+ * n-gons count once, not once per fan triangle.  A degenerate face (zero
+ * normal) takes the mean of its group around each corner, also after
+ * `s off`.  The corners are sorted by position, group and normal, and each
+ * distinct normal of a group around a position is computed once, in
+ * O(corners of that group there): repeated faces cost nothing more.  A
+ * position shared by more than 1024 corners (a pathological fan) is left
+ * flat but for its degenerate faces, which bounds the work to 1024 steps a
+ * corner; the sorts make it O(c log c) for c corners besides.
  * Output vertices are shared by corners with the same position index and
  * the same final normal (bit for bit).  Faces are fan-triangulated from
  * their first corner.
@@ -21,14 +26,13 @@
 #include "obj_build.h"
 
 /* Smoothing costs (corners at a position)^2; past this many, flat. */
-#define MAX_SMOOTH_VALENCE 4096
+#define MAX_SMOOTH_VALENCE 1024
 
 /* Working arrays for generated normals. */
 typedef struct gen {
     sl_vec3 *fn;              /* unit face normal, or zero for a degenerate face */
     float *w;                 /* corner angle, radians */
     int *cface;               /* face of each corner */
-    int *start, *list;        /* corners without vn around each position */
 } gen;
 
 static sl_vec3 unit_or_zero(double x, double y, double z)
@@ -66,88 +70,192 @@ static void face_geometry(const sl_obj_data *d, gen *g)
     }
 }
 
-static void incidence(const sl_obj_data *d, gen *g)
-{
-    int i;
-    for (i = 0; i < d->nc; i++)
-        if (d->c[i].n < 0)
-            g->start[d->c[i].p + 1]++;
-    for (i = 0; i < d->nv; i++)
-        g->start[i + 1] += g->start[i];
-    for (i = 0; i < d->nc; i++) /* start[p] is the fill point, then the end */
-        if (d->c[i].n < 0)
-            g->list[g->start[d->c[i].p]++] = i;
-    for (i = d->nv; i > 0; i--)
-        g->start[i] = g->start[i - 1];
-    g->start[0] = 0;
-}
-
-/* The corner's normal: the angle-weighted mean of its group's faces around
- * the position within the crease angle (all of them for a degenerate face). */
-static sl_vec3 smooth_normal(const sl_obj_data *d, const gen *g, int ci, double cos_crease)
-{
-    int f = g->cface[ci], grp = d->f[f].group, p = d->c[ci].p, k;
-    sl_vec3 nf = g->fn[f], n;
-    int any = nf.x == 0.0f && nf.y == 0.0f && nf.z == 0.0f;
-    double s[3] = {0.0, 0.0, 0.0};
-    if ((grp == 0 || g->start[p + 1] - g->start[p] > MAX_SMOOTH_VALENCE) && !any)
-        return nf;
-    for (k = g->start[p]; k < g->start[p + 1]; k++) {
-        int c2 = g->list[k], f2 = g->cface[c2];
-        sl_vec3 n2 = g->fn[f2];
-        if (d->f[f2].group != grp)
-            continue;
-        if (f2 != f && !any && (double)sl_v3_dot(nf, n2) <= cos_crease)
-            continue;
-        s[0] += (double)g->w[c2] * n2.x;
-        s[1] += (double)g->w[c2] * n2.y;
-        s[2] += (double)g->w[c2] * n2.z;
-    }
-    n = unit_or_zero(s[0], s[1], s[2]);
-    if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f)
-        n = any ? sl_v3(0.0f, 1.0f, 0.0f) : nf;
-    return n;
-}
-
-int sl_obj_corner_normals(const sl_obj_data *d, sl_vec3 *cn, float crease_degrees)
-{
-    gen g;
-    int i, need = 0, r = SL_FAIL;
-    for (i = 0; i < d->nc; i++) {
-        if (d->c[i].n >= 0)
-            cn[i] = d->vn[d->c[i].n];
-        else
-            need = 1;
-    }
-    if (!need)
-        return SL_OK;
-    g.fn = malloc((size_t)d->nf * sizeof *g.fn);
-    g.w = malloc((size_t)d->nc * sizeof *g.w);
-    g.cface = malloc((size_t)d->nc * sizeof *g.cface);
-    g.start = calloc((size_t)d->nv + 1, sizeof *g.start);
-    g.list = malloc((size_t)d->nc * sizeof *g.list);
-    if (g.fn && g.w && g.cface && g.start && g.list) {
-        double cos_crease = cos(crease_degrees * (SL_PI / 180.0));
-        face_geometry(d, &g);
-        incidence(d, &g);
-        for (i = 0; i < d->nc; i++)
-            if (d->c[i].n < 0)
-                cn[i] = smooth_normal(d, &g, i, cos_crease);
-        r = SL_OK;
-    }
-    free(g.fn);
-    free(g.w);
-    free(g.cface);
-    free(g.start);
-    free(g.list);
-    return r;
-}
-
 static uint32_t float_bits(float f)
 {
     uint32_t u;
     memcpy(&u, &f, sizeof u);
     return u;
+}
+
+/* A corner without vn, as sorted: by position, group, then either corner
+ * index (a group's corners around a position in file order) or face normal
+ * bits and corner index (the same corners, those of one normal together). */
+typedef struct ckey {
+    int p, group, c;
+    uint32_t nb[3];
+} ckey;
+
+static int cmp_int(int a, int b)
+{
+    return (a > b) - (a < b);
+}
+
+static int cmp_order(const void *pa, const void *pb)
+{
+    const ckey *a = pa, *b = pb;
+    int r = cmp_int(a->p, b->p);
+    if (!r)
+        r = cmp_int(a->group, b->group);
+    return r ? r : cmp_int(a->c, b->c);
+}
+
+static int cmp_class(const void *pa, const void *pb)
+{
+    const ckey *a = pa, *b = pb;
+    int r = cmp_int(a->p, b->p), i;
+    if (!r)
+        r = cmp_int(a->group, b->group);
+    for (i = 0; i < 3 && !r; i++)
+        r = (a->nb[i] > b->nb[i]) - (a->nb[i] < b->nb[i]);
+    return r ? r : cmp_int(a->c, b->c);
+}
+
+static int same_class(const ckey *a, const ckey *b)
+{
+    return a->p == b->p && a->group == b->group && a->nb[0] == b->nb[0] &&
+           a->nb[1] == b->nb[1] && a->nb[2] == b->nb[2];
+}
+
+/* The normal of a class of corners (one face normal nf, bit for bit, in one
+ * group around one position): the angle-weighted mean of the face normals
+ * of seg[0..n) (that group's corners there, in file order) within the
+ * crease angle of nf, nf's own included; all of them when nf is zero (a
+ * degenerate face). */
+static sl_vec3 class_normal(const gen *g, const ckey *seg, int n, sl_vec3 nf, double cos_crease)
+{
+    int any = nf.x == 0.0f && nf.y == 0.0f && nf.z == 0.0f, k;
+    double s[3] = {0.0, 0.0, 0.0};
+    sl_vec3 r;
+    for (k = 0; k < n; k++) {
+        int c2 = seg[k].c;
+        sl_vec3 n2 = g->fn[g->cface[c2]];
+        if (!any &&
+            !(float_bits(n2.x) == float_bits(nf.x) && float_bits(n2.y) == float_bits(nf.y) &&
+              float_bits(n2.z) == float_bits(nf.z)) &&
+            (double)sl_v3_dot(nf, n2) <= cos_crease)
+            continue;
+        s[0] += (double)g->w[c2] * n2.x;
+        s[1] += (double)g->w[c2] * n2.y;
+        s[2] += (double)g->w[c2] * n2.z;
+    }
+    r = unit_or_zero(s[0], s[1], s[2]);
+    if (r.x == 0.0f && r.y == 0.0f && r.z == 0.0f)
+        r = any ? sl_v3(0.0f, 1.0f, 0.0f) : nf;
+    return r;
+}
+
+/* Generated normals of the corners in ord (sorted by cmp_order) and cls
+ * (the same, by cmp_class), n of them.  Each class's normal is computed
+ * once, over its group's corners at its position: a degenerate face costs
+ * that many steps once per group and position, any other normal at most
+ * MAX_SMOOTH_VALENCE steps once per distinct normal there. */
+static void smooth_normals(const gen *g, const ckey *ord, const ckey *cls, int n, sl_vec3 *cn,
+                           double cos_crease)
+{
+    int pa = 0, pb, a, b, u, v, k;
+    for (; pa < n; pa = pb) {
+        for (pb = pa; pb < n && ord[pb].p == ord[pa].p; pb++)
+            ;
+        for (a = pa; a < pb; a = b) {
+            for (b = a; b < pb && ord[b].group == ord[a].group; b++)
+                ;
+            for (u = a; u < b; u = v) {
+                sl_vec3 nf = g->fn[g->cface[cls[u].c]], r;
+                int any = nf.x == 0.0f && nf.y == 0.0f && nf.z == 0.0f;
+                for (v = u + 1; v < b && same_class(&cls[v], &cls[u]); v++)
+                    ;
+                if (!any && (ord[a].group == 0 || pb - pa > MAX_SMOOTH_VALENCE))
+                    r = nf;
+                else
+                    r = class_normal(g, ord + a, b - a, nf, cos_crease);
+                for (k = u; k < v; k++)
+                    cn[cls[k].c] = r;
+            }
+        }
+    }
+}
+
+/* Sorts a[0..n) with cmp: by insertion when short (most positions have a
+ * handful of corners), else with qsort. */
+static void sort_run(ckey *a, int n, int (*cmp)(const void *, const void *))
+{
+    int i, j;
+    if (n > 16) {
+        qsort(a, (size_t)n, sizeof *a, cmp);
+        return;
+    }
+    for (i = 1; i < n; i++) {
+        ckey k = a[i];
+        for (j = i; j > 0 && cmp(&a[j - 1], &k) > 0; j--)
+            a[j] = a[j - 1];
+        a[j] = k;
+    }
+}
+
+/* The n corners without vn by position (a counting sort, so in file order
+ * within each), then each position's run sorted as cmp_order into ord and
+ * as cmp_class into cls.  start: nv + 1 zeroed ints. */
+static void by_position(const sl_obj_data *d, const gen *g, ckey *ord, ckey *cls, int n,
+                        int *start)
+{
+    int i, p;
+    for (i = 0; i < d->nc; i++)
+        if (d->c[i].n < 0)
+            start[d->c[i].p + 1]++;
+    for (p = 0; p < d->nv; p++)
+        start[p + 1] += start[p];
+    for (i = 0; i < d->nc; i++) {
+        sl_vec3 nf = g->fn[g->cface[i]];
+        ckey *k;
+        if (d->c[i].n >= 0)
+            continue;
+        k = &ord[start[d->c[i].p]++]; /* start[p] is the fill point, then the end */
+        k->p = d->c[i].p;
+        k->group = d->f[g->cface[i]].group;
+        k->c = i;
+        k->nb[0] = float_bits(nf.x);
+        k->nb[1] = float_bits(nf.y);
+        k->nb[2] = float_bits(nf.z);
+    }
+    memcpy(cls, ord, (size_t)n * sizeof *cls);
+    for (p = 0, i = 0; p < d->nv; i = start[p++]) {
+        sort_run(ord + i, start[p] - i, cmp_order);
+        sort_run(cls + i, start[p] - i, cmp_class);
+    }
+}
+
+int sl_obj_corner_normals(const sl_obj_data *d, sl_vec3 *cn, float crease_degrees)
+{
+    gen g;
+    ckey *ord, *cls;
+    int i, n = 0, r = SL_FAIL, *start;
+    for (i = 0; i < d->nc; i++) {
+        if (d->c[i].n >= 0)
+            cn[i] = d->vn[d->c[i].n];
+        else
+            n++;
+    }
+    if (!n)
+        return SL_OK;
+    g.fn = malloc((size_t)d->nf * sizeof *g.fn);
+    g.w = malloc((size_t)d->nc * sizeof *g.w);
+    g.cface = malloc((size_t)d->nc * sizeof *g.cface);
+    ord = malloc((size_t)n * sizeof *ord);
+    cls = malloc((size_t)n * sizeof *cls);
+    start = calloc((size_t)d->nv + 1, sizeof *start);
+    if (g.fn && g.w && g.cface && ord && cls && start) {
+        face_geometry(d, &g);
+        by_position(d, &g, ord, cls, n, start);
+        smooth_normals(&g, ord, cls, n, cn, cos(crease_degrees * (SL_PI / 180.0)));
+        r = SL_OK;
+    }
+    free(g.fn);
+    free(g.w);
+    free(g.cface);
+    free(ord);
+    free(cls);
+    free(start);
+    return r;
 }
 
 static uint32_t vertex_hash(int p, sl_vec3 n)

@@ -23,6 +23,8 @@ typedef struct sl_obj_face {
     int material;
 } sl_obj_face;
 
+struct sl_obj_lib;
+
 typedef struct sl_obj_data {
     sl_vec3 *v, *vn;
     int nv, cap_v, nvn, cap_vn, nvt;
@@ -32,6 +34,9 @@ typedef struct sl_obj_data {
     int nf, cap_f, ntris;
     sl_material *mats;        /* [0] is the default material */
     int nmats;
+    int *names, cap_names;    /* hash table of mats[1..]'s names: index or -1 */
+    struct sl_obj_lib *libs;  /* the MTL files read, each read once */
+    int nlibs, cap_libs;
     int group, material, used_mtl;
 } sl_obj_data;
 
