@@ -274,6 +274,74 @@ static void test_outputs_all_or_none(void **state)
     assert_int_equal(system("ls out/test-tmp | grep -q 'fsz.ppm'"), 256);
 }
 
+/* A destination that cannot be replaced (a folder) fails the run before
+ * anything is renamed: every image there before is as it was, no pending
+ * or kept-aside file stays, and the message gives the reason. */
+static void test_outputs_kept_when_one_cannot_be_replaced(void **state)
+{
+    static const char *const names[] = {"m", "t_ambient", "t_diffuse", "t_depth", "t_normal"};
+    char path[256], *old;
+    size_t i;
+    (void)state;
+    assert_int_equal(system("rm -rf out/test-tmp/an && mkdir -p out/test-tmp/an/t_specular.ppm "
+                            "out/test-tmp/an/o.ppm"), 0);
+    for (i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(path, sizeof path, "out/test-tmp/an/%s.ppm", names[i]);
+        write_text(path, "old");
+    }
+    assert_int_equal(run("render models/sphere.scene --size 16x16 --terms out/test-tmp/an/t "
+                         "-o out/test-tmp/an/m.ppm"), 1);
+    assert_non_null(strstr(err_text, "out/test-tmp/an/t_specular.ppm"));
+    assert_non_null(strstr(err_text, "Is a directory"));
+    for (i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(path, sizeof path, "out/test-tmp/an/%s.ppm", names[i]);
+        old = tu_read_file(path, NULL);
+        assert_non_null(old);
+        assert_string_equal(old, "old");
+        free(old);
+    }
+    assert_int_equal(run("render models/sphere.scene --size 16x16 -o out/test-tmp/an/o.ppm"), 1);
+    assert_non_null(strstr(err_text, "Is a directory"));
+    /* only the seven names of before: nothing pending, nothing kept aside */
+    assert_int_equal(system("test $(ls -a out/test-tmp/an | wc -l) -eq 9"), 0);
+}
+
+/* An output name of 244 bytes is valid, and so are --terms names of 249:
+ * their side names stay within 255 bytes. */
+static void test_long_output_name(void **state)
+{
+    char args[1024], name[300], prefix[300];
+    (void)state;
+    memset(name, 'a', 244);
+    strcpy(name + 244, ".ppm");
+    memset(prefix, 'a', 236);
+    prefix[236] = 0;
+    snprintf(args, sizeof args, "render models/sphere.scene --size 16x16 --terms out/test-tmp/%s "
+             "-o out/test-tmp/%s", prefix, name);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "out/test-tmp/%s", name);
+    assert_true(tu_exists(args));
+    snprintf(args, sizeof args, "out/test-tmp/%s_specular.ppm", prefix);
+    assert_true(tu_exists(args));
+    /* the image, its five terms, and nothing else */
+    assert_int_equal(system("test $(ls out/test-tmp | grep -c '^a\\{236\\}') -eq 6"), 0);
+    snprintf(args, sizeof args, "rm -f out/test-tmp/%s*", prefix);
+    assert_int_equal(system(args), 0);
+}
+
+/* -o - past a file-size limit: exit 1 with a message, not death by SIGXFSZ. */
+static void test_stdout_file_size_limit(void **state)
+{
+    char *msg;
+    (void)state;
+    assert_int_equal(system("ulimit -f 4 && " CLI " render models/sphere.scene --size 64x64 -o - "
+                            ">out/test-tmp/fsz_out.ppm 2>out/test-tmp/fsz_out.txt"), 256);
+    msg = tu_read_file("out/test-tmp/fsz_out.txt", NULL);
+    assert_non_null(msg);
+    assert_non_null(strstr(msg, "File too large"));
+    free(msg);
+}
+
 /* Killed (SIGTERM) while it writes, render leaves nothing behind: neither
  * the image nor its pending or temporary file. */
 static void test_killed_while_writing(void **state)
@@ -411,6 +479,9 @@ int main(void)
         cmocka_unit_test(test_scene_from_stdin),
         cmocka_unit_test(test_render_stats),
         cmocka_unit_test(test_outputs_all_or_none),
+        cmocka_unit_test(test_outputs_kept_when_one_cannot_be_replaced),
+        cmocka_unit_test(test_long_output_name),
+        cmocka_unit_test(test_stdout_file_size_limit),
         cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_help),

@@ -1,4 +1,5 @@
 /* main.c — `scanlit`: subcommand dispatch. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include "cli.h"
@@ -19,6 +20,9 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* past a file-size limit (ulimit -f) a write then fails with EFBIG,
+     * an error like any other write's (exit 1), instead of killing us */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;
