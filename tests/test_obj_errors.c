@@ -128,7 +128,7 @@ static void test_bad_files(void **state)
     remove(path);
     expect_error_at(path, 30.0f, path, 0, "cannot open");
     path = tmp_path("");   /* the folder itself */
-    expect_error_at(path, 30.0f, path, 0, "read error");
+    expect_error_at(path, 30.0f, path, 0, "cannot open|Is a directory");
     expect_error("empty.obj", "", 0, "no faces");
     expect_error("verts_only.obj", V3 "# no faces\n", 0, "no faces");
     /* a line of 8192 bytes is read, one byte more is refused */

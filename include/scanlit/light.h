@@ -24,6 +24,14 @@
 
 #include "scanlit/math.h"
 
+/* The largest colour number the scene and MTL parsers take (a material's
+ * Ka Kd Ks Ke and colour, a light's Ia IL Is, the global ambient): with
+ * it, no product of the equation, Ka*Ia*att with the saturated att of
+ * 1e20 included, passes 1e35, so no term overflows to infinity and none
+ * makes a NaN (infinity * 0).  A caller filling sl_material and sl_light
+ * itself keeps to the same bound. */
+#define SL_MAX_COLOR 1e5f
+
 #ifndef SL_MAX_LIGHTS
 #define SL_MAX_LIGHTS 8 /* as OpenGL's GL_MAX_LIGHTS minimum */
 #endif

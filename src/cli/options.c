@@ -164,10 +164,21 @@ void cli_base_name(const char *path, char *buf, size_t size)
     snprintf(buf, size, "%.*s", (int)n, base);
 }
 
+/* The error line with control bytes (a terminal's escapes among them) as
+ * \xNN: file names come from scene files too. */
 void cli_print_error(const sl_error *e)
 {
     char buf[600];
-    fprintf(stderr, "%s\n", sl_error_format(e, buf, sizeof buf));
+    const char *c;
+    sl_error_format(e, buf, sizeof buf);
+    for (c = buf; *c; c++) {
+        unsigned char b = (unsigned char)*c;
+        if (b < 0x20 || b == 0x7f)
+            fprintf(stderr, "\\x%02x", b);
+        else
+            fputc(b, stderr);
+    }
+    fputc('\n', stderr);
 }
 
 static void apply(const cli_render_opts *o, sl_scene *s)

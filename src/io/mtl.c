@@ -11,21 +11,39 @@
  * longer than 63 bytes.  When a name appears twice the first one is found
  * by usemtl.
  */
+#include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <float.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "scanlit/mesh.h"
 #include "objtext.h"
 #include "grow.h"
+#include "quote.h"
 
 sl_objtext *sl_objtext_open(const char *path)
 {
     sl_objtext *t;
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    struct stat st;
+    FILE *f;
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+    int fd = open(path, O_RDONLY | O_NONBLOCK), e = 0;
+    if (fd < 0)
         return NULL;
+    memset(&st, 0, sizeof st);
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
+        fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 || !(f = fdopen(fd, "rb"))) {
+        e = errno;
+        close(fd);
+        errno = e;
+        if (e == 0 || !S_ISREG(st.st_mode))
+            errno = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        return NULL;
+    }
     t = malloc(sizeof *t);
     if (!t) {
         fclose(f);
@@ -36,8 +54,27 @@ sl_objtext *sl_objtext_open(const char *path)
     t->path = path;
     t->line = 0;
     t->ntok = 0;
+    t->statements = 0;
     t->io_pos = t->io_len = 0;
     return t;
+}
+
+int sl_objtext_quotable(const sl_objtext *t, const char *k)
+{
+    size_t i;
+    if (t->statements > 0)
+        return 1;
+    for (i = 0; k[i]; i++)
+        if (i == 16 || !(isalnum((unsigned char)k[i]) || k[i] == '_'))
+            return 0;
+    return 1;
+}
+
+int sl_objtext_open_fail(const char *path, sl_error *err)
+{
+    if (errno == EINVAL)
+        return sl_error_set(err, path, 0, "cannot open: not a regular file (a FIFO or a device?)");
+    return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
 }
 
 void sl_objtext_close(sl_objtext *t)
@@ -50,12 +87,13 @@ void sl_objtext_close(sl_objtext *t)
 
 int sl_objtext_fail(const sl_objtext *t, sl_error *err, const char *fmt, ...)
 {
-    char msg[sizeof err->msg];
+    char msg[sizeof err->msg], safe[sizeof err->msg];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return sl_error_set(err, t->path, t->line, "%s", msg);
+    sl_escape(safe, sizeof safe, msg);
+    return sl_error_set(err, t->path, t->line, "%s", safe);
 }
 
 /* Next byte of the file, or -1 at the end, or -2 on a read error. */
@@ -123,6 +161,9 @@ int sl_objtext_next(sl_objtext *t, sl_error *err)
     return 1;
 }
 
+/* Past this a double no longer rounds to FLT_MAX: 2^128 - 2^103. */
+#define FLT_ROUNDS_TO_MAX 3.4028235677973366e38
+
 int sl_objtext_float(const sl_objtext *t, int i, float *out, sl_error *err)
 {
     const char *s = t->tok[i];
@@ -132,14 +173,14 @@ int sl_objtext_float(const sl_objtext *t, int i, float *out, sl_error *err)
     d = strtod(s, &end);
     if (end == s || *end)
         return sl_objtext_fail(t, err, "'%.40s' is not a number", s);
-    if (d != d)
+    if (strpbrk(s, "xX")) /* hexadecimal: refused, as by the scene format */
+        return sl_objtext_fail(t, err, "'%.40s' is not a (decimal) number", s);
+    if (d != d || (fabs(d) > DBL_MAX && errno != ERANGE)) /* nan, inf */
         return sl_objtext_fail(t, err, "'%.40s' is not a finite number", s);
-    if (errno == ERANGE && fabs(d) > 1.0)
-        return sl_objtext_fail(t, err, "'%.40s' is out of range", s);
-    if (fabs(d) > FLT_MAX)
-        return sl_objtext_fail(t, err, "'%.40s' is %s", s,
-                               fabs(d) > DBL_MAX ? "not a finite number" : "out of range");
-    *out = (float)d;
+    if ((errno == ERANGE && fabs(d) > 1.0) || fabs(d) >= FLT_ROUNDS_TO_MAX)
+        return sl_objtext_fail(t, err, "'%.40s' is out of range (single precision holds at "
+                               "most 3.4028235e38)", s);
+    *out = fabs(d) > FLT_MAX ? (d > 0 ? FLT_MAX : -FLT_MAX) : (float)d;
     return SL_OK;
 }
 
@@ -158,7 +199,8 @@ static int ignored(const char *k)
     return 0;
 }
 
-static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, sl_error *err)
+static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, int first,
+                        sl_error *err)
 {
     sl_material m;
     if (t->ntok != 2)
@@ -166,6 +208,10 @@ static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, sl_
     if (strlen(t->tok[1]) >= sizeof m.name)
         return sl_objtext_fail(t, err, "material name longer than %d bytes",
                                (int)sizeof m.name - 1);
+    if (*n >= SL_OBJTEXT_MAX_MATERIALS && first > 0)
+        return sl_objtext_fail(t, err, "more than %d materials in all, counting the %d before "
+                               "this file%s", SL_OBJTEXT_MAX_MATERIALS, first,
+                               first == 1 ? " (the OBJ's default)" : "");
     if (*n >= SL_OBJTEXT_MAX_MATERIALS)
         return sl_objtext_fail(t, err, "more than %d materials", SL_OBJTEXT_MAX_MATERIALS);
     {
@@ -196,6 +242,10 @@ static int read_color(sl_objtext *t, sl_vec3 *out, sl_error *err)
             return SL_FAIL;
         if (c[i] < 0.0f) /* as the scene file's material statement */
             return sl_objtext_fail(t, err, "%s must not be negative (got %g)", t->tok[0], (double)c[i]);
+        if (c[i] > SL_MAX_COLOR)
+            return sl_objtext_fail(t, err, "%s must be at most %g, so that products of colours "
+                                   "stay finite (got %g)", t->tok[0], (double)SL_MAX_COLOR,
+                                   (double)c[i]);
     }
     if (n == 1)
         c[1] = c[2] = c[0];
@@ -210,9 +260,11 @@ static int mtl_statement(sl_objtext *t, sl_material **mats, int *n, int *cap, in
     sl_material *m = *n > first ? &(*mats)[*n - 1] : NULL;
     int color = !strcmp(k, "Ka") || !strcmp(k, "Kd") || !strcmp(k, "Ks") || !strcmp(k, "Ke");
     if (!strcmp(k, "newmtl"))
-        return new_material(t, mats, n, cap, err);
+        return new_material(t, mats, n, cap, first, err);
     if (ignored(k))
         return SL_OK;
+    if (!color && strcmp(k, "Ns") && !sl_objtext_quotable(t, k))
+        return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an MTL file");
     if (!color && strcmp(k, "Ns"))
         return sl_objtext_fail(t, err, "unknown keyword '%.40s'", k);
     if (!m)
@@ -237,11 +289,15 @@ int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_er
         return sl_error_set(err, path ? path : "", 0, "no material array to fill");
     t = sl_objtext_open(path);
     if (!t)
-        return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
+        return sl_objtext_open_fail(path, err);
     n = cap = first = *nmats;
-    while ((r = sl_objtext_next(t, err)) == 1)
-        if (t->ntok > 0 && mtl_statement(t, mats, &n, &cap, first, err))
+    while ((r = sl_objtext_next(t, err)) == 1) {
+        if (t->ntok == 0)
+            continue;
+        if (mtl_statement(t, mats, &n, &cap, first, err))
             break;
+        t->statements++;
+    }
     sl_objtext_close(t);
     if (r != 0)
         return SL_FAIL; /* *nmats unchanged: the materials read are dropped */

@@ -363,6 +363,8 @@ static int obj_statement(sl_objtext *t, sl_obj_data *d, sl_error *err)
         return SL_OK;
     if (in_list(k, refused_kw, sizeof refused_kw / sizeof refused_kw[0]))
         return sl_objtext_fail(t, err, "unsupported keyword '%s'", k);
+    if (!sl_objtext_quotable(t, k)) /* not an OBJ file, perhaps not one to quote */
+        return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an OBJ file");
     return sl_objtext_fail(t, err, "unknown keyword '%.40s'", k);
 }
 
@@ -371,7 +373,7 @@ static int parse_file(sl_obj_data *d, const char *path, sl_error *err)
     sl_objtext *t = sl_objtext_open(path);
     int r;
     if (!t)
-        return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
+        return sl_objtext_open_fail(path, err);
     d->mats = malloc(sizeof *d->mats);
     if (!d->mats) {
         sl_objtext_close(t);
@@ -380,9 +382,13 @@ static int parse_file(sl_obj_data *d, const char *path, sl_error *err)
     d->mats[0] = sl_material_default();
     d->nmats = 1;
     d->group = DEFAULT_GROUP;
-    while ((r = sl_objtext_next(t, err)) == 1)
-        if (t->ntok > 0 && obj_statement(t, d, err))
+    while ((r = sl_objtext_next(t, err)) == 1) {
+        if (t->ntok == 0)
+            continue;
+        if (obj_statement(t, d, err))
             break;
+        t->statements++;
+    }
     sl_objtext_close(t);
     if (r != 0)
         return SL_FAIL;

@@ -26,6 +26,7 @@ typedef struct sl_objtext {
     FILE *f;
     const char *path;
     int line;                 /* number of the current line, from 1 */
+    int statements;           /* statements accepted so far (the caller counts) */
     int ntok;
     char *tok[SL_OBJTEXT_MAX_TOKENS];
     char buf[SL_OBJTEXT_MAX_LINE + 1];
@@ -33,8 +34,16 @@ typedef struct sl_objtext {
     size_t io_pos, io_len;
 } sl_objtext;
 
-/* NULL with errno set when the file cannot be opened or memory is short. */
+/* NULL with errno set when the file cannot be opened, is not a regular
+ * file (EISDIR, or EINVAL for a FIFO, a device, a socket: read once or
+ * never, so refused) or memory is short. */
 sl_objtext *sl_objtext_open(const char *path);
+/* Whether the unknown keyword k may be quoted: always after a statement
+ * was accepted; at the first, only a word of at most 16 letters, digits
+ * and '_' (a file that is plainly something else is not quoted). */
+int sl_objtext_quotable(const sl_objtext *t, const char *k);
+/* The error of a failed sl_objtext_open, from errno. */
+int sl_objtext_open_fail(const char *path, sl_error *err);
 void sl_objtext_close(sl_objtext *t);
 /* 1: a line is tokenized (ntok may be 0); 0: end of file; SL_FAIL: error. */
 int sl_objtext_next(sl_objtext *t, sl_error *err);

@@ -19,15 +19,17 @@
 #include <string.h>
 #include "scene_parse.h"
 #include "io/grow.h"
+#include "io/quote.h"
 
 int sl_parser_fail(sl_parser *p, const char *fmt, ...)
 {
-    char msg[256];
+    char msg[256], safe[256];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return sl_error_set(p->err, p->file, p->line, "%s", msg);
+    sl_escape(safe, sizeof safe, msg); /* tokens quoted from the file */
+    return sl_error_set(p->err, p->file, p->line, "%s", safe);
 }
 
 static const char *peek(const sl_parser *p)
@@ -40,7 +42,12 @@ const char *sl_parser_take(sl_parser *p)
     return p->pos < p->ntok ? p->tok[p->pos++] : NULL;
 }
 
-/* 1: a finite decimal number; 0: not a number; -1: a number, not finite. */
+/* Past this a double no longer rounds to FLT_MAX: 2^128 - 2^103. */
+#define FLT_ROUNDS_TO_MAX 3.4028235677973366e38
+
+/* 1: a finite decimal number; 0: not a number; -1: not finite (inf, nan);
+ * -2: finite but past single precision.  A number that rounds to FLT_MAX,
+ * such as 3.4028235e38, is FLT_MAX. */
 static int to_number(const char *t, float *out)
 {
     char *end;
@@ -50,9 +57,11 @@ static int to_number(const char *t, float *out)
     v = strtod(t, &end);
     if (end == t || *end)
         return 0;
-    if (!isfinite(v) || fabs(v) > FLT_MAX)
+    if (!isfinite(v))
         return -1;
-    *out = (float)v;
+    if (fabs(v) >= FLT_ROUNDS_TO_MAX)
+        return -2;
+    *out = fabs(v) > FLT_MAX ? (v > 0 ? FLT_MAX : -FLT_MAX) : (float)v;
     return 1;
 }
 
@@ -65,8 +74,11 @@ int sl_parser_num(sl_parser *p, const char *what, float *out)
     k = to_number(t, out);
     if (k == 0)
         return sl_parser_fail(p, "expected a number for '%s', got '%s'", what, t);
-    if (k < 0)
+    if (k == -1)
         return sl_parser_fail(p, "'%s' is not a finite number (in '%s')", t, what);
+    if (k < 0)
+        return sl_parser_fail(p, "'%s' is out of range (in '%s': single precision holds at most "
+                                 "3.4028235e38)", t, what);
     p->pos++;
     return SL_OK;
 }
@@ -94,6 +106,16 @@ int sl_parser_vec3(sl_parser *p, const char *what, sl_vec3 *out)
     return SL_OK;
 }
 
+/* Colour numbers above SL_MAX_COLOR are refused: their products could
+ * overflow in the illumination equation. */
+static int color_bound(sl_parser *p, const char *what, sl_vec3 c)
+{
+    if (c.x > SL_MAX_COLOR || c.y > SL_MAX_COLOR || c.z > SL_MAX_COLOR)
+        return sl_parser_fail(p, "'%s' values must be at most %g, so that products of colours "
+                                 "stay finite", what, (double)SL_MAX_COLOR);
+    return SL_OK;
+}
+
 /* A colour or coefficient: three numbers, each >= 0. */
 int sl_parser_color(sl_parser *p, const char *what, sl_vec3 *out)
 {
@@ -101,7 +123,7 @@ int sl_parser_color(sl_parser *p, const char *what, sl_vec3 *out)
         return SL_FAIL;
     if (out->x < 0.0f || out->y < 0.0f || out->z < 0.0f)
         return sl_parser_fail(p, "'%s' values must be >= 0", what);
-    return SL_OK;
+    return color_bound(p, what, *out);
 }
 
 /* One number (used for all three) or three, each > 0 (positive) or >= 0. */
@@ -119,7 +141,7 @@ int sl_parser_one_or_three(sl_parser *p, const char *what, int positive, sl_vec3
     if (positive ? !(out->x > 0.0f && out->y > 0.0f && out->z > 0.0f)
                  : (out->x < 0.0f || out->y < 0.0f || out->z < 0.0f))
         return sl_parser_fail(p, "'%s' values must be %s", what, positive ? "> 0" : ">= 0");
-    return SL_OK;
+    return positive ? SL_OK : color_bound(p, what, *out);
 }
 
 int sl_parser_whole(sl_parser *p, const char *what, long lo, long hi, int *out)

@@ -6,6 +6,7 @@
  * order, each at most once.
  */
 #include <float.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,6 +114,16 @@ static int st_ambient(sl_parser *p)
     return sl_parser_color(p, "ambient", &p->s->global_ambient);
 }
 
+/* The depth buffer holds 1 - near/z to 24 bits: past near x 2^24 it is 1. */
+#define MAX_FAR_NEAR 1e7
+
+/* |a - b| in double, where float's square under- or overflows. */
+static double length_d(sl_vec3 a, sl_vec3 b)
+{
+    double x = (double)a.x - b.x, y = (double)a.y - b.y, z = (double)a.z - b.z;
+    return sqrt(x * x + y * y + z * z);
+}
+
 static int st_camera(sl_parser *p)
 {
     sl_camera c = p->s->camera;
@@ -136,12 +147,20 @@ static int st_camera(sl_parser *p)
                               (double)c.znear, (double)c.zfar);
     if (c.eye.x == c.at.x && c.eye.y == c.at.y && c.eye.z == c.at.z)
         return sl_parser_fail(p, "camera 'eye' and 'at' must differ");
-    if (sl_v3_dot(dir, dir) == 0.0f) /* |at - eye|^2 overflows */
-        return sl_parser_fail(p, "camera 'eye' and 'at' are too far apart for single precision "
-                                 "(|at - eye| must stay under 1e19)");
+    if (!(c.zfar / c.znear <= MAX_FAR_NEAR))
+        return sl_parser_fail(p, "camera far/near is %g, at most %g: depth past near x 2^24 "
+                                 "rounds to the background's", (double)c.zfar / c.znear,
+                              MAX_FAR_NEAR);
+    if (sl_v3_dot(dir, dir) == 0.0f) /* |at - eye|^2 under- or overflows */
+        return sl_parser_fail(p, "camera 'eye' and 'at' are too %s for single precision "
+                                 "(|at - eye| must stay between 1e-19 and 1e19)",
+                              length_d(c.at, c.eye) < 1.0
+                                  ? "close together" : "far apart");
     if (sl_v3_dot(up, up) == 0.0f && (c.up.x != 0.0f || c.up.y != 0.0f || c.up.z != 0.0f))
-        return sl_parser_fail(p, "camera 'up' is too long for single precision (|up| must stay "
-                                 "under 1e19)");
+        return sl_parser_fail(p, "camera 'up' is too %s for single precision (|up| must stay "
+                                 "between 1e-19 and 1e19)",
+                              length_d(c.up, sl_v3(0.0f, 0.0f, 0.0f)) < 1.0 ? "short"
+                                                                                 : "long");
     if (!(sl_v3_length(side) > 1e-6f))
         return sl_parser_fail(p, "camera 'up' must not be zero or parallel to the view direction");
     p->s->camera = c;
