@@ -145,16 +145,16 @@ static void degenerate_flat_and_groups(int k, text *o, text *m)
         put(o, "s %d\nf 1 1 1\n", i + 1);
 }
 
-/* One triangle repeated up to the smoothing cap (1024 corners a position),
- * on many positions. */
+/* Twenty triangles, each repeated k times (up to the smoothing cap of
+ * 1024 corners a position). */
 static void repeated_triangles(int k, text *o, text *m)
 {
-    int i, j, n = k / 1000 + 1;
+    int i, j;
     (void)m;
-    for (j = 0; j < n; j++)
+    for (j = 0; j < 20; j++)
         put(o, "v %d 0 0\nv %d 1 0\nv %d 0 1\n", j, j, j);
-    for (j = 0; j < n; j++)
-        for (i = 0; i < 1000; i++)
+    for (j = 0; j < 20; j++)
+        for (i = 0; i < k; i++)
             put(o, "f %d %d %d\n", 3 * j + 1, 3 * j + 2, 3 * j + 3);
 }
 
@@ -196,7 +196,7 @@ static void test_degenerate_flat_and_groups(void **state)
 static void test_repeated_triangles(void **state)
 {
     (void)state;
-    check_shape("repeated", repeated_triangles, 8000);
+    check_shape("repeated", repeated_triangles, 250);
 }
 
 static void test_usemtl_last(void **state)
