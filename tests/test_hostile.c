@@ -112,6 +112,29 @@ static void test_camera_words(void **state)
     }
 }
 
+/* Too narrow a view is refused; an object so large that the near plane's
+ * cut through it loses single precision is drawn with a warning naming
+ * the bound (a plane of 3e8 at near 1 drew nothing, silently). */
+static void test_clip_precision(void **state)
+{
+    sl_scene s;
+    sl_error err;
+    (void)state;
+    scene_bad("camera fovy 1e-20\n", 1, "'fovy'|at least 1e-05");
+    assert_int_equal(sl_scene_parse(&s, "size 16 16\ncamera eye 0 3 3 at 0 0 0\nsphere\n"
+                                        "plane size 3e8\n", MEM, &err), SL_OK);
+    assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+    assert_int_equal(sl_scene_precision_warning(&s, &err), 1);
+    assert_int_equal(err.line, 4);
+    expect_words("plane", err.msg, "warning:|near x 2^24 = 1.67772e+07");
+    sl_scene_release(&s);
+    assert_int_equal(sl_scene_parse(&s, "size 16 16\ncamera eye 0 3 3 at 0 0 0 near 100 far 1e4\n"
+                                        "plane size 3e8\n", MEM, &err), SL_OK);
+    assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+    assert_int_equal(sl_scene_precision_warning(&s, &err), 0);
+    sl_scene_release(&s);
+}
+
 /* One rule for numbers: hexadecimal floats are refused by the OBJ and MTL
  * readers as by the scene format. */
 static void test_hex_floats(void **state)
@@ -195,6 +218,7 @@ int main(void)
         cmocka_unit_test(test_colour_bound),
         cmocka_unit_test(test_colour_bound_saturates),
         cmocka_unit_test(test_camera_words),
+        cmocka_unit_test(test_clip_precision),
         cmocka_unit_test(test_hex_floats),
         cmocka_unit_test(test_material_count_words),
         cmocka_unit_test(test_fifo_refused),

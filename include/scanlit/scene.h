@@ -77,6 +77,11 @@ int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t
 /* Bytes of scratch that let sl_scene_render transform each vertex once. */
 size_t sl_scene_scratch_bytes(const sl_scene *s);
 void sl_scene_release(sl_scene *s);
+/* 1, with warn set ("warning: ...", the object's line), when a built
+ * object reaches farther from the eye than near x 2^24 in any coordinate:
+ * the near plane's cut through it loses single precision and parts may not
+ * be drawn.  0 otherwise. */
+int sl_scene_precision_warning(const sl_scene *s, sl_error *warn);
 
 /* Pixels the object's bounding sphere covers in radius on screen (for
  * `auto` tessellation); 0 when it is behind the camera. */

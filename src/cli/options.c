@@ -209,6 +209,8 @@ int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
         cli_print_error(&err);
         return EXIT_BAD_INPUT;
     }
+    if (sl_scene_precision_warning(s, &err))
+        cli_print_error(&err);
     return 0;
 }
 

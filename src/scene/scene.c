@@ -364,3 +364,37 @@ void sl_scene_release(sl_scene *s)
     s->nobjects = 0;
     s->nmaterials = 0;
 }
+
+/* Clipping works in single precision: a triangle cut by the near plane
+ * whose eye-space coordinates pass near x 2^24 gets its cut point from
+ * differences that have lost every bit of near, and may not be drawn (a
+ * plane of size 3e8 with near 1 is not).  Legal, but undrawable: a warning. */
+#define PRECISION_REACH 16777216.0 /* 2^24 */
+
+int sl_scene_precision_warning(const sl_scene *s, sl_error *warn)
+{
+    sl_mat4 view = sl_camera_view(&s->camera);
+    double bound = PRECISION_REACH * s->camera.znear;
+    int i, k;
+    for (i = 0; i < s->nobjects; i++) {
+        const sl_object *o = &s->objects[i];
+        sl_mat4 mv = sl_mat4_mul(&view, &o->model);
+        double reach = 0.0;
+        for (k = 0; k < o->mesh.nverts; k++) {
+            sl_vec3 e = sl_mat4_mul_point(&mv, o->mesh.pos[k]);
+            double m = fabs((double)e.x);
+            if (fabs((double)e.y) > m)
+                m = fabs((double)e.y);
+            if (fabs((double)e.z) > m)
+                m = fabs((double)e.z);
+            if (!(m <= reach))
+                reach = m; /* NaN too */
+        }
+        if (!(reach <= bound))
+            return sl_error_set(warn, s->path, o->line,
+                                "warning: the object reaches %g from the eye, past near x 2^24 "
+                                "= %g: where the near plane cuts it, single precision is lost "
+                                "and parts may not be drawn", reach, bound) != 0;
+    }
+    return 0;
+}

@@ -114,6 +114,10 @@ static int st_ambient(sl_parser *p)
     return sl_parser_color(p, "ambient", &p->s->global_ambient);
 }
 
+/* The narrowest view: clip coordinates are eye coordinates times
+ * 1/tan(fovy/2), which must leave the guard-band cuts their precision. */
+#define MIN_FOVY 1e-5
+
 /* The depth buffer holds 1 - near/z to 24 bits: past near x 2^24 it is 1. */
 #define MAX_FAR_NEAR 1e7
 
@@ -142,6 +146,10 @@ static int st_camera(sl_parser *p)
     if (!(c.fovy_degrees > 0.0f && c.fovy_degrees < 180.0f))
         return sl_parser_fail(p, "camera 'fovy' must be between 0 and 180 degrees, got %g",
                               (double)c.fovy_degrees);
+    if (!(c.fovy_degrees >= MIN_FOVY)) /* 1/tan(fovy/2) about 1.1e7 */
+        return sl_parser_fail(p, "camera 'fovy' is %g degrees, at least %g: a narrower view "
+                                 "scales clip coordinates past 2^23 and clipping loses them",
+                              (double)c.fovy_degrees, MIN_FOVY);
     if (!(c.znear > 0.0f && c.znear < c.zfar))
         return sl_parser_fail(p, "camera needs 0 < near < far, got near %g far %g",
                               (double)c.znear, (double)c.zfar);
