@@ -342,6 +342,18 @@ static void test_stdout_file_size_limit(void **state)
     free(msg);
 }
 
+/* A file name with a terminal escape, quoted from the scene, is printed
+ * with its control bytes as \xNN. */
+static void test_messages_escape_control_bytes(void **state)
+{
+    (void)state;
+    write_text("out/test-tmp/esc.scene", "light point 2 2 5\nmesh \x1b]0;owned\x07.obj\n");
+    assert_int_equal(run("render out/test-tmp/esc.scene -o out/test-tmp/esc.ppm"), 1);
+    assert_non_null(strstr(err_text, "\\x1b]0;owned\\x07.obj"));
+    assert_null(strchr(err_text, 0x1b));
+    assert_null(strchr(err_text, 0x07));
+}
+
 /* Killed (SIGTERM) while it writes, render leaves nothing behind: neither
  * the image nor its pending or temporary file. */
 static void test_killed_while_writing(void **state)
@@ -482,6 +494,7 @@ int main(void)
         cmocka_unit_test(test_outputs_kept_when_one_cannot_be_replaced),
         cmocka_unit_test(test_long_output_name),
         cmocka_unit_test(test_stdout_file_size_limit),
+        cmocka_unit_test(test_messages_escape_control_bytes),
         cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_help),
