@@ -38,7 +38,7 @@ static char temp[MAX_STAGED][NAME_MAX_LEN + 32];
 static volatile sig_atomic_t nstaged; /* entries the handler may remove */
 /* the old file is at kept_name: 1 linked there, 2 moved there */
 static volatile sig_atomic_t kept[MAX_STAGED];
-static volatile sig_atomic_t renamed; /* entries renamed to their names */
+static volatile sig_atomic_t renamed; /* entries renamed (or being renamed) to their names */
 static int handlers;
 
 /* Puts back what the commit has done (renamed, kept) and removes every
@@ -49,11 +49,12 @@ static void undo(void)
     for (i = 0; i < nstaged; i++) {
         if (i < renamed && !kept[i])
             unlink(final_name[i]); /* there was none before */
-        if (kept[i] == 1 && i >= renamed) { /* a link beside the old file, still there */
+        /* the old file back (when it is still there as well, the same
+         * file's rename does nothing and the unlink drops the extra link);
+         * if it cannot be put back, it stays aside, not lost */
+        if (kept[i] && rename(kept_name[i], final_name[i]) == 0) {
             unlink(kept_name[i]);
             kept[i] = 0;
-        } else if (kept[i] && rename(kept_name[i], final_name[i]) == 0) {
-            kept[i] = 0; /* else it stays where it is, not lost */
         }
         unlink(temp[i]);
         unlink(pending[i]);
@@ -161,12 +162,11 @@ int cli_stage_commit(void)
     for (i = 0; i < nstaged && !rc; i++)
         rc = keep_aside(i);
     for (i = 0; i < nstaged && !rc; i++) {
+        renamed = i + 1; /* before: a signal now undoes it whether or not it is done */
         if (rename(pending[i], final_name[i]) != 0) {
             fprintf(stderr, "%s: cannot rename %s over it: %s\n", final_name[i], pending[i],
                     strerror(errno));
             rc = EXIT_BAD_INPUT;
-        } else {
-            renamed = i + 1;
         }
     }
     if (rc)
