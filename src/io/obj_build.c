@@ -25,7 +25,8 @@
 #include <string.h>
 #include "obj_build.h"
 
-/* Smoothing costs (corners at a position)^2; past this many, flat. */
+/* Smoothing a position costs (its distinct normals) x (its corners); past
+ * this many corners there, its faces stay flat. */
 #define MAX_SMOOTH_VALENCE 1024
 
 /* Working arrays for generated normals. */
