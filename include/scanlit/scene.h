@@ -99,6 +99,11 @@ void sl_jobs_stop(sl_thread_pool *pool);
 /* The processors online (at least 1). */
 int sl_cpu_count(void);
 void sl_scene_release(sl_scene *s);
+/* 1, with warn set ("warning: ...", the object's line), when a built
+ * object reaches farther from the eye than near x 2^24 in any coordinate:
+ * the near plane's cut through it loses single precision and parts may not
+ * be drawn.  0 otherwise. */
+int sl_scene_precision_warning(const sl_scene *s, sl_error *warn);
 
 /* Pixels the object's bounding sphere covers in radius on screen (for
  * `auto` tessellation); 0 when it is behind the camera. */

@@ -1,4 +1,4 @@
-/* mtl.c — the Wavefront MTL loader (its lines read by objtext.c).
+/* mtl.c — the Wavefront MTL loader.
  *
  * MTL statements read: newmtl NAME, Ka/Kd/Ks/Ke (three numbers r g b, or one
  * number for a gray), Ns (one number, not negative).  A new material starts
@@ -16,6 +16,7 @@
 #include "scanlit/mesh.h"
 #include "objtext.h"
 #include "grow.h"
+#include "quote.h"
 
 static int ignored(const char *k)
 {
@@ -32,7 +33,8 @@ static int ignored(const char *k)
     return 0;
 }
 
-static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, sl_error *err)
+static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, int first,
+                        sl_error *err)
 {
     sl_material m;
     if (t->ntok != 2)
@@ -40,6 +42,10 @@ static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, sl_
     if (strlen(t->tok[1]) >= sizeof m.name)
         return sl_objtext_fail(t, err, "material name longer than %d bytes",
                                (int)sizeof m.name - 1);
+    if (*n >= SL_OBJTEXT_MAX_MATERIALS && first > 0)
+        return sl_objtext_fail(t, err, "more than %d materials in all, counting the %d before "
+                               "this file%s", SL_OBJTEXT_MAX_MATERIALS, first,
+                               first == 1 ? " (the OBJ's default)" : "");
     if (*n >= SL_OBJTEXT_MAX_MATERIALS)
         return sl_objtext_fail(t, err, "more than %d materials", SL_OBJTEXT_MAX_MATERIALS);
     {
@@ -70,6 +76,10 @@ static int read_color(sl_objtext *t, sl_vec3 *out, sl_error *err)
             return SL_FAIL;
         if (c[i] < 0.0f) /* as the scene file's material statement */
             return sl_objtext_fail(t, err, "%s must not be negative (got %g)", t->tok[0], (double)c[i]);
+        if (c[i] > SL_MAX_COLOR)
+            return sl_objtext_fail(t, err, "%s must be at most %g, so that products of colours "
+                                   "stay finite (got %g)", t->tok[0], (double)SL_MAX_COLOR,
+                                   (double)c[i]);
     }
     if (n == 1)
         c[1] = c[2] = c[0];
@@ -84,9 +94,11 @@ static int mtl_statement(sl_objtext *t, sl_material **mats, int *n, int *cap, in
     sl_material *m = *n > first ? &(*mats)[*n - 1] : NULL;
     int color = !strcmp(k, "Ka") || !strcmp(k, "Kd") || !strcmp(k, "Ks") || !strcmp(k, "Ke");
     if (!strcmp(k, "newmtl"))
-        return new_material(t, mats, n, cap, err);
+        return new_material(t, mats, n, cap, first, err);
     if (ignored(k))
         return SL_OK;
+    if (!color && strcmp(k, "Ns") && !sl_objtext_quotable(t, k))
+        return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an MTL file");
     if (!color && strcmp(k, "Ns"))
         return sl_objtext_fail(t, err, "unknown keyword '%.40s'", k);
     if (!m)
@@ -111,11 +123,15 @@ int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_er
         return sl_error_set(err, path ? path : "", 0, "no material array to fill");
     t = sl_objtext_open(path);
     if (!t)
-        return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
+        return sl_objtext_open_fail(path, err);
     n = cap = first = *nmats;
-    while ((r = sl_objtext_next(t, err)) == 1)
-        if (t->ntok > 0 && mtl_statement(t, mats, &n, &cap, first, err))
+    while ((r = sl_objtext_next(t, err)) == 1) {
+        if (t->ntok == 0)
+            continue;
+        if (mtl_statement(t, mats, &n, &cap, first, err))
             break;
+        t->statements++;
+    }
     sl_objtext_close(t);
     if (r != 0)
         return SL_FAIL; /* *nmats unchanged: the materials read are dropped */

@@ -1,23 +1,42 @@
 /* objtext.c — the line reader the OBJ and MTL loaders share (objtext.h):
  * buffered reading of one line at a time, numbered from 1, split into
  * whitespace-separated tokens in place, and number tokens parsed with the
- * file and line in every error.
+ * file and line in every error.  Only regular files are read: a FIFO or a
+ * device is refused, not waited on.
  */
+#include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "objtext.h"
+#include "quote.h"
 
 sl_objtext *sl_objtext_open(const char *path)
 {
     sl_objtext *t;
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    struct stat st;
+    FILE *f;
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+    int fd = open(path, O_RDONLY | O_NONBLOCK), e = 0;
+    if (fd < 0)
         return NULL;
+    memset(&st, 0, sizeof st);
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
+        fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 || !(f = fdopen(fd, "rb"))) {
+        e = errno;
+        close(fd);
+        errno = e;
+        if (e == 0 || !S_ISREG(st.st_mode))
+            errno = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        return NULL;
+    }
     t = malloc(sizeof *t);
     if (!t) {
         fclose(f);
@@ -28,8 +47,27 @@ sl_objtext *sl_objtext_open(const char *path)
     t->path = path;
     t->line = 0;
     t->ntok = 0;
+    t->statements = 0;
     t->io_pos = t->io_len = 0;
     return t;
+}
+
+int sl_objtext_quotable(const sl_objtext *t, const char *k)
+{
+    size_t i;
+    if (t->statements > 0)
+        return 1;
+    for (i = 0; k[i]; i++)
+        if (i == 16 || !(isalnum((unsigned char)k[i]) || k[i] == '_'))
+            return 0;
+    return 1;
+}
+
+int sl_objtext_open_fail(const char *path, sl_error *err)
+{
+    if (errno == EINVAL)
+        return sl_error_set(err, path, 0, "cannot open: not a regular file (a FIFO or a device?)");
+    return sl_error_set(err, path, 0, "cannot open: %s", strerror(errno));
 }
 
 void sl_objtext_close(sl_objtext *t)
@@ -42,12 +80,13 @@ void sl_objtext_close(sl_objtext *t)
 
 int sl_objtext_fail(const sl_objtext *t, sl_error *err, const char *fmt, ...)
 {
-    char msg[sizeof err->msg];
+    char msg[sizeof err->msg], safe[sizeof err->msg];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return sl_error_set(err, t->path, t->line, "%s", msg);
+    sl_escape(safe, sizeof safe, msg);
+    return sl_error_set(err, t->path, t->line, "%s", safe);
 }
 
 /* Next byte of the file, or -1 at the end, or -2 on a read error. */
@@ -115,6 +154,9 @@ int sl_objtext_next(sl_objtext *t, sl_error *err)
     return 1;
 }
 
+/* Past this a double no longer rounds to FLT_MAX: 2^128 - 2^103. */
+#define FLT_ROUNDS_TO_MAX 3.4028235677973366e38
+
 int sl_objtext_float(const sl_objtext *t, int i, float *out, sl_error *err)
 {
     const char *s = t->tok[i];
@@ -124,13 +166,13 @@ int sl_objtext_float(const sl_objtext *t, int i, float *out, sl_error *err)
     d = strtod(s, &end);
     if (end == s || *end)
         return sl_objtext_fail(t, err, "'%.40s' is not a number", s);
-    if (d != d)
+    if (strpbrk(s, "xX")) /* hexadecimal: refused, as by the scene format */
+        return sl_objtext_fail(t, err, "'%.40s' is not a (decimal) number", s);
+    if (d != d || (fabs(d) > DBL_MAX && errno != ERANGE)) /* nan, inf */
         return sl_objtext_fail(t, err, "'%.40s' is not a finite number", s);
-    if (errno == ERANGE && fabs(d) > 1.0)
-        return sl_objtext_fail(t, err, "'%.40s' is out of range", s);
-    if (fabs(d) > FLT_MAX)
-        return sl_objtext_fail(t, err, "'%.40s' is %s", s,
-                               fabs(d) > DBL_MAX ? "not a finite number" : "out of range");
-    *out = (float)d;
+    if ((errno == ERANGE && fabs(d) > 1.0) || fabs(d) >= FLT_ROUNDS_TO_MAX)
+        return sl_objtext_fail(t, err, "'%.40s' is out of range (single precision holds at "
+                               "most 3.4028235e38)", s);
+    *out = fabs(d) > FLT_MAX ? (d > 0 ? FLT_MAX : -FLT_MAX) : (float)d;
     return SL_OK;
 }
