@@ -98,12 +98,13 @@ static SL_NOINLINE void draw_triangle(sl_draw *d, int t)
     sl_draw_culled(d, t, xo, NULL);
 }
 
-void sl_cull_verts(const sl_draw *d)
+/* The cull's packed copy of cached vertices [first, end). */
+static void cull_verts(const sl_draw *d, int first, int end)
 {
     const sl_xvertex *cache = d->cache;
     cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
     int i;
-    for (i = 0; i < d->mesh->nverts; i++) {
+    for (i = first; i < end; i++) {
         const sl_xvertex *x = &cache[i];
         cv[i].code = x->code;
         if (!x->code) {
@@ -140,7 +141,6 @@ static void draw_cached(sl_draw *d)
     cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
-    sl_cull_verts(d);
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
         const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
         unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
@@ -176,10 +176,17 @@ static void draw_cached(sl_draw *d)
 void sl_transform_range(const sl_draw *d, int first, int end)
 {
     sl_renderer *r = d->r;
-    int i = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, first, end, d->gx, d->gy, d->cache)
-                    : first;
-    for (; i < end; i++)
-        sl_vertex_transform(d, i, &d->cache[i]);
+    int i = first, k;
+    /* in pieces, so that the cull's copy is made while they are in cache */
+    while (i < end) {
+        int piece = end - i < 256 ? end - i : 256;
+        k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx, d->gy,
+                                        d->cache) : i;
+        for (; k < i + piece; k++)
+            sl_vertex_transform(d, k, &d->cache[k]);
+        cull_verts(d, i, i + piece);
+        i += piece;
+    }
 }
 
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,

@@ -54,10 +54,8 @@ int sl_adaptive_too_small(const sl_setup *s);
 #endif
 
 /* Triangle assembly (draw.c). */
-/* Vertices [first, end) into the cache. */
+/* Vertices [first, end) into the cache, and the cull's packed copy. */
 void sl_transform_range(const sl_draw *d, int first, int end);
-/* The cull's packed copy of the cached vertices. */
-void sl_cull_verts(const sl_draw *d);
 /* What follows the cull: the triangle's material and lighting, its
  * varyings, then clipping or the rasterizer.  s: its set-up when it lies
  * inside the clip volume (NULL: it crosses a plane), which the rasterizer

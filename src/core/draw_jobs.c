@@ -20,13 +20,30 @@
 #if SL_JOBS
 
 #define SL_MAX_JOBS 64
+/* A flat or Gouraud mesh of fewer triangles is drawn on the caller's
+ * thread: waking the pool's threads costs more than they would save
+ * (canonical sphere, Gouraud: 224 triangles 20% slower by two threads,
+ * 3 968 even); the per-pixel methods gain from two threads at any size. */
+#ifndef SL_JOBS_MIN_TRIANGLES
+#define SL_JOBS_MIN_TRIANGLES 4096
+#endif
+
+/* A triangle left to draw: t << 2 | crosses a plane << 1 | back face, and
+ * (inside the clip volume) its pixel box in the frame, so that a band
+ * passes over what it does not hold without touching the vertices. */
+typedef struct listed {
+    uint32_t e;
+    int32_t box[4];
+} listed;
 
 typedef struct jobs_draw {
     sl_draw *d;
     const sl_material *front, *back;
-    uint32_t *list;               /* t << 2 | crosses a plane << 1 | back face */
+    listed *list;                 /* segment k from first[k], count[k] long */
     uint8_t *need;                /* 1: a corner of a listed Gouraud triangle */
-    int nlist, njobs;
+    int njobs;
+    int first[SL_MAX_JOBS], count[SL_MAX_JOBS];
+    sl_render_stats stats[SL_MAX_JOBS];
     long fragments[SL_MAX_JOBS];
 } jobs_draw;
 
@@ -56,66 +73,82 @@ static void light_job(void *arg, int k)
             sl_vertex_light(j->d, j->front, j->back, &j->d->cache[i]);
 }
 
-static void mark(jobs_draw *j, const uint32_t *ix)
+/* Phase 2, job k: the cull of draw.c's draw_cached over triangle range k,
+ * into list segment k (which starts at the range's first triangle, so it
+ * has room for all of them), with its counts. */
+static void cull_job(void *arg, int k)
 {
-    j->need[ix[0]] = j->need[ix[1]] = j->need[ix[2]] = 1;
-}
-
-/* Phase 2: the cull of draw.c's draw_cached, listing what it would draw. */
-static void cull_into_list(jobs_draw *j)
-{
-    sl_draw *d = j->d;
-    sl_renderer *r = d->r;
-    const uint32_t *ix = d->mesh->tri;
-    sl_xvertex *cache = d->cache, *xo[3];
-    const cull_vert *cv = (const cull_vert *)(const void *)(cache + d->mesh->nverts);
-    int t, cull = r->opts.cull_back;
-    sl_cull_verts(d);
-    for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
-        const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
-        unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
-        int64_t det;
-        sl_setup s;
-        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        if (clip) {
-            if ((a->code & b->code & c->code & ~NOT_OK) || (clip & SL_CLIP_NONFINITE))
-                continue;
-            r->count_only = 1; /* counts its pieces, and lights its corners */
-            sl_draw_culled(d, t, xo, NULL);
-            r->count_only = 0;
-            j->list[j->nlist++] = (uint32_t)t << 2 | 2u;
+    jobs_draw *j = arg;
+    const sl_draw *d = j->d;
+    const sl_framebuffer *fb = d->r->fb;
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    sl_render_stats *st = &j->stats[k];
+    listed *out;
+    int t, first, end, c, cull = d->r->opts.cull_back;
+    job_range(d->mesh->ntris, j->njobs, k, &first, &end);
+    out = j->list + first;
+    j->first[k] = first;
+    for (t = first; t < end; t++) {
+        const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
+        const cull_vert *a = cv + ix[0], *b = cv + ix[1], *e = cv + ix[2];
+        unsigned any = a->code | b->code | e->code, clip = any & ~NOT_OK;
+        int64_t det, X[3], Y[3], box[4];
+        if (clip) { /* counted and lit on the caller's thread, after */
+            if (!(a->code & b->code & e->code & ~NOT_OK) && !(clip & SL_CLIP_NONFINITE))
+                (out++)->e = (uint32_t)t << 2 | 2u;
             continue;
         }
         if (any)
             continue;
-        det = (int64_t)(b->X - a->X) * (c->Y - a->Y) - (int64_t)(c->X - a->X) * (b->Y - a->Y);
+        det = (int64_t)(b->X - a->X) * (e->Y - a->Y) - (int64_t)(e->X - a->X) * (b->Y - a->Y);
         if (det == 0)
             continue;
         if (det < 0 && cull) {
-            r->stats.triangles_culled++;
+            st->triangles_culled++;
             continue;
         }
-        sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);
-        if (!sl_setup_has_pixels(r, &s))
+        X[0] = a->X; X[1] = b->X; X[2] = e->X;
+        Y[0] = a->Y; Y[1] = b->Y; Y[2] = e->Y;
+        sl_pixel_box(fb, X, Y, box);
+        if (!(box[0] <= box[1] && box[2] <= box[3])) {
+            st->triangles_empty++;
             continue;
-        r->stats.triangles_drawn++;
-        if (d->gouraud)
-            mark(j, ix);
-        j->list[j->nlist++] = (uint32_t)t << 2 | (det < 0 ? 1u : 0u);
+        }
+        st->triangles_drawn++;
+        out->e = (uint32_t)t << 2 | (det < 0 ? 1u : 0u);
+        for (c = 0; c < 4; c++)
+            out->box[c] = (int32_t)box[c];
+        out++;
     }
+    j->count[k] = (int)(out - (j->list + first));
 }
 
-/* Band k of the frame: its rows, colour and depth. */
-static void band_of(const sl_framebuffer *fb, int k, int n, sl_framebuffer *o)
+/* On the caller's thread, in draw order: the counts summed, a clipped
+ * triangle's pieces counted (and its corners lit), the corners of the
+ * others marked for lighting. */
+static void after_cull(jobs_draw *j)
 {
-    int y0 = (int)((long)fb->height * k / n), y1 = (int)((long)fb->height * (k + 1) / n);
-    size_t w = (size_t)fb->full_width;
-    *o = *fb;
-    o->y0 = fb->y0 + y0;
-    o->height = y1 - y0;
-    o->color = fb->color + (size_t)y0 * fb->stride;
-    o->depth = fb->depth ? fb->depth + (size_t)y0 * w : NULL;
-    o->depth16 = fb->depth16 ? fb->depth16 + (size_t)y0 * w : NULL;
+    sl_draw *d = j->d;
+    sl_renderer *r = d->r;
+    sl_xvertex *xo[3];
+    int k, i;
+    for (k = 0; k < j->njobs; k++) {
+        r->stats.triangles_culled += j->stats[k].triangles_culled;
+        r->stats.triangles_empty += j->stats[k].triangles_empty;
+        r->stats.triangles_drawn += j->stats[k].triangles_drawn;
+        for (i = 0; i < j->count[k]; i++) {
+            const listed *l = &j->list[j->first[k] + i];
+            const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 2);
+            if (l->e & 2) {
+                xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+                r->count_only = 1;
+                sl_draw_culled(d, (int)(l->e >> 2), xo, NULL);
+                r->count_only = 0;
+            } else if (d->gouraud) {
+                j->need[ix[0]] = j->need[ix[1]] = j->need[ix[2]] = 1;
+            }
+        }
+    }
 }
 
 /* Phase 4: the list drawn into band k, by a renderer of its own. */
@@ -127,24 +160,35 @@ static void band_job(void *arg, int k)
     sl_framebuffer fb;
     sl_renderer r = *j->d->r;
     sl_draw d = *j->d;
-    int i;
-    band_of(j->d->r->fb, k, j->njobs, &fb);
+    int64_t rlo, rhi;
+    int i, c, seg;
+    sl_framebuffer_band(j->d->r->fb, k, j->njobs, &fb);
+    rlo = fb.full_height - fb.y0 - fb.height; /* its GL rows */
+    rhi = fb.full_height - fb.y0 - 1;
     r.fb = &fb;
     r.jobs = NULL;
     memset(&r.stats, 0, sizeof r.stats);
     d.r = &r;
-    for (i = 0; i < j->nlist; i++) {
-        uint32_t e = j->list[i];
-        const uint32_t *ix = tri + 3 * (size_t)(e >> 2);
+    for (seg = 0; seg < j->njobs; seg++)
+    for (i = 0; i < j->count[seg]; i++) {
+        const listed *l = &j->list[j->first[seg] + i];
+        const uint32_t *ix = tri + 3 * (size_t)(l->e >> 2);
         sl_setup s;
+        if (!(l->e & 2) && (l->box[3] < rlo || l->box[2] > rhi))
+            continue; /* not in this band */
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        if (e & 2) {
-            sl_draw_culled(&d, (int)(e >> 2), xo, NULL);
-            continue;
+        if (l->e & 2) {
+            sl_draw_culled(&d, (int)(l->e >> 2), xo, NULL);
+        } else if (d.plain) {
+            for (c = 0; c < 4; c++)
+                s.box[c] = l->box[c];
+            s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
+            s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
+            sl_draw_plain(&d, (int)(l->e >> 2), xo, (int)(l->e & 1), s.box);
+        } else {
+            sl_setup_inside(&r, &xo[0]->win, &xo[1]->win, &xo[2]->win, (int)(l->e & 1), &s);
+            sl_draw_culled(&d, (int)(l->e >> 2), xo, &s);
         }
-        sl_setup_inside(&r, &xo[0]->win, &xo[1]->win, &xo[2]->win, (int)(e & 1), &s);
-        if (s.box[0] <= s.box[1] && s.box[2] <= s.box[3])
-            sl_draw_culled(&d, (int)(e >> 2), xo, &s);
     }
     j->fragments[k] = r.stats.fragments_tested;
 }
@@ -157,6 +201,7 @@ int sl_draw_by_jobs(sl_draw *d)
     jobs_draw j;
     int k;
     if (!jobs || !jobs->run || jobs->threads <= 1 || r->opts.shading == SL_SHADE_ADAPTIVE ||
+        (d->plain && m->ntris < SL_JOBS_MIN_TRIANGLES) ||
         r->scratch_bytes < sl_scratch_bytes_for_mesh(m->nverts, m->ntris) ||
         (!d->front && m->materials && m->nmaterials > 1 && m->tri_material))
         return 0;
@@ -168,10 +213,11 @@ int sl_draw_by_jobs(sl_draw *d)
     j.front = sl_tri_material(d, 0);
     j.back = d->back ? d->back : j.front;
     j.need = (uint8_t *)(void *)((cull_vert *)(void *)(d->cache + m->nverts) + m->nverts);
-    j.list = (uint32_t *)(void *)(((uintptr_t)(j.need + m->nverts) + 3) & ~(uintptr_t)3);
+    j.list = (listed *)(void *)(((uintptr_t)(j.need + m->nverts) + 3) & ~(uintptr_t)3);
     memset(j.need, 0, (size_t)m->nverts);
     jobs->run(jobs->ctx, j.njobs, transform_job, &j);
-    cull_into_list(&j);
+    jobs->run(jobs->ctx, j.njobs, cull_job, &j);
+    after_cull(&j);
     if (d->gouraud)
         jobs->run(jobs->ctx, j.njobs, light_job, &j);
     jobs->run(jobs->ctx, j.njobs, band_job, &j);

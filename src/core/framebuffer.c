@@ -44,3 +44,15 @@ void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background)
         memset(fb->depth16, 0xff, n * sizeof *fb->depth16);
     }
 }
+
+void sl_framebuffer_band(const sl_framebuffer *fb, int k, int n, sl_framebuffer *o)
+{
+    int y0 = (int)((long)fb->height * k / n), y1 = (int)((long)fb->height * (k + 1) / n);
+    size_t w = (size_t)fb->full_width;
+    *o = *fb;
+    o->y0 = fb->y0 + y0;
+    o->height = y1 - y0;
+    o->color = fb->color + (size_t)y0 * fb->stride;
+    o->depth = fb->depth ? fb->depth + (size_t)y0 * w : NULL;
+    o->depth16 = fb->depth16 ? fb->depth16 + (size_t)y0 * w : NULL;
+}

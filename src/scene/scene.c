@@ -348,6 +348,34 @@ size_t sl_scene_scratch_bytes(const sl_scene *s)
     return need;
 }
 
+typedef struct clear_job_arg {
+    sl_framebuffer *fb;
+    sl_vec3 background;
+    int n;
+} clear_job_arg;
+
+static void clear_job(void *arg, int k)
+{
+    const clear_job_arg *c = arg;
+    sl_framebuffer band;
+    sl_framebuffer_band(c->fb, k, c->n, &band);
+    sl_framebuffer_clear(&band, c->background);
+}
+
+/* The clear, by the jobs' bands when there are jobs. */
+static void clear(const sl_scene *s, sl_framebuffer *fb)
+{
+    clear_job_arg c;
+    if (!s->jobs || !s->jobs->run || s->jobs->threads <= 1 || fb->height < s->jobs->threads) {
+        sl_framebuffer_clear(fb, s->background);
+        return;
+    }
+    c.fb = fb;
+    c.background = s->background;
+    c.n = s->jobs->threads;
+    s->jobs->run(s->jobs->ctx, c.n, clear_job, &c);
+}
+
 int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t scratch_bytes,
                     sl_render_stats *stats, sl_error *err)
 {
@@ -357,7 +385,7 @@ int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t
         memset(stats, 0, sizeof *stats);
     if (!s || !fb)
         return sl_error_set(err, s ? s->path : "", 0, "no scene or no framebuffer to render");
-    sl_framebuffer_clear(fb, s->background);
+    clear(s, fb);
     sl_renderer_init(&r, fb, &s->camera, s->lights, s->nlights, s->global_ambient, &s->opts);
     if (scratch && scratch_bytes > 0)
         sl_renderer_set_scratch(&r, scratch, scratch_bytes);
