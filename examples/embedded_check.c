@@ -138,12 +138,17 @@ typedef struct fw_cost {
 } fw_cost;
 
 /* Clears and draws the band [y0, y0 + fb->height) of case c. */
+/* The band's options and framebuffer are static, as the renderer is: the
+ * stack measured is the render path's, not the test's. */
+static sl_render_opts opts;
+static sl_framebuffer band_fb;
+
 static int draw_band(const fw_case *c, sl_framebuffer *fb, fw_cost *cost)
 {
     const fw_scene *s = c->scene;
-    sl_render_opts opts = s->opts;
     uint64_t t0 = clock_ticks();
     int i;
+    opts = s->opts;
     opts.shading = c->method;
     opts.lighting = c->lighting;
     sl_framebuffer_clear(fb, s->background);
@@ -166,23 +171,23 @@ static int draw_case(const fw_case *c, fw_cost *cost)
     size_t px = sl_pixel_bytes(c->format), stride = px * (size_t)s->width;
     int rows = c->rows ? c->rows : s->height, y0;
     for (y0 = 0; y0 < s->height; y0 += rows) {
-        sl_framebuffer fb;
-        fb.full_width = s->width;
-        fb.full_height = s->height;
-        fb.y0 = y0;
-        fb.height = y0 + rows <= s->height ? rows : s->height - y0;
-        fb.format = c->format;
-        fb.color = band_color;
-        fb.stride = stride;
-        fb.depth = NULL;
-        fb.depth16 = band_depth;
-        if (draw_band(c, &fb, cost) != 0)
+        sl_framebuffer *fb = &band_fb;
+        fb->full_width = s->width;
+        fb->full_height = s->height;
+        fb->y0 = y0;
+        fb->height = y0 + rows <= s->height ? rows : s->height - y0;
+        fb->format = c->format;
+        fb->color = band_color;
+        fb->stride = stride;
+        fb->depth = NULL;
+        fb->depth16 = band_depth;
+        if (draw_band(c, fb, cost) != 0)
             return -1;
         put_str("band");
         put_num((uint64_t)y0);
-        put_num((uint64_t)fb.height);
+        put_num((uint64_t)fb->height);
         put_char(' ');
-        put_hex(band_color, stride * (size_t)fb.height);
+        put_hex(band_color, stride * (size_t)fb->height);
         put_char('\n');
         flush();
     }

@@ -35,10 +35,10 @@ EMB_AR    ?= arm-none-eabi-ar
 EMB_NM    ?= arm-none-eabi-nm
 EMB_FAST  ?= 0
 EMB_TEXT_MAX  ?= 16384
-# The deepest the render path reaches today is 2 080 bytes (Phong; flat and
-# Gouraud 1 504; see docs/embedded.md), the firmware's own frames included;
-# the faster variants (EMB_FAST=1) reach more (bishop-weimer's quadratics).
-EMB_STACK_MAX ?= $(if $(filter 1,$(EMB_FAST)),4096,2304)
+# 2 KiB, the firmware's own frames included: the deepest case today takes
+# 2 032 bytes (Phong; see docs/embedded.md); the faster variants
+# (EMB_FAST=1) reach more (bishop-weimer's quadratics).
+EMB_STACK_MAX ?= $(if $(filter 1,$(EMB_FAST)),4096,2048)
 # The test firmware's image is FW_SIDE x FW_SIDE pixels.
 FW_SIDE       ?= 64
 # The two builds keep their objects apart: switching EMB_FAST must not link
