@@ -14,7 +14,7 @@
  * RGB888 framebuffer with float depth) do the same operations in
  * each of four lanes and give the same bytes; with the triangle's planes
  * held in registers they cost no call and no set-up per row.  Rows of a
- * triangle at most four columns wide are found from the edge functions
+ * triangle at most eight columns wide are found from the edge functions
  * themselves, four centres at once in exact 64-bit lanes; wider ones with
  * the walk's edge DDA (edge.h).
  */
@@ -226,33 +226,55 @@ static inline void edge_lanes(const int64_t *X, const int64_t *Y, const int64_t 
 /* The lanes whose four-bit count a narrow row adds to the fragments. */
 static const unsigned char bits4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
-/* A triangle at most four columns wide whose box ends at least four
- * columns before the row's end: every row is one four-column step at the
- * box's first column.  A lane is covered when no edge function is
- * negative there: the sign bits of the three edges' OR. */
-SL_SPAN_LOOP void rows_narrow(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
-                              int gouraud)
+/* A triangle at most four columns wide (two: eight) whose box ends at least
+ * four (eight) columns before the row's end: every row is one four-column
+ * step at the box's first column (two: and one four columns on).  A lane is
+ * covered when no edge function is negative there. */
+/* The lanes of a four-column group that no edge excludes (the sign bits of
+ * the OR of the three edges' lanes), among the box's columns `cols`. */
+static inline __m128 covered(__m128i a0, __m128i a1, __m128i a2, __m128i c0, __m128i c1,
+                             __m128i c2, __m128 cols)
 {
-    __m128i lo0, hi0, ey0, lo1, hi1, ey1, lo2, hi2, ey2;
+    __m128i a = _mm_or_si128(_mm_or_si128(a0, a1), a2), c = _mm_or_si128(_mm_or_si128(c0, c1), c2);
+    __m128 out = _mm_shuffle_ps(_mm_castsi128_ps(a), _mm_castsi128_ps(c), 0xdd);
+    return _mm_andnot_ps(_mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(out), 31)), cols);
+}
+
+SL_SPAN_LOOP void rows_narrow(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
+                              int gouraud, int two)
+{
+    __m128i lo0, hi0, ey0, lo1, hi1, ey1, lo2, hi2, ey2, f0 = _mm_setzero_si128(), f1 = f0, f2 = f0;
     int x0 = (int)box[0], row;
-    __m128 xc = centres(x0), cols;
-    cols = _mm_cmplt_ps(_mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), _mm_set1_ps((float)(box[1] - box[0] + 1)));
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+    __m128 xc = centres(x0), xc4 = centres(x0 + 4), n = _mm_set1_ps((float)(box[1] - box[0] + 1));
+    __m128 cols = _mm_cmplt_ps(lanes, n), cols4 = _mm_cmplt_ps(_mm_add_ps(lanes, _mm_set1_ps(4.0f)), n);
     edge_lanes(X, Y, box, 0, &lo0, &hi0, &ey0);
     edge_lanes(X, Y, box, 1, &lo1, &hi1, &ey1);
     edge_lanes(X, Y, box, 2, &lo2, &hi2, &ey2);
+    if (two) { /* the second group's lanes are the first's four columns on */
+        f0 = _mm_slli_epi64(_mm_sub_epi64(hi0, lo0), 1);
+        f1 = _mm_slli_epi64(_mm_sub_epi64(hi1, lo1), 1);
+        f2 = _mm_slli_epi64(_mm_sub_epi64(hi2, lo2), 1);
+    }
     for (row = (int)box[2]; row <= (int)box[3]; row++) {
-        __m128i a = _mm_or_si128(_mm_or_si128(lo0, lo1), lo2);
-        __m128i c = _mm_or_si128(_mm_or_si128(hi0, hi1), hi2);
-        __m128 out = _mm_shuffle_ps(_mm_castsi128_ps(a), _mm_castsi128_ps(c), 0xdd);
-        __m128 in = _mm_andnot_ps(_mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(out), 31)), cols);
-        int m = _mm_movemask_ps(in);
-        if (m) {
+        __m128 in = covered(lo0, lo1, lo2, hi0, hi1, hi2, cols), in4 = _mm_setzero_ps();
+        int m = _mm_movemask_ps(in), m4 = 0;
+        if (two) {
+            in4 = covered(_mm_add_epi64(lo0, f0), _mm_add_epi64(lo1, f1), _mm_add_epi64(lo2, f2),
+                          _mm_add_epi64(hi0, f0), _mm_add_epi64(hi1, f1), _mm_add_epi64(hi2, f2), cols4);
+            m4 = _mm_movemask_ps(in4);
+        }
+        if (m | m4) {
             size_t br = (size_t)(k->gl_top - row);
+            float *zb = k->depth + br * (size_t)k->width + x0;
+            uint8_t *cr = k->color + br * k->stride + 3 * (size_t)x0;
             row_base b;
             row_base_at(k, row, &b, gouraud);
-            k->fragments += bits4[m];
-            shade4(k, &b, k->depth + br * (size_t)k->width + x0, k->color + br * k->stride + 3 * (size_t)x0,
-                   in, xc, gouraud);
+            k->fragments += bits4[m] + bits4[m4];
+            if (m)
+                shade4(k, &b, zb, cr, in, xc, gouraud);
+            if (m4)
+                shade4(k, &b, zb + 4, cr + 12, in4, xc4, gouraud);
         }
         lo0 = _mm_add_epi64(lo0, ey0);
         hi0 = _mm_add_epi64(hi0, ey0);
@@ -288,7 +310,9 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 static void rows_gouraud(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box)
 {
     if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
-        rows_narrow(k, X, Y, box, 1);
+        rows_narrow(k, X, Y, box, 1, 0);
+    else if (box[1] - box[0] < 8 && box[0] + 7 < k->width)
+        rows_narrow(k, X, Y, box, 1, 1);
     else
         rows_walk(k, X, Y, box, 1);
 }
@@ -296,7 +320,9 @@ static void rows_gouraud(rows *k, const int64_t *X, const int64_t *Y, const int6
 static void rows_flat(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box)
 {
     if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
-        rows_narrow(k, X, Y, box, 0);
+        rows_narrow(k, X, Y, box, 0, 0);
+    else if (box[1] - box[0] < 8 && box[0] + 7 < k->width)
+        rows_narrow(k, X, Y, box, 0, 1);
     else
         rows_walk(k, X, Y, box, 0);
 }
