@@ -118,13 +118,10 @@ static void cull_verts(const sl_draw *d, int first, int end)
 /* A plain triangle from the cull: its pixel box, then sl_draw_plain (out
  * of line: the box is on the stack only while it is drawn). */
 static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo[3],
-                                         const cull_vert *a, const cull_vert *b,
-                                         const cull_vert *c, int back)
+                                         const cull_vert *cv, const uint32_t *ix, int back)
 {
-    int64_t X[3], Y[3], box[4];
-    X[0] = a->X; X[1] = b->X; X[2] = c->X;
-    Y[0] = a->Y; Y[1] = b->Y; Y[2] = c->Y;
-    sl_pixel_box(d->r->fb, X, Y, box);
+    int64_t box[4];
+    sl_cull_box(d->r->fb, cv, ix, box);
     if (box[0] <= box[1] && box[2] <= box[3])
         sl_draw_plain(d, t, xo, back, box);
     else
@@ -132,44 +129,34 @@ static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo
 }
 
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
- * reject and the back-face cull on the snapped positions first, in one
+ * reject and the back-face cull on the packed positions first, in one
  * tight loop, and only what survives goes on. */
 static void draw_cached(sl_draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
     sl_xvertex *cache = d->cache, *xo[3];
-    cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
+    const cull_vert *cv = (const cull_vert *)(const void *)(cache + d->mesh->nverts);
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
-        const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
-        unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
-        int64_t det;
+        int fate = sl_cull_triangle(cv, ix, cull);
         sl_setup s;
-        if (clip) { /* crosses a plane, unless wholly outside one, or NaN/Inf */
-            if (!(a->code & b->code & c->code & ~NOT_OK) && !(clip & SL_CLIP_NONFINITE)) {
-                xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-                sl_draw_culled(d, t, xo, NULL);
-            }
+        if (fate == SL_TRI_DROPPED)
             continue;
-        }
-        if (any) /* a vertex whose window position is unusable */
-            continue;
-        det = (int64_t)(b->X - a->X) * (c->Y - a->Y) - (int64_t)(c->X - a->X) * (b->Y - a->Y);
-        if (det == 0)
-            continue;
-        if (det < 0 && cull) {
+        if (fate == SL_TRI_CULLED) {
             r->stats.triangles_culled++;
             continue;
         }
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        if (d->plain) {
-            draw_plain_boxed(d, t, xo, a, b, c, det < 0);
-            continue;
+        if (fate == SL_TRI_CLIPPED) {
+            sl_draw_culled(d, t, xo, NULL);
+        } else if (d->plain) {
+            draw_plain_boxed(d, t, xo, cv, ix, fate == SL_TRI_BACK);
+        } else {
+            sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, fate == SL_TRI_BACK, &s);
+            if (sl_setup_has_pixels(r, &s))
+                sl_draw_culled(d, t, xo, &s);
         }
-        sl_setup_inside(r, &xo[0]->win, &xo[1]->win, &xo[2]->win, det < 0, &s);
-        if (sl_setup_has_pixels(r, &s))
-            sl_draw_culled(d, t, xo, &s);
     }
 }
 

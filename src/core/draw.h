@@ -21,6 +21,39 @@ typedef struct cull_vert {
 /* SL_SCRATCH_VERTEX_BYTES (render.h) counts it as 12 bytes */
 typedef char sl_cull_vert_is_12_bytes[sizeof(cull_vert) == 3 * sizeof(int32_t) ? 1 : -1];
 
+/* What the cull makes of a triangle (its corners' indices ix, their packed
+ * copies cv; cull: back faces dropped). */
+enum { SL_TRI_DROPPED, SL_TRI_CLIPPED, SL_TRI_CULLED, SL_TRI_FRONT, SL_TRI_BACK };
+static inline int sl_cull_triangle(const cull_vert *cv, const uint32_t *ix, int cull)
+{
+    const cull_vert *a = cv + ix[0], *b = cv + ix[1], *c = cv + ix[2];
+    unsigned any = a->code | b->code | c->code, clip = any & ~NOT_OK;
+    int64_t det;
+    if (clip) /* crosses a plane, unless wholly outside one, or NaN/Inf */
+        return (a->code & b->code & c->code & ~NOT_OK) || (clip & SL_CLIP_NONFINITE)
+             ? SL_TRI_DROPPED : SL_TRI_CLIPPED;
+    if (any) /* a vertex whose window position is unusable */
+        return SL_TRI_DROPPED;
+    det = (int64_t)(b->X - a->X) * (c->Y - a->Y) - (int64_t)(c->X - a->X) * (b->Y - a->Y);
+    if (det == 0)
+        return SL_TRI_DROPPED;
+    return det > 0 ? SL_TRI_FRONT : cull ? SL_TRI_CULLED : SL_TRI_BACK;
+}
+
+/* The pixel box of a triangle inside the clip volume, from its packed
+ * corners (sl_pixel_box). */
+static inline void sl_cull_box(const sl_framebuffer *fb, const cull_vert *cv, const uint32_t *ix,
+                               int64_t box[4])
+{
+    int64_t X[3], Y[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        X[i] = cv[ix[i]].X;
+        Y[i] = cv[ix[i]].Y;
+    }
+    sl_pixel_box(fb, X, Y, box);
+}
+
 typedef struct sl_draw {
     sl_renderer *r;
     const sl_mesh *mesh;

@@ -90,32 +90,25 @@ static void cull_job(void *arg, int k)
     j->first[k] = first;
     for (t = first; t < end; t++) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
-        const cull_vert *a = cv + ix[0], *b = cv + ix[1], *e = cv + ix[2];
-        unsigned any = a->code | b->code | e->code, clip = any & ~NOT_OK;
-        int64_t det, X[3], Y[3], box[4];
-        if (clip) { /* counted and lit on the caller's thread, after */
-            if (!(a->code & b->code & e->code & ~NOT_OK) && !(clip & SL_CLIP_NONFINITE))
-                (out++)->e = (uint32_t)t << 2 | 2u;
+        int fate = sl_cull_triangle(cv, ix, cull);
+        int64_t box[4];
+        if (fate == SL_TRI_DROPPED)
             continue;
-        }
-        if (any)
-            continue;
-        det = (int64_t)(b->X - a->X) * (e->Y - a->Y) - (int64_t)(e->X - a->X) * (b->Y - a->Y);
-        if (det == 0)
-            continue;
-        if (det < 0 && cull) {
+        if (fate == SL_TRI_CULLED) {
             st->triangles_culled++;
             continue;
         }
-        X[0] = a->X; X[1] = b->X; X[2] = e->X;
-        Y[0] = a->Y; Y[1] = b->Y; Y[2] = e->Y;
-        sl_pixel_box(fb, X, Y, box);
+        if (fate == SL_TRI_CLIPPED) { /* counted and lit on the caller's thread, after */
+            (out++)->e = (uint32_t)t << 2 | 2u;
+            continue;
+        }
+        sl_cull_box(fb, cv, ix, box);
         if (!(box[0] <= box[1] && box[2] <= box[3])) {
             st->triangles_empty++;
             continue;
         }
         st->triangles_drawn++;
-        out->e = (uint32_t)t << 2 | (det < 0 ? 1u : 0u);
+        out->e = (uint32_t)t << 2 | (fate == SL_TRI_BACK ? 1u : 0u);
         for (c = 0; c < 4; c++)
             out->box[c] = (int32_t)box[c];
         out++;

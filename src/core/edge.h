@@ -78,4 +78,28 @@ static inline void edge_span(const edge *e, int64_t Y, int64_t *lo, int64_t *hi)
     }
 }
 
+/* The triangle's three edges (counter-clockwise snapped vertices X, Y),
+ * set up at its first row box[2]. */
+static inline void edges_setup(edge e[3], const int64_t *X, const int64_t *Y, const int64_t *box)
+{
+    int i;
+    for (i = 0; i < 3; i++)
+        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
+}
+
+/* Row `row`'s first and last column, within [0, wmax] (*lo > *hi: none),
+ * the edges then stepped to the next row. */
+static inline void edges_row(edge e[3], int64_t row, int64_t wmax, int64_t *lo, int64_t *hi)
+{
+    int64_t Yf = row * SUBPIXEL;
+    int i;
+    *lo = 0;
+    *hi = wmax;
+    for (i = 0; i < 3; i++) {
+        edge_span(&e[i], Yf, lo, hi);
+        if (e[i].A != 0)
+            edge_step(&e[i]);
+    }
+}
+
 #endif

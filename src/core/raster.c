@@ -107,17 +107,10 @@ static SL_NOINLINE void walk(sl_renderer *r, sl_tri *t, const int64_t *X, const 
                              const int64_t *box)
 {
     edge e[3];
-    int64_t row, wmax = r->fb->full_width - 1;
-    int i;
-    for (i = 0; i < 3; i++)
-        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
+    int64_t row, lo, hi, wmax = r->fb->full_width - 1;
+    edges_setup(e, X, Y, box);
     for (row = box[2]; row <= box[3]; row++) {
-        int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
-        for (i = 0; i < 3; i++) {
-            edge_span(&e[i], Yf, &lo, &hi);
-            if (e[i].A != 0)
-                edge_step(&e[i]);
-        }
+        edges_row(e, row, wmax, &lo, &hi);
         if (lo <= hi)
             sl_shade_span(r, t, (int)row, (int)lo, (int)hi);
     }

@@ -291,40 +291,26 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
                             int gouraud)
 {
     edge e[3];
-    int64_t row, wmax = k->width - 1;
-    int i;
-    for (i = 0; i < 3; i++)
-        edge_setup(&e[i], X[i], Y[i], X[(i + 1) % 3], Y[(i + 1) % 3], box[2] * SUBPIXEL);
+    int64_t row, lo, hi, wmax = k->width - 1;
+    edges_setup(e, X, Y, box);
     for (row = box[2]; row <= box[3]; row++) {
-        int64_t lo = 0, hi = wmax, Yf = row * SUBPIXEL;
-        for (i = 0; i < 3; i++) {
-            edge_span(&e[i], Yf, &lo, &hi);
-            if (e[i].A != 0)
-                edge_step(&e[i]);
-        }
+        edges_row(e, row, wmax, &lo, &hi);
         if (lo <= hi)
             shade_row(k, (int)row, (int)lo, (int)hi, gouraud);
     }
 }
 
-static void rows_gouraud(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box)
+/* One method's raster: narrow triangles from their edge lanes, the
+ * others by the walk. */
+SL_SPAN_LOOP void rows_draw(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
+                            int gouraud)
 {
     if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
-        rows_narrow(k, X, Y, box, 1, 0);
+        rows_narrow(k, X, Y, box, gouraud, 0);
     else if (box[1] - box[0] < 8 && box[0] + 7 < k->width)
-        rows_narrow(k, X, Y, box, 1, 1);
+        rows_narrow(k, X, Y, box, gouraud, 1);
     else
-        rows_walk(k, X, Y, box, 1);
-}
-
-static void rows_flat(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box)
-{
-    if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
-        rows_narrow(k, X, Y, box, 0, 0);
-    else if (box[1] - box[0] < 8 && box[0] + 7 < k->width)
-        rows_narrow(k, X, Y, box, 0, 1);
-    else
-        rows_walk(k, X, Y, box, 0);
+        rows_walk(k, X, Y, box, gouraud);
 }
 
 int sl_raster_rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const int64_t *Y,
@@ -335,9 +321,9 @@ int sl_raster_rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const
         return 0;
     rows_init(&k, r, t);
     if (t->mode == SL_SHADE_GOURAUD)
-        rows_gouraud(&k, X, Y, box);
+        rows_draw(&k, X, Y, box, 1);
     else
-        rows_flat(&k, X, Y, box);
+        rows_draw(&k, X, Y, box, 0);
     r->stats.fragments_tested += k.fragments;
     return 1;
 }
