@@ -94,6 +94,15 @@ typedef struct sl_setup {
     int back;                          /* clockwise on screen */
 } sl_setup;
 
+/* 1 when a projected vertex is usable: finite, inside the guard band,
+ * 1/w > 0 (sl_wvert.ok). */
+static inline int sl_wvert_ok(const sl_wvert *v)
+{
+    float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
+    return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
+           v->wz - v->wz == 0.0f && v->iw > 0.0f && v->iw < INFINITY;
+}
+
 /* Divides by w, maps to the viewport, snaps; returns 0 when the triangle
  * has no area or is a back face being culled (counted in the stats). */
 int sl_setup_triangle(sl_renderer *r, const float *c0, const float *c1, const float *c2,

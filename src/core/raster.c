@@ -166,14 +166,6 @@ int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s)
     return 0;
 }
 
-/* 1 when a projected vertex is usable: finite, inside the guard band. */
-static int wvert_ok(const sl_wvert *v)
-{
-    float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
-    return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
-           v->wz - v->wz == 0.0f && v->iw > 0.0f && v->iw < INFINITY;
-}
-
 void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
 {
     const sl_framebuffer *fb = r->fb;
@@ -184,7 +176,7 @@ void sl_project_vertex(const sl_renderer *r, const float *c, sl_wvert *o)
     o->wz = c[2] * o->iw * 0.5f + 0.5f;
     o->X = snap(o->wx);
     o->Y = snap(o->wy);
-    o->ok = wvert_ok(o);
+    o->ok = sl_wvert_ok(o);
 }
 
 /* Facing and culling come first, from the snapped positions alone: a

@@ -25,23 +25,6 @@
 
 /* ---- portable: any framebuffer ------------------------------------------ */
 
-/* The depth test "less" of depth z at column x of a band row (depth rows
- * zb or zb16, or neither: no test); writes depth when it passes. */
-static inline int depth_pass_at(float *zb, uint16_t *zb16, int x, float z)
-{
-    if (zb) {
-        if (!(z < zb[x]))
-            return 0;
-        zb[x] = z;
-    } else if (zb16) {
-        uint16_t q = (uint16_t)(z * 65535.0f + 0.5f); /* z in [0,1]: rounded */
-        if (!(q < zb16[x]))
-            return 0;
-        zb16[x] = q;
-    }
-    return 1;
-}
-
 /* Gouraud's colour at column centre xc from the row's parts cr[] of the
  * colour planes (and specular ones, with separate specular) and of 1/w. */
 static sl_vec3 gouraud_at(const sl_tri *t, const float *cr, float wr, float xc)
@@ -69,7 +52,7 @@ static void row_pixels(const sl_tri *t, float *zb, uint16_t *zb16, uint8_t *crow
         cr[k] = t->vary[k].a0 + t->vary[k].dy * yc;
     for (; x <= hi; x++) {
         float xc = (float)x + 0.5f;
-        if (!depth_pass_at(zb, zb16, x, sl_clampf(zr + t->z.dx * xc, 0.0f, 1.0f)))
+        if (!sl_depth_test(zb, zb16, x, sl_clampf(zr + t->z.dx * xc, 0.0f, 1.0f)))
             continue;
         if (t->mode == SL_SHADE_FLAT)
             memcpy(crow + n * (size_t)x, t->flat_px, n);

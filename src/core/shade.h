@@ -119,24 +119,31 @@ static inline float sl_span_z(const sl_span *s, int x)
     return s->zr + s->dz * ((float)x + 0.5f);
 }
 
-/* Depth test "less" at column x; writes depth when it passes.  Depth is
- * clamped to [0,1] (GL's depth range): the plane, evaluated at a pixel
- * centre beyond a vertex, can overshoot by an ulp or two. */
-static inline int sl_depth_pass(sl_span *s, int x)
+/* Depth test "less" of depth z (in [0,1]) at column x of a band row's depth
+ * (float zb or 16-bit zb16; neither: no test); writes depth when it
+ * passes.  Every loop's test, the row loops' included. */
+static inline int sl_depth_test(float *zb, uint16_t *zb16, int x, float z)
 {
-    if (s->zb) {
-        float z = sl_clampf(sl_span_z(s, x), 0.0f, 1.0f);
-        if (!(z < s->zb[x]))
+    if (zb) {
+        if (!(z < zb[x]))
             return 0;
-        s->zb[x] = z;
-    } else if (s->zb16) {
+        zb[x] = z;
+    } else if (zb16) {
         /* z in [0,1] after clipping; quantized to 16 bits, rounded */
-        uint16_t q = (uint16_t)(sl_clampf(sl_span_z(s, x), 0.0f, 1.0f) * 65535.0f + 0.5f);
-        if (!(q < s->zb16[x]))
+        uint16_t q = (uint16_t)(z * 65535.0f + 0.5f);
+        if (!(q < zb16[x]))
             return 0;
-        s->zb16[x] = q;
+        zb16[x] = q;
     }
     return 1;
+}
+
+/* The span's test at column x.  Depth is clamped to [0,1] (GL's depth
+ * range): the plane, evaluated at a pixel centre beyond a vertex, can
+ * overshoot by an ulp or two. */
+static inline int sl_depth_pass(sl_span *s, int x)
+{
+    return sl_depth_test(s->zb, s->zb16, x, sl_clampf(sl_span_z(s, x), 0.0f, 1.0f));
 }
 
 /* Stores colour c at column x of the span's row. */

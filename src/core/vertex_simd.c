@@ -144,14 +144,6 @@ static int transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
     return slow;
 }
 
-/* 1 when a projected vertex is usable (raster.c's wvert_ok). */
-static int win_ok(const sl_wvert *v)
-{
-    float lim = 2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE;
-    return v->wx > -lim && v->wx < lim && v->wy > -lim && v->wy < lim &&
-           v->wz - v->wz == 0.0f && v->iw > 0.0f && v->iw < INFINITY;
-}
-
 static void store_lane(const sl_renderer *r, const lanes *l, int k, int slow, sl_xvertex *o)
 {
     o->clip = sl_v4(l->clip[0][k], l->clip[1][k], l->clip[2][k], l->clip[3][k]);
@@ -173,7 +165,7 @@ static void store_lane(const sl_renderer *r, const lanes *l, int k, int slow, sl
     o->win.iw = l->win[3][k];
     o->win.X = l->X[k];
     o->win.Y = l->Y[k];
-    o->win.ok = win_ok(&o->win);
+    o->win.ok = sl_wvert_ok(&o->win);
 }
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
