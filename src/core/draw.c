@@ -26,6 +26,73 @@ static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cver
             sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
 }
 
+#if SL_SIMD
+void sl_draw_flush(sl_draw *d)
+{
+    sl_batch *b = d->batch;
+    sl_xvertex *v[4];
+    int i, l;
+    if (!b->n)
+        return;
+    for (i = 0; i < b->nlit; i += 4) { /* four at a time, the last repeated */
+        for (l = 0; l < 4; l++)
+            v[l] = b->lit[i + l < b->nlit ? i + l : b->nlit - 1];
+        sl_light4(d, b->front, b->back, v);
+    }
+    b->nlit = 0;
+    sl_batch_flush(d->r, b);
+}
+
+/* A plain triangle into the batch, and its corners not yet lit with its
+ * material onto the batch's list (a corner lit before with another one
+ * first has the batch drawn: it must keep its colour for them). */
+static void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
+                      const sl_material *back, int back_face, const int64_t box[4],
+                      const sl_vec3 flat[2])
+{
+    sl_batch *b = d->batch;
+    int side = back_face && d->two_sided, k, c;
+    if (d->gouraud) {
+        if (!b->light4) {
+            sl_vertex_light_corners(d, front, back, xo);
+        } else {
+            for (c = 0; c < 3; c++)
+                if (xo[c]->lit != front && (xo[c]->lit || (b->nlit && b->front != front))) {
+                    sl_draw_flush(d);
+                    break;
+                }
+            for (c = 0; c < 3; c++)
+                if (xo[c]->lit != front) {
+                    xo[c]->lit = front;
+                    b->lit[b->nlit++] = xo[c];
+                }
+            b->front = front;
+            b->back = back;
+        }
+    }
+    k = b->n;
+    b->v[k][0] = xo[0];
+    b->v[k][1] = back_face ? xo[2] : xo[1]; /* counter-clockwise */
+    b->v[k][2] = back_face ? xo[1] : xo[2];
+    b->side[k] = side;
+    for (c = 0; c < 4; c++)
+        b->box[k][c] = box[c];
+    if (!d->gouraud) {
+        if (flat) {
+            b->flat[k] = flat[side];
+        } else {
+            const sl_xvertex *xv[3];
+            xv[0] = xo[0]; xv[1] = xo[1]; xv[2] = xo[2];
+            b->flat[k] = sl_flat_color(d, xv, side ? back : front, side);
+        }
+    }
+    if (++b->n == SL_BATCH)
+        sl_draw_flush(d);
+}
+#else
+#define batch_add(d, xo, front, back, back_face, box, flat) ((void)0)
+#endif
+
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
@@ -34,12 +101,16 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
-    if (d->gouraud) {
-        sl_vertex_light_corners(d, front, back, xo);
-    } else {
+    if (!d->gouraud) {
         flat[0] = sl_flat_color(d, xv, front, 0);
         flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
     }
+    if (d->batch) {
+        batch_add(d, xo, front, back, back_face, box, flat);
+        return;
+    }
+    if (d->gouraud)
+        sl_vertex_light_corners(d, front, back, xo);
     sl_raster_cached(d->r, xv, back_face, box, flat);
 }
 
@@ -128,6 +199,51 @@ static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo
         d->r->stats.triangles_empty++;
 }
 
+#if SL_SIMD
+/* draw_cached for flat and Gouraud through a batch: the cull, the box and
+ * the batch's list in one loop; a triangle to clip has what waits drawn
+ * first, so that the order stays. */
+static void draw_batched(sl_draw *d)
+{
+    const uint32_t *ix = d->mesh->tri;
+    sl_xvertex *cache = d->cache, *xo[3];
+    const cull_vert *cv = (const cull_vert *)(const void *)(cache + d->mesh->nverts);
+    sl_renderer *r = d->r;
+    const sl_framebuffer *fb = r->fb;
+    int32_t band[3];
+    int t, cull = r->opts.cull_back;
+    sl_batch batch;
+    batch.n = batch.nlit = 0;
+    batch.light4 = sl_light4_usable(&r->env);
+    d->batch = &batch;
+    band[0] = fb->full_width - 1;
+    band[1] = fb->full_height - fb->y0 - fb->height;
+    band[2] = fb->full_height - fb->y0 - 1;
+    for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
+        int fate = sl_cull_triangle(cv, ix, cull);
+        int64_t box[4];
+        if (fate == SL_TRI_DROPPED)
+            continue;
+        if (fate == SL_TRI_CULLED) {
+            r->stats.triangles_culled++;
+            continue;
+        }
+        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        if (fate == SL_TRI_CLIPPED) {
+            sl_draw_flush(d);
+            sl_draw_culled(d, t, xo, NULL);
+        } else if (sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) {
+            const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
+            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL);
+        } else {
+            r->stats.triangles_empty++;
+        }
+    }
+    sl_draw_flush(d);
+    d->batch = NULL;
+}
+#endif
+
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
  * reject and the back-face cull on the packed positions first, in one
  * tight loop, and only what survives goes on. */
@@ -138,6 +254,12 @@ static void draw_cached(sl_draw *d)
     const cull_vert *cv = (const cull_vert *)(const void *)(cache + d->mesh->nverts);
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
+#if SL_SIMD
+    if (d->plain && sl_batch_usable(r)) {
+        draw_batched(d);
+        return;
+    }
+#endif
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
         int fate = sl_cull_triangle(cv, ix, cull);
         sl_setup s;

@@ -9,6 +9,7 @@
 #define SCANLIT_DRAW_H
 
 #include "pipeline.h"
+#include "shade.h"
 
 /* What the cull reads of a cached vertex, packed: the snapped window
  * position and the outcode, with NOT_OK set for a vertex inside the clip
@@ -54,6 +55,59 @@ static inline void sl_cull_box(const sl_framebuffer *fb, const cull_vert *cv, co
     sl_pixel_box(fb, X, Y, box);
 }
 
+/* Flat and Gouraud triangles inside the clip volume, culled and boxed,
+ * waiting to be lit and set up together (SSE2 builds): their corners
+ * counter-clockwise, the side shown, its flat colour; the corners still
+ * to light, all with one material pair.  They are drawn in the order they
+ * came, so the bytes are those of one at a time. */
+#define SL_BATCH 8
+typedef struct sl_batch {
+    int n, nlit;
+    const sl_xvertex *v[SL_BATCH][3];
+    int side[SL_BATCH];
+    int64_t box[SL_BATCH][4];
+    sl_vec3 flat[SL_BATCH];
+    sl_xvertex *lit[3 * SL_BATCH];
+    const sl_material *front, *back;
+    int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */
+} sl_batch;
+/* 1 when the renderer's plain triangles can go through a batch. */
+int sl_batch_usable(const sl_renderer *r);
+/* Sets up and draws the batch's triangles, their corners lit; empties it. */
+void sl_batch_flush(sl_renderer *r, sl_batch *b);
+/* 1 when sl_light4 can light for env (no attenuation, no spot). */
+int sl_light4_usable(const sl_lighting *env);
+/* Gouraud: lights four vertices (light_simd.c; the same colours as
+ * sl_vertex_light). */
+struct sl_draw;
+void sl_light4(const struct sl_draw *d, const sl_material *front, const sl_material *back,
+               sl_xvertex *const v[4]);
+
+/* sl_cull_box in 32 bits (|X|, |Y| < 2^24): the pixel centres of the
+ * band that corners a, b, c hold, band: the last column, the first and the
+ * last GL row; 0 when there are none. */
+static inline int32_t sl_px_floor(int32_t a) { return ((a + (1 << 30)) >> 8) - (1 << 22); }
+static inline int sl_cull_box32(const cull_vert *a, const cull_vert *b, const cull_vert *c,
+                                const int32_t band[3], int64_t box[4])
+{
+    int32_t xl = a->X < b->X ? a->X : b->X, xh = a->X < b->X ? b->X : a->X;
+    int32_t yl = a->Y < b->Y ? a->Y : b->Y, yh = a->Y < b->Y ? b->Y : a->Y;
+    xl = c->X < xl ? c->X : xl;
+    xh = c->X > xh ? c->X : xh;
+    yl = c->Y < yl ? c->Y : yl;
+    yh = c->Y > yh ? c->Y : yh;
+    xl = sl_px_floor(xl + SL_SUBPIXEL - 1); /* ceil */
+    yl = sl_px_floor(yl + SL_SUBPIXEL - 1);
+    xh = sl_px_floor(xh);
+    yh = sl_px_floor(yh);
+    xl = xl < 0 ? 0 : xl;
+    xh = xh > band[0] ? band[0] : xh;
+    yl = yl < band[1] ? band[1] : yl;
+    yh = yh > band[2] ? band[2] : yh;
+    box[0] = xl; box[1] = xh; box[2] = yl; box[3] = yh;
+    return xl <= xh && yl <= yh;
+}
+
 typedef struct sl_draw {
     sl_renderer *r;
     const sl_mesh *mesh;
@@ -63,6 +117,7 @@ typedef struct sl_draw {
     float gx, gy;           /* guard band in clip-space units of w */
     int gouraud, two_sided, sep_spec;
     int plain;              /* flat or Gouraud: sl_raster_cached draws them */
+    sl_batch *batch;        /* NULL, or where plain triangles wait (sl_batch_usable) */
 } sl_draw;
 
 /* The vertex stage (vertex.c). */
@@ -97,6 +152,8 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s);
 /* A flat or Gouraud triangle inside the clip volume, culled, with its
  * pixel box: lit and drawn straight from its corners. */
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4]);
+/* Lights and draws what waits in d->batch (SSE2 builds). */
+void sl_draw_flush(sl_draw *d);
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
  * (no jobs, too little scratch, ...): then the caller draws it. */
 int sl_draw_by_jobs(sl_draw *d);

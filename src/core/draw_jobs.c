@@ -162,6 +162,12 @@ static void band_job(void *arg, int k)
     r.jobs = NULL;
     memset(&r.stats, 0, sizeof r.stats);
     d.r = &r;
+#if SL_SIMD
+    sl_batch batch;
+    batch.n = batch.nlit = 0;
+    batch.light4 = sl_light4_usable(&r.env);
+    d.batch = d.plain && sl_batch_usable(&r) ? &batch : NULL;
+#endif
     for (seg = 0; seg < j->njobs; seg++)
     for (i = 0; i < j->count[seg]; i++) {
         const listed *l = &j->list[j->first[seg] + i];
@@ -171,6 +177,10 @@ static void band_job(void *arg, int k)
             continue; /* not in this band */
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
         if (l->e & 2) {
+#if SL_SIMD
+            if (d.batch) /* what waits is drawn first: the order stays */
+                sl_draw_flush(&d);
+#endif
             sl_draw_culled(&d, (int)(l->e >> 2), xo, NULL);
         } else if (d.plain) {
             for (c = 0; c < 4; c++)
@@ -183,6 +193,10 @@ static void band_job(void *arg, int k)
             sl_draw_culled(&d, (int)(l->e >> 2), xo, &s);
         }
     }
+#if SL_SIMD
+    if (d.batch)
+        sl_draw_flush(&d);
+#endif
     j->fragments[k] = r.stats.fragments_tested;
 }
 

@@ -1,0 +1,196 @@
+/* light_simd.c — Gouraud's vertex lighting, four vertices at a time (SSE2
+ * builds).
+ *
+ * The same equation as sl_illuminate (light.c) and light_vertex
+ * (vertex.c), with the same operations in the same order in each lane:
+ *
+ *     I = Ke + Ka*Ig + sum_i ( Ka*Ia + Kd*IL*max(N.L,0) + f_i*Ks*Is*max(R.V,0)^n )
+ *
+ * (or (N.H)^n), then clamped.  Square roots and divisions are IEEE (the
+ * vector instructions round as the scalar ones do) and the power is the
+ * scalar sl_spec_pow of each lane that needs one, so the colours are the
+ * scalar code's to the bit.  Lights with distance attenuation or a spot
+ * cone are the scalar code's (sl_light4_usable).
+ */
+#include "draw.h"
+#include "simd.h"
+
+#if SL_SIMD
+
+typedef struct v3x4 { __m128 x, y, z; } v3x4;
+
+static inline __m128 dot4(v3x4 a, v3x4 b)
+{
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a.x, b.x), _mm_mul_ps(a.y, b.y)), _mm_mul_ps(a.z, b.z));
+}
+
+/* sl_v3_normalize: the zero vector where |a|^2 is 0, infinite or NaN. */
+static inline v3x4 normalize4(v3x4 a)
+{
+    __m128 len2 = dot4(a, a);
+    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
+    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
+    a.x = _mm_and_ps(ok, _mm_mul_ps(a.x, inv));
+    a.y = _mm_and_ps(ok, _mm_mul_ps(a.y, inv));
+    a.z = _mm_and_ps(ok, _mm_mul_ps(a.z, inv));
+    return a;
+}
+
+static inline v3x4 set3(sl_vec3 v)
+{
+    v3x4 o;
+    o.x = _mm_set1_ps(v.x);
+    o.y = _mm_set1_ps(v.y);
+    o.z = _mm_set1_ps(v.z);
+    return o;
+}
+
+int sl_light4_usable(const sl_lighting *env)
+{
+    int i;
+    for (i = 0; i < env->nlights; i++)
+        if (env->light[i].attenuated || env->light[i].spot)
+            return 0;
+    return 1;
+}
+
+/* One light's terms added to the lanes' sums (light.c's light_terms with
+ * w = 1: no attenuation, no spot). */
+static void light4(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x4 P,
+                   v3x4 N, v3x4 V, v3x4 *amb, v3x4 *dif, v3x4 *spe)
+{
+    float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    __m128 NdotL, lit, base, pw;
+    v3x4 L;
+    if (l->directional) {
+        L = set3(l->pos);
+    } else {
+        v3x4 toL;
+        toL.x = _mm_sub_ps(_mm_set1_ps(l->pos.x), P.x);
+        toL.y = _mm_sub_ps(_mm_set1_ps(l->pos.y), P.y);
+        toL.z = _mm_sub_ps(_mm_set1_ps(l->pos.z), P.z);
+        L = normalize4(toL);
+    }
+    NdotL = dot4(N, L);
+    /* Ka*Ia + Kd*IL*max(N.L,0), w = 1 */
+    amb->x = _mm_add_ps(amb->x, _mm_set1_ps((m->ka.x * l->Ia.x) * 1.0f));
+    amb->y = _mm_add_ps(amb->y, _mm_set1_ps((m->ka.y * l->Ia.y) * 1.0f));
+    amb->z = _mm_add_ps(amb->z, _mm_set1_ps((m->ka.z * l->Ia.z) * 1.0f));
+    lit = _mm_mul_ps(_mm_set1_ps(1.0f), _mm_max_ps(NdotL, _mm_setzero_ps())); /* NaN: 0 */
+    dif->x = _mm_add_ps(dif->x, _mm_mul_ps(_mm_set1_ps(m->kd.x * l->IL.x), lit));
+    dif->y = _mm_add_ps(dif->y, _mm_mul_ps(_mm_set1_ps(m->kd.y * l->IL.y), lit));
+    dif->z = _mm_add_ps(dif->z, _mm_mul_ps(_mm_set1_ps(m->kd.z * l->IL.z), lit));
+    {
+        int front = _mm_movemask_ps(_mm_cmpgt_ps(NdotL, _mm_setzero_ps())), k;
+        float b[4], p[4];
+        if (!front || !((m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
+                        (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f)))
+            return; /* f_i = 0, or Ks*Is = 0: nothing added */
+        if (env->form == SL_SPECULAR_REFLECT) {
+            __m128 two = _mm_mul_ps(_mm_set1_ps(2.0f), NdotL);
+            v3x4 R; /* R = 2(N.L)N - L */
+            R.x = _mm_sub_ps(_mm_mul_ps(N.x, two), L.x);
+            R.y = _mm_sub_ps(_mm_mul_ps(N.y, two), L.y);
+            R.z = _mm_sub_ps(_mm_mul_ps(N.z, two), L.z);
+            base = dot4(R, V);
+        } else {
+            v3x4 H; /* H = (L+V)/|L+V| */
+            H.x = _mm_add_ps(L.x, V.x);
+            H.y = _mm_add_ps(L.y, V.y);
+            H.z = _mm_add_ps(L.z, V.z);
+            base = dot4(N, normalize4(H));
+        }
+        _mm_storeu_ps(b, base);
+        for (k = 0; k < 4; k++)
+            p[k] = front >> k & 1 ? 1.0f * sl_spec_pow(b[k], n) : 0.0f;
+        pw = _mm_loadu_ps(p);
+        /* Ks*Is*max(R.V,0)^n: 0 in the lanes facing away (0 * ... is +0 there too) */
+        spe->x = _mm_add_ps(spe->x, _mm_mul_ps(_mm_set1_ps(m->ks.x * l->Is.x), pw));
+        spe->y = _mm_add_ps(spe->y, _mm_mul_ps(_mm_set1_ps(m->ks.y * l->Is.y), pw));
+        spe->z = _mm_add_ps(spe->z, _mm_mul_ps(_mm_set1_ps(m->ks.z * l->Is.z), pw));
+    }
+}
+
+static inline __m128 load4(const sl_xvertex *const v[4], size_t off)
+{
+    return _mm_setr_ps(*(const float *)(const void *)((const char *)v[0] + off),
+                       *(const float *)(const void *)((const char *)v[1] + off),
+                       *(const float *)(const void *)((const char *)v[2] + off),
+                       *(const float *)(const void *)((const char *)v[3] + off));
+}
+
+static void store_side(sl_xvertex *const v[4], int side, v3x4 c, v3x4 s)
+{
+    float cx[4], cy[4], cz[4], sx[4], sy[4], sz[4];
+    int k;
+    _mm_storeu_ps(cx, c.x); _mm_storeu_ps(cy, c.y); _mm_storeu_ps(cz, c.z);
+    _mm_storeu_ps(sx, s.x); _mm_storeu_ps(sy, s.y); _mm_storeu_ps(sz, s.z);
+    for (k = 0; k < 4; k++) {
+        v[k]->color[side] = sl_v3(cx[k], cy[k], cz[k]);
+        v[k]->spec[side] = sl_v3(sx[k], sy[k], sz[k]);
+    }
+}
+
+/* The colour of one side of four vertices (v may repeat), lit with m:
+ * what light_vertex stores. */
+static void light_side(const sl_draw *d, const sl_material *m, sl_xvertex *const v[4], int side)
+{
+    const sl_lighting *env = &d->r->env;
+    const size_t pe = offsetof(sl_xvertex, eye), pn = offsetof(sl_xvertex, n);
+    v3x4 P, N, V, amb, dif, spe, c, s;
+    int i;
+    P.x = load4((const sl_xvertex *const *)v, pe);
+    P.y = load4((const sl_xvertex *const *)v, pe + 4);
+    P.z = load4((const sl_xvertex *const *)v, pe + 8);
+    N.x = load4((const sl_xvertex *const *)v, pn);
+    N.y = load4((const sl_xvertex *const *)v, pn + 4);
+    N.z = load4((const sl_xvertex *const *)v, pn + 8);
+    if (side) { /* the back: -N */
+        __m128 sign = _mm_set1_ps(-0.0f);
+        N.x = _mm_xor_ps(N.x, sign);
+        N.y = _mm_xor_ps(N.y, sign);
+        N.z = _mm_xor_ps(N.z, sign);
+    }
+    if (env->viewer == SL_VIEWER_INFINITE) {
+        V = set3(sl_v3(0.0f, 0.0f, 1.0f));
+    } else {
+        __m128 sign = _mm_set1_ps(-0.0f);
+        V.x = _mm_xor_ps(P.x, sign);
+        V.y = _mm_xor_ps(P.y, sign);
+        V.z = _mm_xor_ps(P.z, sign);
+        V = normalize4(V);
+    }
+    N = normalize4(N);
+    amb = set3(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
+    dif = spe = set3(sl_v3(0.0f, 0.0f, 0.0f));
+    for (i = 0; i < env->nlights; i++)
+        light4(env, &env->light[i], m, P, N, V, &amb, &dif, &spe);
+    /* Ke + the sums, clamped: apart (primary, secondary) or together */
+    c.x = _mm_add_ps(_mm_set1_ps(m->ke.x), amb.x);
+    c.y = _mm_add_ps(_mm_set1_ps(m->ke.y), amb.y);
+    c.z = _mm_add_ps(_mm_set1_ps(m->ke.z), amb.z);
+    if (d->sep_spec) {
+        c.x = sse_clamp01(_mm_add_ps(c.x, dif.x));
+        c.y = sse_clamp01(_mm_add_ps(c.y, dif.y));
+        c.z = sse_clamp01(_mm_add_ps(c.z, dif.z));
+        s.x = sse_clamp01(spe.x);
+        s.y = sse_clamp01(spe.y);
+        s.z = sse_clamp01(spe.z);
+    } else {
+        c.x = sse_clamp01(_mm_add_ps(c.x, _mm_add_ps(dif.x, spe.x)));
+        c.y = sse_clamp01(_mm_add_ps(c.y, _mm_add_ps(dif.y, spe.y)));
+        c.z = sse_clamp01(_mm_add_ps(c.z, _mm_add_ps(dif.z, spe.z)));
+        s = set3(sl_v3(0.0f, 0.0f, 0.0f));
+    }
+    store_side(v, side, c, s);
+}
+
+void sl_light4(const sl_draw *d, const sl_material *front, const sl_material *back,
+               sl_xvertex *const v[4])
+{
+    light_side(d, front, v, 0);
+    if (d->two_sided)
+        light_side(d, back, v, 1);
+}
+
+#endif
