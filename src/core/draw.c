@@ -9,6 +9,9 @@
  */
 #include <string.h>
 #include "draw.h"
+#if SL_SIMD
+#include <emmintrin.h>
+#endif
 
 /* The triangle crosses a clip plane: clip, then draw the polygon as a fan. */
 static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)
@@ -48,7 +51,7 @@ void sl_draw_flush(sl_draw *d)
  * first has the batch drawn: it must keep its colour for them). */
 static void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
                       const sl_material *back, int back_face, const int64_t box[4],
-                      const sl_vec3 flat[2])
+                      const sl_vec3 flat[2], int tiny)
 {
     sl_batch *b = d->batch;
     int side = back_face && d->two_sided, k, c;
@@ -77,6 +80,17 @@ static void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *fr
     b->side[k] = side;
     for (c = 0; c < 4; c++)
         b->box[k][c] = box[c];
+    if (tiny < 0) { /* under 64 px each way */
+        int64_t xl = xo[0]->win.X, xh = xl, yl = xo[0]->win.Y, yh = yl;
+        for (c = 1; c < 3; c++) {
+            xl = xo[c]->win.X < xl ? xo[c]->win.X : xl;
+            xh = xo[c]->win.X > xh ? xo[c]->win.X : xh;
+            yl = xo[c]->win.Y < yl ? xo[c]->win.Y : yl;
+            yh = xo[c]->win.Y > yh ? xo[c]->win.Y : yh;
+        }
+        tiny = xh - xl < 64 * SL_SUBPIXEL && yh - yl < 64 * SL_SUBPIXEL;
+    }
+    b->tiny[k] = tiny;
     if (!d->gouraud) {
         if (flat) {
             b->flat[k] = flat[side];
@@ -90,7 +104,7 @@ static void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *fr
         sl_draw_flush(d);
 }
 #else
-#define batch_add(d, xo, front, back, back_face, box, flat) ((void)0)
+#define batch_add(d, xo, front, back, back_face, box, flat, tiny) ((void)0)
 #endif
 
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
@@ -106,7 +120,7 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
         flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
     }
     if (d->batch) {
-        batch_add(d, xo, front, back, back_face, box, flat);
+        batch_add(d, xo, front, back, back_face, box, flat, -1);
         return;
     }
     if (d->gouraud)
@@ -220,7 +234,7 @@ static void draw_batched(sl_draw *d)
     band[1] = fb->full_height - fb->y0 - fb->height;
     band[2] = fb->full_height - fb->y0 - 1;
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
-        int fate = sl_cull_triangle(cv, ix, cull);
+        int fate = sl_cull_triangle(cv, ix, cull), boxed;
         int64_t box[4];
         if (fate == SL_TRI_DROPPED)
             continue;
@@ -232,9 +246,10 @@ static void draw_batched(sl_draw *d)
         if (fate == SL_TRI_CLIPPED) {
             sl_draw_flush(d);
             sl_draw_culled(d, t, xo, NULL);
-        } else if (sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) {
+        } else if ((boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) != 0) {
             const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
-            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL);
+            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
+                      boxed == 2);
         } else {
             r->stats.triangles_empty++;
         }
@@ -298,15 +313,50 @@ void sl_transform_range(const sl_draw *d, int first, int end)
     }
 }
 
+#if SL_SIMD
+/* Where the first block of sixteen indices with one at least nverts (> 0)
+ * starts, or the end of the whole blocks. */
+static int first_bad_block(const uint32_t *idx, int n, int nverts)
+{
+    const __m128i flip = _mm_set1_epi32((int)0x80000000u);
+    const __m128i last = _mm_xor_si128(_mm_set1_epi32(nverts - 1), flip);
+    int i;
+    for (i = 0; i + 16 <= n; i += 16) {
+        const __m128i *p = (const __m128i *)(const void *)(idx + i);
+        __m128i a = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p), flip), last);
+        __m128i b = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p + 1), flip), last);
+        __m128i c = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p + 2), flip), last);
+        __m128i e = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p + 3), flip), last);
+        if (_mm_movemask_epi8(_mm_or_si128(_mm_or_si128(a, b), _mm_or_si128(c, e))))
+            break;
+    }
+    return i;
+}
+#endif
+
+/* The first of the n indices at least nverts, or n when there is none. */
+static int first_bad_index(const uint32_t *idx, int n, int nverts)
+{
+    int i = 0;
+    if (nverts <= 0)
+        return 0;
+#if SL_SIMD
+    i = first_bad_block(idx, n, nverts);
+#endif
+    for (; i < n; i++)
+        if (idx[i] >= (uint32_t)nverts)
+            return i;
+    return n;
+}
+
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
     sl_draw d;
-    int t;
-    for (t = 0; t < 3 * mesh->ntris; t++)
-        if (mesh->tri[t] >= (uint32_t)mesh->nverts)
-            return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
-                                (unsigned long)mesh->tri[t], mesh->nverts);
+    int t = mesh->ntris > 0 ? first_bad_index(mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
+    if (t < 3 * mesh->ntris)
+        return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
+                            (unsigned long)mesh->tri[t], mesh->nverts);
     memset(&d, 0, sizeof d);
     d.r = r;
     d.mesh = mesh;

@@ -66,6 +66,7 @@ typedef struct sl_batch {
     const sl_xvertex *v[SL_BATCH][3];
     int side[SL_BATCH];
     int64_t box[SL_BATCH][4];
+    int tiny[SL_BATCH];     /* under 64 px each way (raster_batch.c) */
     sl_vec3 flat[SL_BATCH];
     sl_xvertex *lit[3 * SL_BATCH];
     const sl_material *front, *back;
@@ -85,7 +86,8 @@ void sl_light4(const struct sl_draw *d, const sl_material *front, const sl_mater
 
 /* sl_cull_box in 32 bits (|X|, |Y| < 2^24): the pixel centres of the
  * band that corners a, b, c hold, band: the last column, the first and the
- * last GL row; 0 when there are none. */
+ * last GL row; 0 when there are none, else 2 when the triangle is under
+ * 64 px each way (a batch's tiny one), 1 when it is not. */
 static inline int32_t sl_px_floor(int32_t a) { return ((a + (1 << 30)) >> 8) - (1 << 22); }
 static inline int sl_cull_box32(const cull_vert *a, const cull_vert *b, const cull_vert *c,
                                 const int32_t band[3], int64_t box[4])
@@ -96,6 +98,7 @@ static inline int sl_cull_box32(const cull_vert *a, const cull_vert *b, const cu
     xh = c->X > xh ? c->X : xh;
     yl = c->Y < yl ? c->Y : yl;
     yh = c->Y > yh ? c->Y : yh;
+    int tiny = xh - xl < 64 * SL_SUBPIXEL && yh - yl < 64 * SL_SUBPIXEL;
     xl = sl_px_floor(xl + SL_SUBPIXEL - 1); /* ceil */
     yl = sl_px_floor(yl + SL_SUBPIXEL - 1);
     xh = sl_px_floor(xh);
@@ -105,7 +108,7 @@ static inline int sl_cull_box32(const cull_vert *a, const cull_vert *b, const cu
     yl = yl < band[1] ? band[1] : yl;
     yh = yh > band[2] ? band[2] : yh;
     box[0] = xl; box[1] = xh; box[2] = yl; box[3] = yh;
-    return xl <= xh && yl <= yh;
+    return xl <= xh && yl <= yh ? 1 + tiny : 0;
 }
 
 typedef struct sl_draw {

@@ -18,9 +18,8 @@
  * themselves, four centres at once in exact 64-bit lanes; wider ones with
  * the walk's edge DDA (edge.h).
  */
-#include <stddef.h>
 #include <string.h>
-#include "draw.h"
+#include "shade.h"
 #include "edge.h"
 #include "simd.h"
 
@@ -269,149 +268,6 @@ SL_SPAN_LOOP void rows_narrow(rows *k, const int64_t *X, const int64_t *Y, const
     }
 }
 
-/* ---- tiny triangles: 32-bit edge lanes ---------------------------------- */
-
-/* The four 3-byte pixels of rgb's lanes (r | g << 8 | b << 16) packed into
- * 12 bytes (lo: 8, hi: 4), and stored at p where mask m is set. */
-static const uint64_t keep_lo[16] = {
-    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
-    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull,
-    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
-    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull};
-static const uint32_t keep_hi[16] = {0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff, 0xffffff00u, 0xffffff00u,
-                                     0xffffff00u, 0xffffff00u, 0xffffffffu, 0xffffffffu,
-                                     0xffffffffu, 0xffffffffu};
-static inline void store12(uint8_t *p, __m128i rgb, int m)
-{
-    uint64_t a = (uint64_t)_mm_cvtsi128_si64(rgb), b = (uint64_t)_mm_cvtsi128_si64(_mm_srli_si128(rgb, 8));
-    uint64_t lo = (a & 0xffffffu) | (a >> 32) << 24 | b << 48;
-    uint32_t hi = (uint32_t)((b >> 16) & 0xffu) | (uint32_t)(b >> 32) << 8;
-    if (m != 15) {
-        uint64_t olo;
-        uint32_t ohi;
-        memcpy(&olo, p, 8);
-        memcpy(&ohi, p + 8, 4);
-        lo = (lo & keep_lo[m]) | (olo & ~keep_lo[m]);
-        hi = (hi & keep_hi[m]) | (ohi & ~keep_hi[m]);
-    }
-    memcpy(p, &lo, 8);
-    memcpy(p + 8, &hi, 4);
-}
-
-/* Whether a triangle's edge functions over its box fit 32-bit lanes: its
- * extent under 64 pixels each way (then |E| < 2^30 in the box, and a lane
- * started at -2^30 stays negative for the box's rows). */
-static inline int tiny_fits(const int64_t *X, const int64_t *Y)
-{
-    int64_t xl = X[0] < X[1] ? X[0] : X[1], xh = X[0] < X[1] ? X[1] : X[0];
-    int64_t yl = Y[0] < Y[1] ? Y[0] : Y[1], yh = Y[0] < Y[1] ? Y[1] : Y[0];
-    xl = X[2] < xl ? X[2] : xl; xh = X[2] > xh ? X[2] : xh;
-    yl = Y[2] < yl ? Y[2] : yl; yh = Y[2] > yh ? Y[2] : yh;
-    return xh - xl < 64 * SUBPIXEL && yh - yl < 64 * SUBPIXEL;
-}
-
-/* Edge i at the box's first row: columns 0..3 (+4 for the second group)
- * in 32-bit lanes, minus the bias (>= 0: inside), columns past the box
- * dead (-2^30); and its step a row. */
-static inline void edge_lanes32(const int64_t *X, const int64_t *Y, const int64_t *box, int i,
-                                int ncols, __m128i *e, __m128i *e4, __m128i *ey)
-{
-    int j = i == 2 ? 0 : i + 1;
-    int32_t A = (int32_t)(Y[i] - Y[j]), dx = (int32_t)(X[j] - X[i]), ex = SUBPIXEL * A;
-    int32_t bias = (A > 0 || (A == 0 && dx > 0)) ? 0 : 1;
-    int32_t F = dx * (int32_t)(box[2] * SUBPIXEL - Y[i]) + A * (int32_t)(box[0] * SUBPIXEL - X[i]) - bias;
-    const __m128i lanes = _mm_setr_epi32(0, 1, 2, 3), dead = _mm_set1_epi32(-(1 << 30));
-    __m128i f = _mm_add_epi32(_mm_set1_epi32(F), _mm_setr_epi32(0, ex, 2 * ex, 3 * ex));
-    __m128i live = _mm_cmplt_epi32(lanes, _mm_set1_epi32(ncols));
-    __m128i live4 = _mm_cmplt_epi32(_mm_add_epi32(lanes, _mm_set1_epi32(4)), _mm_set1_epi32(ncols));
-    __m128i f4 = _mm_add_epi32(f, _mm_set1_epi32(4 * ex));
-    *e = _mm_or_si128(_mm_and_si128(live, f), _mm_andnot_si128(live, dead));
-    *e4 = _mm_or_si128(_mm_and_si128(live4, f4), _mm_andnot_si128(live4, dead));
-    *ey = _mm_set1_epi32(SUBPIXEL * dx);
-}
-
-/* The planes' column parts at the centres xc of a four-column group. */
-typedef struct cols4 { __m128 z, w, r, g, b; } cols4;
-
-static inline void cols_at(const rows *k, __m128 xc, cols4 *c, int gouraud)
-{
-    c->z = _mm_mul_ps(k->dz, xc);
-    if (gouraud) {
-        c->w = _mm_mul_ps(k->dw, xc);
-        c->r = _mm_mul_ps(k->dr, xc);
-        c->g = _mm_mul_ps(k->dg, xc);
-        c->b = _mm_mul_ps(k->db, xc);
-    }
-}
-
-/* shade4 with the column parts ready and the lanes of live (a 32-bit
- * mask) only: depth test, then colour, stored as 12 bytes. */
-SL_SPAN_LOOP void shade4c(const rows *k, const row_base *b, const cols4 *c, float *zb, uint8_t *p,
-                          __m128 live, int gouraud)
-{
-    __m128 z = sse_clamp01(_mm_add_ps(b->z, c->z));
-    __m128 old = _mm_loadu_ps(zb), pass = _mm_and_ps(_mm_cmplt_ps(z, old), live);
-    int m = _mm_movemask_ps(pass);
-    if (!m)
-        return;
-    _mm_storeu_ps(zb, sse_select(pass, z, old));
-    if (gouraud) {
-        __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(b->w, c->w));
-        __m128i r8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(b->r, c->r), inv));
-        __m128i g8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(b->g, c->g), inv));
-        __m128i b8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(b->b, c->b), inv));
-        store12(p, _mm_or_si128(r8, _mm_or_si128(_mm_slli_epi32(g8, 8), _mm_slli_epi32(b8, 16))), m);
-    } else {
-        store12(p, _mm_loadu_si128((const __m128i *)(const void *)k->px), m);
-    }
-}
-
-/* A triangle at most four (two: eight) columns wide that tiny_fits, whose
- * box ends four (eight) columns before the row's end: each row one
- * four-column group at the box's first column (two: and the next). */
-SL_SPAN_LOOP void rows_tiny(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
-                            int gouraud, int two)
-{
-    __m128i e0, e1, e2, f0, f1, f2, y0, y1, y2;
-    int x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), row;
-    cols4 c, c4;
-    edge_lanes32(X, Y, box, 0, ncols, &e0, &f0, &y0);
-    edge_lanes32(X, Y, box, 1, ncols, &e1, &f1, &y1);
-    edge_lanes32(X, Y, box, 2, ncols, &e2, &f2, &y2);
-    cols_at(k, centres(x0), &c, gouraud);
-    if (two)
-        cols_at(k, centres(x0 + 4), &c4, gouraud);
-    for (row = (int)box[2]; row <= (int)box[3]; row++) {
-        __m128i in = _mm_cmpgt_epi32(_mm_or_si128(_mm_or_si128(e0, e1), e2), _mm_set1_epi32(-1));
-        __m128i in4 = _mm_setzero_si128();
-        int m = _mm_movemask_ps(_mm_castsi128_ps(in)), m4 = 0;
-        if (two) {
-            in4 = _mm_cmpgt_epi32(_mm_or_si128(_mm_or_si128(f0, f1), f2), _mm_set1_epi32(-1));
-            m4 = _mm_movemask_ps(_mm_castsi128_ps(in4));
-        }
-        if (m | m4) {
-            size_t br = (size_t)(k->gl_top - row);
-            float *zb = k->depth + br * (size_t)k->width + x0;
-            uint8_t *cr = k->color + br * k->stride + 3 * (size_t)x0;
-            row_base b;
-            row_base_at(k, row, &b, gouraud);
-            k->fragments += bits4[m] + bits4[m4];
-            if (m)
-                shade4c(k, &b, &c, zb, cr, _mm_castsi128_ps(in), gouraud);
-            if (m4)
-                shade4c(k, &b, &c4, zb + 4, cr + 12, _mm_castsi128_ps(in4), gouraud);
-        }
-        e0 = _mm_add_epi32(e0, y0);
-        e1 = _mm_add_epi32(e1, y1);
-        e2 = _mm_add_epi32(e2, y2);
-        if (two) {
-            f0 = _mm_add_epi32(f0, y0);
-            f1 = _mm_add_epi32(f1, y1);
-            f2 = _mm_add_epi32(f2, y2);
-        }
-    }
-}
-
 /* A wider triangle: each row's first and last column from the edges' DDA,
  * as raster.c's walk finds them. */
 SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
@@ -432,12 +288,7 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 SL_SPAN_LOOP void rows_draw(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
                             int gouraud)
 {
-    if (box[1] - box[0] < 8 && box[0] + 7 < k->width && tiny_fits(X, Y)) {
-        if (box[1] - box[0] < 4)
-            rows_tiny(k, X, Y, box, gouraud, 0);
-        else
-            rows_tiny(k, X, Y, box, gouraud, 1);
-    } else if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
+    if (box[1] - box[0] < 4 && box[0] + 3 < k->width)
         rows_narrow(k, X, Y, box, gouraud, 0);
     else if (box[1] - box[0] < 8 && box[0] + 7 < k->width)
         rows_narrow(k, X, Y, box, gouraud, 1);
@@ -458,132 +309,6 @@ int sl_raster_rows_sse2(sl_renderer *r, const sl_tri *t, const int64_t *X, const
         rows_draw(&k, X, Y, box, 0);
     r->stats.fragments_tested += k.fragments;
     return 1;
-}
-
-/* ---- SSE2: flat and Gouraud triangles set up four at a time ------------------------------- */
-
-int sl_batch_usable(const sl_renderer *r)
-{
-    return r->simd && !r->count_only && r->fb->depth && r->fb->format == SL_RGB888 &&
-           !r->opts.separate_specular &&
-           (r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD);
-}
-
-/* What the set-up reads of the batch's corners, by corner and triangle
- * (spare lanes: copies of the first triangle). */
-typedef struct batch_soa {
-    float x[3][SL_BATCH], y[3][SL_BATCH], z[3][SL_BATCH], w[3][SL_BATCH], c[3][3][SL_BATCH];
-    int64_t X[SL_BATCH][3], Y[SL_BATCH][3];
-} batch_soa;
-
-static void batch_gather(const sl_renderer *r, const sl_batch *b, batch_soa *q)
-{
-    int k, c, affine = r->opts.interp == SL_INTERP_AFFINE;
-    for (k = 0; k < SL_BATCH; k++) {
-        int i = k < b->n ? k : 0;
-        for (c = 0; c < 3; c++) {
-            const sl_xvertex *v = b->v[i][c];
-            const sl_vec3 *col = &v->color[b->side[i]];
-            q->x[c][k] = v->win.wx;
-            q->y[c][k] = v->win.wy;
-            q->z[c][k] = v->win.wz;
-            q->w[c][k] = affine ? 1.0f : v->win.iw;
-            q->c[c][0][k] = col->x;
-            q->c[c][1][k] = col->y;
-            q->c[c][2][k] = col->z;
-            q->X[k][c] = v->win.X;
-            q->Y[k][c] = v->win.Y;
-        }
-    }
-}
-
-/* sl_tri_shape in four lanes. */
-typedef struct shape4 { __m128 x0, y0, dx1, dy1, dx2, dy2, inv; } shape4;
-
-/* sl_plane_setup of four triangles: a0, dx, dy of each lane into o[0..2]. */
-static inline void plane4(const shape4 *g, __m128 a0, __m128 a1, __m128 a2, float o[3][4])
-{
-    __m128 da1 = _mm_sub_ps(a1, a0), da2 = _mm_sub_ps(a2, a0);
-    __m128 dx = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(da1, g->dy2), _mm_mul_ps(da2, g->dy1)), g->inv);
-    __m128 dy = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(da2, g->dx1), _mm_mul_ps(da1, g->dx2)), g->inv);
-    _mm_storeu_ps(o[0], _mm_sub_ps(_mm_sub_ps(a0, _mm_mul_ps(dx, g->x0)), _mm_mul_ps(dy, g->y0)));
-    _mm_storeu_ps(o[1], dx);
-    _mm_storeu_ps(o[2], dy);
-}
-
-/* The planes of triangles g .. g+3 (what sl_raster_cached sets up one at a
- * time, the same operations lane by lane): depth, 1/w, r/w, g/w, b/w. */
-static void setup4(const batch_soa *b, int g, int gouraud, float pl[5][3][4])
-{
-    __m128 q[3], area, ok;
-    shape4 s;
-    int c, k;
-    s.x0 = _mm_loadu_ps(&b->x[0][g]);
-    s.y0 = _mm_loadu_ps(&b->y[0][g]);
-    s.dx1 = _mm_sub_ps(_mm_loadu_ps(&b->x[1][g]), s.x0);
-    s.dy1 = _mm_sub_ps(_mm_loadu_ps(&b->y[1][g]), s.y0);
-    s.dx2 = _mm_sub_ps(_mm_loadu_ps(&b->x[2][g]), s.x0);
-    s.dy2 = _mm_sub_ps(_mm_loadu_ps(&b->y[2][g]), s.y0);
-    area = _mm_sub_ps(_mm_mul_ps(s.dx1, s.dy2), _mm_mul_ps(s.dx2, s.dy1));
-    ok = _mm_and_ps(_mm_or_ps(_mm_cmpgt_ps(area, _mm_set1_ps(1e-30f)),
-                              _mm_cmplt_ps(area, _mm_set1_ps(-1e-30f))),
-                    _mm_cmpeq_ps(_mm_sub_ps(area, area), _mm_setzero_ps()));
-    s.inv = _mm_and_ps(ok, _mm_div_ps(_mm_set1_ps(1.0f), area));
-    plane4(&s, _mm_loadu_ps(&b->z[0][g]), _mm_loadu_ps(&b->z[1][g]), _mm_loadu_ps(&b->z[2][g]), pl[0]);
-    if (!gouraud)
-        return;
-    for (c = 0; c < 3; c++)
-        q[c] = _mm_loadu_ps(&b->w[c][g]);
-    plane4(&s, q[0], q[1], q[2], pl[1]);
-    for (k = 0; k < 3; k++) /* colour/w */
-        plane4(&s, _mm_mul_ps(_mm_loadu_ps(&b->c[0][k][g]), q[0]),
-               _mm_mul_ps(_mm_loadu_ps(&b->c[1][k][g]), q[1]),
-               _mm_mul_ps(_mm_loadu_ps(&b->c[2][k][g]), q[2]), pl[2 + k]);
-}
-
-static void plane_of(sl_plane *p, float pl[3][4], int l)
-{
-    p->a0 = pl[0][l];
-    p->dx = pl[1][l];
-    p->dy = pl[2][l];
-}
-
-void sl_batch_flush(sl_renderer *r, sl_batch *b)
-{
-    float pl[5][3][4];
-    int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD;
-    sl_tri t;
-    rows rk;
-    batch_soa q;
-    if (!b->n)
-        return;
-    batch_gather(r, b, &q);
-    t.mode = r->opts.shading;
-    t.nvary = gouraud ? 3 : 0;
-    t.sep_spec = 0;
-    t.rgb888_zf32 = 1;
-    t.simd = 1;
-    t.flat_bytes = gouraud ? 0 : 3;
-    for (g = 0; g < b->n; g += 4) {
-        setup4(&q, g, gouraud, pl);
-        for (l = 0; l < 4 && g + l < b->n; l++) {
-            int i = g + l;
-            plane_of(&t.z, pl[0], l);
-            if (gouraud) {
-                plane_of(&t.w, pl[1], l);
-                plane_of(&t.vary[0], pl[2], l);
-                plane_of(&t.vary[1], pl[3], l);
-                plane_of(&t.vary[2], pl[4], l);
-            } else {
-                sl_row_store(t.flat_px, SL_RGB888, 0, b->flat[i]);
-            }
-            r->stats.triangles_drawn++;
-            rows_init(&rk, r, &t);
-            rows_draw(&rk, q.X[i], q.Y[i], b->box[i], gouraud);
-            r->stats.fragments_tested += rk.fragments;
-        }
-    }
-    b->n = 0;
 }
 
 #else

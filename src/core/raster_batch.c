@@ -1,0 +1,398 @@
+/* raster_batch.c — flat and Gouraud triangles set up and drawn four at a
+ * time (SSE2 builds).
+ *
+ * A batch (draw.h) holds up to SL_BATCH culled, boxed triangles whose
+ * corners are lit.  Four at a time, in four lanes:
+ *   - their corners' window positions and colours, transposed from the
+ *     cache into one vector a quantity;
+ *   - the planes of depth, 1/w and colour/w (shade.h's sl_plane_setup,
+ *     the same operations lane by lane, so the same floats);
+ *   - for the tiny ones (under 64 px each way, so that an edge function
+ *     over the box fits 32 bits and its set-up 16-bit products), the edge
+ *     functions at the box's first row, E = dx (Y0 - Yi) + A (X0 - Xi) -
+ *     bias, from paired 16-bit multiplies.
+ * Then each triangle in turn: a tiny one at most eight columns wide as
+ * four-column groups of 32-bit edge lanes, row by row; any other by the
+ * row loops of raster_rows.c.  Every pixel is computed as raster_rows.c
+ * computes it ((a0 + dy*yc) + dx*xc, depth first), and the triangles are
+ * drawn in the batch's order: the bytes are those of one at a time.
+ */
+#include <stddef.h>
+#include <string.h>
+#include "draw.h"
+#include "simd.h"
+
+#if SL_SIMD
+
+int sl_batch_usable(const sl_renderer *r)
+{
+    return r->simd && !r->count_only && r->fb->depth && r->fb->format == SL_RGB888 &&
+           !r->opts.separate_specular &&
+           (r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD);
+}
+
+#define T4(a, b, c, d) _MM_TRANSPOSE4_PS(a, b, c, d)
+
+/* Four triangles of the batch, set up: lane l is triangle g + l. */
+typedef struct group {
+    int n;                        /* lanes in use */
+    const sl_batch *b;
+    int g;
+    /* planes: depth as scalars; [1/w, r/w, g/w, b/w] of each lane */
+    float za0[4], zdx[4], zdy[4];
+    __m128 a0[4], dx[4], dy[4];
+    /* tiny lanes: each edge's functions at the box's first row, columns
+     * 0..3, and its steps a row (ey) and four columns (ex4) */
+    __m128i e[3][4];
+    int32_t ey[3][4], ex4[3][4];
+} group;
+
+/* The corners' window x, y, depth, 1/w (wv) and colours (col) of the
+ * group's lanes; spare lanes repeat the group's first. */
+static void corners(const sl_renderer *r, const sl_batch *b, int g, int n, int c, __m128 wv[4],
+                    __m128 col[4], __m128i *X, __m128i *Y)
+{
+    const sl_xvertex *v[4];
+    __m128i s[4], u01, u23;
+    int l;
+    for (l = 0; l < 4; l++)
+        v[l] = b->v[g + (l < n ? l : 0)][c];
+    for (l = 0; l < 4; l++) {
+        wv[l] = _mm_loadu_ps(&v[l]->win.wx); /* wx wy wz iw */
+        s[l] = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)(const void *)&v[l]->win.X),
+                                 _MM_SHUFFLE(2, 0, 2, 0)); /* X Y X Y (low halves) */
+    }
+    T4(wv[0], wv[1], wv[2], wv[3]);
+    if (r->opts.interp == SL_INTERP_AFFINE)
+        wv[3] = _mm_set1_ps(1.0f);
+    u01 = _mm_unpacklo_epi32(s[0], s[1]);
+    u23 = _mm_unpacklo_epi32(s[2], s[3]);
+    *X = _mm_unpacklo_epi64(u01, u23);
+    *Y = _mm_unpackhi_epi64(u01, u23);
+    if (!col)
+        return;
+    for (l = 0; l < 4; l++) /* r g b and the next float of the vertex */
+        col[l] = _mm_loadu_ps(&v[l]->color[b->side[g + (l < n ? l : 0)]].x);
+    T4(col[0], col[1], col[2], col[3]);
+}
+
+/* sl_tri_shape in four lanes. */
+typedef struct shape4 { __m128 x0, y0, dx1, dy1, dx2, dy2, inv; } shape4;
+
+/* sl_plane_setup in four lanes: a0, dx, dy. */
+static inline void plane4(const shape4 *s, __m128 a0, __m128 a1, __m128 a2, __m128 o[3])
+{
+    __m128 da1 = _mm_sub_ps(a1, a0), da2 = _mm_sub_ps(a2, a0);
+    o[1] = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(da1, s->dy2), _mm_mul_ps(da2, s->dy1)), s->inv);
+    o[2] = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(da2, s->dx1), _mm_mul_ps(da1, s->dx2)), s->inv);
+    o[0] = _mm_sub_ps(_mm_sub_ps(a0, _mm_mul_ps(o[1], s->x0)), _mm_mul_ps(o[2], s->y0));
+}
+
+static void shape_init(shape4 *s, const __m128 x[3], const __m128 y[3])
+{
+    __m128 area, ok;
+    s->x0 = x[0];
+    s->y0 = y[0];
+    s->dx1 = _mm_sub_ps(x[1], x[0]);
+    s->dy1 = _mm_sub_ps(y[1], y[0]);
+    s->dx2 = _mm_sub_ps(x[2], x[0]);
+    s->dy2 = _mm_sub_ps(y[2], y[0]);
+    area = _mm_sub_ps(_mm_mul_ps(s->dx1, s->dy2), _mm_mul_ps(s->dx2, s->dy1));
+    /* a sliver whose float area vanishes: constant planes (sl_tri_shape_init) */
+    ok = _mm_and_ps(_mm_or_ps(_mm_cmpgt_ps(area, _mm_set1_ps(1e-30f)),
+                              _mm_cmplt_ps(area, _mm_set1_ps(-1e-30f))),
+                    _mm_cmpeq_ps(_mm_sub_ps(area, area), _mm_setzero_ps()));
+    s->inv = _mm_and_ps(ok, _mm_div_ps(_mm_set1_ps(1.0f), area));
+}
+
+/* Edge i -> j of the lanes at their boxes' first row (X0, Y0: its first
+ * centre, fixed point).  Valid in the tiny lanes: there the differences
+ * fit 16 bits and E fits 32. */
+static void edge4(group *q, int i, const __m128i X[3], const __m128i Y[3], __m128i X0, __m128i Y0)
+{
+    int j = i == 2 ? 0 : i + 1;
+    __m128i A = _mm_sub_epi32(Y[i], Y[j]), dx = _mm_sub_epi32(X[j], X[i]);
+    __m128i rx = _mm_sub_epi32(X0, X[i]), ry = _mm_sub_epi32(Y0, Y[i]);
+    __m128i pa = _mm_unpacklo_epi16(_mm_packs_epi32(dx, dx), _mm_packs_epi32(A, A));
+    __m128i pr = _mm_unpacklo_epi16(_mm_packs_epi32(ry, ry), _mm_packs_epi32(rx, rx));
+    /* a left edge, or a horizontal bottom one, owns its centres: bias 0 */
+    __m128i zero = _mm_setzero_si128();
+    __m128i owns = _mm_or_si128(_mm_cmpgt_epi32(A, zero),
+                                _mm_and_si128(_mm_cmpeq_epi32(A, zero), _mm_cmpgt_epi32(dx, zero)));
+    __m128i F = _mm_sub_epi32(_mm_madd_epi16(pa, pr), _mm_andnot_si128(owns, _mm_set1_epi32(1)));
+    __m128i ex = _mm_slli_epi32(A, 8), F1 = _mm_add_epi32(F, ex), F2 = _mm_add_epi32(F1, ex);
+    __m128 c0 = _mm_castsi128_ps(F), c1 = _mm_castsi128_ps(F1), c2 = _mm_castsi128_ps(F2);
+    __m128 c3 = _mm_castsi128_ps(_mm_add_epi32(F2, ex));
+    T4(c0, c1, c2, c3); /* lane l: its four columns */
+    q->e[i][0] = _mm_castps_si128(c0);
+    q->e[i][1] = _mm_castps_si128(c1);
+    q->e[i][2] = _mm_castps_si128(c2);
+    q->e[i][3] = _mm_castps_si128(c3);
+    _mm_storeu_si128((__m128i *)(void *)q->ey[i], _mm_slli_epi32(dx, 8));
+    _mm_storeu_si128((__m128i *)(void *)q->ex4[i], _mm_slli_epi32(A, 10));
+}
+
+static void group_setup(const sl_renderer *r, const sl_batch *b, int g, group *q)
+{
+    int gouraud = r->opts.shading == SL_SHADE_GOURAUD, c, k;
+    __m128 wv[3][4], col[3][4], z[3];
+    __m128i X[3], Y[3];
+    shape4 s;
+    __m128 p[5][3];
+    q->b = b;
+    q->g = g;
+    q->n = b->n - g < 4 ? b->n - g : 4;
+    for (c = 0; c < 3; c++)
+        corners(r, b, g, q->n, c, wv[c], gouraud ? col[c] : NULL, &X[c], &Y[c]);
+    {
+        __m128 x[3], y[3];
+        for (c = 0; c < 3; c++) {
+            x[c] = wv[c][0];
+            y[c] = wv[c][1];
+            z[c] = wv[c][2];
+        }
+        shape_init(&s, x, y);
+    }
+    plane4(&s, z[0], z[1], z[2], p[0]);
+    _mm_storeu_ps(q->za0, p[0][0]);
+    _mm_storeu_ps(q->zdx, p[0][1]);
+    _mm_storeu_ps(q->zdy, p[0][2]);
+    if (gouraud) {
+        plane4(&s, wv[0][3], wv[1][3], wv[2][3], p[1]);
+        for (k = 0; k < 3; k++) /* colour/w */
+            plane4(&s, _mm_mul_ps(col[0][k], wv[0][3]), _mm_mul_ps(col[1][k], wv[1][3]),
+                   _mm_mul_ps(col[2][k], wv[2][3]), p[2 + k]);
+        for (k = 0; k < 3; k++) { /* lane l: [1/w, r/w, g/w, b/w] */
+            __m128 a = p[1][k], bb = p[2][k], cc = p[3][k], d = p[4][k];
+            __m128 *o = k == 0 ? q->a0 : k == 1 ? q->dx : q->dy;
+            T4(a, bb, cc, d);
+            o[0] = a; o[1] = bb; o[2] = cc; o[3] = d;
+        }
+    }
+    {
+        const int64_t *bx[4];
+        __m128i X0, Y0;
+        for (k = 0; k < 4; k++)
+            bx[k] = b->box[g + (k < q->n ? k : 0)];
+        X0 = _mm_setr_epi32((int)bx[0][0], (int)bx[1][0], (int)bx[2][0], (int)bx[3][0]);
+        Y0 = _mm_setr_epi32((int)bx[0][2], (int)bx[1][2], (int)bx[2][2], (int)bx[3][2]);
+        X0 = _mm_slli_epi32(X0, 8);
+        Y0 = _mm_slli_epi32(Y0, 8);
+        for (c = 0; c < 3; c++)
+            edge4(q, c, X, Y, X0, Y0);
+    }
+}
+
+/* The four 3-byte pixels of rgb's lanes (r | g << 8 | b << 16), stored at
+ * p where mask m is set: packed into 12 bytes, merged with what is there. */
+static const uint64_t keep_lo[16] = {
+    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
+    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull,
+    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
+    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull};
+static const uint32_t keep_hi[16] = {0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff, 0xffffff00u, 0xffffff00u,
+                                     0xffffff00u, 0xffffff00u, 0xffffffffu, 0xffffffffu,
+                                     0xffffffffu, 0xffffffffu};
+static inline void store12(uint8_t *p, __m128i rgb, int m)
+{
+    uint64_t a = (uint64_t)_mm_cvtsi128_si64(rgb), b = (uint64_t)_mm_cvtsi128_si64(_mm_srli_si128(rgb, 8));
+    uint64_t lo = (a & 0xffffffu) | (a >> 32) << 24 | b << 48;
+    uint32_t hi = (uint32_t)((b >> 16) & 0xffu) | (uint32_t)(b >> 32) << 8;
+    if (m != 15) {
+        uint64_t olo;
+        uint32_t ohi;
+        memcpy(&olo, p, 8);
+        memcpy(&ohi, p + 8, 4);
+        lo = (lo & keep_lo[m]) | (olo & ~keep_lo[m]);
+        hi = (hi & keep_hi[m]) | (ohi & ~keep_hi[m]);
+    }
+    memcpy(p, &lo, 8);
+    memcpy(p + 8, &hi, 4);
+}
+
+static const unsigned char bits4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+
+/* One triangle's constants in the tiny kernel's registers. */
+typedef struct tiny {
+    __m128 dz, a0, dy;            /* depth's x step; [1/w r/w g/w b/w]: a0, dy */
+    __m128 cz, cw, cr, cg, cb;    /* the planes' column parts at the group's centres */
+    __m128 cz4, cw4, cr4, cg4, cb4; /* ... at the second group's */
+    float za0, zdy;
+    __m128i px;                   /* flat: the pixel in each lane */
+} tiny;
+
+/* Four columns at p, zb of one row (its planes' row parts b*), lanes in
+ * live only: depth test, then colour.  The operations of raster_rows.c's
+ * shade4. */
+SL_SPAN_LOOP void shade_cols(const tiny *k, __m128 bz, __m128 bw, __m128 br, __m128 bg, __m128 bb,
+                             __m128 cz, __m128 cw, __m128 cr, __m128 cg, __m128 cb, float *zb,
+                             uint8_t *p, __m128 live, int gouraud)
+{
+    __m128 z = sse_clamp01(_mm_add_ps(bz, cz));
+    __m128 old = _mm_loadu_ps(zb), pass = _mm_and_ps(_mm_cmplt_ps(z, old), live);
+    int m = _mm_movemask_ps(pass);
+    if (!m)
+        return;
+    _mm_storeu_ps(zb, sse_select(pass, z, old));
+    if (gouraud) {
+        __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(bw, cw));
+        __m128i r8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(br, cr), inv));
+        __m128i g8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(bg, cg), inv));
+        __m128i b8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(bb, cb), inv));
+        store12(p, _mm_or_si128(r8, _mm_or_si128(_mm_slli_epi32(g8, 8), _mm_slli_epi32(b8, 16))), m);
+    } else {
+        store12(p, k->px, m);
+    }
+}
+
+static inline __m128 centres4(int x)
+{
+    return _mm_add_ps(_mm_set1_ps((float)x + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
+}
+
+/* Lane l of the group, a tiny triangle at most four (two: eight) columns
+ * wide whose box ends four (eight) columns before the row's end. */
+SL_SPAN_LOOP long draw_tiny(const sl_renderer *r, const group *q, int l, const int64_t *box,
+                            int gouraud, int two)
+{
+    const sl_framebuffer *fb = r->fb;
+    int x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), row;
+    const __m128i lanes = _mm_setr_epi32(0, 1, 2, 3);
+    __m128i cols = _mm_cmplt_epi32(lanes, _mm_set1_epi32(ncols));
+    __m128i cols4 = _mm_cmplt_epi32(_mm_add_epi32(lanes, _mm_set1_epi32(4)), _mm_set1_epi32(ncols));
+    __m128i e0 = q->e[0][l], e1 = q->e[1][l], e2 = q->e[2][l], f0, f1, f2;
+    __m128i y0 = _mm_set1_epi32(q->ey[0][l]), y1 = _mm_set1_epi32(q->ey[1][l]), y2 = _mm_set1_epi32(q->ey[2][l]);
+    __m128 xc = centres4(x0), xc4 = centres4(x0 + 4);
+    /* the band row of GL row box[2], then one up a row */
+    ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - (int)box[2];
+    ptrdiff_t zo = br0 * fb->full_width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
+    long fragments = 0;
+    tiny k;
+    k.za0 = q->za0[l];
+    k.zdy = q->zdy[l];
+    k.dz = _mm_set1_ps(q->zdx[l]);
+    k.cz = _mm_mul_ps(k.dz, xc);
+    k.cz4 = _mm_mul_ps(k.dz, xc4);
+    if (gouraud) {
+        __m128 d = q->dx[l];
+        __m128 dw = _mm_shuffle_ps(d, d, 0x00), dr = _mm_shuffle_ps(d, d, 0x55);
+        __m128 dg = _mm_shuffle_ps(d, d, 0xaa), db = _mm_shuffle_ps(d, d, 0xff);
+        k.a0 = q->a0[l];
+        k.dy = q->dy[l];
+        k.cw = _mm_mul_ps(dw, xc); k.cr = _mm_mul_ps(dr, xc);
+        k.cg = _mm_mul_ps(dg, xc); k.cb = _mm_mul_ps(db, xc);
+        k.cw4 = _mm_mul_ps(dw, xc4); k.cr4 = _mm_mul_ps(dr, xc4);
+        k.cg4 = _mm_mul_ps(dg, xc4); k.cb4 = _mm_mul_ps(db, xc4);
+    } else {
+        uint8_t px[3];
+        sl_row_store(px, SL_RGB888, 0, q->b->flat[q->g + l]);
+        k.px = _mm_set1_epi32((int)((uint32_t)px[0] | (uint32_t)px[1] << 8 | (uint32_t)px[2] << 16));
+        k.a0 = k.dy = k.cw = k.cr = k.cg = k.cb = _mm_setzero_ps();
+        k.cw4 = k.cr4 = k.cg4 = k.cb4 = k.cw;
+    }
+    f0 = _mm_add_epi32(e0, _mm_set1_epi32(q->ex4[0][l]));
+    f1 = _mm_add_epi32(e1, _mm_set1_epi32(q->ex4[1][l]));
+    f2 = _mm_add_epi32(e2, _mm_set1_epi32(q->ex4[2][l]));
+    for (row = (int)box[2]; row <= (int)box[3];
+         row++, zo -= fb->full_width, co -= (ptrdiff_t)fb->stride) {
+        __m128i in = _mm_and_si128(cols, _mm_cmpgt_epi32(_mm_or_si128(_mm_or_si128(e0, e1), e2),
+                                                         _mm_set1_epi32(-1)));
+        __m128i in4 = _mm_setzero_si128();
+        int m = _mm_movemask_ps(_mm_castsi128_ps(in)), m4 = 0;
+        if (two) {
+            in4 = _mm_and_si128(cols4, _mm_cmpgt_epi32(_mm_or_si128(_mm_or_si128(f0, f1), f2),
+                                                       _mm_set1_epi32(-1)));
+            m4 = _mm_movemask_ps(_mm_castsi128_ps(in4));
+        }
+        if (m | m4) {
+            float yc = (float)row + 0.5f, *zb = fb->depth + zo;
+            uint8_t *cp = fb->color + co;
+            __m128 bz = _mm_set1_ps(k.za0 + k.zdy * yc), bw = bz, bR = bz, bG = bz, bB = bz;
+            if (gouraud) {
+                __m128 v = _mm_add_ps(k.a0, _mm_mul_ps(k.dy, _mm_set1_ps(yc)));
+                bw = _mm_shuffle_ps(v, v, 0x00);
+                bR = _mm_shuffle_ps(v, v, 0x55);
+                bG = _mm_shuffle_ps(v, v, 0xaa);
+                bB = _mm_shuffle_ps(v, v, 0xff);
+            }
+            fragments += bits4[m] + bits4[m4];
+            if (m)
+                shade_cols(&k, bz, bw, bR, bG, bB, k.cz, k.cw, k.cr, k.cg, k.cb, zb, cp,
+                           _mm_castsi128_ps(in), gouraud);
+            if (m4)
+                shade_cols(&k, bz, bw, bR, bG, bB, k.cz4, k.cw4, k.cr4, k.cg4, k.cb4, zb + 4,
+                           cp + 12, _mm_castsi128_ps(in4), gouraud);
+        }
+        e0 = _mm_add_epi32(e0, y0);
+        e1 = _mm_add_epi32(e1, y1);
+        e2 = _mm_add_epi32(e2, y2);
+        if (two) {
+            f0 = _mm_add_epi32(f0, y0);
+            f1 = _mm_add_epi32(f1, y1);
+            f2 = _mm_add_epi32(f2, y2);
+        }
+    }
+    return fragments;
+}
+
+/* Lane l of the group by raster_rows.c's loops, from its planes. */
+static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
+{
+    const sl_batch *b = q->b;
+    int i = q->g + l, c;
+    int64_t X[3], Y[3];
+    float a0[4], dx[4], dy[4];
+    sl_tri t;
+    for (c = 0; c < 3; c++) {
+        X[c] = b->v[i][c]->win.X;
+        Y[c] = b->v[i][c]->win.Y;
+    }
+    t.mode = r->opts.shading;
+    t.nvary = gouraud ? 3 : 0;
+    t.sep_spec = 0;
+    t.rgb888_zf32 = 1;
+    t.simd = 1;
+    t.span = sl_span_rows;
+    t.z.a0 = q->za0[l];
+    t.z.dx = q->zdx[l];
+    t.z.dy = q->zdy[l];
+    t.flat_bytes = gouraud ? 0 : 3;
+    if (gouraud) {
+        _mm_storeu_ps(a0, q->a0[l]);
+        _mm_storeu_ps(dx, q->dx[l]);
+        _mm_storeu_ps(dy, q->dy[l]);
+        t.w.a0 = a0[0]; t.w.dx = dx[0]; t.w.dy = dy[0];
+        for (c = 0; c < 3; c++) {
+            t.vary[c].a0 = a0[1 + c];
+            t.vary[c].dx = dx[1 + c];
+            t.vary[c].dy = dy[1 + c];
+        }
+    } else {
+        sl_row_store(t.flat_px, SL_RGB888, 0, b->flat[i]);
+    }
+    sl_raster_rows_sse2(r, &t, X, Y, b->box[i]);
+}
+
+void sl_batch_flush(sl_renderer *r, sl_batch *b)
+{
+    int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, width = r->fb->full_width;
+    long fragments = 0;
+    group q;
+    for (g = 0; g < b->n; g += 4) {
+        group_setup(r, b, g, &q);
+        for (l = 0; l < q.n; l++) {
+            const int64_t *box = b->box[g + l];
+            r->stats.triangles_drawn++;
+            if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
+                draw_rows(r, &q, l, gouraud);
+            else if (box[1] - box[0] < 4)
+                fragments += gouraud ? draw_tiny(r, &q, l, box, 1, 0) : draw_tiny(r, &q, l, box, 0, 0);
+            else
+                fragments += gouraud ? draw_tiny(r, &q, l, box, 1, 1) : draw_tiny(r, &q, l, box, 0, 1);
+        }
+    }
+    r->stats.fragments_tested += fragments;
+    b->n = 0;
+}
+
+#endif
