@@ -531,7 +531,7 @@ static long soup_render(const soup *s, guarded *g, int y0, int small_box, int si
     if (small_box >= 0)
         r.small_box = small_box;
     if (simd >= 0)
-        r.simd = simd;
+        assert_int_equal(sl_renderer_set_simd(&r, simd), simd);
     assert_int_equal(sl_draw_mesh(&r, &s->mesh, &id, &s->mat, NULL, &err), SL_OK);
     guarded_check(g, px, seed);
     return r.stats.fragments_tested;
@@ -628,7 +628,7 @@ static void test_scan_and_walk_agree(void **state)
  * and half the sets are drawn in the modes they cover: flat, Gouraud,
  * phong-fast, and bishop-weimer (whose small triangles and failed pieces
  * go to phong-fast). */
-static void simd_property(uint32_t seed, long *fragments)
+static void simd_property(uint32_t seed, int level, long *fragments)
 {
     soup s;
     guarded vec, scalar;
@@ -651,12 +651,14 @@ static void simd_property(uint32_t seed, long *fragments)
     }
     guarded_alloc(&vec, rows, 3);
     guarded_alloc(&scalar, rows, 3);
-    f = soup_render(&s, &vec, y0, -1, 1, seed);
-    soup_render(&s, &scalar, y0, -1, 0, seed);
+    f = soup_render(&s, &vec, y0, -1, level, seed);
+    soup_render(&s, &scalar, y0, -1, SL_SIMD_SCALAR, seed);
     if (memcmp(vec.block, scalar.block, 2 * TGUARD + vec.stride * (size_t)rows) != 0)
-        fail_msg("seed %u: the SSE2 and the scalar span loops wrote different colours", seed);
+        fail_msg("seed %u: the %s and the scalar loops wrote different colours", seed,
+                 level == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
     if (memcmp(vec.zblock, scalar.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0)
-        fail_msg("seed %u: the SSE2 and the scalar span loops wrote different depths", seed);
+        fail_msg("seed %u: the %s and the scalar loops wrote different depths", seed,
+                 level == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
     if (s.opts.shading == SL_SHADE_FLAT || s.opts.shading == SL_SHADE_PHONG_FAST ||
         s.opts.shading == SL_SHADE_BISHOP_WEIMER ||
         (s.opts.shading == SL_SHADE_GOURAUD && !s.opts.separate_specular))
@@ -668,14 +670,20 @@ static void simd_property(uint32_t seed, long *fragments)
 static void test_simd_and_scalar_agree(void **state)
 {
     uint32_t seed;
-    long drawn = 0;
+    int level;
     (void)state;
-    for (seed = 1; seed <= TRIANGLE_SEEDS; seed++)
-        simd_property(seed, &drawn);
-    /* the sets gave the flat and Gouraud loops pixels to compare */
-    assert_true(drawn > 10L * TRIANGLE_SEEDS);
-    printf("  %d random triangle sets drawn with and without SSE2 (%ld fragments in the modes covered)\n",
-           TRIANGLE_SEEDS, drawn);
+    if (sl_simd_best() == SL_SIMD_SCALAR)
+        skip(); /* a build without vector loops: nothing to compare */
+    /* each vector level the build and processor have, against the scalar loops */
+    for (level = SL_SIMD_SSE2; level <= sl_simd_best(); level++) {
+        long drawn = 0;
+        for (seed = 1; seed <= TRIANGLE_SEEDS; seed++)
+            simd_property(seed, level, &drawn);
+        /* the sets gave the flat and Gouraud loops pixels to compare */
+        assert_true(drawn > 10L * TRIANGLE_SEEDS);
+        printf("  %d random triangle sets drawn with %s and with the scalar loops (%ld fragments in the modes covered)\n",
+               TRIANGLE_SEEDS, level == SL_SIMD_AVX2 ? "AVX2" : "SSE2", drawn);
+    }
 }
 
 int main(void)

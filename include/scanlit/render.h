@@ -171,12 +171,24 @@ typedef struct sl_renderer {
     int small_box;          /* triangles at most this many pixel columns wide are
                                scanned centre by centre, not edge-walked (same
                                pixels; sl_renderer_init sets SL_SMALL_BOX, 0 = never) */
-    int simd;               /* 1 (sl_renderer_init): SSE2 span loops where built in
-                               (same pixels); 0: the scalar loops */
+    int simd;               /* the vector loops in use, SL_SIMD_*: the best the build
+                               and the processor have (sl_renderer_init); the same
+                               pixels for each (sl_renderer_set_simd) */
     const sl_jobs *jobs;    /* NULL (sl_renderer_init): one thread */
     int count_only;         /* internal: count the triangles, draw nothing */
     sl_render_stats stats;
 } sl_renderer;
+
+/* The vector loops a renderer can use: none (the portable C), SSE2 (the
+ * x86-64 baseline) or AVX2 (chosen at run time on processors that have
+ * it).  Each gives the same bytes as the portable loops for flat, Gouraud
+ * and the fast methods. */
+enum { SL_SIMD_SCALAR = 0, SL_SIMD_SSE2 = 1, SL_SIMD_AVX2 = 2 };
+/* The best this build and processor have. */
+int sl_simd_best(void);
+/* Uses level (SL_SIMD_*) or the best below it that there is; returns the
+ * level in use. */
+int sl_renderer_set_simd(sl_renderer *r, int level);
 
 void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
                       const sl_light *lights, int nlights, sl_vec3 global_ambient,

@@ -69,6 +69,8 @@ typedef struct sl_scene {
     int tess_override;    /* -1: none; 0: auto; N: stacks for every procedural object */
     const sl_jobs *jobs;  /* how sl_scene_render draws: NULL (sl_scene_init) on the caller's
                              thread, else by these jobs (the same bytes for any count) */
+    int simd;             /* the vector loops: -1 (sl_scene_init) the best there is, else
+                             SL_SIMD_* (sl_renderer_set_simd; the same bytes for each) */
 } sl_scene;
 
 /* Everything at its default: 512x512, black, the canonical camera, no lights. */

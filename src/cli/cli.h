@@ -19,7 +19,10 @@ typedef struct cli_render_opts {
     int shading, specular, viewer, interp, lighting, cull, two_sided, sep_spec; /* -1: scene's */
     int tess;                   /* -2: scene's; 0: auto; N */
     int threads;                /* 0: the processors */
+    int simd;                   /* -1: SCANLIT_SIMD, else the best; SL_SIMD_* */
 } cli_render_opts;
+/* The names of SL_SIMD_SCALAR, _SSE2, _AVX2 (NULL-ended). */
+extern const char *const cli_simd_names[];
 
 void cli_render_opts_init(cli_render_opts *o);
 /* Tries argv[*i] (and its value) as a render option.  Returns 1 if it was

@@ -36,7 +36,8 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(argv[1], "--features")) {
-        printf("ppm%s\n", sl_png_available() ? " png" : "");
+        printf("ppm%s%s%s\n", sl_png_available() ? " png" : "",
+               sl_simd_best() >= SL_SIMD_SSE2 ? " sse2" : "", sl_simd_best() >= SL_SIMD_AVX2 ? " avx2" : "");
         return 0;
     }
     if (!strcmp(argv[1], "render"))

@@ -46,9 +46,37 @@ static void apply(const cli_render_opts *o, sl_scene *s)
     if (o->tess >= -1) s->tess_override = o->tess;
 }
 
+/* The vector loops: --simd, else SCANLIT_SIMD, else the best there is;
+ * one the build or processor lacks is a usage error. */
+static int pick_simd(const cli_render_opts *o, int *level)
+{
+    const char *env = getenv("SCANLIT_SIMD"), *what = "--simd";
+    int best = sl_simd_best(), k;
+    *level = o->simd;
+    if (*level < 0 && env && *env) {
+        what = "SCANLIT_SIMD";
+        for (k = 0; cli_simd_names[k] && strcmp(cli_simd_names[k], env); k++)
+            ;
+        if (!cli_simd_names[k]) {
+            fprintf(stderr, "scanlit: SCANLIT_SIMD: unknown value '%s' (one of: scalar sse2 avx2)\n", env);
+            return 0;
+        }
+        *level = k;
+    }
+    if (*level > best) {
+        fprintf(stderr, "scanlit: %s %s: this build or processor has no %s (the best here: %s)\n",
+                what, cli_simd_names[*level], cli_simd_names[*level], cli_simd_names[best]);
+        return 0;
+    }
+    return 1;
+}
+
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
 {
     sl_error err;
+    int simd;
+    if (!pick_simd(o, &simd))
+        return EXIT_USAGE;
     sl_scene_init(s);
     if ((!strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, &err)
                             : sl_scene_load(s, path, &err)) != SL_OK) {
@@ -56,6 +84,7 @@ int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
         return EXIT_BAD_INPUT;
     }
     apply(o, s);
+    s->simd = simd;
     s->jobs = render_jobs();
     if (sl_scene_build(s, &err) != SL_OK) {
         cli_print_error(&err);

@@ -49,7 +49,7 @@ void sl_draw_flush(sl_draw *d)
 /* A plain triangle into the batch, and its corners not yet lit with its
  * material onto the batch's list (a corner lit before with another one
  * first has the batch drawn: it must keep its colour for them). */
-static void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
+static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
                       const sl_material *back, int back_face, const int64_t box[4],
                       const sl_vec3 flat[2], int tiny)
 {
@@ -58,7 +58,7 @@ static void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *fr
     if (d->gouraud) {
         if (!b->light4) {
             sl_vertex_light_corners(d, front, back, xo);
-        } else {
+        } else if (xo[0]->lit != front || xo[1]->lit != front || xo[2]->lit != front) {
             for (c = 0; c < 3; c++)
                 if (xo[c]->lit != front && (xo[c]->lit || (b->nlit && b->front != front))) {
                     sl_draw_flush(d);

@@ -19,8 +19,7 @@
  */
 #include <stddef.h>
 #include <string.h>
-#include "draw.h"
-#include "simd.h"
+#include "batch.h"
 
 #if SL_SIMD
 
@@ -32,20 +31,6 @@ int sl_batch_usable(const sl_renderer *r)
 }
 
 #define T4(a, b, c, d) _MM_TRANSPOSE4_PS(a, b, c, d)
-
-/* Four triangles of the batch, set up: lane l is triangle g + l. */
-typedef struct group {
-    int n;                        /* lanes in use */
-    const sl_batch *b;
-    int g;
-    /* planes: depth as scalars; [1/w, r/w, g/w, b/w] of each lane */
-    float za0[4], zdx[4], zdy[4];
-    __m128 a0[4], dx[4], dy[4];
-    /* tiny lanes: each edge's functions at the box's first row, columns
-     * 0..3, and its steps a row (ey) and four columns (ex4) */
-    __m128i e[3][4];
-    int32_t ey[3][4], ex4[3][4];
-} group;
 
 /* The corners' window x, y, depth, 1/w (wv) and colours (col) of the
  * group's lanes; spare lanes repeat the group's first. */
@@ -183,33 +168,6 @@ static void group_setup(const sl_renderer *r, const sl_batch *b, int g, group *q
     }
 }
 
-/* The four 3-byte pixels of rgb's lanes (r | g << 8 | b << 16), stored at
- * p where mask m is set: packed into 12 bytes, merged with what is there. */
-static const uint64_t keep_lo[16] = {
-    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
-    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull,
-    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
-    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull};
-static const uint32_t keep_hi[16] = {0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff, 0xffffff00u, 0xffffff00u,
-                                     0xffffff00u, 0xffffff00u, 0xffffffffu, 0xffffffffu,
-                                     0xffffffffu, 0xffffffffu};
-static inline void store12(uint8_t *p, __m128i rgb, int m)
-{
-    uint64_t a = (uint64_t)_mm_cvtsi128_si64(rgb), b = (uint64_t)_mm_cvtsi128_si64(_mm_srli_si128(rgb, 8));
-    uint64_t lo = (a & 0xffffffu) | (a >> 32) << 24 | b << 48;
-    uint32_t hi = (uint32_t)((b >> 16) & 0xffu) | (uint32_t)(b >> 32) << 8;
-    if (m != 15) {
-        uint64_t olo;
-        uint32_t ohi;
-        memcpy(&olo, p, 8);
-        memcpy(&ohi, p + 8, 4);
-        lo = (lo & keep_lo[m]) | (olo & ~keep_lo[m]);
-        hi = (hi & keep_hi[m]) | (ohi & ~keep_hi[m]);
-    }
-    memcpy(p, &lo, 8);
-    memcpy(p + 8, &hi, 4);
-}
-
 static const unsigned char bits4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
 /* One triangle's constants in the tiny kernel's registers. */
@@ -239,9 +197,9 @@ SL_SPAN_LOOP void shade_cols(const tiny *k, __m128 bz, __m128 bw, __m128 br, __m
         __m128i r8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(br, cr), inv));
         __m128i g8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(bg, cg), inv));
         __m128i b8 = sse_unorm8(_mm_mul_ps(_mm_add_ps(bb, cb), inv));
-        store12(p, _mm_or_si128(r8, _mm_or_si128(_mm_slli_epi32(g8, 8), _mm_slli_epi32(b8, 16))), m);
+        sl_store12(p, _mm_or_si128(r8, _mm_or_si128(_mm_slli_epi32(g8, 8), _mm_slli_epi32(b8, 16))), m);
     } else {
-        store12(p, k->px, m);
+        sl_store12(p, k->px, m);
     }
 }
 
@@ -385,6 +343,10 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
             r->stats.triangles_drawn++;
             if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
                 draw_rows(r, &q, l, gouraud);
+#if SL_AVX2
+            else if (r->simd >= SL_SIMD_AVX2)
+                fragments += sl_draw_tiny_avx2(r, &q, l, box, gouraud);
+#endif
             else if (box[1] - box[0] < 4)
                 fragments += gouraud ? draw_tiny(r, &q, l, box, 1, 0) : draw_tiny(r, &q, l, box, 0, 0);
             else

@@ -78,7 +78,23 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
     r->env.gl_shininess = gl;
     r->default_material = sl_material_default();
     r->small_box = SL_SMALL_BOX;
-    r->simd = 1;
+    r->simd = sl_simd_best();
+}
+
+int sl_simd_best(void)
+{
+#if SL_AVX2
+    if (__builtin_cpu_supports("avx2"))
+        return SL_SIMD_AVX2;
+#endif
+    return SL_SIMD ? SL_SIMD_SSE2 : SL_SIMD_SCALAR;
+}
+
+int sl_renderer_set_simd(sl_renderer *r, int level)
+{
+    int best = sl_simd_best();
+    r->simd = level < SL_SIMD_SCALAR ? SL_SIMD_SCALAR : level > best ? best : level;
+    return r->simd;
 }
 
 /* The scratch: the transformed vertices (sl_xvertex, what the probe

@@ -51,6 +51,7 @@ void sl_scene_init(sl_scene *s)
     s->global_ambient = sl_v3(0.0f, 0.0f, 0.0f);
     s->opts = sl_render_opts_default();
     s->tess_override = -1;
+    s->simd = -1;
 }
 
 /* All of stream f in a malloc'd buffer with a terminating NUL; `path`
@@ -390,6 +391,8 @@ int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t
     if (scratch && scratch_bytes > 0)
         sl_renderer_set_scratch(&r, scratch, scratch_bytes);
     sl_renderer_set_jobs(&r, s->jobs);
+    if (s->simd >= 0)
+        sl_renderer_set_simd(&r, s->simd);
     for (i = 0; i < s->nobjects; i++) {
         const sl_object *o = &s->objects[i];
         const sl_material *front = o->material >= 0 ? &s->materials[o->material] : NULL;

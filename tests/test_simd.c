@@ -1,0 +1,135 @@
+/* test_simd.c — the vector loops (SSE2, AVX2: sl_renderer_set_simd,
+ * sl_scene.simd) against the portable C: every model, stress and OpenGL
+ * feature scene, every method, both lighting models, at 512x512 (where
+ * the canonical sphere's triangles are the tiny ones of the batch's
+ * eight-lane stamps) and at an odd 97x61: the same bytes, the same
+ * counts, for each level this build and processor have. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <glob.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "scanlit/scanlit.h"
+#include "testutil.h"
+
+typedef struct frame {
+    uint8_t *rgb;
+    float *depth;
+    sl_render_stats st;
+} frame;
+
+static void draw(sl_scene *s, int level, frame *f)
+{
+    size_t n = (size_t)s->width * (size_t)s->height, sb = sl_scene_scratch_bytes(s);
+    void *scratch = sb ? malloc(sb) : NULL;
+    sl_framebuffer fb;
+    sl_error err;
+    f->rgb = malloc(n * 3);
+    f->depth = malloc(n * sizeof *f->depth);
+    assert_non_null(f->rgb);
+    assert_non_null(f->depth);
+    assert_true(!sb || scratch);
+    sl_framebuffer_init(&fb, s->width, s->height, f->rgb, f->depth);
+    s->simd = level;
+    assert_int_equal(sl_scene_render(s, &fb, scratch, sb, &f->st, &err), SL_OK);
+    free(scratch);
+}
+
+static void release(frame *f)
+{
+    free(f->rgb);
+    free(f->depth);
+}
+
+static int same(const sl_scene *s, const frame *a, const frame *b, int level)
+{
+    size_t n = (size_t)s->width * (size_t)s->height;
+    if (memcmp(a->rgb, b->rgb, n * 3) || memcmp(a->depth, b->depth, n * sizeof *a->depth) ||
+        memcmp(&a->st, &b->st, sizeof a->st)) {
+        print_message("%s, %s, %dx%d: %s differs from the scalar loops\n", s->path,
+                      sl_shading_name(s->opts.shading), s->width, s->height,
+                      level == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
+        tu_write_failure("simd", s->width, s->height, b->rgb, a->rgb, NULL);
+        return 0;
+    }
+    return 1;
+}
+
+static void test_every_level_draws_the_same_bytes(void **state)
+{
+    static const int sizes[2][2] = {{512, 512}, {97, 61}};
+    glob_t g;
+    size_t i;
+    int m, gl, z, level, bad = 0, compared = 0;
+    (void)state;
+    if (sl_simd_best() == SL_SIMD_SCALAR)
+        skip(); /* a build without vector loops */
+    assert_int_equal(glob("models/*.scene", 0, NULL, &g), 0);
+    assert_int_equal(glob("models/stress/*.scene", GLOB_APPEND, NULL, &g), 0);
+    assert_int_equal(glob("models/gl/*.scene", GLOB_APPEND, NULL, &g), 0);
+    for (i = 0; i < g.gl_pathc; i++)
+        for (m = 0; m < sl_shading_count(); m++)
+            for (gl = 0; gl < 2; gl++)
+                for (z = 0; z < 2; z++) {
+                    sl_scene s;
+                    sl_error err;
+                    frame scalar, vec;
+                    sl_scene_init(&s);
+                    assert_int_equal(sl_scene_load(&s, g.gl_pathv[i], &err), SL_OK);
+                    s.width = sizes[z][0];
+                    s.height = sizes[z][1];
+                    s.opts.shading = (sl_shading)m;
+                    s.opts.lighting = gl ? SL_LIGHTING_GL : SL_LIGHTING_TEXTBOOK;
+                    assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+                    draw(&s, SL_SIMD_SCALAR, &scalar);
+                    for (level = SL_SIMD_SSE2; level <= sl_simd_best(); level++) {
+                        draw(&s, level, &vec);
+                        bad += !same(&s, &scalar, &vec, level);
+                        compared++;
+                        release(&vec);
+                    }
+                    release(&scalar);
+                    sl_scene_release(&s);
+                }
+    globfree(&g);
+    assert_int_equal(bad, 0);
+    assert_true(compared > 200);
+    printf("  %d frames drawn by each vector level (best here: %s) and by the scalar loops\n",
+           compared / sl_simd_best(), sl_simd_best() == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
+}
+
+/* A level above what there is falls back to the best there is. */
+static void test_set_simd_clamps(void **state)
+{
+    sl_renderer r;
+    sl_framebuffer fb;
+    sl_camera cam;
+    sl_render_opts o = sl_render_opts_default();
+    uint8_t px[3];
+    (void)state;
+    sl_framebuffer_init(&fb, 1, 1, px, NULL);
+    memset(&cam, 0, sizeof cam);
+    cam.eye = sl_v3(0, 0, 3);
+    cam.up = sl_v3(0, 1, 0);
+    cam.fovy_degrees = 45.0f;
+    cam.znear = 1.0f;
+    cam.zfar = 10.0f;
+    sl_renderer_init(&r, &fb, &cam, NULL, 0, sl_v3(0, 0, 0), &o);
+    assert_int_equal(r.simd, sl_simd_best());
+    assert_int_equal(sl_renderer_set_simd(&r, 99), sl_simd_best());
+    assert_int_equal(sl_renderer_set_simd(&r, -5), SL_SIMD_SCALAR);
+    assert_int_equal(sl_renderer_set_simd(&r, SL_SIMD_SCALAR), SL_SIMD_SCALAR);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_level_draws_the_same_bytes),
+        cmocka_unit_test(test_set_simd_clamps),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
