@@ -331,8 +331,8 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
     sl_setup s;
     sl_tri_shape g;
     sl_plane w, q;
-    float y = (float)c->row + 0.5f, x0, iw[3];
-    int off, k, i, x, affine = c->r.opts.interp == SL_INTERP_AFFINE;
+    float y = (float)c->row + 0.5f, iw[3];
+    int off, k, i, affine = c->r.opts.interp == SL_INTERP_AFFINE;
     int sep = c->r.opts.separate_specular != 0;
     memset(o, 0, sizeof *o);
     o->mode = mode;
@@ -340,11 +340,9 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
     drawn_vertices(c, mode, v, &s, &off);
     o->nvary = mode == SL_SHADE_GOURAUD ? (sep ? 6 : 3) : mode == SL_SHADE_PHONG ? 6 : 0;
     sl_tri_shape_init(&g, s.wx, s.wy);
-    x0 = (float)f->xl + 0.5f;
     for (i = 0; i < 3; i++)
         iw[i] = affine ? 1.0f : s.iw[i];
     sl_plane_setup(&w, &g, iw[0], iw[1], iw[2]);
-    o->w = sl_plane_at(&w, x0, y);
     for (k = 0; k < o->nvary; k++) {
         float a[3];
         int first = f->side ? off : 0;
@@ -353,19 +351,10 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
             a[i] = v[i].v[first + k] * iw[i];
         }
         sl_plane_setup(&q, &g, a[0], a[1], a[2]);
-        if (mode == SL_SHADE_GOURAUD) { /* at the pixel's centre (raster_rows.c) */
-            o->q[k] = sl_plane_at_centre(&q, (float)c->x + 0.5f, y);
-        } else { /* Phong: from the span's first centre, stepped pixel by pixel */
-            o->q[k] = sl_plane_at(&q, x0, y);
-            for (x = f->xl; x < c->x; x++)
-                o->q[k] += q.dx;
-        }
+        /* at the pixel's centre (raster_rows.c, shade.c's span_phong) */
+        o->q[k] = sl_plane_at_centre(&q, (float)c->x + 0.5f, y);
     }
-    if (mode == SL_SHADE_GOURAUD)
-        o->w = sl_plane_at_centre(&w, (float)c->x + 0.5f, y);
-    else
-        for (x = f->xl; x < c->x; x++)
-            o->w += w.dx;
+    o->w = sl_plane_at_centre(&w, (float)c->x + 0.5f, y);
     o->color = mode == SL_SHADE_FLAT ? flat_color(c, o) : fragment_color(c, o);
     o->rgb[0] = sl_unorm8(o->color.x);
     o->rgb[1] = sl_unorm8(o->color.y);

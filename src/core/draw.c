@@ -9,9 +9,7 @@
  */
 #include <string.h>
 #include "draw.h"
-#if SL_SIMD
-#include <emmintrin.h>
-#endif
+#include "simd.h"
 
 /* The triangle crosses a clip plane: clip, then draw the polygon as a fan. */
 static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)

@@ -76,8 +76,6 @@ typedef struct sl_batch {
 int sl_batch_usable(const sl_renderer *r);
 /* Sets up and draws the batch's triangles, their corners lit; empties it. */
 void sl_batch_flush(sl_renderer *r, sl_batch *b);
-/* 1 when sl_light4 can light for env (no attenuation, no spot). */
-int sl_light4_usable(const sl_lighting *env);
 /* Gouraud: lights four vertices (light_simd.c; the same colours as
  * sl_vertex_light). */
 struct sl_draw;

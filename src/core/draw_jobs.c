@@ -16,6 +16,7 @@
  */
 #include <string.h>
 #include "draw.h"
+#include "simd.h"
 
 #if SL_JOBS
 

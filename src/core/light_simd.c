@@ -57,7 +57,7 @@ int sl_light4_usable(const sl_lighting *env)
 /* One light's terms added to the lanes' sums (light.c's light_terms with
  * w = 1: no attenuation, no spot). */
 static void light4(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x4 P,
-                   v3x4 N, v3x4 V, v3x4 *amb, v3x4 *dif, v3x4 *spe)
+                   v3x4 N, v3x4 V, int live, v3x4 *amb, v3x4 *dif, v3x4 *spe)
 {
     float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
     __m128 NdotL, lit, base, pw;
@@ -81,7 +81,7 @@ static void light4(const sl_lighting *env, const sl_eye_light *l, const sl_mater
     dif->y = _mm_add_ps(dif->y, _mm_mul_ps(_mm_set1_ps(m->kd.y * l->IL.y), lit));
     dif->z = _mm_add_ps(dif->z, _mm_mul_ps(_mm_set1_ps(m->kd.z * l->IL.z), lit));
     {
-        int front = _mm_movemask_ps(_mm_cmpgt_ps(NdotL, _mm_setzero_ps())), k;
+        int front = _mm_movemask_ps(_mm_cmpgt_ps(NdotL, _mm_setzero_ps())) & live, k;
         float b[4], p[4];
         if (!front || !((m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
                         (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f)))
@@ -131,29 +131,16 @@ static void store_side(sl_xvertex *const v[4], int side, v3x4 c, v3x4 s)
     }
 }
 
-/* The colour of one side of four vertices (v may repeat), lit with m:
- * what light_vertex stores. */
-static void light_side(const sl_draw *d, const sl_material *m, sl_xvertex *const v[4], int side)
+void sl_shade4(const sl_lighting *env, const sl_material *m, int sep_spec, const __m128 p[3],
+               const __m128 n[3], int live, __m128 col[3], __m128 sec[3])
 {
-    const sl_lighting *env = &d->r->env;
-    const size_t pe = offsetof(sl_xvertex, eye), pn = offsetof(sl_xvertex, n);
-    v3x4 P, N, V, amb, dif, spe, c, s;
+    v3x4 P, N, V, amb, dif, spe, c;
     int i;
-    P.x = load4((const sl_xvertex *const *)v, pe);
-    P.y = load4((const sl_xvertex *const *)v, pe + 4);
-    P.z = load4((const sl_xvertex *const *)v, pe + 8);
-    N.x = load4((const sl_xvertex *const *)v, pn);
-    N.y = load4((const sl_xvertex *const *)v, pn + 4);
-    N.z = load4((const sl_xvertex *const *)v, pn + 8);
-    if (side) { /* the back: -N */
-        __m128 sign = _mm_set1_ps(-0.0f);
-        N.x = _mm_xor_ps(N.x, sign);
-        N.y = _mm_xor_ps(N.y, sign);
-        N.z = _mm_xor_ps(N.z, sign);
-    }
+    P.x = p[0]; P.y = p[1]; P.z = p[2];
+    N.x = n[0]; N.y = n[1]; N.z = n[2];
     if (env->viewer == SL_VIEWER_INFINITE) {
         V = set3(sl_v3(0.0f, 0.0f, 1.0f));
-    } else {
+    } else { /* V = normalize(-P) */
         __m128 sign = _mm_set1_ps(-0.0f);
         V.x = _mm_xor_ps(P.x, sign);
         V.y = _mm_xor_ps(P.y, sign);
@@ -164,24 +151,43 @@ static void light_side(const sl_draw *d, const sl_material *m, sl_xvertex *const
     amb = set3(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
     dif = spe = set3(sl_v3(0.0f, 0.0f, 0.0f));
     for (i = 0; i < env->nlights; i++)
-        light4(env, &env->light[i], m, P, N, V, &amb, &dif, &spe);
+        light4(env, &env->light[i], m, P, N, V, live, &amb, &dif, &spe);
     /* Ke + the sums, clamped: apart (primary, secondary) or together */
     c.x = _mm_add_ps(_mm_set1_ps(m->ke.x), amb.x);
     c.y = _mm_add_ps(_mm_set1_ps(m->ke.y), amb.y);
     c.z = _mm_add_ps(_mm_set1_ps(m->ke.z), amb.z);
-    if (d->sep_spec) {
-        c.x = sse_clamp01(_mm_add_ps(c.x, dif.x));
-        c.y = sse_clamp01(_mm_add_ps(c.y, dif.y));
-        c.z = sse_clamp01(_mm_add_ps(c.z, dif.z));
-        s.x = sse_clamp01(spe.x);
-        s.y = sse_clamp01(spe.y);
-        s.z = sse_clamp01(spe.z);
+    if (sep_spec) {
+        col[0] = sse_clamp01(_mm_add_ps(c.x, dif.x));
+        col[1] = sse_clamp01(_mm_add_ps(c.y, dif.y));
+        col[2] = sse_clamp01(_mm_add_ps(c.z, dif.z));
+        sec[0] = sse_clamp01(spe.x);
+        sec[1] = sse_clamp01(spe.y);
+        sec[2] = sse_clamp01(spe.z);
     } else {
-        c.x = sse_clamp01(_mm_add_ps(c.x, _mm_add_ps(dif.x, spe.x)));
-        c.y = sse_clamp01(_mm_add_ps(c.y, _mm_add_ps(dif.y, spe.y)));
-        c.z = sse_clamp01(_mm_add_ps(c.z, _mm_add_ps(dif.z, spe.z)));
-        s = set3(sl_v3(0.0f, 0.0f, 0.0f));
+        col[0] = sse_clamp01(_mm_add_ps(c.x, _mm_add_ps(dif.x, spe.x)));
+        col[1] = sse_clamp01(_mm_add_ps(c.y, _mm_add_ps(dif.y, spe.y)));
+        col[2] = sse_clamp01(_mm_add_ps(c.z, _mm_add_ps(dif.z, spe.z)));
+        sec[0] = sec[1] = sec[2] = _mm_setzero_ps();
     }
+}
+
+/* The colour of one side of four vertices (v may repeat), lit with m:
+ * what light_vertex stores. */
+static void light_side(const sl_draw *d, const sl_material *m, sl_xvertex *const v[4], int side)
+{
+    const size_t pe = offsetof(sl_xvertex, eye), pn = offsetof(sl_xvertex, n);
+    __m128 P[3], N[3], col[3], sec[3];
+    v3x4 c, s;
+    int k;
+    for (k = 0; k < 3; k++) {
+        P[k] = load4((const sl_xvertex *const *)v, pe + 4 * (size_t)k);
+        N[k] = load4((const sl_xvertex *const *)v, pn + 4 * (size_t)k);
+        if (side) /* the back: -N */
+            N[k] = _mm_xor_ps(N[k], _mm_set1_ps(-0.0f));
+    }
+    sl_shade4(&d->r->env, m, d->sep_spec, P, N, 15, col, sec);
+    c.x = col[0]; c.y = col[1]; c.z = col[2];
+    s.x = sec[0]; s.y = sec[1]; s.z = sec[2];
     store_side(v, side, c, s);
 }
 

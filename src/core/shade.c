@@ -13,25 +13,74 @@
 #include <string.h>
 #include "simd.h"
 
+#if SL_SIMD
+/* span_phong four fragments at a time (RGB888 + float depth, lights
+ * without attenuation or spot): the same operations in each lane, the
+ * equation by sl_shade4.  Returns where it stopped: the rest of the span
+ * (past the row's last four columns) is the scalar loop's. */
+static int span_phong_sse2(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
+{
+    const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+    __m128 qr[6], dq[6], wr = _mm_set1_ps(t->w.a0 + t->w.dy * y), dw = _mm_set1_ps(t->w.dx);
+    __m128 sign = _mm_set1_ps(t->side ? -1.0f : 1.0f);
+    int k, x, width = r->fb->full_width;
+    for (k = 0; k < 6; k++) {
+        qr[k] = _mm_set1_ps(t->vary[k].a0 + t->vary[k].dy * y);
+        dq[k] = _mm_set1_ps(t->vary[k].dx);
+    }
+    for (x = xl; x <= xr; x += 4) {
+        __m128 live, xc, inv, P[3], N[3], c[3], sec[3];
+        int m;
+        if (x + 3 <= xr && x + 3 < width)
+            m = sse_depth_pass(s, x, lanes);
+        else if (sse_tail_lanes(width, x, xr, lanes, &live))
+            m = sse_depth_pass_live(s, x, lanes, live);
+        else
+            break;
+        if (!m)
+            continue;
+        xc = _mm_add_ps(_mm_set1_ps((float)x + 0.5f), lanes);
+        inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(wr, _mm_mul_ps(dw, xc)));
+        for (k = 0; k < 3; k++) { /* P = (P/w) w, N = ((N/w) w) sign */
+            P[k] = _mm_mul_ps(_mm_add_ps(qr[k], _mm_mul_ps(dq[k], xc)), inv);
+            N[k] = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(qr[3 + k], _mm_mul_ps(dq[3 + k], xc)), inv), sign);
+        }
+        sl_shade4(&r->env, t->mat, t->sep_spec, P, N, m, c, sec);
+        if (t->sep_spec)
+            for (k = 0; k < 3; k++)
+                c[k] = _mm_add_ps(c[k], sec[k]);
+        sse_store_rgb(s, x, sse_unorm8(c[0]), sse_unorm8(c[1]), sse_unorm8(c[2]), m);
+    }
+    return x;
+}
+#endif
+
 /* Phong: P and N interpolated, N renormalized (sl_illuminate does it), the
- * illumination equation evaluated at every fragment. */
+ * illumination equation evaluated at every fragment.  The interpolants
+ * are planes taken at the fragment's centre, (a0 + dy*yc) + dx*xc, as
+ * the row loops take theirs: a function of the pixel alone. */
 static void span_phong(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y)
 {
-    float q[6], dq[6], w, dw, sign = t->side ? -1.0f : 1.0f;
+    float qr[6], wr = t->w.a0 + t->w.dy * y, sign = t->side ? -1.0f : 1.0f;
     int k, x;
-    sl_phong_start(t, xl, y, q, dq, &w, &dw);
-    for (x = xl; x <= xr; x++, w += dw) {
+#if SL_SIMD
+    if (t->phong_sse2)
+        xl = span_phong_sse2(r, t, s, xl, xr, y);
+#endif
+    for (k = 0; k < 6; k++)
+        qr[k] = t->vary[k].a0 + t->vary[k].dy * y;
+    for (x = xl; x <= xr; x++) {
         if (sl_depth_pass(s, x)) {
-            float inv = 1.0f / w;
+            float xc = (float)x + 0.5f, q[6], inv = 1.0f / (wr + t->w.dx * xc);
             sl_vec3 P, N, c;
             sl_terms terms;
+            for (k = 0; k < 6; k++)
+                q[k] = qr[k] + t->vary[k].dx * xc;
             sl_phong_at(q, inv, sign, &P, &N);
             sl_illuminate(&r->env, t->mat, P, N, &terms);
             c = sl_terms_color(&terms, t->sep_spec);
             sl_span_store(s, x, c);
         }
-        for (k = 0; k < 6; k++)
-            q[k] += dq[k];
     }
 }
 
@@ -89,6 +138,10 @@ static void tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side
     t->mat = p->mat[side];
     t->rgb888_zf32 = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
     t->simd = SL_SIMD && r->simd;
+    t->phong_sse2 = 0;
+#if SL_SIMD
+    t->phong_sse2 = t->simd && t->rgb888_zf32 && sl_light4_usable(&r->env);
+#endif
 #if SL_FAST_METHODS
     t->bw = 0;
     t->nfl = 0;
