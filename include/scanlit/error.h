@@ -11,6 +11,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define SL_OK 0
 #define SL_FAIL (-1)
 
@@ -28,5 +32,9 @@ int sl_error_set(sl_error *e, const char *file, int line, const char *fmt, ...);
 void sl_error_clear(sl_error *e);
 /* "file:line: message", "file: message" or "message" into buf. */
 const char *sl_error_format(const sl_error *e, char *buf, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

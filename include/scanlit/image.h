@@ -14,6 +14,10 @@
 #include <stdio.h>
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 int sl_image_write(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
 int sl_image_write_ppm(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
 int sl_image_write_png(const char *path, int width, int height, const uint8_t *rgb, sl_error *err);
@@ -33,5 +37,9 @@ int sl_png_available(void); /* 1 when built with libpng */
 int sl_image_temp_name(const char *path, int attempt, char *buf, size_t size);
 /* 1 if path ends in ext (case-insensitive), e.g. ".png" */
 int sl_path_has_ext(const char *path, const char *ext);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -24,6 +24,10 @@
 
 #include "scanlit/math.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The largest colour number the scene and MTL parsers take (a material's
  * Ka Kd Ks Ke and colour, a light's Ia IL Is, the global ambient): with
  * it, no product of the equation, Ka*Ia*att with the saturated att of
@@ -134,5 +138,9 @@ sl_vec3 sl_shade_point(const sl_lighting *env, const sl_material *m, sl_vec3 P, 
 /* max(x,0)^n with 0^0 = 1 (Mesa's choice), any negative or NaN x -> 0 (n > 0),
  * and finite for every n >= 0. */
 float sl_spec_pow(float x, float n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 
 #include <math.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct sl_vec3 { float x, y, z; } sl_vec3;
 typedef struct sl_vec4 { float x, y, z, w; } sl_vec4;
 typedef struct sl_mat4 { float m[16]; } sl_mat4;
@@ -95,5 +99,9 @@ static inline sl_vec4 sl_mat4_mul_xyzw(const sl_mat4 *a, float x, float y, float
 }
 sl_vec3 sl_mat4_mul_point(const sl_mat4 *a, sl_vec3 p);            /* w = 1, no divide */
 sl_vec3 sl_mat4_mul_dir(const sl_mat4 *a, sl_vec3 d);              /* w = 0 */
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

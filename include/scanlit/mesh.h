@@ -17,6 +17,10 @@
 #include "scanlit/light.h"
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifndef SL_MAX_MESH_VERTICES
 #define SL_MAX_MESH_VERTICES (1 << 24) /* loaders refuse more, with an error */
 #endif
@@ -77,5 +81,9 @@ int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_er
 /* Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns (others ignored).  Appends to a
  * heap array *mats of *nmats entries (realloc'd); free() it when done. */
 int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -23,6 +23,10 @@
 #include <stdint.h>
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* PSNR reported when the images agree exactly (RMSE = 0), in place of +inf. */
 #define SL_PSNR_CAP 999.0
 
@@ -74,5 +78,9 @@ int sl_metrics_heatmap(int width, int height, const uint8_t *a, const uint8_t *m
 
 /* The ramp itself: v in 0..255 to RGB. */
 void sl_heat_color(int v, uint8_t rgb[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -39,6 +39,10 @@
 #include "scanlit/scene.h"
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Which GL implementation draws a mode.  AUTO: fixed function wherever it
  * computes the requested equation exactly, GLSL elsewhere.  SHADERS: GLSL
  * for every mode, to check the shaders against fixed function. */
@@ -75,5 +79,9 @@ void sl_gl_shutdown(void);
 /* How s would be drawn, in words ("fixed function, GL_SMOOTH", "GLSL
  * per-fragment", ...).  Static string; needs no GL. */
 const char *sl_gl_method(const sl_scene *s, sl_gl_pipeline pipeline);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

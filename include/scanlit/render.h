@@ -30,6 +30,10 @@
 #include "scanlit/mesh.h"
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* SL_FAST_METHODS 0 leaves phong-fast, bishop-weimer and adaptive out of
  * the build (about 10.6 KiB of Cortex-M4 code, docs/embedded.md); those modes then shade as
  * phong and sl_shading_count() lists only flat, gouraud and phong. */
@@ -215,5 +219,9 @@ static inline uint8_t sl_unorm8(float c)
     v.f = t + 12582912.0f;
     return (uint8_t)(v.u & 0xffu);
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -21,6 +21,14 @@
 #include "scanlit/scene.h"
 #include "scanlit/image.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define SL_VERSION "0.1.0"
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

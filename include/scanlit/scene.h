@@ -13,6 +13,10 @@
 #include <stdio.h>
 #include "scanlit/render.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifndef SL_MAX_MATERIALS
 #define SL_MAX_MATERIALS 1024
 #endif
@@ -114,5 +118,9 @@ float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float objec
 sl_camera sl_camera_canonical(void);
 sl_mat4 sl_camera_view(const sl_camera *c);
 sl_mat4 sl_camera_projection(const sl_camera *c, int width, int height);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -51,6 +51,10 @@
 #include "scanlit/scene.h"
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum sl_truth_mode { SL_TRUTH_ANALYTIC = 0, SL_TRUTH_MESH = 1 } sl_truth_mode;
 
 /* One light's share at a sample, eye space. */
@@ -100,5 +104,9 @@ int sl_truth_render(const sl_scene *s, sl_truth_mode mode, uint8_t *rgb, uint8_t
  * value of the equation in *out (for `scanlit probe`). */
 int sl_truth_pixel(const sl_scene *s, sl_truth_mode mode, int x, int y, sl_truth_sample *out,
                    sl_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
