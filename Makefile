@@ -3,7 +3,7 @@
 #   make run        render models/sphere.scene to out/sphere.png (.ppm without libpng)
 #   make test       install test dependencies if missing, build and run every test
 #   make NO_PNG=1   leave libpng out;  make CC=clang;  make test SANITIZE=1
-#   make install PREFIX=/usr/local
+#   make install PREFIX=/usr/local   (and make uninstall; mk/install.mk)
 
 CC      ?= cc
 PREFIX  ?= /usr/local
@@ -63,7 +63,7 @@ ifneq ($(BUILD_FLAGS),$(strip $(shell cat $(BUILD)/flags 2>/dev/null)))
   $(file >$(BUILD)/flags,$(BUILD_FLAGS))
 endif
 
-.PHONY: all lib run test check-deps check-core check-options install clean
+.PHONY: all lib run test check-deps check-core check-options clean
 
 all: $(LIB) $(CLI)
 lib: $(LIB)
@@ -119,14 +119,6 @@ check-options:
 
 .PHONY: all-tests
 all-tests: all $(TEST_BIN)
-
-install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/scanlit
-	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/scanlit
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libscanlit.a
-	install -m 644 include/scanlit/*.h $(DESTDIR)$(PREFIX)/include/scanlit/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBS@|$(strip $(LIBS))|' scanlit.pc.in \
-	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/scanlit.pc
 
 clean:
 	rm -rf build build-san build-clang $(OUT)

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <sys/wait.h>
 #include "testutil.h"
+#include "scanlit/scanlit.h"
 
 #ifndef SL_BUILD_DIR
 #define SL_BUILD_DIR "build"
@@ -32,46 +33,177 @@ static int sh(const char *cmd)
     return st == -1 || !WIFEXITED(st) ? -1 : WEXITSTATUS(st);
 }
 
+#define PREFIX "out/test-tmp/prefix"
+
+/* A program outside the tree: loads the canonical scene, prints its
+ * triangles.  The same text compiles as C99 and as C++. */
+static const char use_prog[] =
+    "#include <scanlit/scanlit.h>\n"
+    "#include <stdio.h>\n"
+    "int main(void) {\n"
+    "    sl_scene s; sl_error e;\n"
+    "    sl_scene_init(&s);\n"
+    "    if (sl_scene_load(&s, \"models/sphere.scene\", &e) || sl_scene_build(&s, &e)) return 1;\n"
+    "    printf(\"%d\\n\", s.objects[0].mesh.ntris);\n"
+    "    sl_scene_release(&s);\n"
+    "    return 0;\n"
+    "}\n";
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* `make install` (or uninstall) into `dest` with PREFIX=prefix, quietly. */
+static int make_install(const char *target, const char *dest, const char *prefix)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "make -s -j2 %s BUILD=%s SANITIZE=%s DESTDIR=\"%s\" PREFIX=\"%s\" "
+             ">out/test-tmp/install.log 2>&1", target, SL_BUILD_DIR, SL_SANITIZE, dest, prefix);
+    return sh(cmd);
+}
+
+/* Runs the program built at out/test-tmp/NAME; its count of triangles. */
+static int run_use(const char *name)
+{
+    char cmd[512], *out;
+    int n;
+    snprintf(cmd, sizeof cmd, "out/test-tmp/%s >out/test-tmp/use.txt", name);
+    assert_int_equal(sh(cmd), 0);
+    out = tu_read_file("out/test-tmp/use.txt", NULL);
+    assert_non_null(out);
+    n = atoi(out);
+    free(out);
+    return n;
+}
+
+/* 1 when the ELF file's dynamic section names a NEEDED libscanlit. */
+static int needs_shared_scanlit(const char *path)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "readelf -d %s | grep -q 'NEEDED.*libscanlit'", path);
+    return sh(cmd) == 0;
+}
+
+#define PKG "PKG_CONFIG_PATH=\"$PWD/" PREFIX "/lib/pkgconfig\"; export PKG_CONFIG_PATH; "
+
 static void test_install_and_use(void **state)
 {
     char cmd[2048];
-    const char *prog =
-        "#include <scanlit/scanlit.h>\n"
-        "#include <stdio.h>\n"
-        "int main(void) {\n"
-        "    sl_scene s; sl_error e;\n"
-        "    sl_scene_init(&s);\n"
-        "    if (sl_scene_load(&s, \"models/sphere.scene\", &e) || sl_scene_build(&s, &e)) return 1;\n"
-        "    printf(\"%d\\n\", s.objects[0].mesh.ntris);\n"
-        "    sl_scene_release(&s);\n"
-        "    return 0;\n"
-        "}\n";
-    FILE *f;
-    char *out;
     (void)state;
     tu_tmp_path("x");
-    assert_int_equal(sh("rm -rf out/test-tmp/prefix"), 0);
-    snprintf(cmd, sizeof cmd, "make -s install BUILD=%s SANITIZE=%s PREFIX=\"$PWD/out/test-tmp/prefix\" "
-             ">out/test-tmp/install.log 2>&1", SL_BUILD_DIR, SL_SANITIZE);
+    assert_int_equal(sh("rm -rf " PREFIX), 0);
+    snprintf(cmd, 1024, "%s/" PREFIX, getenv("PWD") ? getenv("PWD") : ".");
+    assert_int_equal(make_install("install", "", cmd), 0);
+    assert_true(tu_exists(PREFIX "/bin/scanlit"));
+    assert_true(tu_exists(PREFIX "/lib/libscanlit.a"));
+    assert_true(tu_exists(PREFIX "/include/scanlit/scanlit.h"));
+    assert_true(tu_exists(PREFIX "/lib/pkgconfig/scanlit.pc"));
+    assert_true(tu_exists(PREFIX "/share/man/man1/scanlit.1"));
+    write_text("out/test-tmp/use_scanlit.c", use_prog);
+    /* static: the archive itself, its dependencies from Libs.private */
+    snprintf(cmd, sizeof cmd, PKG "cc -std=c99 %s out/test-tmp/use_scanlit.c $(pkg-config --cflags scanlit) "
+             PREFIX "/lib/libscanlit.a $(pkg-config --static --libs-only-l scanlit | sed 's/-lscanlit//') "
+             "-o out/test-tmp/use_static >out/test-tmp/install.log 2>&1", SL_SAN_FLAGS);
     assert_int_equal(sh(cmd), 0);
-    assert_true(tu_exists("out/test-tmp/prefix/bin/scanlit"));
-    assert_true(tu_exists("out/test-tmp/prefix/lib/libscanlit.a"));
-    assert_true(tu_exists("out/test-tmp/prefix/include/scanlit/scanlit.h"));
-    assert_true(tu_exists("out/test-tmp/prefix/lib/pkgconfig/scanlit.pc"));
-    f = fopen("out/test-tmp/use_scanlit.c", "w");
-    assert_non_null(f);
-    fputs(prog, f);
-    fclose(f);
-    snprintf(cmd, sizeof cmd, "PKG_CONFIG_PATH=\"$PWD/out/test-tmp/prefix/lib/pkgconfig\"; export PKG_CONFIG_PATH; "
-             "cc -std=c99 %s out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs scanlit) "
-             "-o out/test-tmp/use_scanlit >out/test-tmp/install.log 2>&1", SL_SAN_FLAGS);
+    assert_false(needs_shared_scanlit("out/test-tmp/use_static"));
+    assert_true(run_use("use_static") > 100);
+    assert_int_equal(sh(PREFIX "/bin/scanlit --version >/dev/null"), 0);
+}
+
+/* The shared library: libscanlit.so.MAJOR.MINOR with soname
+ * libscanlit.so.MAJOR, the two links to it, only sl_ symbols exported,
+ * and a C program linked with plain `pkg-config --libs` runs against it. */
+static void test_shared_library(void **state)
+{
+    char cmd[2048];
+    int major, minor;
+    (void)state;
+    assert_int_equal(sscanf(SL_VERSION, "%d.%d", &major, &minor), 2);
+    snprintf(cmd, sizeof cmd, "test -f " PREFIX "/lib/libscanlit.so.%d.%d && test ! -L "
+             PREFIX "/lib/libscanlit.so.%d.%d && test \"$(readlink " PREFIX "/lib/libscanlit.so.%d)\" = "
+             "libscanlit.so.%d.%d && test \"$(readlink " PREFIX "/lib/libscanlit.so)\" = libscanlit.so.%d",
+             major, minor, major, minor, major, major, minor, major);
     assert_int_equal(sh(cmd), 0);
-    assert_int_equal(sh("out/test-tmp/use_scanlit >out/test-tmp/use.txt"), 0);
-    out = tu_read_file("out/test-tmp/use.txt", NULL);
-    assert_non_null(out);
-    assert_true(atoi(out) > 100);
-    free(out);
-    assert_int_equal(sh("out/test-tmp/prefix/bin/scanlit --version >/dev/null"), 0);
+    snprintf(cmd, sizeof cmd, "readelf -d " PREFIX "/lib/libscanlit.so.%d.%d | "
+             "grep -q 'SONAME.*\\[libscanlit\\.so\\.%d\\]'", major, minor, major);
+    assert_int_equal(sh(cmd), 0);
+    snprintf(cmd, sizeof cmd, "nm -D --defined-only " PREFIX "/lib/libscanlit.so.%d.%d | "
+             "awk 'NF == 3 && $2 ~ /[TDBR]/ { print $3 }' >out/test-tmp/exports.txt", major, minor);
+    assert_int_equal(sh(cmd), 0);
+    assert_int_equal(sh("grep -q '^sl_scene_load$' out/test-tmp/exports.txt"), 0);
+    assert_int_not_equal(sh("grep -v '^sl_' out/test-tmp/exports.txt"), 0);
+    snprintf(cmd, sizeof cmd, PKG "cc -std=c99 %s out/test-tmp/use_scanlit.c $(pkg-config --cflags --libs scanlit) "
+             "-Wl,-rpath,\"$PWD/" PREFIX "/lib\" -o out/test-tmp/use_shared >out/test-tmp/install.log 2>&1",
+             SL_SAN_FLAGS);
+    assert_int_equal(sh(cmd), 0);
+    assert_true(needs_shared_scanlit("out/test-tmp/use_shared"));
+    assert_true(run_use("use_shared") > 100);
+}
+
+/* The installed headers in a C++ program, linked against the installed
+ * shared library. */
+static void test_cxx_program(void **state)
+{
+    char cmd[2048];
+    (void)state;
+    if (sh("command -v g++ >/dev/null 2>&1") != 0) {
+        fprintf(stderr, "test_cxx_program: skipped: no g++ (apt-get install g++)\n");
+        skip();
+    }
+    write_text("out/test-tmp/use_scanlit.cpp", use_prog);
+    snprintf(cmd, sizeof cmd, PKG "g++ -std=c++11 -Wall -Wextra -pedantic -Werror %s "
+             "out/test-tmp/use_scanlit.cpp $(pkg-config --cflags --libs scanlit) "
+             "-Wl,-rpath,\"$PWD/" PREFIX "/lib\" -o out/test-tmp/use_cxx >out/test-tmp/install.log 2>&1",
+             SL_SAN_FLAGS);
+    assert_int_equal(sh(cmd), 0);
+    assert_true(needs_shared_scanlit("out/test-tmp/use_cxx"));
+    assert_true(run_use("use_cxx") > 100);
+}
+
+/* `make uninstall` with the DESTDIR and PREFIX of `make install` leaves
+ * folders only, and empty ones. */
+static void test_uninstall_removes_everything(void **state)
+{
+    const char *dest = "out/test-tmp/dest";
+    char cmd[512];
+    (void)state;
+    tu_tmp_path("x");
+    assert_int_equal(sh("rm -rf out/test-tmp/dest"), 0);
+    assert_int_equal(make_install("install", dest, "/opt/sl"), 0);
+    assert_true(tu_exists("out/test-tmp/dest/opt/sl/bin/scanlit"));
+    assert_true(tu_exists("out/test-tmp/dest/opt/sl/share/man/man1/scanlit.1"));
+    assert_int_equal(make_install("uninstall", dest, "/opt/sl"), 0);
+    snprintf(cmd, sizeof cmd, "test -z \"$(find %s ! -type d)\" && test -d %s/opt/sl/lib", dest, dest);
+    assert_int_equal(sh(cmd), 0);
+    assert_int_equal(sh("rm -rf out/test-tmp/dest"), 0);
+}
+
+/* The installed man page renders without a warning. */
+static void test_man_page_renders(void **state)
+{
+    char *log;
+    long size;
+    (void)state;
+    if (sh("command -v groff >/dev/null 2>&1") != 0) {
+        fprintf(stderr, "test_man_page_renders: skipped: no groff (apt-get install groff-base)\n");
+        skip();
+    }
+    assert_int_equal(sh("groff -man -Tutf8 -ww " PREFIX "/share/man/man1/scanlit.1 "
+                        ">out/test-tmp/man.txt 2>out/test-tmp/man.err"), 0);
+    log = tu_read_file("out/test-tmp/man.err", &size);
+    assert_non_null(log);
+    if (size)
+        fprintf(stderr, "%s", log);
+    assert_int_equal(size, 0);
+    free(log);
+    log = tu_read_file("out/test-tmp/man.txt", &size);
+    assert_non_null(log);
+    assert_true(size > 2000);
+    free(log);
 }
 
 /* Builds one object in a build folder of its own with `make CFLAGS=flags
@@ -157,6 +289,10 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_install_and_use),
+        cmocka_unit_test(test_shared_library),
+        cmocka_unit_test(test_cxx_program),
+        cmocka_unit_test(test_man_page_renders),
+        cmocka_unit_test(test_uninstall_removes_everything),
         cmocka_unit_test(test_objects_follow_the_flags),
         cmocka_unit_test(test_every_build_option_compiles),
         cmocka_unit_test(test_check_core_catches_a_call_out),

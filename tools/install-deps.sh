@@ -1,13 +1,14 @@
 #!/bin/sh
 # Installs the test dependencies through apt-get when any is missing:
 # cmocka (unit tests), libpng (PNG output), OSMesa (OpenGL reference
-# renderer); then the ARM cross compiler and qemu-system-arm, for the test
+# renderer), g++ and groff-base (the test that a C++ program links the
+# installed library, and the one that renders the man page); then the ARM cross compiler and qemu-system-arm, for the test
 # that boots the firmware on an emulated Cortex-M4.  Those two are
 # optional: when they cannot be installed the suite runs without that test,
 # and says so.
 set -e
 missing=""
-for p in libcmocka-dev libpng-dev libosmesa6-dev pkg-config; do
+for p in libcmocka-dev libpng-dev libosmesa6-dev pkg-config g++ groff-base; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
 if [ -n "$missing" ]; then
