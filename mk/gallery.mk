@@ -1,7 +1,7 @@
 # make gallery — the failure gallery: every scene in models/stress/ rendered
 # with every shading method onto one labelled contact sheet, $(OUT)/gallery.png
 # ($(OUT)/gallery.ppm when built without libpng).  The tool is
-# src/tools/gallery.c with its bitmap font src/tools/font5x7.c; it is not part
+# src/tools/gallery.c with its bitmap font src/tools/font5x9.c; it is not part
 # of libscanlit.  GALLERY_THUMB sets the thumbnail width in pixels.
 GALLERY        := $(BUILD)/tools/gallery
 GALLERY_SCENES := $(sort $(wildcard models/stress/*.scene))
@@ -13,6 +13,9 @@ gallery: $(GALLERY)
 	@mkdir -p $(OUT)
 	$(GALLERY) --thumb $(GALLERY_THUMB) -o $(GALLERY_OUT) $(GALLERY_SCENES)
 
-$(GALLERY): src/tools/gallery.c src/tools/font5x7.c src/tools/font5x7.h $(LIB)
+$(GALLERY): src/tools/gallery.c src/tools/font5x9.c src/tools/font5x9.h $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Isrc/tools -o $@ src/tools/gallery.c src/tools/font5x7.c $(LIB) $(SAN_LDFLAGS) $(LIBS)
+	$(CC) $(ALL_CFLAGS) -Isrc/tools -o $@ src/tools/gallery.c src/tools/font5x9.c $(LIB) $(SAN_LDFLAGS) $(LIBS)
+
+# test_gallery compiles the font source in (tests/test_gallery.c).
+$(BUILD)/tests/test_gallery: src/tools/font5x9.c

@@ -8,8 +8,9 @@
  * once and rendered with each shading mode the library knows
  * (sl_shading_count / sl_shading_name, so new methods join by themselves).
  * A case is one block: its name (the scene file's name without .scene)
- * above a row of thumbnails, one per method, each with the method's name
- * under it.  Blocks fill rows of --per-row (default: as many as fit in
+ * and what it shows (the scene file's "# shows: ..." comment, else its
+ * first comment line) above a row of thumbnails, one per method, each
+ * with the method's name under it.  Blocks fill rows of --per-row (default: as many as fit in
  * about 1600 pixels).  The sheet is written with sl_image_write (PNG or
  * PPM by the extension).  Exit status 0, or 1 with "file:line: message"
  * on stderr when a scene cannot be loaded, built or rendered.
@@ -18,11 +19,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scanlit/scanlit.h"
-#include "font5x7.h"
+#include "font5x9.h"
 
 #define MARGIN 12      /* around the sheet and between blocks */
 #define GAP 4          /* between the thumbnails of a block */
-#define LABEL 11       /* height of a text line with its spacing */
+#define LABEL 13       /* height of a text line with its spacing (FONT_HEIGHT + 4) */
 #define TITLE 2        /* font scale of the title */
 
 typedef struct sheet {
@@ -55,6 +56,32 @@ static void case_name(const char *path, char *out, size_t n)
         len = n - 1;
     memcpy(out, base, len);
     out[len] = 0;
+}
+
+/* What the case shows: the text after "# shows:" in the scene file, else
+ * its first comment line, else nothing; at most n-1 chars. */
+static void case_caption(const char *path, char *out, size_t n)
+{
+    char line[256], first[256] = "";
+    FILE *f = fopen(path, "r");
+    out[0] = 0;
+    while (f && fgets(line, sizeof line, f)) {
+        const char *t = line;
+        line[strcspn(line, "\r\n")] = 0;
+        if (line[0] != '#')
+            continue;
+        t = line + 1 + strspn(line + 1, " ");
+        if (!first[0])
+            snprintf(first, sizeof first, "%s", t);
+        if (strncmp(t, "shows:", 6) == 0) {
+            snprintf(out, n, "%s", t + 6 + strspn(t + 6, " "));
+            break;
+        }
+    }
+    if (f)
+        fclose(f);
+    if (!out[0])
+        snprintf(out, n, "%s", first);
 }
 
 /* Text clipped to max_w pixels (cut at a whole glyph). */
@@ -101,7 +128,7 @@ static int draw_case(sheet *sh, int k, const char *path, uint8_t *img, float *de
 {
     int bx = MARGIN + (k % sh->per_row) * (sh->block_w + MARGIN);
     int by = MARGIN + TITLE * LABEL + LABEL + (k / sh->per_row) * (sh->block_h + MARGIN);
-    char name[128];
+    char name[128], caption[160];
     sl_scene s;
     sl_error err;
     size_t sb;
@@ -123,9 +150,11 @@ static int draw_case(sheet *sh, int k, const char *path, uint8_t *img, float *de
         return 1;
     }
     case_name(path, name, sizeof name);
+    case_caption(path, caption, sizeof caption);
     label(sh, bx, by, name, text_color, sh->block_w);
+    label(sh, bx, by + LABEL, caption, dim_color, sh->block_w);
     for (m = 0; m < sh->nmodes && !rc; m++) {
-        int x = bx + m * (sh->thumb_w + GAP), y = by + LABEL;
+        int x = bx + m * (sh->thumb_w + GAP), y = by + 2 * LABEL;
         if (render_mode(&s, m, img, depth, scratch, sb, &err) != SL_OK) {
             rc = fail(&err);
             break;
@@ -151,7 +180,7 @@ static int sheet_init(sheet *sh, int n, int thumb, int per_row, const char *firs
     sl_scene_release(&s);
     sh->nmodes = sl_shading_count();
     sh->block_w = sh->nmodes * thumb + (sh->nmodes - 1) * GAP;
-    sh->block_h = LABEL + sh->thumb_h + LABEL + 2;
+    sh->block_h = 2 * LABEL + sh->thumb_h + LABEL + 2;
     sh->per_row = per_row > 0 ? per_row : (1600 - MARGIN) / (sh->block_w + MARGIN);
     if (sh->per_row < 1)
         sh->per_row = 1;
