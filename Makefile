@@ -44,7 +44,7 @@ LIBS = $(PNG_LIBS) $(OSMESA_LIBS) $(LDLIBS_BASE)
 # scene, io and reference stand on it, the CLI on all of them.
 CORE_SRC := $(wildcard src/core/*.c)
 LIB_SRC  := $(CORE_SRC) $(wildcard src/scene/*.c) $(wildcard src/io/*.c) $(wildcard src/reference/*.c)
-CLI_SRC  := $(wildcard src/cli/*.c)
+CLI_SRC  := $(wildcard src/cli/*.c) src/tools/font5x9.c
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)

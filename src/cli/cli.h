@@ -59,6 +59,15 @@ double cli_now_ms(void);
  * ("models/sphere.scene" -> "sphere"), into buf. */
 void cli_base_name(const char *path, char *buf, size_t size);
 extern const char *cli_render_opts_help;
+/* heatmap.c: the difference heat map of a and b (masks may be NULL: every
+ * pixel covered) amplified amplify times, with its legend strip under it,
+ * written to path; prints its error and returns 0 or the exit status. */
+int cli_write_heatmap(const char *path, int width, int height, const uint8_t *a,
+                      const uint8_t *mask_a, const uint8_t *b, const uint8_t *mask_b,
+                      int amplify);
+/* The amplification `compare --diff` uses without --amplify: a 1-LSB
+ * difference maps to 32 of 255 on the ramp, a mid blue; 8 LSB is white. */
+#define CLI_DEFAULT_AMPLIFY 32
 
 int cmd_render(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
