@@ -59,6 +59,9 @@ double cli_now_ms(void);
  * ("models/sphere.scene" -> "sphere"), into buf. */
 void cli_base_name(const char *path, char *buf, size_t size);
 extern const char *cli_render_opts_help;
+/* Usage messages begin "scanlit CMD: " ("scanlit: " before a command is
+ * known); cli_command is that prefix, "scanlit render" etc., set by main. */
+extern const char *cli_command;
 /* heatmap.c: the difference heat map of a and b (masks may be NULL: every
  * pixel covered) amplified amplify times, with its legend strip under it,
  * written to path; prints its error and returns 0 or the exit status. */

@@ -5,6 +5,19 @@
 #include "cli.h"
 #include "probe.h"
 
+const char *cli_command = "scanlit";
+
+/* The commands, with the prefix of their messages. */
+static const struct command {
+    const char *name, *prefix;
+    int (*run)(int argc, char **argv);
+} commands[] = {
+    {"render", "scanlit render", cmd_render},
+    {"compare", "scanlit compare", cmd_compare},
+    {"bench", "scanlit bench", cmd_bench},
+    {"probe", "scanlit probe", cmd_probe},
+};
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -20,6 +33,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    size_t i;
     /* past a file-size limit (ulimit -f) a write then fails with EFBIG,
      * an error like any other write's (exit 1), instead of killing us */
     signal(SIGXFSZ, SIG_IGN);
@@ -39,14 +53,11 @@ int main(int argc, char **argv)
         printf("ppm%s\n", sl_png_available() ? " png" : "");
         return 0;
     }
-    if (!strcmp(argv[1], "render"))
-        return cmd_render(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "compare"))
-        return cmd_compare(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "bench"))
-        return cmd_bench(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "probe"))
-        return cmd_probe(argc - 1, argv + 1);
+    for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name)) {
+            cli_command = commands[i].prefix;
+            return commands[i].run(argc - 1, argv + 1);
+        }
     fprintf(stderr, "scanlit: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return EXIT_USAGE;

@@ -45,7 +45,7 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
             *out = i;
             return 1;
         }
-    fprintf(stderr, "scanlit: %s: unknown value '%s' (one of:", opt, val);
+    fprintf(stderr, "%s: %s: unknown value '%s' (one of:", cli_command, opt, val);
     for (i = 0; names[i]; i++)
         fprintf(stderr, " %s", names[i]);
     fprintf(stderr, ")\n");
@@ -123,31 +123,31 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     if (!render_opt_known(opt))
         return 0;
     if (*i + 1 >= argc) {
-        fprintf(stderr, "scanlit: %s needs a value\n", opt);
+        fprintf(stderr, "%s: %s needs a value\n", cli_command, opt);
         return -1;
     }
     val = argv[*i + 1];
     if (!strcmp(opt, "--size")) {
         if (!parse_size(val, &o->width, &o->height)) {
-            fprintf(stderr, "scanlit: --size: '%s' is not WxH with sides 1..%d\n", val, SL_MAX_IMAGE_SIDE);
+            fprintf(stderr, "%s: --size: '%s' is not WxH with sides 1..%d\n", cli_command, val, SL_MAX_IMAGE_SIDE);
             return -1;
         }
     } else if (!strcmp(opt, "--tess")) {
         if (!parse_tess(val, &o->tess)) {
-            fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 1..%d\n", val, SL_MAX_TESS);
+            fprintf(stderr, "%s: --tess: '%s' is not auto or a whole number 1..%d\n", cli_command, val, SL_MAX_TESS);
             return -1;
         }
     } else if (!strcmp(opt, "--threads")) {
         char *end;
         long n = strtol(val, &end, 10);
         if (end == val || *end || n < 1 || n > 256) {
-            fprintf(stderr, "scanlit: --threads: '%s' is not a whole number 1..256\n", val);
+            fprintf(stderr, "%s: --threads: '%s' is not a whole number 1..256\n", cli_command, val);
             return -1;
         }
         o->threads = (int)n;
     } else if (!strcmp(opt, "--shading")) {
         if ((o->shading = sl_shading_parse(val)) < 0) {
-            fprintf(stderr, "scanlit: --shading: unknown method '%s' (one of:", val);
+            fprintf(stderr, "%s: --shading: unknown method '%s' (one of:", cli_command, val);
             for (k = 0; k < sl_shading_count(); k++)
                 fprintf(stderr, " %s", sl_shading_name((sl_shading)k));
             fprintf(stderr, ")\n");

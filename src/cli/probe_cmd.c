@@ -27,6 +27,25 @@ static int parse_coord(const char *s, long *v)
     return end != s && !*end;
 }
 
+/* SCENE X Y all there and X, Y whole numbers; else says what is wrong. */
+static int positionals_ok(const char *const *pos, int npos, long *x, long *y)
+{
+    static const char *const missing[] = {"SCENE, X and Y", "X and Y", "Y"};
+    if (npos < 3) {
+        fprintf(stderr, "scanlit probe: missing %s (the pixel is SCENE X Y)\n", missing[npos]);
+        return 0;
+    }
+    if (!parse_coord(pos[1], x)) {
+        fprintf(stderr, "scanlit probe: X: '%s' is not a whole number\n", pos[1]);
+        return 0;
+    }
+    if (!parse_coord(pos[2], y)) {
+        fprintf(stderr, "scanlit probe: Y: '%s' is not a whole number\n", pos[2]);
+        return 0;
+    }
+    return 1;
+}
+
 /* The scene rebuilt for `mode` and probed. */
 static int probe_mode(sl_scene *s, sl_shading mode, int x, int y, probe_ctx *c)
 {
@@ -94,8 +113,8 @@ int cmd_probe(int argc, char **argv)
         }
         pos[npos++] = argv[i];
     }
-    if (npos != 3 || !parse_coord(pos[1], &x) || !parse_coord(pos[2], &y)) {
-        probe_usage(stderr);
+    if (!positionals_ok(pos, npos, &x, &y)) {
+        fprintf(stderr, "usage: scanlit probe SCENE X Y [options] (scanlit probe --help)\n");
         return EXIT_USAGE;
     }
     if ((rc = cli_load_scene(&s, pos[0], &o)) != 0) {

@@ -61,7 +61,7 @@ static int parse_render_only(int argc, char **argv, int *i, const char **output,
     if (strcmp(opt, "-o") && strcmp(opt, "--renderer"))
         return 0;
     if (*i + 1 >= argc) {
-        fprintf(stderr, "scanlit: %s needs a value\n", opt);
+        fprintf(stderr, "scanlit render: %s needs a value\n", opt);
         return -1;
     }
     *i += 1;
@@ -135,6 +135,7 @@ int cmd_render(int argc, char **argv)
         scene_path = argv[i];
     }
     if (!scene_path) {
+        fprintf(stderr, "scanlit render: missing SCENE\n");
         render_usage(stderr);
         return EXIT_USAGE;
     }

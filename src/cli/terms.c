@@ -36,7 +36,7 @@ int cli_parse_terms_opt(int argc, char **argv, int *i, const char **prefix)
     if (strcmp(argv[*i], "--terms") != 0)
         return 0;
     if (*i + 1 >= argc || !argv[*i + 1][0]) {
-        fprintf(stderr, "scanlit: --terms needs a value (the images' path prefix)\n");
+        fprintf(stderr, "scanlit render: --terms needs a value (the images' path prefix)\n");
         return -1;
     }
     *prefix = argv[++*i];
@@ -155,7 +155,7 @@ static int write_one(const char *prefix, const char *name, const char *ext, cons
 {
     char path[1200];
     if ((size_t)snprintf(path, sizeof path, "%s_%s.%s", prefix, name, ext) >= sizeof path) {
-        fprintf(stderr, "scanlit: --terms: the prefix is too long\n");
+        fprintf(stderr, "scanlit render: --terms: the prefix is too long\n");
         return EXIT_USAGE;
     }
     return cli_stage_image(path, s->width, s->height, rgb);
