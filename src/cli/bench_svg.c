@@ -6,11 +6,15 @@
  * Each scanlit method is one series: a <polyline data-method="NAME"> through
  * its fixed tessellations in increasing order, a marker a point (colour and
  * shape from the method's index, so a method looks the same in every run),
- * and its `auto` point as a marker labelled "auto".  The Pareto front over
+ * and its `auto` point as a hollow marker labelled "auto"; each fixed point
+ * is labelled with its stacks.  The Pareto front over
  * all scanlit points of the scene (no other point is both faster and more
  * accurate) is a wide grey step line beneath.  The OpenGL points are hollow
  * black (llvmpipe) or grey (softpipe) squares (Gouraud) and diamonds
- * (Phong) on dashed lines, each labelled with its stacks.  Ticks at 1, 2, 5
+ * (Phong) on dashed lines, each labelled with its stacks.  Labels never
+ * overlap one another or a marker (bench_labels.c places each beside its
+ * point or drops it: the OpenGL points' first, then `auto`, then the
+ * scanlit stacks, fewest stacks first).  Ticks at 1, 2, 5
  * times a power of ten (labels at the powers only when the range is wide),
  * a legend on the right.  Plain SVG 1.1 text; nothing but stdio.
  */
@@ -19,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "bench.h"
+#include "bench_labels.h"
 
 #define PANEL_W 800
 #define PANEL_H 500
@@ -94,6 +99,10 @@ static double yval(const bench_point *p)
 {
     return p->rmse > RMSE_FLOOR ? p->rmse : RMSE_FLOOR;
 }
+
+/* A marker's half size, and the half size of the square labels keep clear
+ * of (the diamonds and stars reach 1.3 r). */
+#define MARKER_R 6.0
 
 static void marker(FILE *f, int shape, double x, double y, const char *fill, const char *stroke)
 {
@@ -231,28 +240,37 @@ static void polyline(FILE *f, const axis *ax, const axis *ay, const bench_point 
     fprintf(f, "\"/>\n");
 }
 
+/* Label priorities: lower is placed first. */
+enum { PRI_REF, PRI_AUTO, PRI_STACKS };
+
 static void scanlit_series(FILE *f, const axis *ax, const axis *ay, const bench_point *p, int n,
-                           int scene, const char *method)
+                           int scene, const char *method, bench_labels *lab)
 {
     const bench_point *v[MAX_SERIES], *autop;
     int m = gather(p, n, scene, "scanlit", method, v, &autop), i, slot = method_slot(method);
     const char *colour = palette[slot % 8];
+    char t[16];
     fprintf(f, "<polyline class=\"series\" data-method=\"");
     esc(f, method);
     fprintf(f, "\" fill=\"none\" stroke=\"%s\" stroke-width=\"1.8\"", colour);
     polyline(f, ax, ay, v, m);
-    for (i = 0; i < m; i++)
-        marker(f, slot, map(ax, xval(v[i])), map(ay, yval(v[i])), colour, colour);
+    for (i = 0; i < m; i++) {
+        double x = map(ax, xval(v[i])), y = map(ay, yval(v[i]));
+        marker(f, slot, x, y, colour, colour);
+        bench_labels_marker(lab, x, y, MARKER_R);
+        bench_labels_want(lab, x, y, bench_tess_name(v[i]->tess, t, sizeof t), colour,
+                          PRI_STACKS + i);
+    }
     if (autop) {
         double x = map(ax, xval(autop)), y = map(ay, yval(autop));
         marker(f, slot, x, y, "white", colour);
-        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"%s\">auto</text>\n",
-                x + 7, y + 12, colour);
+        bench_labels_marker(lab, x, y, MARKER_R);
+        bench_labels_want(lab, x, y, "auto", colour, PRI_AUTO);
     }
 }
 
 static void ref_series(FILE *f, const axis *ax, const axis *ay, const bench_point *p, int n,
-                       int scene, const ref_style *r)
+                       int scene, const ref_style *r, bench_labels *lab)
 {
     const bench_point *v[MAX_SERIES + 1], *autop;
     int m = gather(p, n, scene, r->renderer, r->method, v, &autop), i;
@@ -267,8 +285,8 @@ static void ref_series(FILE *f, const axis *ax, const axis *ay, const bench_poin
     for (i = 0; i < m; i++) {
         double x = map(ax, xval(v[i])), y = map(ay, yval(v[i]));
         marker(f, r->shape, x, y, "white", r->colour);
-        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"%s\">%s</text>\n", x + 6,
-                y - 6, r->colour, bench_tess_name(v[i]->tess, t, sizeof t));
+        bench_labels_marker(lab, x, y, MARKER_R);
+        bench_labels_want(lab, x, y, bench_tess_name(v[i]->tess, t, sizeof t), r->colour, PRI_REF);
     }
 }
 
@@ -368,7 +386,7 @@ static void legend(FILE *f, const bench_point *p, int n, int scene, const char *
                "</text>\n", LEGEND_X, PLOT_T + 34 + 19.0 * row);
 }
 
-static void panel(FILE *f, const bench_point *p, int n, int scene, int row)
+static void panel(FILE *f, const bench_point *p, int n, int scene, int row, bench_labels *lab)
 {
     const char *names[BENCH_MAX_METHODS];
     const bench_point *first = NULL;
@@ -391,11 +409,15 @@ static void panel(FILE *f, const bench_point *p, int n, int scene, int row)
     fprintf(f, "<g class=\"panel\" transform=\"translate(0 %d)\">\n", row * PANEL_H);
     draw_frame(f, &ax, &ay, first);
     pareto(f, &ax, &ay, p, n, scene);
+    bench_labels_init(lab, PLOT_L, PLOT_T, PLOT_R, PLOT_B);
     for (k = 0; k < NREFS; k++)
-        ref_series(f, &ax, &ay, p, n, scene, &refs[k]);
+        ref_series(f, &ax, &ay, p, n, scene, &refs[k], lab);
     nm = scene_methods(p, n, scene, names);
     for (k = 0; k < nm; k++)
-        scanlit_series(f, &ax, &ay, p, n, scene, names[k]);
+        scanlit_series(f, &ax, &ay, p, n, scene, names[k], lab);
+    fprintf(f, "<g class=\"labels\">\n");
+    bench_labels_write(lab, f);
+    fprintf(f, "</g>\n");
     legend(f, p, n, scene, names, nm);
     fprintf(f, "</g>\n");
 }
@@ -409,14 +431,20 @@ int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err
         nscenes = p[i].scene + 1 > nscenes ? p[i].scene + 1 : nscenes;
     for (scene = 0; scene < nscenes; scene++)
         rows += has_series(p, n, scene, "scanlit", NULL);
-    if (!(f = bench_open_tmp(path, tmp, sizeof tmp, err)))
+    bench_labels *lab = malloc(sizeof *lab);
+    if (!lab)
+        return sl_error_set(err, path, 0, "out of memory");
+    if (!(f = bench_open_tmp(path, tmp, sizeof tmp, err))) {
+        free(lab);
         return SL_FAIL;
+    }
     fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
                "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n",
             PANEL_W, PANEL_H * (rows ? rows : 1), PANEL_W, PANEL_H * (rows ? rows : 1));
     for (scene = 0; scene < nscenes; scene++)
         if (has_series(p, n, scene, "scanlit", NULL))
-            panel(f, p, n, scene, row++);
+            panel(f, p, n, scene, row++, lab);
     fprintf(f, "</svg>\n");
+    free(lab);
     return bench_close_tmp(f, tmp, path, err);
 }
