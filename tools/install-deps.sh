@@ -2,8 +2,9 @@
 # Installs the test dependencies through apt-get when any is missing:
 # cmocka (unit tests), libpng (PNG output), OSMesa (OpenGL reference
 # renderer), g++ and groff-base (the test that a C++ program links the
-# installed library, and the one that renders the man page); then the ARM cross compiler and qemu-system-arm, for the test
-# that boots the firmware on an emulated Cortex-M4.  Those two are
+# installed library, and the one that renders the man page); then the ARM
+# cross compiler and qemu-system-arm, for the test that boots the firmware
+# on an emulated Cortex-M4.  Those two are
 # optional: when they cannot be installed the suite runs without that test,
 # and says so.
 set -e
