@@ -1,10 +1,13 @@
 /* test_install.c — `make install PREFIX=...` gives a usable library: the
- * CLI, libscanlit.a, the headers under include/scanlit/ and scanlit.pc,
- * with which a program outside the tree compiles, links and runs (plain
- * `pkg-config --libs`: the library is static only, so scanlit.pc's Libs
- * name its dependencies).  And the build follows its flags, compiles with
- * every build-time option changed, and `make check-core` catches a core
- * object that calls code outside the core. */
+ * CLI, libscanlit.a, the shared libscanlit.so.MAJOR.MINOR with its soname
+ * and links, the headers under include/scanlit/, scanlit.pc and the man
+ * page, with which C programs outside the tree link statically (the
+ * archive and `pkg-config --static`) and dynamically (plain `pkg-config
+ * --libs`), and a C++ program compiles, links and runs; the man page
+ * renders without a warning; `make uninstall` leaves only empty folders.
+ * And the build follows its flags, compiles with every build-time option
+ * changed, and `make check-core` catches a core object that calls code
+ * outside the core. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
