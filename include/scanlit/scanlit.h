@@ -9,6 +9,7 @@
  *   render.h  framebuffer and the render path
  *   scene.h   scenes and the scene file
  *   image.h   PPM/PNG output
+ *   obj.h     OBJ warnings, the default scene around a mesh
  */
 #ifndef SCANLIT_SCANLIT_H
 #define SCANLIT_SCANLIT_H
@@ -20,6 +21,7 @@
 #include "scanlit/render.h"
 #include "scanlit/scene.h"
 #include "scanlit/image.h"
+#include "scanlit/obj.h"
 
 #define SL_VERSION "0.1.0"
 

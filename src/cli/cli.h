@@ -19,6 +19,7 @@ typedef struct cli_render_opts {
     int shading, specular, viewer, interp, lighting, cull, two_sided, sep_spec; /* -1: scene's */
     int tess;                   /* -2: scene's; 0: auto; N */
     int threads;                /* 0: the processors */
+    int view;                   /* --view for an OBJ file (sl_view); -1: front */
 } cli_render_opts;
 
 void cli_render_opts_init(cli_render_opts *o);
@@ -35,6 +36,13 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
 /* The name a scene read from standard input (SCENE "-") has in messages;
  * the files it names are found from the current folder. */
 #define CLI_STDIN_NAME "<stdin>"
+/* render_scene.c: reads SCENE into s: a scene file ("-": standard input),
+ * or an OBJ file (by its extension) with the scene sl_scene_from_obj makes
+ * around it, seen from `view` (sl_view; -1: front; a scene file ignores
+ * it).  The OBJ's warnings go to *warn.  SL_OK, or SL_FAIL with *err set. */
+int cli_read_scene(sl_scene *s, const char *path, int view, sl_warnings *warn, sl_error *err);
+/* The warnings, each as one "FILE:LINE: warning: ..." line on stderr. */
+void cli_print_warnings(const sl_warnings *w);
 /* render_scene.c: loads ("-": from standard input), overrides and builds the scene;
  * prints the error and returns the exit status on failure, 0 on success. */
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);

@@ -27,7 +27,9 @@ const char *cli_render_opts_help =
     "  --two-sided on|off          light back faces with -N and the back material\n"
     "  --separate-specular on|off  GL_SEPARATE_SPECULAR_COLOR\n"
     "  --threads N                 draw with N threads (default: the processors;\n"
-    "                              the same image for every N)\n";
+    "                              the same image for every N)\n"
+    "  --view front|side|top|iso   for an OBJ file: the camera's direction\n"
+    "                              (README: Rendering an OBJ file)\n";
 
 void cli_render_opts_init(cli_render_opts *o)
 {
@@ -35,6 +37,7 @@ void cli_render_opts_init(cli_render_opts *o)
     o->shading = o->specular = o->viewer = o->interp = o->lighting = -1;
     o->cull = o->two_sided = o->sep_spec = -1;
     o->tess = -2;
+    o->view = -1;
 }
 
 int cli_pick(const char *opt, const char *val, const char *const *names, int *out)
@@ -84,7 +87,7 @@ static int parse_tess(const char *val, int *tess)
 
 static const char *const render_opt_names[] = {"--size", "--shading", "--specular", "--viewer",
     "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
-    "--threads", NULL};
+    "--threads", "--view", NULL};
 
 static int render_opt_known(const char *opt)
 {
@@ -118,6 +121,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     static const char *const lighting[] = {"textbook", "gl", NULL};
     static const char *const cull[] = {"none", "back", NULL};
     static const char *const onoff[] = {"off", "on", NULL};
+    static const char *const views[] = {"front", "side", "top", "iso", NULL};
     const char *opt = argv[*i], *val;
     int k;
     if (!render_opt_known(opt))
@@ -154,6 +158,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
             return -1;
         }
     }
+    else if (!strcmp(opt, "--view")) { if (cli_pick(opt, val, views, &o->view) < 0) return -1; }
     else if (!strcmp(opt, "--specular")) { if (cli_pick(opt, val, specular, &o->specular) < 0) return -1; }
     else if (!strcmp(opt, "--viewer")) { if (cli_pick(opt, val, viewer, &o->viewer) < 0) return -1; }
     else if (!strcmp(opt, "--interp")) { if (cli_pick(opt, val, interp, &o->interp) < 0) return -1; }

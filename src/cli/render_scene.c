@@ -1,5 +1,5 @@
-/* render_scene.c — the scene a subcommand works on: loaded from a file or
- * standard input, the command line's options laid over the file's
+/* render_scene.c — the scene a subcommand works on: loaded from a scene
+ * file or standard input, or made around an OBJ file, the command line's options laid over the file's
  * settings, built, and rendered with scanlit into a malloc'd image (with
  * its depth buffer and per-vertex scratch allocated for the one frame).
  */
@@ -46,21 +46,50 @@ static void apply(const cli_render_opts *o, sl_scene *s)
     if (o->tess >= -1) s->tess_override = o->tess;
 }
 
+int cli_read_scene(sl_scene *s, const char *path, int view, sl_warnings *warn, sl_error *err)
+{
+    if (sl_path_is_obj(path))
+        return sl_scene_from_obj(s, path, view < 0 ? SL_VIEW_FRONT : (sl_view)view, warn, err);
+    sl_scene_init(s);
+    return !strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, err)
+                              : sl_scene_load(s, path, err);
+}
+
+void cli_print_warnings(const sl_warnings *w)
+{
+    int i;
+    for (i = 0; i < w->count; i++)
+        cli_print_error(&w->item[i]);
+    if (w->dropped > 0)
+        fprintf(stderr, "scanlit: warning: %d more warning%s not shown\n", w->dropped,
+                w->dropped == 1 ? "" : "s");
+}
+
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
 {
     sl_error err;
-    sl_scene_init(s);
-    if ((!strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, &err)
-                            : sl_scene_load(s, path, &err)) != SL_OK) {
+    sl_warnings warn;
+    int obj = sl_path_is_obj(path);
+    sl_warnings_clear(&warn);
+    if (o->view >= 0 && !obj) {
+        sl_scene_init(s);
+        fprintf(stderr, "scanlit: --view is for an OBJ file; %s has a camera of its own\n", path);
+        return EXIT_USAGE;
+    }
+    if (cli_read_scene(s, path, o->view, &warn, &err) != SL_OK) {
+        cli_print_warnings(&warn);
         cli_print_error(&err);
         return EXIT_BAD_INPUT;
     }
     apply(o, s);
     s->jobs = render_jobs();
-    if (sl_scene_build(s, &err) != SL_OK) {
+    /* an OBJ's warnings were told as it was framed; its second reading is silent */
+    if (sl_scene_build_warn(s, obj ? NULL : &warn, &err) != SL_OK) {
+        cli_print_warnings(&warn);
         cli_print_error(&err);
         return EXIT_BAD_INPUT;
     }
+    cli_print_warnings(&warn);
     if (sl_scene_precision_warning(s, &err))
         cli_print_error(&err);
     return 0;

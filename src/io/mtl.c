@@ -1,14 +1,16 @@
 /* mtl.c — the Wavefront MTL loader.
  *
- * MTL statements read: newmtl NAME, Ka/Kd/Ks/Ke (three numbers r g b, or one
- * number for a gray), Ns (one number, not negative).  A new material starts
- * as sl_material_default() and takes the statements that follow it.
- * Ignored: illum, d, Tr, Tf, Ni, sharpness, bump, disp, decal, refl, norm,
- * the PBR extensions Pr Pm Ps Pc Pcr aniso anisor, and every map_* option.
- * Any other keyword is an error ("unknown keyword"), as is a colour given
- * as `spectral` or `xyz`, a colour or Ns before the first newmtl, or a name
- * longer than 63 bytes.  When a name appears twice the first one is found
- * by usemtl.
+ * MTL statements read: newmtl NAME (words joined by single spaces),
+ * Ka/Kd/Ks/Ke (three numbers r g b, or one number for a gray), Ns (one
+ * number, not negative).  A new material starts as sl_material_default()
+ * and takes the statements that follow it.
+ * Skipped with one warning a kind: texture maps (map_*, bump, disp, decal,
+ * refl, norm), illum, transparency (d, Tr, Tf), Ni, sharpness, the PBR
+ * extensions Pr Pm Ps Pc Pcr aniso anisor, and any unknown statement.
+ * Errors: a colour given as `spectral` or `xyz`, a colour or Ns before the
+ * first newmtl, a bad number, a name longer than 63 bytes, and an unknown
+ * word at the first statement (the file is plainly not MTL).  When a name
+ * appears twice the first one is found by usemtl.
  */
 #include <errno.h>
 #include <stdlib.h>
@@ -18,30 +20,51 @@
 #include "grow.h"
 #include "quote.h"
 
-static int ignored(const char *k)
+/* What is read but not drawn, one warning a kind (sl_objtext_skip). */
+enum { K_MAP, K_ILLUM, K_TRANSP, K_OPTICS, K_UNKNOWN, K_NKINDS };
+
+static const char *const skip_what[K_NKINDS] = {
+    "texture maps are not drawn (no textures)",
+    "illumination models are not used: the scene's lighting model applies",
+    "transparency is not drawn (every surface is opaque)",
+    "optical and physically-based parameters are not used by the illumination model",
+    "unknown MTL statement, skipped",
+};
+
+/* The kind of a statement skipped, or -1 for one read. */
+static int skip_kind(const char *k)
 {
-    static const char *const list[] = {
-        "illum", "d", "Tr", "Tf", "Ni", "sharpness", "bump", "disp", "decal", "refl",
-        "norm", "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso", "anisor",
+    static const char *const maps[] = {"bump", "disp", "decal", "refl", "norm"};
+    static const char *const transp[] = {"d", "Tr", "Tf"};
+    static const char *const optics[] = {
+        "Ni", "sharpness", "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso", "anisor",
     };
     size_t i;
     if (strncmp(k, "map_", 4) == 0)
-        return 1;
-    for (i = 0; i < sizeof list / sizeof list[0]; i++)
-        if (strcmp(k, list[i]) == 0)
-            return 1;
-    return 0;
+        return K_MAP;
+    for (i = 0; i < sizeof maps / sizeof maps[0]; i++)
+        if (strcmp(k, maps[i]) == 0)
+            return K_MAP;
+    if (strcmp(k, "illum") == 0)
+        return K_ILLUM;
+    for (i = 0; i < sizeof transp / sizeof transp[0]; i++)
+        if (strcmp(k, transp[i]) == 0)
+            return K_TRANSP;
+    for (i = 0; i < sizeof optics / sizeof optics[0]; i++)
+        if (strcmp(k, optics[i]) == 0)
+            return K_OPTICS;
+    return -1;
 }
 
 static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, int first,
                         sl_error *err)
 {
     sl_material m;
-    if (t->ntok != 2)
-        return sl_objtext_fail(t, err, "newmtl takes one name, got %d words", t->ntok - 1);
-    if (strlen(t->tok[1]) >= sizeof m.name)
-        return sl_objtext_fail(t, err, "material name longer than %d bytes",
-                               (int)sizeof m.name - 1);
+    char name[sizeof m.name];
+    if (t->ntok < 2)
+        return sl_objtext_fail(t, err, "newmtl takes a name");
+    if (sl_objtext_name(t, name, sizeof name, err))
+        return SL_FAIL;
     if (*n >= SL_OBJTEXT_MAX_MATERIALS && first > 0)
         return sl_objtext_fail(t, err, "more than %d materials in all, counting the %d before "
                                "this file%s", SL_OBJTEXT_MAX_MATERIALS, first,
@@ -56,7 +79,7 @@ static int new_material(sl_objtext *t, sl_material **mats, int *n, int *cap, int
     }
     m = sl_material_default();
     memset(m.name, 0, sizeof m.name);
-    memcpy(m.name, t->tok[1], strlen(t->tok[1]));
+    memcpy(m.name, name, strlen(name));
     (*mats)[(*n)++] = m;
     return SL_OK;
 }
@@ -95,12 +118,13 @@ static int mtl_statement(sl_objtext *t, sl_material **mats, int *n, int *cap, in
     int color = !strcmp(k, "Ka") || !strcmp(k, "Kd") || !strcmp(k, "Ks") || !strcmp(k, "Ke");
     if (!strcmp(k, "newmtl"))
         return new_material(t, mats, n, cap, first, err);
-    if (ignored(k))
-        return SL_OK;
     if (!color && strcmp(k, "Ns") && !sl_objtext_quotable(t, k))
         return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an MTL file");
-    if (!color && strcmp(k, "Ns"))
-        return sl_objtext_fail(t, err, "unknown keyword '%.40s'", k);
+    if (!color && strcmp(k, "Ns")) {
+        int kind = skip_kind(k);
+        sl_objtext_skip(t, kind >= 0 ? kind : K_UNKNOWN, k);
+        return SL_OK;
+    }
     if (!m)
         return sl_objtext_fail(t, err, "'%s' before any newmtl", k);
     if (color)
@@ -117,6 +141,12 @@ static int mtl_statement(sl_objtext *t, sl_material **mats, int *n, int *cap, in
 
 int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_error *err)
 {
+    return sl_material_load_mtl_warn(mats, nmats, path, NULL, err);
+}
+
+int sl_material_load_mtl_warn(sl_material **mats, int *nmats, const char *path,
+                              sl_warnings *warn, sl_error *err)
+{
     sl_objtext *t;
     int n, cap, first, r;
     if (!mats || !nmats || !path || *nmats < 0)
@@ -132,6 +162,8 @@ int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_er
             break;
         t->statements++;
     }
+    if (r == 0)
+        sl_objtext_warn_skips(t, skip_what, K_NKINDS, warn);
     sl_objtext_close(t);
     if (r != 0)
         return SL_FAIL; /* *nmats unchanged: the materials read are dropped */

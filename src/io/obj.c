@@ -39,13 +39,26 @@
 
 #define DEFAULT_GROUP (-1)
 
-static const char *const ignored_kw[] = {
-    "o", "g", "vp", "bevel", "c_interp", "d_interp", "lod", "mg", "usemap", "maplib",
-    "shadow_obj", "trace_obj",
+/* What is skipped with a warning, one a kind (sl_objtext_skip). */
+enum { K_ELEMENT, K_FREEFORM, K_DISPLAY, K_VT, K_COLOR, K_ZERO_VN, K_USEMTL, K_NKINDS };
+
+static const char *const skip_what[K_NKINDS] = {
+    "line and point elements are not drawn",
+    "free-form geometry (curves, surfaces) is not drawn",
+    "display and render attributes are not used",
+    "texture coordinates are not used (no textures)",
+    "vertex colours are not drawn (the material's colour is)",
+    "zero-length normal: the corners using it get normals computed from the faces",
+    "no such material in any mtllib above: the default material is used",
 };
-static const char *const refused_kw[] = {
-    "l", "p", "curv", "curv2", "surf", "cstype", "deg", "bmat", "step", "parm", "trim",
-    "hole", "scrv", "sp", "end", "con", "ctech", "stech",
+
+static const char *const element_kw[] = {"l", "p"};
+static const char *const freeform_kw[] = {
+    "vp", "cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole",
+    "scrv", "sp", "end", "con", "mg", "ctech", "stech",
+};
+static const char *const display_kw[] = {
+    "bevel", "c_interp", "d_interp", "lod", "usemap", "maplib", "shadow_obj", "trace_obj",
 };
 
 static int in_list(const char *k, const char *const *list, size_t n)
@@ -79,6 +92,8 @@ static int parse_v(sl_objtext *t, sl_obj_data *d, sl_error *err)
     int n = t->ntok - 1;
     if (n != 3 && n != 4 && n != 6)
         return sl_objtext_fail(t, err, "v takes 3 numbers (x y z [w]), got %d", n);
+    if (n == 6)
+        sl_objtext_skip(t, K_COLOR, "v");
     if (d->nv >= SL_MAX_MESH_VERTICES)
         return sl_objtext_fail(t, err, "more than %d vertices", SL_MAX_MESH_VERTICES);
     if (parse_floats(t, f, n, err))
@@ -105,8 +120,11 @@ static int parse_vn(sl_objtext *t, sl_obj_data *d, sl_error *err)
         return sl_objtext_fail(t, err, "out of memory");
     d->vn = q;
     len = sqrt((double)f[0] * f[0] + (double)f[1] * f[1] + (double)f[2] * f[2]);
-    if (!(len > 1e-30))
-        return sl_objtext_fail(t, err, "zero-length normal");
+    if (!(len > 1e-30)) { /* read as no normal: corners naming it get computed ones */
+        sl_objtext_skip(t, K_ZERO_VN, "vn");
+        d->vn[d->nvn++] = sl_v3(0.0f, 0.0f, 0.0f);
+        return SL_OK;
+    }
     d->vn[d->nvn++] = sl_v3((float)(f[0] / len) + 0.0f, (float)(f[1] / len) + 0.0f,
                             (float)(f[2] / len) + 0.0f);
     return SL_OK;
@@ -122,6 +140,7 @@ static int parse_vt(sl_objtext *t, sl_obj_data *d, sl_error *err)
         return sl_objtext_fail(t, err, "more than %d texture coordinates", SL_MAX_MESH_VERTICES);
     if (parse_floats(t, f, n, err))
         return SL_FAIL;
+    sl_objtext_skip(t, K_VT, "vt");
     d->nvt++;
     return SL_OK;
 }
@@ -130,7 +149,7 @@ static int parse_vt(sl_objtext *t, sl_obj_data *d, sl_error *err)
 static int parse_index(sl_objtext *t, const char *tok, const char *s, size_t len, int count,
                        const char *what, int *out, sl_error *err)
 {
-    size_t i = (len > 0 && s[0] == '-') ? 1 : 0;
+    size_t i = (len > 0 && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
     long long v = 0;
     if (i == len)
         return sl_objtext_fail(t, err, "bad face corner '%.40s'", tok);
@@ -163,12 +182,12 @@ static int parse_corner(sl_objtext *t, sl_obj_data *d, const char *tok, sl_obj_c
         return SL_FAIL;
     if (!s1)
         return SL_OK;
-    if (s2 ? s2 > s1 + 1 : 1) { /* a vt is given, or required by v/vt */
+    if (s2 ? s2 > s1 + 1 : s1[1] != 0) { /* a vt is given (v/ has none) */
         size_t n = s2 ? (size_t)(s2 - s1 - 1) : strlen(s1 + 1);
         if (parse_index(t, tok, s1 + 1, n, d->nvt, "texture coordinate", &vt, err))
             return SL_FAIL;
     }
-    if (s2)
+    if (s2 && s2[1]) /* v/vt/ (nothing after the second '/'): no normal */
         return parse_index(t, tok, s2 + 1, strlen(s2 + 1), d->nvn, "normal", &c->n, err);
     return SL_OK;
 }
@@ -195,11 +214,16 @@ static int parse_f(sl_objtext *t, sl_obj_data *d, sl_error *err)
         if ((c[i].n < 0) != (c[0].n < 0))
             return sl_objtext_fail(t, err, "face mixes corners with and without normals");
     }
+    for (i = 0; i < k; i++) /* a zero vn is no normal */
+        if (c[i].n >= 0 && d->vn[c[i].n].x == 0.0f && d->vn[c[i].n].y == 0.0f &&
+            d->vn[c[i].n].z == 0.0f)
+            c[i].n = -1;
     f = &d->f[d->nf++];
     f->first = d->nc;
     f->count = k;
     f->group = d->group;
     f->material = d->material;
+    f->line = t->line;
     d->nc += k;
     d->ntris += k - 2;
     return SL_OK;
@@ -210,10 +234,10 @@ static int parse_s(sl_objtext *t, sl_obj_data *d, sl_error *err)
     const char *s;
     char *end;
     long g;
-    if (t->ntok != 2)
+    if (t->ntok > 2)
         return sl_objtext_fail(t, err, "s takes one argument (a group number or off), got %d",
                                t->ntok - 1);
-    s = t->tok[1];
+    s = t->ntok == 2 ? t->tok[1] : "off"; /* `s` alone: as `s off` */
     if (strcmp(s, "off") == 0) {
         d->group = 0;
         return SL_OK;
@@ -274,17 +298,22 @@ static int index_names(sl_obj_data *d, int from)
 
 static int parse_usemtl(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
+    char name[sizeof d->mats[0].name];
     int i;
-    if (t->ntok != 2)
-        return sl_objtext_fail(t, err, "usemtl takes one name, got %d words", t->ntok - 1);
-    i = d->names ? *name_slot(d, t->tok[1]) : -1;
-    if (i >= 1) {
-        d->material = i;
-        d->used_mtl = 1;
+    if (t->ntok == 1) { /* `usemtl` alone: the default material */
+        d->material = 0;
         return SL_OK;
     }
-    return sl_objtext_fail(t, err, "usemtl '%.60s': no such material in any mtllib above",
-                           t->tok[1]);
+    if (sl_objtext_name(t, name, sizeof name, err))
+        return SL_FAIL;
+    i = d->names ? *name_slot(d, name) : -1;
+    if (i < 1) {
+        sl_objtext_skip(t, K_USEMTL, name);
+        i = 0;
+    }
+    d->material = i;
+    d->used_mtl |= i > 0;
+    return SL_OK;
 }
 
 /* An MTL file read already, known by its device and inode. */
@@ -326,21 +355,26 @@ static int parse_mtllib(sl_objtext *t, sl_obj_data *d, sl_error *err)
             return sl_objtext_fail(t, err, "mtllib path too long");
         memcpy(path, t->path, n);
         memcpy(path + n, name, len + 1);
-        if (stat(path, &st) != 0)
-            return sl_objtext_fail(t, err, "mtllib: cannot open '%.100s': %s", path,
-                                   strerror(errno));
+        if (stat(path, &st) != 0) { /* legal, and common: the default material */
+            sl_warnings_add(d->warn, t->path, t->line, "mtllib: cannot open '%.100s': %s; "
+                            "its materials are not known (the default material is used)",
+                            path, strerror(errno));
+            continue;
+        }
         if ((seen = read_before(d, &st)) != 0) {
             if (seen < 0)
                 return sl_objtext_fail(t, err, "out of memory");
             continue; /* its materials are known: reading it again adds none usemtl finds */
         }
-        if (sl_material_load_mtl(&d->mats, &d->nmats, path, err))
+        if (sl_material_load_mtl_warn(&d->mats, &d->nmats, path, d->warn, err))
             return SL_FAIL;
         if (index_names(d, from))
             return sl_objtext_fail(t, err, "out of memory");
     }
     return SL_OK;
 }
+
+static int unknown_keyword(sl_objtext *t, const char *k, sl_error *err);
 
 static int obj_statement(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
@@ -359,10 +393,21 @@ static int obj_statement(sl_objtext *t, sl_obj_data *d, sl_error *err)
         return parse_usemtl(t, d, err);
     if (!strcmp(k, "mtllib"))
         return parse_mtllib(t, d, err);
-    if (in_list(k, ignored_kw, sizeof ignored_kw / sizeof ignored_kw[0]))
+    if (!strcmp(k, "o") || !strcmp(k, "g")) /* names: nothing to draw */
         return SL_OK;
-    if (in_list(k, refused_kw, sizeof refused_kw / sizeof refused_kw[0]))
-        return sl_objtext_fail(t, err, "unsupported keyword '%s'", k);
+    if (in_list(k, element_kw, sizeof element_kw / sizeof element_kw[0]))
+        sl_objtext_skip(t, K_ELEMENT, k);
+    else if (in_list(k, freeform_kw, sizeof freeform_kw / sizeof freeform_kw[0]))
+        sl_objtext_skip(t, K_FREEFORM, k);
+    else if (in_list(k, display_kw, sizeof display_kw / sizeof display_kw[0]))
+        sl_objtext_skip(t, K_DISPLAY, k);
+    else
+        return unknown_keyword(t, k, err);
+    return SL_OK;
+}
+
+static int unknown_keyword(sl_objtext *t, const char *k, sl_error *err)
+{
     if (!sl_objtext_quotable(t, k)) /* not an OBJ file, perhaps not one to quote */
         return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an OBJ file");
     return sl_objtext_fail(t, err, "unknown keyword '%.40s'", k);
@@ -389,6 +434,8 @@ static int parse_file(sl_obj_data *d, const char *path, sl_error *err)
             break;
         t->statements++;
     }
+    if (r == 0)
+        sl_objtext_warn_skips(t, skip_what, K_NKINDS, d->warn);
     sl_objtext_close(t);
     if (r != 0)
         return SL_FAIL;
@@ -404,7 +451,7 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
     uint32_t *cv = malloc((size_t)d->nc * sizeof *cv);
     uint32_t *tri = malloc((size_t)d->ntris * 3 * sizeof *tri);
     uint16_t *tm = d->used_mtl ? malloc((size_t)d->ntris * sizeof *tm) : NULL;
-    int r = SL_FAIL;
+    int r = SL_FAIL, fanned = 0, line = 0;
     o.pos = malloc((size_t)d->nc * sizeof *o.pos);
     o.nrm = malloc((size_t)d->nc * sizeof *o.nrm);
     o.vp = malloc((size_t)d->nc * sizeof *o.vp);
@@ -415,8 +462,14 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
         sl_error_set(err, path, 0, "more than %d distinct vertices", SL_MAX_MESH_VERTICES);
     else
         r = SL_OK;
+    if (r == SL_OK && (fanned = sl_obj_triangles(d, cv, tri, tm, &line)) < 0)
+        r = sl_error_set(err, path, 0, "out of memory (%d corners)", d->nc);
+    if (fanned > 0)
+        sl_warnings_add(d->warn, path, line, "polygon that ear clipping cannot cut (it crosses "
+                        "itself or has no area) fanned from its first corner instead; may "
+                        "not draw as meant (%d face%s, the first here)", fanned,
+                        fanned == 1 ? "" : "s");
     if (r == SL_OK) {
-        sl_obj_triangles(d, cv, tri, tm);
         out->pos = o.pos;
         out->nrm = o.nrm;
         out->nverts = o.n;
@@ -456,6 +509,12 @@ static void obj_data_free(sl_obj_data *d)
 
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err)
 {
+    return sl_mesh_load_obj_warn(out, path, crease_degrees, NULL, err);
+}
+
+int sl_mesh_load_obj_warn(sl_mesh *out, const char *path, float crease_degrees,
+                          sl_warnings *warn, sl_error *err)
+{
     sl_obj_data d;
     int r;
     if (!out || !path)
@@ -465,6 +524,7 @@ int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_er
         return sl_error_set(err, path, 0, "crease angle must be between 0 and 180 degrees (got %g)",
                             (double)crease_degrees);
     memset(&d, 0, sizeof d);
+    d.warn = warn;
     r = parse_file(&d, path, err);
     if (r == SL_OK)
         r = build_mesh(&d, out, path, crease_degrees, err);

@@ -16,8 +16,8 @@
  * flat but for its degenerate faces, which bounds the work to 1024 steps a
  * corner; the sorts make it O(c log c) for c corners besides.
  * Output vertices are shared by corners with the same position index and
- * the same final normal (bit for bit).  Faces are fan-triangulated from
- * their first corner.
+ * the same final normal (bit for bit).  The faces are cut into triangles
+ * by obj_tri.c.
  */
 #include <math.h>
 #include <stdint.h>
@@ -301,19 +301,4 @@ int sl_obj_weld(const sl_obj_data *d, const sl_vec3 *cn, sl_obj_verts *o, uint32
     }
     free(table);
     return SL_OK;
-}
-
-void sl_obj_triangles(const sl_obj_data *d, const uint32_t *cv, uint32_t *tri, uint16_t *tm)
-{
-    int fi, i, t = 0;
-    for (fi = 0; fi < d->nf; fi++) {
-        const sl_obj_face *f = &d->f[fi];
-        for (i = 1; i + 1 < f->count; i++, t++) {
-            tri[3 * t] = cv[f->first];
-            tri[3 * t + 1] = cv[f->first + i];
-            tri[3 * t + 2] = cv[f->first + i + 1];
-            if (tm)
-                tm[t] = (uint16_t)f->material;
-        }
-    }
 }

@@ -3,7 +3,7 @@
  * obj.c reads the file into an sl_obj_data: positions, normals, faces as
  * runs of corners, each face with its smoothing group and material.
  * obj_build.c gives every corner its final normal, welds corners into
- * output vertices and fans the faces into triangles; obj.c allocates the
+ * output vertices; obj_tri.c cuts the faces into triangles; obj.c allocates the
  * arrays, checks the mesh limits and hands the result over.  Indices here
  * count from 0 and are known to be in range.
  */
@@ -12,6 +12,7 @@
 
 #include <stdint.h>
 #include "scanlit/mesh.h"
+#include "scanlit/obj.h"
 
 typedef struct sl_obj_corner {
     int p, n;                 /* position index; normal index or -1 */
@@ -21,6 +22,7 @@ typedef struct sl_obj_face {
     int first, count;         /* its corners */
     int group;                /* smoothing group; 0: flat */
     int material;
+    int line;                 /* its line in the file */
 } sl_obj_face;
 
 struct sl_obj_lib;
@@ -38,6 +40,7 @@ typedef struct sl_obj_data {
     struct sl_obj_lib *libs;  /* the MTL files read, each read once */
     int nlibs, cap_libs;
     int group, material, used_mtl;
+    sl_warnings *warn;        /* what is skipped, or NULL */
 } sl_obj_data;
 
 /* Output vertices, one per distinct (position index, normal bits). */
@@ -52,8 +55,13 @@ int sl_obj_corner_normals(const sl_obj_data *d, sl_vec3 *cn, float crease_degree
 /* Fills cv[i], the output vertex of corner i, adding vertices to *o (room
  * for d->nc).  SL_FAIL when memory is short. */
 int sl_obj_weld(const sl_obj_data *d, const sl_vec3 *cn, sl_obj_verts *o, uint32_t *cv);
-/* Fan-triangulates each face from its first corner: d->ntris triangles of
- * output vertices into tri, and their materials into tm unless it is NULL. */
-void sl_obj_triangles(const sl_obj_data *d, const uint32_t *cv, uint32_t *tri, uint16_t *tm);
+/* Triangulates each face (a convex one as a fan from its first corner, any
+ * other by ear clipping in the plane of its Newell normal): d->ntris
+ * triangles of output vertices into tri, and their materials into tm
+ * unless it is NULL.  Returns how many faces ear clipping failed on (too
+ * degenerate, or self-crossing) and were fanned instead, *first_line the
+ * line of the first; -1 when memory is short. */
+int sl_obj_triangles(const sl_obj_data *d, const uint32_t *cv, uint32_t *tri, uint16_t *tm,
+                     int *first_line);
 
 #endif

@@ -46,6 +46,8 @@ sl_objtext *sl_objtext_open(const char *path)
     t->f = f;
     t->path = path;
     t->line = 0;
+    t->phys = 0;
+    memset(t->skip, 0, sizeof t->skip);
     t->ntok = 0;
     t->statements = 0;
     t->io_pos = t->io_len = 0;
@@ -101,16 +103,17 @@ static int next_byte(sl_objtext *t)
     return t->io[t->io_pos++];
 }
 
-/* Reads one line into buf; 1 when a line was read, 0 at the end. */
+/* Appends one line of the file to buf[*len..]; 1 when a line was read, 0
+ * at the end.  The first line loses a UTF-8 byte order mark. */
 static int read_line(sl_objtext *t, size_t *len, sl_error *err)
 {
-    size_t n = 0;
+    size_t n = *len, start = *len;
     int c = next_byte(t);
     if (c == -1)
         return 0;
     if (c == -2) /* a folder, for one */
         return sl_objtext_fail(t, err, "read error: %s", strerror(errno));
-    t->line++;
+    t->phys++;
     for (; c >= 0 && c != '\n'; c = next_byte(t)) {
         if (c == 0)
             return sl_objtext_fail(t, err, "NUL byte in the line (binary file?)");
@@ -120,9 +123,37 @@ static int read_line(sl_objtext *t, size_t *len, sl_error *err)
     }
     if (c == -2)
         return sl_objtext_fail(t, err, "read error: %s", strerror(errno));
+    if (t->phys == 1 && n - start >= 3 && memcmp(t->buf + start, "\xef\xbb\xbf", 3) == 0) {
+        memmove(t->buf + start, t->buf + start + 3, n - start - 3);
+        n -= 3;
+    }
     t->buf[n] = 0;
     *len = n;
     return 1;
+}
+
+/* Reads a statement: a line, and the lines it continues on with a final
+ * backslash (replaced by a space). */
+static int read_statement(sl_objtext *t, size_t *len, sl_error *err)
+{
+    int r;
+    *len = 0;
+    t->line = t->phys + 1;
+    r = read_line(t, len, err);
+    while (r == 1) {
+        size_t n = *len;
+        while (n > 0 && t->buf[n - 1] == '\r')
+            n--;
+        if (n == 0 || t->buf[n - 1] != '\\')
+            return 1;
+        t->buf[n - 1] = ' ';
+        *len = n;
+        r = read_line(t, len, err);
+        if (r == 0)
+            return sl_objtext_fail(t, err, "the file ends inside a line continued with '\\' "
+                                   "(truncated?)");
+    }
+    return r;
 }
 
 static int is_space(char c)
@@ -133,25 +164,61 @@ static int is_space(char c)
 int sl_objtext_next(sl_objtext *t, sl_error *err)
 {
     size_t len = 0, i = 0;
-    int r = read_line(t, &len, err);
+    int r = read_statement(t, &len, err);
     t->ntok = 0;
     if (r != 1)
         return r;
     for (;;) {
         while (i < len && is_space(t->buf[i]))
             i++;
-        if (i == len || t->buf[i] == '#')
+        if (i == len || t->buf[i] == '#') /* a comment begins a token */
             break;
         t->tok[t->ntok++] = t->buf + i;
-        while (i < len && !is_space(t->buf[i]) && t->buf[i] != '#')
+        while (i < len && !is_space(t->buf[i]))
             i++;
-        if (i == len || t->buf[i] == '#') {
-            t->buf[i] = 0;
+        if (i == len)
             break;
-        }
         t->buf[i++] = 0;
     }
     return 1;
+}
+
+int sl_objtext_name(const sl_objtext *t, char *out, size_t size, sl_error *err)
+{
+    size_t n = 0, len;
+    int i;
+    for (i = 1; i < t->ntok; i++) {
+        len = strlen(t->tok[i]);
+        if (n + len + (i > 1) >= size)
+            return sl_objtext_fail(t, err, "material name longer than %d bytes", (int)size - 1);
+        if (i > 1)
+            out[n++] = ' ';
+        memcpy(out + n, t->tok[i], len);
+        n += len;
+    }
+    out[n] = 0;
+    return SL_OK;
+}
+
+void sl_objtext_skip(sl_objtext *t, int kind, const char *word)
+{
+    sl_objtext_tally *k = &t->skip[kind];
+    if (k->count++ == 0) {
+        k->first = t->line;
+        snprintf(k->word, sizeof k->word, "%s", word);
+    }
+}
+
+void sl_objtext_warn_skips(const sl_objtext *t, const char *const *what, int nkinds,
+                           sl_warnings *w)
+{
+    int i;
+    for (i = 0; i < nkinds; i++) {
+        const sl_objtext_tally *k = &t->skip[i];
+        if (k->count > 0 && what[i])
+            sl_warnings_add(w, t->path, k->first, "'%s': %s (%d line%s skipped, the first here)",
+                            k->word, what[i], k->count, k->count == 1 ? "" : "s");
+    }
 }
 
 /* Past this a double no longer rounds to FLT_MAX: 2^128 - 2^103. */

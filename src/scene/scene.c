@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scanlit/scene.h"
+#include "scanlit/obj.h"
 
 #define MAX_SCENE_BYTES (64L * 1024 * 1024)
 
@@ -223,7 +224,8 @@ static int object_tess(const sl_scene *s, const sl_object *o)
     return s->tess_override >= 0 ? s->tess_override : o->tess;
 }
 
-static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
+static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_warnings *warn,
+                       sl_error *err)
 {
     int a, b;
     shape_dims(s, o, tess, &a, &b);
@@ -237,7 +239,7 @@ static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
     case SL_OBJ_CUBE:
         return sl_mesh_cube(&o->mesh, o->size, err);
     case SL_OBJ_MESH:
-        return sl_mesh_load_obj(&o->mesh, o->path, o->crease_degrees, err);
+        return sl_mesh_load_obj_warn(&o->mesh, o->path, o->crease_degrees, warn, err);
     }
     return sl_error_set(err, s->path, o->line, "unknown object kind %d", (int)o->kind);
 }
@@ -272,7 +274,7 @@ static const char *kind_name(sl_object_kind k)
     return name ? name : "object";
 }
 
-static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
+static int build_object(const sl_scene *s, sl_object *o, sl_warnings *warn, sl_error *err)
 {
     int tess = object_tess(s, o), least = sl_object_min_tess(o->kind);
     sl_error e;
@@ -284,7 +286,7 @@ static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
         return sl_error_set(err, s->path, o->line, "material index out of range");
     sl_error_clear(&e);
     memset(&o->mesh, 0, sizeof o->mesh);
-    if (build_shape(s, o, tess, &e) == SL_OK)
+    if (build_shape(s, o, tess, warn, &e) == SL_OK)
         return SL_OK;
     memset(&o->mesh, 0, sizeof o->mesh);
     if (o->kind == SL_OBJ_MESH && e.file[0] && e.line > 0) /* the OBJ's own file and line */
@@ -313,6 +315,11 @@ static int too_many(const sl_scene *s, const sl_object *o, long long n, sl_error
 
 int sl_scene_build(sl_scene *s, sl_error *err)
 {
+    return sl_scene_build_warn(s, NULL, err);
+}
+
+int sl_scene_build_warn(sl_scene *s, sl_warnings *warn, sl_error *err)
+{
     long long total = 0;
     int i, a, b;
     if (!s)
@@ -327,7 +334,7 @@ int sl_scene_build(sl_scene *s, sl_error *err)
             return too_many(s, &s->objects[i], total, err);
     }
     for (i = 0, total = 0; i < s->nobjects; i++) {
-        if (build_object(s, &s->objects[i], err) != SL_OK ||
+        if (build_object(s, &s->objects[i], warn, err) != SL_OK ||
             ((total += s->objects[i].mesh.ntris) > SL_MAX_SCENE_TRIANGLES &&
              too_many(s, &s->objects[i], total, err))) {
             release_meshes(s);
