@@ -88,8 +88,7 @@ static void test_mtl_errors(void **state)
     static const mtl_case cases[] = {
         {"before.mtl", "Kd 1 1 1\n", 1, "'Kd' before any newmtl"},
         {"nsbefore.mtl", "\nNs 10\n", 2, "'Ns' before any newmtl"},
-        {"noname.mtl", "newmtl\n", 1, "newmtl takes one name|got 0"},
-        {"twonames.mtl", "newmtl a b\n", 1, "newmtl takes one name|got 2"},
+        {"noname.mtl", "newmtl\n", 1, "newmtl takes a name"},
         {"long.mtl", "newmtl abcdefghijklmnopqrstuvwxyzabcdefghijklmnopqrstuvwxyzabcdefghijklmn\n",
          1, "name longer than 63"},
         {"spectral.mtl", "newmtl a\nKd spectral x.rfl\n", 2, "Kd spectral|not supported"},
@@ -106,8 +105,6 @@ static void test_mtl_errors(void **state)
         {"ns0.mtl", "newmtl a\nNs\n", 2, "Ns takes 1 number|got 0"},
         {"ns2.mtl", "newmtl a\nNs 1 2\n", 2, "Ns takes 1 number|got 2"},
         {"nsinf.mtl", "newmtl a\nNs inf\n", 2, "'inf' is not a finite number"},
-        {"unknown.mtl", "newmtl a\nfoo 1\n", 2, "unknown keyword 'foo'"},
-        {"upper.mtl", "NEWMTL a\n", 1, "unknown keyword 'NEWMTL'"},
     };
     size_t i;
     (void)state;

@@ -355,7 +355,7 @@ static void test_syntax_tolerance(void **state)
             "# comment\r\n\r\n   \t\n"
             "o thing\r\ng a b\nvp 0.5 0.5\n"
             "v\t0 0 0 # trailing comment\r\nv 1 0 0 1\r\nv 0 1 0 0.5 0.5 0.5\r\n"
-            "vt 0 0\nf 1 2 3#x\n"
+            "vt 0 0\nf 1 2 3 #x\n"
             "s 7\nf  1   2   3  \r\n"
             "v 0 0 1",   /* last line without its end */
             30.0f);

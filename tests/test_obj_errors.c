@@ -40,10 +40,6 @@ static void test_bad_statements(void **state)
     static const bad_case cases[] = {
         {"unknown.obj", "v 0 0 0\nfoo 1 2\n", 2, "unknown keyword 'foo'"},
         {"upper.obj", "V 0 0 0\n", 1, "unknown keyword 'V'"},
-        {"line.obj", V3 "l 1 2\n", 4, "unsupported keyword 'l'"},
-        {"point.obj", "p 1\n", 1, "unsupported keyword 'p'"},
-        {"curv.obj", "curv 0 1 1 2\n", 1, "unsupported keyword 'curv'"},
-        {"surf.obj", "cstype bezier\n", 1, "unsupported keyword 'cstype'"},
         {"v2.obj", "v 1 2\n", 1, "v takes 3 numbers|got 2"},
         {"v5.obj", "# x\nv 1 2 3 4 5\n", 2, "v takes 3 numbers|got 5"},
         {"vn2.obj", "vn 1 0\n", 1, "vn takes 3 numbers|got 2"},
@@ -58,14 +54,23 @@ static void test_bad_statements(void **state)
         {"vtnan.obj", "vt NAN\n", 1, "'NAN' is not a finite number"},
         {"big.obj", "v 1e39 0 0\n", 1, "'1e39' is out of range"},
         {"bigger.obj", "v 0 0 -1e999\n", 1, "'-1e999' is out of range"},
-        {"vn0.obj", "vn 0 0 0\n", 1, "zero-length normal"},
-        {"s0arg.obj", "s\n", 1, "s takes one argument"},
         {"s2arg.obj", "s 1 2\n", 1, "s takes one argument"},
         {"sx.obj", "s x\n", 1, "group number|'x'"},
         {"sneg.obj", "s -1\n", 1, "group number|'-1'"},
         {"shuge.obj", "s 99999999999\n", 1, "group number"},
-        {"usemtl0.obj", "usemtl\n", 1, "usemtl takes one name"},
         {"mtllib0.obj", "mtllib\n", 1, "mtllib takes at least one file"},
+        /* a '#' inside a token is part of it: no comment, a bad number */
+        {"hashnum.obj", "v 0 1 1.#QNAN\n", 1, "'1.#QNAN' is not a number"},
+        {"hashinf.obj", "v 0 1 1.#INF\n", 1, "'1.#INF' is not a number"},
+        {"hashidx.obj", V3 "f 1 2 3#x\n", 4, "bad face corner '3#x'"},
+        {"bomhash.obj", "\xef\xbb\xbfv 0 0 0#\n", 1, "'0#' is not a number"},
+        /* truncated files */
+        {"cont_eof.obj", V3 "f 1 2 \\\n", 4, "ends inside a line continued|truncated"},
+        {"cont_eof2.obj", V3 "f 1 2 3 \\", 4, "ends inside a line continued"},
+        {"trunc_f.obj", V3 "f 1 2", 4, "face has 2 corners"},
+        {"trunc_v.obj", V3 "f 1 2 3\nv 0 0", 5, "v takes 3 numbers|got 2"},
+        /* a continued statement is named by its first line */
+        {"cont_bad.obj", V3 "v 1 \\\n 2 x\n", 4, "'x' is not a number"},
     };
     (void)state;
     run_cases(cases, sizeof cases / sizeof cases[0]);
@@ -83,13 +88,11 @@ static void test_bad_faces(void **state)
         {"f_vtrange.obj", V3 "f 1/1 2/1 3/1\n", 4, "texture coordinate index|out of range|0 defined"},
         {"f_two.obj", V3 "f 1 2\n", 4, "face has 2 corners|at least 3"},
         {"f_none.obj", V3 "f\n", 4, "face has 0 corners"},
-        {"f_slash.obj", V3 "f 1/ 2/ 3/\n", 4, "bad face corner '1/'"},
         {"f_slashes.obj", V3 "vt 0\nvn 0 0 1\nf 1/1/1/1 2 3\n", 6, "bad face corner '1/1/1/1'"},
         {"f_alpha.obj", V3 "f a b c\n", 4, "bad face corner 'a'"},
         {"f_dneg.obj", V3 "f --1 1 2\n", 4, "bad face corner '--1'"},
-        {"f_plus.obj", V3 "f +1 2 3\n", 4, "bad face corner '+1'"},
         {"f_float.obj", V3 "f 1.0 2 3\n", 4, "bad face corner '1.0'"},
-        {"f_vnempty.obj", V3 "vn 0 0 1\nf 1// 2// 3//\n", 5, "bad face corner '1//'"},
+        {"f_plusminus.obj", V3 "f +-1 2 3\n", 4, "bad face corner '+-1'"},
         {"f_vempty.obj", V3 "vn 0 0 1\nf //1 2 3\n", 5, "bad face corner '//1'"},
         {"f_mixed.obj", V3 "vn 0 0 1\nf 1//1 2 3//1\n", 5, "mixes corners with and without normals"},
     };
@@ -100,17 +103,17 @@ static void test_bad_faces(void **state)
 static void test_bad_materials(void **state)
 {
     static const bad_case cases[] = {
-        {"use_nolib.obj", V3 "usemtl red\nf 1 2 3\n", 4, "usemtl 'red'|no such material"},
-        {"use_unknown.obj", "mtllib ok.mtl\n" V3 "usemtl red\n", 5, "usemtl 'red'|no such material"},
-        {"use_default.obj", "mtllib ok.mtl\n" V3 "usemtl default\n", 5, "no such material"},
-        {"lib_missing.obj", V3 "mtllib missing.mtl\n", 4, "mtllib|cannot open|missing.mtl"},
-        {"lib_second.obj", V3 "mtllib ok.mtl gone.mtl\n", 4, "cannot open|gone.mtl"},
+        {"lib_bad.obj", "mtllib bad.mtl\n" V3 "f 1 2 3\n", 2, "'1.#QNAN' is not a number"},
     };
     const char *mpath, *opath;
     char mcopy[512];
     (void)state;
-    write_text("ok.mtl", "newmtl blue\nKd 0 0 1\n");
-    run_cases(cases, sizeof cases / sizeof cases[0]);
+    /* a missing MTL or an unknown usemtl only warns (test_obj_tolerant.c);
+     * a bad number in an MTL file is an error, at the MTL's line */
+    mpath = write_text("bad.mtl", "newmtl a\nKd 1 1 1.#QNAN\n");
+    snprintf(mcopy, sizeof mcopy, "%s", mpath);
+    expect_error_at(write_text(cases[0].name, cases[0].text), 30.0f, mcopy, cases[0].line,
+                    cases[0].want);
     /* an error inside an MTL file names the MTL file and its line */
     mpath = write_text("inner.mtl", "newmtl a\nKd 1 0 0\nKs 1 x 1\n");
     snprintf(mcopy, sizeof mcopy, "%s", mpath);

@@ -21,9 +21,9 @@
 #include "quote.h"
 
 /* What is read but not drawn, one warning a kind (sl_objtext_skip). */
-enum { K_MAP, K_ILLUM, K_TRANSP, K_OPTICS, K_UNKNOWN, K_NKINDS };
+enum { MK_MAP, MK_ILLUM, MK_TRANSP, MK_OPTICS, MK_UNKNOWN, MK_NKINDS };
 
-static const char *const skip_what[K_NKINDS] = {
+static const char *const mtl_skip_what[MK_NKINDS] = {
     "texture maps are not drawn (no textures)",
     "illumination models are not used: the scene's lighting model applies",
     "transparency is not drawn (every surface is opaque)",
@@ -41,18 +41,18 @@ static int skip_kind(const char *k)
     };
     size_t i;
     if (strncmp(k, "map_", 4) == 0)
-        return K_MAP;
+        return MK_MAP;
     for (i = 0; i < sizeof maps / sizeof maps[0]; i++)
         if (strcmp(k, maps[i]) == 0)
-            return K_MAP;
+            return MK_MAP;
     if (strcmp(k, "illum") == 0)
-        return K_ILLUM;
+        return MK_ILLUM;
     for (i = 0; i < sizeof transp / sizeof transp[0]; i++)
         if (strcmp(k, transp[i]) == 0)
-            return K_TRANSP;
+            return MK_TRANSP;
     for (i = 0; i < sizeof optics / sizeof optics[0]; i++)
         if (strcmp(k, optics[i]) == 0)
-            return K_OPTICS;
+            return MK_OPTICS;
     return -1;
 }
 
@@ -122,7 +122,7 @@ static int mtl_statement(sl_objtext *t, sl_material **mats, int *n, int *cap, in
         return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an MTL file");
     if (!color && strcmp(k, "Ns")) {
         int kind = skip_kind(k);
-        sl_objtext_skip(t, kind >= 0 ? kind : K_UNKNOWN, k);
+        sl_objtext_skip(t, kind >= 0 ? kind : MK_UNKNOWN, k);
         return SL_OK;
     }
     if (!m)
@@ -163,7 +163,7 @@ int sl_material_load_mtl_warn(sl_material **mats, int *nmats, const char *path,
         t->statements++;
     }
     if (r == 0)
-        sl_objtext_warn_skips(t, skip_what, K_NKINDS, warn);
+        sl_objtext_warn_skips(t, mtl_skip_what, MK_NKINDS, warn);
     sl_objtext_close(t);
     if (r != 0)
         return SL_FAIL; /* *nmats unchanged: the materials read are dropped */
