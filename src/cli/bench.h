@@ -5,7 +5,8 @@
  * ("scanlit", "osmesa-llvmpipe" or "osmesa-softpipe"), a shading method and
  * a tessellation (stacks; BENCH_TESS_AUTO for `--tess auto`), with its time
  * per frame (median, milliseconds) and its error against the analytic truth
- * of the same equation.  Points are plain data with fixed-size strings, so
+ * of the same equation, or, for a scene that has none (an OBJ mesh), the
+ * mesh truth: its very triangles shaded per pixel in double.  Points are plain data with fixed-size strings, so
  * a child process can send them through a pipe as they are.
  */
 #ifndef SCANLIT_BENCH_H
@@ -15,6 +16,7 @@
 #include "scanlit/scanlit.h"
 
 #define BENCH_TESS_AUTO 0
+#define BENCH_TESS_OWN (-1)   /* the scene as its file tessellates it (mesh truth: no sweep) */
 #define BENCH_MAX_TESS 32     /* tessellations in one sweep */
 #define BENCH_MAX_METHODS 64  /* shading methods in one sweep */
 #define BENCH_MAX_SCENES 16
@@ -33,6 +35,7 @@ typedef struct bench_point {
     double rmse, psnr, within1; /* within1 in % of channels */
     int max_abs;
     long coverage_mismatch;   /* pixels covered by one image only */
+    char truth[12];           /* what the error is measured against: "analytic" or "mesh" */
 } bench_point;
 
 typedef struct bench_points {

@@ -38,7 +38,10 @@ static void bench_usage(FILE *f)
         "analytic truth; adds OpenGL (OSMesa llvmpipe and softpipe) points.  One CSV row\n"
         "a point:\n"
         "  scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr,\n"
-        "  within1,coverage_mismatch\n"
+        "  within1,coverage_mismatch,truth\n"
+        "A scene without an analytic truth (an OBJ mesh; SCENE may be an .obj file)\n"
+        "is measured against its mesh truth (truth=mesh), once, as its file\n"
+        "tessellates it (tess -): the tessellation sweep is skipped.\n"
         "  --csv OUT.csv       write the rows there (default: stdout)\n"
         "  --svg OUT.svg       write the chart: time (log) against RMSE (log)\n"
         "  --size WxH          image size (default: each scene's)\n"
@@ -184,17 +187,18 @@ static void write_rows(FILE *f, const bench_points *l, int nscenes)
     int sc, rank, i;
     char t[16];
     fprintf(f, "scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr,"
-               "within1,coverage_mismatch\n");
+               "within1,coverage_mismatch,truth\n");
     for (sc = 0; sc < nscenes; sc++)
         for (rank = 0; rank < 3; rank++)
             for (i = 0; i < l->n; i++) {
                 const bench_point *p = &l->v[i];
                 if (p->scene != sc || renderer_rank(p->renderer) != rank)
                     continue;
-                fprintf(f, "%s,%s,%s,%s,%ld,%d,%d,%.4f,%.4f,%d,%.3f,%.4f,%ld\n", p->scene_name,
-                        p->renderer, p->method, bench_tess_name(p->tess, t, sizeof t),
-                        p->triangles, p->width, p->height, p->ms, p->rmse, p->max_abs, p->psnr,
-                        p->within1, p->coverage_mismatch);
+                fprintf(f, "%s,%s,%s,%s,%ld,%d,%d,%.4f,%.4f,%d,%.3f,%.4f,%ld,%s\n",
+                        p->scene_name, p->renderer, p->method,
+                        bench_tess_name(p->tess, t, sizeof t), p->triangles, p->width,
+                        p->height, p->ms, p->rmse, p->max_abs, p->psnr, p->within1,
+                        p->coverage_mismatch, p->truth);
             }
 }
 

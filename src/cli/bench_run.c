@@ -23,6 +23,8 @@
  * program, so the same layout) and leaves with _exit.  The parent waits for
  * it before it times anything, so the two never compete for a core.
  */
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,6 +49,8 @@ typedef struct scene_ctx {
     void *scratch;
     size_t scratch_bytes;
     double *t;                    /* per-frame times */
+    sl_truth_mode truth_mode;     /* analytic, or mesh for a scene without that */
+    int own_tess;                 /* the scene's tess_override as loaded */
 } scene_ctx;
 
 static void ctx_free(scene_ctx *c)
@@ -82,10 +86,27 @@ static int make_truth(scene_ctx *c, int halfway, sl_error *err)
         return sl_error_set(err, c->s.path, 0, "out of memory for the truth image");
     if (halfway)
         t.opts.specular = SL_SPECULAR_HALFWAY;
-    return sl_truth_render(&t, SL_TRUTH_ANALYTIC, c->truth[halfway], c->tmask[halfway], err);
+    return sl_truth_render(&t, c->truth_mode, c->truth[halfway], c->tmask[halfway], err);
 }
 
-/* Loads scene `index`, sets its size, allocates, and ray-casts the truths:
+static int build(scene_ctx *c, int tess, sl_error *err);
+
+/* The truth to measure against: the analytic one where the scene has it,
+ * else the mesh truth of the scene built as its file tessellates it. */
+static int pick_truth(scene_ctx *c, sl_error *err)
+{
+    sl_error why;
+    c->truth_mode = SL_TRUTH_ANALYTIC;
+    if (sl_truth_available(&c->s, SL_TRUTH_ANALYTIC, &why))
+        return SL_OK;
+    c->truth_mode = SL_TRUTH_MESH;
+    if (build(c, c->own_tess, err) != SL_OK)
+        return SL_FAIL;
+    return sl_truth_available(&c->s, SL_TRUTH_MESH, err) ? SL_OK : SL_FAIL;
+}
+
+/* Loads scene `index` (a scene file, or an OBJ file framed as `scanlit
+ * render` frames it), sets its size, allocates, and ray-casts the truths:
  * truths 0 none, 1 the scene's equation, 2 that and the halfway form. */
 static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c)
 {
@@ -95,9 +116,9 @@ static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c
     memset(c, 0, sizeof *c);
     c->index = index;
     cli_base_name(path, c->name, sizeof c->name);
-    sl_scene_init(&c->s);
-    if (sl_scene_load(&c->s, path, &err) != SL_OK)
+    if (cli_read_scene(&c->s, path, -1, NULL, &err) != SL_OK)
         goto fail;
+    c->own_tess = c->s.tess_override;
     c->s.jobs = cfg->jobs;
     if (cfg->width) {
         c->s.width = cfg->width;
@@ -112,8 +133,7 @@ static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c
         sl_error_set(&err, path, 0, "out of memory for a %dx%d image", c->s.width, c->s.height);
         goto fail;
     }
-    if (truths > 0 && (!sl_truth_available(&c->s, SL_TRUTH_ANALYTIC, &err) ||
-                       make_truth(c, 0, &err) != SL_OK ||
+    if (truths > 0 && (pick_truth(c, &err) != SL_OK || make_truth(c, 0, &err) != SL_OK ||
                        (truths > 1 && make_truth(c, 1, &err) != SL_OK)))
         goto fail;
     return 0;
@@ -168,6 +188,21 @@ static void fill_point(const scene_ctx *c, const char *renderer, const char *met
     p->within1 = m->within1_pct;
     p->max_abs = m->max_abs;
     p->coverage_mismatch = m->coverage_mismatch;
+    snprintf(p->truth, sizeof p->truth, "%s",
+             c->truth_mode == SL_TRUTH_MESH ? "mesh" : "analytic");
+}
+
+/* The tessellations a scene is swept over: the run's, or for a scene
+ * measured against its mesh truth only its own (that truth is of the
+ * triangles drawn, so a sweep would measure nothing but itself). */
+static int sweep_count(const scene_ctx *c, int n)
+{
+    return c->truth_mode == SL_TRUTH_MESH ? (n > 0) : n;
+}
+
+static int sweep_tess(const scene_ctx *c, const int *tess, int k)
+{
+    return c->truth_mode == SL_TRUTH_MESH ? c->own_tess : tess[k];
 }
 
 /* One warm-up frame, then `repeat` timed frames; the last one stays in fb. */
@@ -284,9 +319,10 @@ static int llvmpipe_points(bench_config *cfg, scene_ctx *c, bench_points *out)
 {
     bench_point p;
     int k, g, got, rc;
-    for (k = 0; k < cfg->ntess && cfg->gl; k++)
+    for (k = 0; k < sweep_count(c, cfg->ntess) && cfg->gl; k++)
         for (g = 1; g >= 0 && cfg->gl; g--) {
-            if ((rc = gl_point(cfg, c, g, cfg->tess[k], cfg->repeat, "llvmpipe", &p, &got)) != 0)
+            if ((rc = gl_point(cfg, c, g, sweep_tess(c, cfg->tess, k), cfg->repeat, "llvmpipe",
+                               &p, &got)) != 0)
                 return rc;
             if (got && (rc = add(out, &p)) != 0)
                 return rc;
@@ -304,8 +340,9 @@ int bench_run_scene(bench_config *cfg, int index, bench_points *out)
     if (cfg->round % 2 && cfg->gl) /* odd rounds: OpenGL first, so drift falls on both sides */
         rc = llvmpipe_points(cfg, &c, out);
     for (j = 0; j < cfg->nmethods && !rc; j++)
-        for (k = 0; k < cfg->ntess && !rc; k++)
-            if ((rc = scanlit_point(cfg, &c, cfg->methods[j], cfg->tess[k], &p)) == 0)
+        for (k = 0; k < sweep_count(&c, cfg->ntess) && !rc; k++)
+            if ((rc = scanlit_point(cfg, &c, cfg->methods[j], sweep_tess(&c, cfg->tess, k),
+                                    &p)) == 0)
                 rc = add(out, &p);
     if (!rc && cfg->gl && cfg->round % 2 == 0)
         rc = llvmpipe_points(cfg, &c, out);
@@ -350,9 +387,10 @@ static int softpipe_child(bench_config *cfg, int fd)
     for (i = 0; i < cfg->nscenes && !rc && cfg->gl; i++) {
         if ((rc = ctx_open(cfg, i, 2, &c)) != 0)
             break;
-        for (k = 0; k < cfg->nsoft_tess && !rc && cfg->gl; k++)
+        for (k = 0; k < sweep_count(&c, cfg->nsoft_tess) && !rc && cfg->gl; k++)
             for (g = 1; g >= 0 && !rc && cfg->gl; g--) {
-                rc = gl_point(cfg, &c, g, cfg->soft_tess[k], 1, "softpipe", &p, &got);
+                rc = gl_point(cfg, &c, g, sweep_tess(&c, cfg->soft_tess, k), 1, "softpipe", &p,
+                              &got);
                 if (!rc && got && write_full(fd, &p, sizeof p) != 0)
                     rc = EXIT_BAD_INPUT;
             }
@@ -387,8 +425,17 @@ int bench_run_softpipe(bench_config *cfg, bench_points *out)
         cfg->done++;
     }
     close(fd[0]);
-    if (waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
-        fprintf(stderr, "bench: the softpipe process failed; its remaining points are missing\n");
+    if (waitpid(pid, &st, 0) < 0)
+        fprintf(stderr, "bench: cannot wait for the softpipe process: %s; its remaining points "
+                "are missing\n", strerror(errno));
+    else if (WIFSIGNALED(st))
+        fprintf(stderr, "bench: the softpipe process (OSMesa with GALLIUM_DRIVER=softpipe) was "
+                "killed by signal %d (%s); its remaining points are missing\n", WTERMSIG(st),
+                strsignal(WTERMSIG(st)));
+    else if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
+        fprintf(stderr, "bench: the softpipe points stopped at the error above (the process "
+                "measuring them exited with status %d); the rest are missing\n",
+                WIFEXITED(st) ? WEXITSTATUS(st) : -1);
     return rc;
 }
 

@@ -32,6 +32,8 @@ const char *bench_tess_name(int tess, char *buf, size_t size)
 {
     if (tess == BENCH_TESS_AUTO)
         snprintf(buf, size, "auto");
+    else if (tess == BENCH_TESS_OWN)
+        snprintf(buf, size, "-");
     else
         snprintf(buf, size, "%d", tess);
     return buf;
