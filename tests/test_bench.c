@@ -24,11 +24,11 @@
 #define CLI SL_BUILD_DIR "/scanlit"
 #define SWEEP "bench --size 64x64 --repeat 1 --tess 4,8 --methods flat,phong"
 #define HEADER "scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr," \
-               "within1,coverage_mismatch"
+               "within1,coverage_mismatch,truth"
 #define MAX_ROWS 256
 
 typedef struct row {
-    char scene[64], renderer[32], method[32];
+    char scene[64], renderer[32], method[32], truth[16];
     long tess, triangles, width, height, max, mismatch;
     double ms, rmse, psnr, within1;
 } row;
@@ -67,21 +67,26 @@ static int parse_double(const char *s, double *out)
 /* One data line into r; 0 when a field is missing or does not parse. */
 static int parse_row(char *line, row *r)
 {
-    char *f[13], *p = line;
+    char *f[14], *p = line;
     int n = 0, ok;
-    while (n < 13) {
+    while (n < 14) {
         f[n++] = p;
         p = strchr(p, ',');
         if (!p)
             break;
         *p++ = 0;
     }
-    if (n != 13 || p)
+    if (n != 14 || p)
         return 0;
+    snprintf(r->truth, sizeof r->truth, "%s", f[13]);
     snprintf(r->scene, sizeof r->scene, "%s", f[0]);
     snprintf(r->renderer, sizeof r->renderer, "%s", f[1]);
     snprintf(r->method, sizeof r->method, "%s", f[2]);
-    ok = parse_long(f[3], &r->tess) && parse_long(f[4], &r->triangles) &&
+    if (!strcmp(f[3], "-")) /* a mesh truth's row: the scene's own tessellation */
+        r->tess = -1;
+    else if (!parse_long(f[3], &r->tess))
+        return 0;
+    ok = parse_long(f[4], &r->triangles) &&
          parse_long(f[5], &r->width) && parse_long(f[6], &r->height) &&
          parse_double(f[7], &r->ms) && parse_double(f[8], &r->rmse) &&
          parse_long(f[9], &r->max) && parse_double(f[10], &r->psnr) &&
@@ -155,6 +160,11 @@ static void test_header_and_row_count(void **state)
     assert_int_equal(rows_of("osmesa-softpipe"), gl ? 4 : 0);
     assert_int_equal(nrows, 8 + (gl ? 12 : 0));
     assert_false(tu_exists("out/test-tmp/bench.csv.tmp"));
+    {
+        int i;
+        for (i = 0; i < nrows; i++) /* the sphere and the torus have an analytic truth */
+            assert_string_equal(rows[i].truth, "analytic");
+    }
 }
 
 /* Every number parsed (setup), and the numbers agree with each other. */
@@ -516,6 +526,73 @@ static void test_llvmpipe_threads_note(void **state)
     free(saved);
 }
 
+/* A small mesh scene (an octahedron from an OBJ file, which has no
+ * analytic truth) is measured against its mesh truth: one row a method and
+ * renderer at the scene's own tessellation (tess -), whatever --tess says,
+ * OpenGL on the same triangles; and an .obj argument is framed and
+ * measured the same way. */
+static void test_mesh_scene(void **state)
+{
+    static const char *const obj =
+        "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+        "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n";
+    char *text, *line, *save = NULL, *err;
+    int n = 0, scanlit = 0, llvm = 0, soft = 0, gl = sl_gl_available();
+    double flat = -1.0, phong = -1.0;
+    FILE *f;
+    (void)state;
+    f = fopen(tu_tmp_path("oct.obj"), "wb");
+    assert_non_null(f);
+    fputs(obj, f);
+    fclose(f);
+    f = fopen(tu_tmp_path("oct.scene"), "wb");
+    assert_non_null(f);
+    fputs("camera eye 0.5 0.8 3 at 0 0 0\nlight point 2 3 4\nmesh oct.obj crease 90\n", f);
+    fclose(f);
+    assert_int_equal(run("bench out/test-tmp/oct.scene --size 48x48 --repeat 1 --tess 4,8 "
+                         "--methods flat,phong --csv out/test-tmp/bench_mesh.csv", "bench_m.txt"), 0);
+    err = tu_read_file(tu_tmp_path("bench_stderr.txt"), NULL);
+    assert_non_null(err);
+    assert_null(strstr(err, "no analytic truth"));
+    assert_null(strstr(err, "softpipe process"));
+    free(err);
+    text = tu_read_file("out/test-tmp/bench_mesh.csv", NULL);
+    assert_non_null(text);
+    line = strtok_r(text, "\n", &save);
+    assert_string_equal(line, HEADER);
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
+        row r;
+        assert_true(parse_row(line, &r));
+        assert_string_equal(r.scene, "oct");
+        assert_string_equal(r.truth, "mesh");
+        assert_int_equal(r.tess, -1);
+        assert_int_equal(r.triangles, 8);
+        assert_true(r.rmse >= 0.0 && r.ms > 0.0);
+        scanlit += !strcmp(r.renderer, "scanlit");
+        llvm += !strcmp(r.renderer, "osmesa-llvmpipe");
+        soft += !strcmp(r.renderer, "osmesa-softpipe");
+        if (!strcmp(r.renderer, "scanlit"))
+            *(!strcmp(r.method, "flat") ? &flat : &phong) = r.rmse;
+        n++;
+    }
+    free(text);
+    assert_int_equal(scanlit, 2);
+    assert_int_equal(llvm, gl ? 2 : 0);
+    assert_int_equal(soft, gl ? 2 : 0);
+    assert_int_equal(n, 2 + (gl ? 4 : 0));
+    /* Phong is the mesh truth's own method, flat is not */
+    assert_true(phong >= 0.0 && flat > phong);
+    assert_true(phong < 1.0);
+    /* an .obj argument: the scene `scanlit render` makes around it */
+    assert_int_equal(run("bench out/test-tmp/oct.obj --no-gl --size 32x32 --repeat 1 "
+                         "--methods phong", "bench_obj.csv"), 0);
+    text = tu_read_file("out/test-tmp/bench_obj.csv", NULL);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "\noct,scanlit,phong,-,8,32,32,"));
+    assert_non_null(strstr(text, ",mesh\n"));
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -531,6 +608,7 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_no_gl_to_stdout),
         cmocka_unit_test(test_rounds_merge),
+        cmocka_unit_test(test_mesh_scene),
         cmocka_unit_test(test_llvmpipe_threads_note),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
