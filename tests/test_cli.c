@@ -478,6 +478,97 @@ static void test_compare_against_truth(void **state)
     assert_int_equal(run("compare models/sphere.scene --against"), 2);
 }
 
+/* `scanlit render FILE.obj`: a scene made around the mesh, the mesh in
+ * the middle of the image and inside it; --view turns the camera. */
+static void test_render_obj(void **state)
+{
+    static const char *const views[] = {"front", "side", "top", "iso"};
+    char cmd[256], *img[4];
+    long size[4];
+    int v, k, w, h;
+    uint8_t *rgb = NULL;
+    sl_error err;
+    (void)state;
+    for (v = 0; v < 4; v++) {
+        snprintf(cmd, sizeof cmd, "render models/teapot.obj --size 64x64 --view %s "
+                 "-o out/test-tmp/cli_obj_%s.ppm", views[v], views[v]);
+        assert_int_equal(run(cmd), 0);
+        assert_string_equal(err_text, "");
+        snprintf(cmd, sizeof cmd, "out/test-tmp/cli_obj_%s.ppm", views[v]);
+        img[v] = tu_read_file(cmd, &size[v]);
+        assert_non_null(img[v]);
+        assert_int_equal(sl_image_read_ppm(cmd, &w, &h, &rgb, &err), SL_OK);
+        /* lit in the middle, background on the border: framed, not cut */
+        assert_true(rgb[3 * (32 * 64 + 32) + 1] > 40);
+        for (k = 0; k < 64; k++)
+            assert_true(rgb[3 * k] == 0 && rgb[3 * (63 * 64 + k)] == 0 &&
+                        rgb[3 * (k * 64)] == 0 && rgb[3 * (k * 64 + 63)] == 0);
+        free(rgb);
+        rgb = NULL;
+    }
+    for (v = 1; v < 4; v++) /* every view a different picture */
+        assert_true(size[v] == size[0] && memcmp(img[v], img[0], (size_t)size[0]) != 0);
+    for (v = 0; v < 4; v++)
+        free(img[v]);
+    /* the default view is front */
+    assert_int_equal(run("render models/teapot.obj --size 64x64 -o out/test-tmp/cli_obj_def.ppm"), 0);
+    img[0] = tu_read_file("out/test-tmp/cli_obj_def.ppm", &size[0]);
+    img[1] = tu_read_file("out/test-tmp/cli_obj_front.ppm", &size[1]);
+    assert_true(img[0] && img[1] && size[0] == size[1] && !memcmp(img[0], img[1], (size_t)size[0]));
+    free(img[0]);
+    free(img[1]);
+    assert_int_equal(run("render models/teapot.obj --view back"), 2);
+    assert_int_equal(run("render models/sphere.scene --view top -o out/test-tmp/cli_v.ppm"), 2);
+    assert_non_null(strstr(err_text, "--view is for an OBJ file"));
+    assert_int_equal(run("probe models/cube.obj 32 32 --size 64x64 --view iso"), 0);
+    assert_int_equal(run("compare models/cube.obj --against mesh --size 64x64"), 0);
+}
+
+/* An OBJ with what is legal but not drawn: one warning line a kind, the
+ * image written, exit 0.  An OBJ with an error: one line, exit 1, no image
+ * (an old one kept). */
+static void test_render_obj_warnings_and_errors(void **state)
+{
+    char *kept, *second;
+    (void)state;
+    write_text("out/test-tmp/cli_w.obj", "mtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+               "vt 0 0\nvt 1 1\nl 1 2\nl 2 3\nusemtl red\nf 1 2 3\nusemtl red\n");
+    remove("out/test-tmp/cli_w.ppm");
+    assert_int_equal(run("render out/test-tmp/cli_w.obj --size 32x32 -o out/test-tmp/cli_w.ppm"), 0);
+    assert_true(tu_exists("out/test-tmp/cli_w.ppm"));
+    assert_non_null(strstr(err_text, "cli_w.obj:1: warning: mtllib: cannot open"));
+    assert_non_null(strstr(err_text, "cli_w.obj:5: warning: 'vt': texture coordinates"));
+    assert_non_null(strstr(err_text, "(2 lines skipped, the first here)"));
+    assert_non_null(strstr(err_text, "cli_w.obj:7: warning: 'l': line and point elements"));
+    assert_non_null(strstr(err_text, "cli_w.obj:9: warning: 'red': no such material"));
+    assert_null(strstr(err_text, "cli_w.obj:8:"));
+    /* four lines, each told once (the OBJ is read twice: to frame it, then to draw it) */
+    second = strchr(err_text, '\n');
+    assert_non_null(second);
+    {
+        int lines = 0;
+        const char *c;
+        for (c = err_text; *c; c++)
+            lines += *c == '\n';
+        assert_int_equal(lines, 4);
+    }
+    /* the same mesh named in a scene file warns the same, once */
+    write_text("out/test-tmp/cli_w.scene", "mesh cli_w.obj\n");
+    assert_int_equal(run("render out/test-tmp/cli_w.scene --size 32x32 -o out/test-tmp/cli_ws.ppm"), 0);
+    assert_non_null(strstr(err_text, "cli_w.obj:7: warning: 'l'"));
+    assert_null(strstr(strstr(err_text, "cli_w.obj:7:") + 1, "cli_w.obj:7:"));
+    /* '#' in a number: an error, one line, the old image kept */
+    write_text("out/test-tmp/cli_e.obj", "v 0 0 0\nv 1 0 0\nv 0 1 1.#QNAN\nf 1 2 3\n");
+    write_text("out/test-tmp/cli_e.ppm", "previous contents");
+    assert_int_equal(run("render out/test-tmp/cli_e.obj -o out/test-tmp/cli_e.ppm"), 1);
+    assert_string_equal(err_text, "out/test-tmp/cli_e.obj:3: '1.#QNAN' is not a number\n");
+    kept = tu_read_file("out/test-tmp/cli_e.ppm", NULL);
+    assert_non_null(kept);
+    assert_string_equal(kept, "previous contents");
+    free(kept);
+    fails_without_output("out/test-tmp/nosuch.obj", "out/test-tmp/cli_nosuch.ppm", "nosuch.obj");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -497,6 +588,8 @@ int main(void)
         cmocka_unit_test(test_messages_escape_control_bytes),
         cmocka_unit_test(test_killed_while_writing),
         cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_render_obj),
+        cmocka_unit_test(test_render_obj_warnings_and_errors),
         cmocka_unit_test(test_help),
         cmocka_unit_test(test_compare_against_truth),
     };
