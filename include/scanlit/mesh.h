@@ -64,7 +64,8 @@ int sl_tess_slices_for_radius(float radius_px);
 int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px);
 
 /* Wavefront OBJ: v, vn, vt (ignored), f with any number of corners
- * (fan-triangulated), v, v/vt, v//vn, v/vt/vn, negative indices, s, o, g,
+ * (convex: fanned; concave: ear-clipped in the best-fit plane), v, v/vt,
+ * v//vn, v/vt/vn, negative indices, s, o, g,
  * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing
  * they are generated: within one smoothing group, faces meeting at less than
  * crease_degrees (0..180) share a smoothed normal; faces with `s off` are
@@ -74,7 +75,9 @@ int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px)
  * OBJ's (or MTL's) name and line. */
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err);
 
-/* Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns (others ignored).  Appends to a
+/* What is legal but not drawable is skipped (sl_mesh_load_obj_warn in
+ * scanlit/obj.h tells what).  Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns
+ * (others skipped).  Appends to a
  * heap array *mats of *nmats entries (realloc'd); free() it when done. */
 int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_error *err);
 

@@ -1,4 +1,4 @@
-/* render_cmd.c — `scanlit render SCENE [options]`. */
+/* render_cmd.c — `scanlit render SCENE|FILE.obj [options]`. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,9 +10,9 @@
 
 static void render_usage(FILE *f)
 {
-    fprintf(f, "usage: scanlit render SCENE [options]\n"
+    fprintf(f, "usage: scanlit render SCENE|FILE.obj [options]\n"
                "Renders SCENE (- : read from standard input) to an image; options override\n"
-               "the scene file.\n"
+               "the scene file.  FILE.obj is drawn in a scene made around it (--view).\n"
                "  -o OUT                      output image (.png or .ppm; - : PPM on standard\n"
                "                              output)\n%s"
                "  --renderer scanlit|gl       gl: render through the OpenGL reference\n"

@@ -1,26 +1,31 @@
 /* obj.c — the Wavefront OBJ loader: polygons, smoothing groups, materials.
  *
- * Read:    v x y z [w] (w ignored; 6 numbers, x y z r g b, also accepted,
- *          colour ignored), vn x y z (normalized; zero length is an error),
- *          vt u [v [w]] (counted for index checks, otherwise ignored),
- *          f with 3 or more corners v, v/vt, v//vn or v/vt/vn (all corners
- *          of a face with a normal, or none), fan-triangulated from its
- *          first corner; s N, s off, s 0; usemtl NAME; mtllib FILE...
- *          (each resolved beside the OBJ file, read at once: a material is
- *          known from its mtllib line on; a file named again, by any path,
- *          is not read again).
- * Ignored: o, g, vp, and the display attributes bevel, c_interp, d_interp,
- *          lod, mg, usemap, maplib, shadow_obj, trace_obj.
- * Refused: the other element and free-form keywords (l, p, curv, curv2,
- *          surf, cstype, deg, bmat, step, parm, trim, hole, scrv, sp, end,
- *          con, ctech, stech) with "unsupported keyword", anything else with
- *          "unknown keyword".
+ * Read:    v x y z [w] (w ignored; x y z r g b also, its colour skipped),
+ *          vn x y z (normalized; vn 0 0 0 is read as no normal: the corners
+ *          naming it get computed ones), vt u [v [w]] (counted for index
+ *          checks, otherwise skipped), f with 3 or more corners v, v/vt,
+ *          v//vn, v/vt/vn, v/vt/ or v/ (all corners of a face written with
+ *          a normal, or none), cut into triangles by obj_tri.c; s N, s off,
+ *          s 0, s alone (s off); usemtl NAME (words joined by one space),
+ *          usemtl alone (the default material); mtllib FILE... (each
+ *          resolved beside the OBJ file, read at once: a material is known
+ *          from its mtllib line on; a file named again, by any path, is not
+ *          read again); o and g (names, nothing to draw).
+ * Skipped, one warning a kind (first line, count; scanlit/obj.h): l and p,
+ *          the free-form statements (vp cstype deg bmat step curv curv2
+ *          surf parm trim hole scrv sp end con mg ctech stech), the display
+ *          attributes (bevel c_interp d_interp lod usemap maplib shadow_obj
+ *          trace_obj), vt, vertex colours, zero normals, a usemtl naming no
+ *          material of an earlier mtllib (material 0, the default), and,
+ *          one warning each, an mtllib file that cannot be opened.
+ * Refused: any other keyword ("unknown keyword"), and every bad number,
+ *          count or index, with the file and the line.
  *
- * Indices count from 1; negative ones count back from the last element
- * read so far; an index must name an element defined above it.  Triangles
- * before the first usemtl use material 0, sl_material_default(); a usemtl
- * naming no material of an earlier mtllib is an error.  Without any usemtl
- * the mesh has tri_material NULL, so the draw call's material applies.
+ * Indices count from 1 (a leading '+' allowed); negative ones count back
+ * from the last element read so far; an index must name an element defined
+ * above it.  Triangles before the first usemtl use material 0,
+ * sl_material_default().  Without any usemtl that finds a material the
+ * mesh has tri_material NULL, so the draw call's material applies.
  *
  * Normals not given with vn are generated, from the smoothing groups and
  * the crease angle, and corners are shared as vertices, as obj_build.c
