@@ -24,7 +24,7 @@
 #include "scanlit/obj.h"
 
 #ifndef SL_OBJTEXT_MAX_LINE
-#define SL_OBJTEXT_MAX_LINE 8192 /* bytes in a line, without its end */
+#define SL_OBJTEXT_MAX_LINE 8192 /* bytes in a statement (continued lines joined), without its end */
 #endif
 #define SL_OBJTEXT_MAX_TOKENS (SL_OBJTEXT_MAX_LINE / 2 + 1)
 #ifndef SL_OBJTEXT_MAX_MATERIALS
