@@ -343,39 +343,64 @@ static void test_convex_fan_and_crossing_fallback(void **state)
     sl_mesh_release(&m);
 }
 
-/* The L drawn: the pixels covered are the L's, within the pixels its
- * outline passes through; a fan would cover the notch too (a pentagon, an
- * eighth more). */
-static void test_concave_face_coverage(void **state)
+/* Pixels the polygon (z = 0, centred on (cx, cy)) covers when drawn from
+ * 10 units away with a 20 degree field of view, 256 x 256; *scale: pixels
+ * a unit there. */
+static long drawn_coverage(const char *name, const double *px, const double *py, int n,
+                           double cx, double cy, double *scale)
 {
-    char text[1024];
-    const char *obj;
+    char text[2048], obj[64], scn[64];
     sl_scene s;
     sl_error err;
     sl_framebuffer fb;
     static uint8_t rgb[256 * 256 * 3];
     static float depth[256 * 256];
     long covered = 0, i;
-    double scale, want, band;
-    (void)state;
-    polygon_file(text, sizeof text, L_x, L_y, 6, NULL);
-    obj = write_text("L_draw.obj", text);
-    snprintf(text, sizeof text, "size 256 256\ncamera eye 1 1 10 at 1 1 0 fovy 20 near 1 far 100\n"
-             "light directional 0 0 1\nmesh %s\nshading flat\n", strrchr(obj, '/') + 1);
-    write_text("L_draw.scene", text);
-    assert_int_equal(sl_scene_load(&s, tmp_path("L_draw.scene"), &err), SL_OK);
+    snprintf(obj, sizeof obj, "%s.obj", name);
+    snprintf(scn, sizeof scn, "%s.scene", name);
+    polygon_file(text, sizeof text, px, py, n, NULL);
+    write_text(obj, text);
+    snprintf(text, sizeof text, "size 256 256\ncamera eye %g %g 10 at %g %g 0 fovy 20 near 1 "
+             "far 100\nlight directional 0 0 1\nmesh %s\nshading flat\n", cx, cy, cx, cy, obj);
+    write_text(scn, text);
+    assert_int_equal(sl_scene_load(&s, tmp_path(scn), &err), SL_OK);
     assert_int_equal(sl_scene_build(&s, &err), SL_OK);
     sl_framebuffer_init(&fb, 256, 256, rgb, depth);
     assert_int_equal(sl_scene_render(&s, &fb, NULL, 0, NULL, &err), SL_OK);
     for (i = 0; i < 256 * 256; i++)
         covered += depth[i] < 1.0f;
-    /* the plane z = 0 at distance 10: 256 pixels span 2 * 10 * tan(10 deg) */
-    scale = 256.0 / (20.0 * tan(10.0 * SL_PI / 180.0));
-    want = 3.0 * scale * scale;
-    band = 8.0 * scale; /* the outline, 8 units long, a pixel wide */
-    if (fabs((double)covered - want) > band)
-        fail_msg("%ld pixels covered, the L has %.0f (within %.0f)", covered, want, band);
     sl_scene_release(&s);
+    /* the plane z = 0 at distance 10: 256 pixels span 2 * 10 * tan(10 deg) */
+    *scale = 256.0 / (20.0 * tan(10.0 * SL_PI / 180.0));
+    return covered;
+}
+
+/* The covered pixels are the polygon's area within a pixel-wide band
+ * along its outline.  A fan from corner 0 covers the L's notch too (a
+ * pentagon, a sixth more: 17 319 pixels for 15 809), and a fan from a
+ * star's tip covers some of what lies between its points (8 732 for 6 195). */
+static void expect_drawn_area(const char *name, const double *px, const double *py, int n,
+                              double cx, double cy)
+{
+    double scale, want, band = 0.0;
+    long covered = drawn_coverage(name, px, py, n, cx, cy, &scale);
+    int i;
+    for (i = 0; i < n; i++)
+        band += hypot(px[(i + 1) % n] - px[i], py[(i + 1) % n] - py[i]);
+    band *= scale;
+    want = poly_area(px, py, n) * scale * scale;
+    if (fabs((double)covered - want) > band)
+        fail_msg("%s: %ld pixels covered, the polygon has %.0f (within %.0f)", name, covered,
+                 want, band);
+}
+
+static void test_concave_face_coverage(void **state)
+{
+    double sx[10], sy[10];
+    (void)state;
+    expect_drawn_area("L_draw", L_x, L_y, 6, 1.0, 1.0);
+    star(sx, sy);
+    expect_drawn_area("star_draw", sx, sy, 10, 0.0, 0.0);
 }
 
 int main(void)
