@@ -68,10 +68,12 @@ static void test_skipped_kinds_warn_once(void **state)
               "vt 0 0\nvt 1 0\n"                                       /* 5-6 */
               "l 1 2\nl 2 3\np 1\n"                                    /* 7-9 */
               "cstype bezier\ndeg 3\ncurv 0 1 1 2 3 4\nparm u 0 1\nend\n" /* 10-14 */
-              "bevel on\nf 1 2 3\nf 2 4 3\nl 3 4\n",                   /* 15-18 */
+              "bevel on\nf 1 2 3\nf 2 4 3\nl 3 4\n"                    /* 15-18 */
+              "csh rm -rf /tmp/nothing\ncall other.obj\n",            /* 19-20 */
               &w);
     assert_int_equal(m.ntris, 2);
-    assert_int_equal(w.count, 5);
+    assert_int_equal(w.count, 6);
+    expect_warning(&w, "skips.obj", 19, "'csh'|not read or run|2 lines");
     expect_warning(&w, "skips.obj", 7, "'l'|line and point elements|4 lines skipped|first here");
     expect_warning(&w, "skips.obj", 10, "'cstype'|free-form|5 lines skipped");
     expect_warning(&w, "skips.obj", 5, "'vt'|texture coordinates|2 lines skipped");
@@ -377,7 +379,7 @@ static long drawn_coverage(const char *name, const double *px, const double *py,
 
 /* The covered pixels are the polygon's area within a pixel-wide band
  * along its outline.  A fan from corner 0 covers the L's notch too (a
- * pentagon, a sixth more: 17 319 pixels for 15 809), and a fan from a
+ * pentagon: 17 319 pixels for 15 809), and a fan from a
  * star's tip covers some of what lies between its points (8 732 for 6 195). */
 static void expect_drawn_area(const char *name, const double *px, const double *py, int n,
                               double cx, double cy)

@@ -15,7 +15,8 @@
  *          the free-form statements (vp cstype deg bmat step curv curv2
  *          surf parm trim hole scrv sp end con mg ctech stech), the display
  *          attributes (bevel c_interp d_interp lod usemap maplib shadow_obj
- *          trace_obj), vt, vertex colours, zero normals, a usemtl naming no
+ *          trace_obj), call and csh (never read, never run), vt, vertex
+ *          colours, zero normals, a usemtl naming no
  *          material of an earlier mtllib (material 0, the default), and,
  *          one warning each, an mtllib file that cannot be opened.
  * Refused: any other keyword ("unknown keyword"), and every bad number,
@@ -45,7 +46,7 @@
 #define DEFAULT_GROUP (-1)
 
 /* What is skipped with a warning, one a kind (sl_objtext_skip). */
-enum { K_ELEMENT, K_FREEFORM, K_DISPLAY, K_VT, K_COLOR, K_ZERO_VN, K_USEMTL, K_NKINDS };
+enum { K_ELEMENT, K_FREEFORM, K_DISPLAY, K_VT, K_COLOR, K_ZERO_VN, K_USEMTL, K_CALL, K_NKINDS };
 
 static const char *const skip_what[K_NKINDS] = {
     "line and point elements are not drawn",
@@ -55,6 +56,7 @@ static const char *const skip_what[K_NKINDS] = {
     "vertex colours are not drawn (the material's colour is)",
     "zero-length normal: the corners using it get normals computed from the faces",
     "no such material in any mtllib above: the default material is used",
+    "other files and commands are not read or run",
 };
 
 static const char *const element_kw[] = {"l", "p"};
@@ -406,6 +408,8 @@ static int obj_statement(sl_objtext *t, sl_obj_data *d, sl_error *err)
         sl_objtext_skip(t, K_FREEFORM, k);
     else if (in_list(k, display_kw, sizeof display_kw / sizeof display_kw[0]))
         sl_objtext_skip(t, K_DISPLAY, k);
+    else if (!strcmp(k, "call") || !strcmp(k, "csh"))
+        sl_objtext_skip(t, K_CALL, k);
     else
         return unknown_keyword(t, k, err);
     return SL_OK;
