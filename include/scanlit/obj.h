@@ -54,10 +54,12 @@ const char *sl_view_name(sl_view v);
 /* The view named s, or -1. */
 int sl_view_parse(const char *s);
 
-/* A scene of its own around the OBJ file at path (read once here to find
- * its bounds, its warnings into *warn): 512x512, the camera as
- * sl_scene_from_obj's header paragraph says, Phong shading, the mesh with
- * crease 60 and its own materials.  sl_scene_build() then loads the mesh. */
+/* Fills *s with a scene around the OBJ file at path, which is read here
+ * once to find its bounds (its warnings into *warn): 512x512, Phong
+ * shading, the camera and the light as this header's first paragraph says
+ * (README, "Rendering an OBJ file", gives the figures), the mesh with
+ * crease 60 and its own materials.  sl_scene_build() then reads the mesh
+ * again to draw it. */
 int sl_scene_from_obj(sl_scene *s, const char *path, sl_view view, sl_warnings *warn,
                       sl_error *err);
 /* 1 when path names an OBJ file by its extension (.obj, any case). */
