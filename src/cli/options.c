@@ -29,7 +29,9 @@ const char *cli_render_opts_help =
     "  --threads N                 draw with N threads (default: the processors;\n"
     "                              the same image for every N)\n"
     "  --simd scalar|sse2|avx2     the vector loops (default: SCANLIT_SIMD, else the\n"
-    "                              best the processor has; the same image for each)\n";
+    "                              best the processor has; the same image for each)\n"
+    "  --view front|side|top|iso   for an OBJ file: the camera's direction\n"
+    "                              (README: Rendering an OBJ file)\n";
 
 const char *const cli_simd_names[] = {"scalar", "sse2", "avx2", NULL};
 
@@ -40,6 +42,7 @@ void cli_render_opts_init(cli_render_opts *o)
     o->cull = o->two_sided = o->sep_spec = -1;
     o->tess = -2;
     o->simd = -1;
+    o->view = -1;
 }
 
 int cli_pick(const char *opt, const char *val, const char *const *names, int *out)
@@ -89,7 +92,7 @@ static int parse_tess(const char *val, int *tess)
 
 static const char *const render_opt_names[] = {"--size", "--shading", "--specular", "--viewer",
     "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
-    "--threads", "--simd", NULL};
+    "--threads", "--simd", "--view", NULL};
 
 static int render_opt_known(const char *opt)
 {
@@ -123,6 +126,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     static const char *const lighting[] = {"textbook", "gl", NULL};
     static const char *const cull[] = {"none", "back", NULL};
     static const char *const onoff[] = {"off", "on", NULL};
+    static const char *const views[] = {"front", "side", "top", "iso", NULL};
     const char *opt = argv[*i], *val;
     int k;
     if (!render_opt_known(opt))
@@ -160,6 +164,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
         }
     }
     else if (!strcmp(opt, "--simd")) { if (cli_pick(opt, val, cli_simd_names, &o->simd) < 0) return -1; }
+    else if (!strcmp(opt, "--view")) { if (cli_pick(opt, val, views, &o->view) < 0) return -1; }
     else if (!strcmp(opt, "--specular")) { if (cli_pick(opt, val, specular, &o->specular) < 0) return -1; }
     else if (!strcmp(opt, "--viewer")) { if (cli_pick(opt, val, viewer, &o->viewer) < 0) return -1; }
     else if (!strcmp(opt, "--interp")) { if (cli_pick(opt, val, interp, &o->interp) < 0) return -1; }
