@@ -302,11 +302,12 @@ void sl_transform_range(const sl_draw *d, int first, int end)
     /* in pieces, so that the cull's copy is made while they are in cache */
     while (i < end) {
         int piece = end - i < 256 ? end - i : 256;
-        k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx, d->gy,
-                                        d->cache) : i;
+        /* (the SSE2 stage writes the cull's copies as it goes) */
+        int k0 = k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx,
+                                                 d->gy, d->cache) : i;
         for (; k < i + piece; k++)
             sl_vertex_transform(d, k, &d->cache[k]);
-        cull_verts(d, i, i + piece);
+        cull_verts(d, k0, i + piece);
         i += piece;
     }
 }

@@ -8,7 +8,7 @@
  * no fused multiply-add, correctly rounded square root and division), so
  * the cache it fills is bit for bit the scalar one.
  */
-#include "shade.h" /* SL_SIMD */
+#include "draw.h" /* SL_SIMD, cull_vert */
 
 #if SL_SIMD
 #include <emmintrin.h>
@@ -103,85 +103,106 @@ static __m128i snap4(__m128 v, int *slow)
     return _mm_cvttps_epi32(_mm_and_ps(fast, _mm_sub_ps(u, _mm_set1_ps(12582912.0f))));
 }
 
-typedef struct lanes {
-    float eye[3][4], n[3][4], clip[4][4], win[4][4];
-    int32_t code[4], X[4], Y[4];
-} lanes;
-
 /* The model-view, normal and projection matrices, broadcast. */
 typedef struct mats { m4 mv, nm, proj; } mats;
 
-/* Vertex positions pos[0..3] (normals nrm) into l. */
-static int transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
-                      const sl_vec3 *nrm, float gx, float gy, lanes *l)
+/* sl_wvert_ok lane by lane: inside the guard band, depth finite, 0 < 1/w < inf. */
+static __m128 wvert_ok4(__m128 wx, __m128 wy, __m128 wz, __m128 iw)
+{
+    __m128 lim = _mm_set1_ps(2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE), nlim = _mm_sub_ps(_mm_setzero_ps(), lim);
+    __m128 ok = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(wx, nlim), _mm_cmplt_ps(wx, lim)),
+                           _mm_and_ps(_mm_cmpgt_ps(wy, nlim), _mm_cmplt_ps(wy, lim)));
+    ok = _mm_and_ps(ok, _mm_cmpeq_ps(_mm_sub_ps(wz, wz), _mm_setzero_ps()));
+    return _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(iw, _mm_setzero_ps()), _mm_cmplt_ps(iw, _mm_set1_ps(INFINITY))));
+}
+
+/* Two 64-bit lanes of the sign-extended 32-bit lanes 0-1 (hi: 2-3) of v. */
+static inline __m128i widen_lo(__m128i v) { return _mm_unpacklo_epi32(v, _mm_srai_epi32(v, 31)); }
+static inline __m128i widen_hi(__m128i v) { return _mm_unpackhi_epi32(v, _mm_srai_epi32(v, 31)); }
+
+/* Vertex positions pos[0..3] (normals nrm) into o[0..3], and the cull's
+ * packed copies cv[0..3]: the vectors transposed into the records. */
+static void transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
+                       const sl_vec3 *nrm, float gx, float gy, sl_xvertex *o, cull_vert *cv)
 {
     const sl_framebuffer *fb = r->fb;
     __m128 x, y, z, sx = _mm_set1_ps(0.5f * (float)fb->full_width), sy = _mm_set1_ps(0.5f * (float)fb->full_height);
-    __m128 one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f), iw, wx, wy;
+    __m128 one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f), iw, wx, wy, wz, ok;
+    __m128 t0, t1, t2, t3;
+    __m128i code, X, Y, X01, X23, Y01, Y23;
+    int32_t cd[4], okm, k, slow = 0;
     v4 e, n, c;
-    int slow = 0;
     load3(pos, &x, &y, &z);
     e = mul4(&mt->mv, x, y, z, one);
     load3(nrm, &x, &y, &z);
     n = mul4(&mt->nm, x, y, z, _mm_setzero_ps());
     normalize4(&n.x, &n.y, &n.z);
     c = mul4(&mt->proj, e.x, e.y, e.z, e.w);
-    _mm_storeu_ps(l->eye[0], e.x); _mm_storeu_ps(l->eye[1], e.y); _mm_storeu_ps(l->eye[2], e.z);
-    _mm_storeu_ps(l->n[0], n.x); _mm_storeu_ps(l->n[1], n.y); _mm_storeu_ps(l->n[2], n.z);
-    _mm_storeu_ps(l->clip[0], c.x); _mm_storeu_ps(l->clip[1], c.y);
-    _mm_storeu_ps(l->clip[2], c.z); _mm_storeu_ps(l->clip[3], c.w);
-    _mm_storeu_si128((__m128i *)(void *)l->code, outcode4(&c, gx, gy));
+    code = outcode4(&c, gx, gy);
     /* sl_project_vertex: iw = 1/w, wx = x iw sx + sx, ..., wz = z iw 0.5 + 0.5 */
     iw = _mm_div_ps(one, c.w);
     wx = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.x, iw), sx), sx);
     wy = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.y, iw), sy), sy);
-    _mm_storeu_ps(l->win[0], wx);
-    _mm_storeu_ps(l->win[1], wy);
-    _mm_storeu_ps(l->win[2], _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.z, iw), half), half));
-    _mm_storeu_ps(l->win[3], iw);
-    _mm_storeu_si128((__m128i *)(void *)l->X, snap4(wx, &slow));
-    _mm_storeu_si128((__m128i *)(void *)l->Y, snap4(wy, &slow));
-    return slow;
-}
-
-static void store_lane(const sl_renderer *r, const lanes *l, int k, int slow, sl_xvertex *o)
-{
-    o->clip = sl_v4(l->clip[0][k], l->clip[1][k], l->clip[2][k], l->clip[3][k]);
-    o->code = (unsigned)l->code[k];
-    o->eye = sl_v3(l->eye[0][k], l->eye[1][k], l->eye[2][k]);
-    o->n = sl_v3(l->n[0][k], l->n[1][k], l->n[2][k]);
-    o->lit = NULL;
-    if (o->code)
-        return;
-    if (slow >> k & 1) {
-        float c[4];
-        c[0] = o->clip.x; c[1] = o->clip.y; c[2] = o->clip.z; c[3] = o->clip.w;
-        sl_project_vertex(r, c, &o->win);
-        return;
+    wz = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.z, iw), half), half);
+    X = snap4(wx, &slow);
+    Y = snap4(wy, &slow);
+    ok = wvert_ok4(wx, wy, wz, iw);
+    okm = _mm_movemask_ps(ok);
+    _mm_storeu_si128((__m128i *)(void *)cd, code);
+    /* clip: x y z w of each vertex */
+    t0 = c.x; t1 = c.y; t2 = c.z; t3 = c.w;
+    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
+    _mm_storeu_ps(&o[0].clip.x, t0); _mm_storeu_ps(&o[1].clip.x, t1);
+    _mm_storeu_ps(&o[2].clip.x, t2); _mm_storeu_ps(&o[3].clip.x, t3);
+    /* eye x y z and n x, then n y z */
+    t0 = e.x; t1 = e.y; t2 = e.z; t3 = n.x;
+    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
+    _mm_storeu_ps(&o[0].eye.x, t0); _mm_storeu_ps(&o[1].eye.x, t1);
+    _mm_storeu_ps(&o[2].eye.x, t2); _mm_storeu_ps(&o[3].eye.x, t3);
+    t0 = _mm_unpacklo_ps(n.y, n.z); /* y0 z0 y1 z1 */
+    t1 = _mm_unpackhi_ps(n.y, n.z);
+    _mm_storel_pi((__m64 *)(void *)&o[0].n.y, t0); _mm_storeh_pi((__m64 *)(void *)&o[1].n.y, t0);
+    _mm_storel_pi((__m64 *)(void *)&o[2].n.y, t1); _mm_storeh_pi((__m64 *)(void *)&o[3].n.y, t1);
+    /* the window position: wx wy wz iw, then X and Y widened */
+    t0 = wx; t1 = wy; t2 = wz; t3 = iw;
+    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
+    _mm_storeu_ps(&o[0].win.wx, t0); _mm_storeu_ps(&o[1].win.wx, t1);
+    _mm_storeu_ps(&o[2].win.wx, t2); _mm_storeu_ps(&o[3].win.wx, t3);
+    X01 = widen_lo(X); X23 = widen_hi(X);
+    Y01 = widen_lo(Y); Y23 = widen_hi(Y);
+    _mm_storeu_si128((__m128i *)(void *)&o[0].win.X, _mm_unpacklo_epi64(X01, Y01));
+    _mm_storeu_si128((__m128i *)(void *)&o[1].win.X, _mm_unpackhi_epi64(X01, Y01));
+    _mm_storeu_si128((__m128i *)(void *)&o[2].win.X, _mm_unpacklo_epi64(X23, Y23));
+    _mm_storeu_si128((__m128i *)(void *)&o[3].win.X, _mm_unpackhi_epi64(X23, Y23));
+    for (k = 0; k < 4; k++) {
+        o[k].code = (unsigned)cd[k];
+        o[k].lit = NULL;
+        o[k].win.ok = okm >> k & 1;
+        if (!cd[k] && (slow >> k & 1)) { /* beyond the fast snap's range */
+            float cl[4];
+            cl[0] = o[k].clip.x; cl[1] = o[k].clip.y; cl[2] = o[k].clip.z; cl[3] = o[k].clip.w;
+            sl_project_vertex(r, cl, &o[k].win);
+        }
+        cv[k].code = o[k].code;
+        if (!o[k].code) {
+            cv[k].X = (int32_t)o[k].win.X;
+            cv[k].Y = (int32_t)o[k].win.Y;
+            cv[k].code = o[k].win.ok ? 0u : NOT_OK;
+        }
     }
-    o->win.wx = l->win[0][k];
-    o->win.wy = l->win[1][k];
-    o->win.wz = l->win[2][k];
-    o->win.iw = l->win[3][k];
-    o->win.X = l->X[k];
-    o->win.Y = l->Y[k];
-    o->win.ok = sl_wvert_ok(&o->win);
 }
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
                       int first, int end, float gx, float gy, sl_xvertex *cache)
 {
-    int i, k, n = first + ((end - first) & ~3);
-    lanes l;
+    int i, n = first + ((end - first) & ~3);
+    cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
     mats mt;
     broadcast(mv, &mt.mv);
     broadcast(nm, &mt.nm);
     broadcast(&r->proj, &mt.proj);
-    for (i = first; i < n; i += 4) {
-        int slow = transform4(r, &mt, mesh->pos + i, mesh->nrm + i, gx, gy, &l);
-        for (k = 0; k < 4; k++)
-            store_lane(r, &l, k, slow, &cache[i + k]);
-    }
+    for (i = first; i < n; i += 4)
+        transform4(r, &mt, mesh->pos + i, mesh->nrm + i, gx, gy, cache + i, cv + i);
     return n;
 }
 
