@@ -28,6 +28,28 @@ static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cver
 }
 
 #if SL_SIMD
+/* Flat: the colours of triangles k .. k+3 of the batch not yet coloured;
+ * four of one material in lanes, else one by one (as sl_draw_plain). */
+static void flat_colours(const sl_draw *d, sl_batch *b, int k)
+{
+    int n = b->n - k < 4 ? b->n - k : 4, l, same = n == 4 && b->light4;
+    for (l = 1; l < n; l++)
+        same = same && b->mat[k + l] == b->mat[k];
+    if (same && b->mat[k]) {
+        sl_flat4(d, b, k, b->mat[k]);
+        return;
+    }
+    for (l = 0; l < n; l++)
+        if (b->mat[k + l]) {
+            const sl_xvertex *xv[3];
+            int side = b->side[k + l];
+            xv[0] = b->v[k + l][0]; /* back in the order it came: 0 2 1 */
+            xv[1] = b->back_face[k + l] ? b->v[k + l][2] : b->v[k + l][1];
+            xv[2] = b->back_face[k + l] ? b->v[k + l][1] : b->v[k + l][2];
+            b->flat[k + l] = sl_flat_color(d, xv, b->mat[k + l], side);
+        }
+}
+
 void sl_draw_flush(sl_draw *d)
 {
     sl_batch *b = d->batch;
@@ -41,64 +63,82 @@ void sl_draw_flush(sl_draw *d)
         sl_light4(d, b->front, b->back, v);
     }
     b->nlit = 0;
+    if (!d->gouraud)
+        for (i = 0; i < b->n; i += 4) /* flat: the colours, four at a time */
+            flat_colours(d, b, i);
     sl_batch_flush(d->r, b);
 }
 
-/* A plain triangle into the batch, and its corners not yet lit with its
- * material onto the batch's list (a corner lit before with another one
- * first has the batch drawn: it must keep its colour for them). */
-static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
-                      const sl_material *back, int back_face, const int64_t box[4],
-                      const sl_vec3 flat[2], int tiny)
+/* Gouraud: the corners of a triangle not yet lit with its material onto
+ * the batch's list (a corner lit before with another one first has the
+ * batch drawn: it must keep its colour for them); without the vector
+ * lighting, lit here. */
+static SL_NOINLINE void batch_light(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
+                                    const sl_material *back)
 {
     sl_batch *b = d->batch;
-    int side = back_face && d->two_sided, k, c;
-    if (d->gouraud) {
-        if (!b->light4) {
-            sl_vertex_light_corners(d, front, back, xo);
-        } else if (xo[0]->lit != front || xo[1]->lit != front || xo[2]->lit != front) {
-            for (c = 0; c < 3; c++)
-                if (xo[c]->lit != front && (xo[c]->lit || (b->nlit && b->front != front))) {
-                    sl_draw_flush(d);
-                    break;
-                }
-            for (c = 0; c < 3; c++)
-                if (xo[c]->lit != front) {
-                    xo[c]->lit = front;
-                    b->lit[b->nlit++] = xo[c];
-                }
-            b->front = front;
-            b->back = back;
-        }
+    int c;
+    if (!b->light4) {
+        sl_vertex_light_corners(d, front, back, xo);
+        return;
     }
-    k = b->n;
+    for (c = 0; c < 3; c++)
+        if (xo[c]->lit != front && (xo[c]->lit || (b->nlit && b->front != front))) {
+            sl_draw_flush(d);
+            break;
+        }
+    for (c = 0; c < 3; c++)
+        if (xo[c]->lit != front) {
+            xo[c]->lit = front;
+            b->lit[b->nlit++] = xo[c];
+        }
+    b->front = front;
+    b->back = back;
+}
+
+/* Under 64 px each way (the batch's tiny triangles). */
+static int tiny_corners(sl_xvertex *const xo[3])
+{
+    int64_t xl = xo[0]->win.X, xh = xl, yl = xo[0]->win.Y, yh = yl;
+    int c;
+    for (c = 1; c < 3; c++) {
+        xl = xo[c]->win.X < xl ? xo[c]->win.X : xl;
+        xh = xo[c]->win.X > xh ? xo[c]->win.X : xh;
+        yl = xo[c]->win.Y < yl ? xo[c]->win.Y : yl;
+        yh = xo[c]->win.Y > yh ? xo[c]->win.Y : yh;
+    }
+    return xh - xl < 64 * SL_SUBPIXEL && yh - yl < 64 * SL_SUBPIXEL;
+}
+
+/* A plain triangle into the batch (flat: its colours, NULL: found here;
+ * tiny: -1, found here), drawn when the batch is full. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
+                             const sl_material *back, int back_face, const int64_t box[4],
+                             const sl_vec3 flat[2], int tiny)
+{
+    sl_batch *b = d->batch;
+    int side = back_face && d->two_sided, k = b->n;
+    if (d->gouraud && (xo[0]->lit != front || xo[1]->lit != front || xo[2]->lit != front ||
+                       !b->light4)) {
+        batch_light(d, xo, front, back);
+        k = b->n;
+    }
     b->v[k][0] = xo[0];
     b->v[k][1] = back_face ? xo[2] : xo[1]; /* counter-clockwise */
     b->v[k][2] = back_face ? xo[1] : xo[2];
     b->side[k] = side;
-    for (c = 0; c < 4; c++)
-        b->box[k][c] = box[c];
-    if (tiny < 0) { /* under 64 px each way */
-        int64_t xl = xo[0]->win.X, xh = xl, yl = xo[0]->win.Y, yh = yl;
-        for (c = 1; c < 3; c++) {
-            xl = xo[c]->win.X < xl ? xo[c]->win.X : xl;
-            xh = xo[c]->win.X > xh ? xo[c]->win.X : xh;
-            yl = xo[c]->win.Y < yl ? xo[c]->win.Y : yl;
-            yh = xo[c]->win.Y > yh ? xo[c]->win.Y : yh;
-        }
-        tiny = xh - xl < 64 * SL_SUBPIXEL && yh - yl < 64 * SL_SUBPIXEL;
-    }
-    b->tiny[k] = tiny;
+    b->back_face[k] = back_face;
+    b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
+    b->tiny[k] = tiny < 0 ? tiny_corners(xo) : tiny;
     if (!d->gouraud) {
-        if (flat) {
+        if (flat)
             b->flat[k] = flat[side];
-        } else {
-            const sl_xvertex *xv[3];
-            xv[0] = xo[0]; xv[1] = xo[1]; xv[2] = xo[2];
-            b->flat[k] = sl_flat_color(d, xv, side ? back : front, side);
-        }
+        b->mat[k] = flat ? NULL : side ? back : front; /* NULL: coloured */
     }
-    if (++b->n == SL_BATCH)
+    if ((b->n = k + 1) == SL_BATCH)
         sl_draw_flush(d);
 }
 #else

@@ -68,6 +68,8 @@ typedef struct sl_batch {
     int64_t box[SL_BATCH][4];
     int tiny[SL_BATCH];     /* under 64 px each way (raster_batch.c) */
     sl_vec3 flat[SL_BATCH];
+    const sl_material *mat[SL_BATCH]; /* flat, lit at the flush: the side's material */
+    int back_face[SL_BATCH];
     sl_xvertex *lit[3 * SL_BATCH];
     const sl_material *front, *back;
     int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */
@@ -81,6 +83,9 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b);
 struct sl_draw;
 void sl_light4(const struct sl_draw *d, const sl_material *front, const sl_material *back,
                sl_xvertex *const v[4]);
+/* Flat: the colours of the batch's triangles k .. k+3, all of material m
+ * (light_simd.c; the same colours as sl_flat_color). */
+void sl_flat4(const struct sl_draw *d, sl_batch *b, int k, const sl_material *m);
 
 /* sl_cull_box in 32 bits (|X|, |Y| < 2^24): the pixel centres of the
  * band that corners a, b, c hold, band: the last column, the first and the

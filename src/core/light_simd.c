@@ -199,4 +199,54 @@ void sl_light4(const sl_draw *d, const sl_material *front, const sl_material *ba
         light_side(d, back, v, 1);
 }
 
+/* sl_flat_color of four triangles of the batch: textbook, the face at its
+ * centroid with its geometric normal; GL, the last corner's colour. */
+void sl_flat4(const sl_draw *d, sl_batch *b, int k, const sl_material *m)
+{
+    const sl_xvertex *v[3][4];
+    __m128 P[3], N[3], col[3], sec[3], side;
+    float out[3][4];
+    int l, c;
+    for (l = 0; l < 4; l++) { /* the corners in the order they came */
+        int back = b->back_face[k + l];
+        v[0][l] = b->v[k + l][0];
+        v[1][l] = back ? b->v[k + l][2] : b->v[k + l][1];
+        v[2][l] = back ? b->v[k + l][1] : b->v[k + l][2];
+    }
+    if (d->r->opts.lighting == SL_LIGHTING_GL) {
+        for (c = 0; c < 3; c++) {
+            P[c] = load4(v[2], offsetof(sl_xvertex, eye) + 4 * (size_t)c);
+            N[c] = load4(v[2], offsetof(sl_xvertex, n) + 4 * (size_t)c);
+        }
+    } else {
+        v3x4 e[3], a, bb, n;
+        for (l = 0; l < 3; l++) {
+            e[l].x = load4(v[l], offsetof(sl_xvertex, eye));
+            e[l].y = load4(v[l], offsetof(sl_xvertex, eye) + 4);
+            e[l].z = load4(v[l], offsetof(sl_xvertex, eye) + 8);
+        }
+        a.x = _mm_sub_ps(e[1].x, e[0].x); a.y = _mm_sub_ps(e[1].y, e[0].y); a.z = _mm_sub_ps(e[1].z, e[0].z);
+        bb.x = _mm_sub_ps(e[2].x, e[0].x); bb.y = _mm_sub_ps(e[2].y, e[0].y); bb.z = _mm_sub_ps(e[2].z, e[0].z);
+        /* sl_v3_cross, then sl_v3_normalize */
+        n.x = _mm_sub_ps(_mm_mul_ps(a.y, bb.z), _mm_mul_ps(a.z, bb.y));
+        n.y = _mm_sub_ps(_mm_mul_ps(a.z, bb.x), _mm_mul_ps(a.x, bb.z));
+        n.z = _mm_sub_ps(_mm_mul_ps(a.x, bb.y), _mm_mul_ps(a.y, bb.x));
+        n = normalize4(n);
+        N[0] = n.x; N[1] = n.y; N[2] = n.z;
+        /* the centroid: ((a + b) + c) * (1/3) */
+        P[0] = _mm_mul_ps(_mm_add_ps(_mm_add_ps(e[0].x, e[1].x), e[2].x), _mm_set1_ps(1.0f / 3.0f));
+        P[1] = _mm_mul_ps(_mm_add_ps(_mm_add_ps(e[0].y, e[1].y), e[2].y), _mm_set1_ps(1.0f / 3.0f));
+        P[2] = _mm_mul_ps(_mm_add_ps(_mm_add_ps(e[0].z, e[1].z), e[2].z), _mm_set1_ps(1.0f / 3.0f));
+    }
+    side = _mm_castsi128_ps(_mm_slli_epi32(_mm_setr_epi32(b->side[k], b->side[k + 1], b->side[k + 2],
+                                                          b->side[k + 3]), 31));
+    for (c = 0; c < 3; c++) /* the back: -N */
+        N[c] = _mm_xor_ps(N[c], side);
+    sl_shade4(&d->r->env, m, d->sep_spec, P, N, 15, col, sec);
+    for (c = 0; c < 3; c++)
+        _mm_storeu_ps(out[c], d->sep_spec ? _mm_add_ps(col[c], sec[c]) : col[c]);
+    for (l = 0; l < 4; l++)
+        b->flat[k + l] = sl_v3(out[0][l], out[1][l], out[2][l]);
+}
+
 #endif

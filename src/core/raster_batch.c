@@ -40,8 +40,9 @@ static void corners(const sl_renderer *r, const sl_batch *b, int g, int n, int c
     const sl_xvertex *v[4];
     __m128i s[4], u01, u23;
     int l;
+    (void)n; /* the batch's spare entries are copies of its first (sl_batch_flush) */
     for (l = 0; l < 4; l++)
-        v[l] = b->v[g + (l < n ? l : 0)][c];
+        v[l] = b->v[g + l][c];
     for (l = 0; l < 4; l++) {
         wv[l] = _mm_loadu_ps(&v[l]->win.wx); /* wx wy wz iw */
         s[l] = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)(const void *)&v[l]->win.X),
@@ -57,7 +58,7 @@ static void corners(const sl_renderer *r, const sl_batch *b, int g, int n, int c
     if (!col)
         return;
     for (l = 0; l < 4; l++) /* r g b and the next float of the vertex */
-        col[l] = _mm_loadu_ps(&v[l]->color[b->side[g + (l < n ? l : 0)]].x);
+        col[l] = _mm_loadu_ps(&v[l]->color[b->side[g + l]].x);
     T4(col[0], col[1], col[2], col[3]);
 }
 
@@ -158,7 +159,7 @@ static void group_setup(const sl_renderer *r, const sl_batch *b, int g, group *q
         const int64_t *bx[4];
         __m128i X0, Y0;
         for (k = 0; k < 4; k++)
-            bx[k] = b->box[g + (k < q->n ? k : 0)];
+            bx[k] = b->box[g + k];
         X0 = _mm_setr_epi32((int)bx[0][0], (int)bx[1][0], (int)bx[2][0], (int)bx[3][0]);
         Y0 = _mm_setr_epi32((int)bx[0][2], (int)bx[1][2], (int)bx[2][2], (int)bx[3][2]);
         X0 = _mm_slli_epi32(X0, 8);
@@ -336,6 +337,15 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
     int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, width = r->fb->full_width;
     long fragments = 0;
     group q;
+    if (!b->n)
+        return;
+    for (l = b->n; l < SL_BATCH; l++) { /* the spare lanes: copies of the first */
+        b->v[l][0] = b->v[0][0];
+        b->v[l][1] = b->v[0][1];
+        b->v[l][2] = b->v[0][2];
+        b->side[l] = b->side[0];
+        memcpy(b->box[l], b->box[0], sizeof b->box[0]);
+    }
     for (g = 0; g < b->n; g += 4) {
         group_setup(r, b, g, &q);
         for (l = 0; l < q.n; l++) {
