@@ -255,15 +255,43 @@ static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo
 /* draw_cached for flat and Gouraud through a batch: the cull, the box and
  * the batch's list in one loop; a triangle to clip has what waits drawn
  * first, so that the order stays. */
+/* One triangle of draw_batched after its cull (fate). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, const int32_t band[3])
+{
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    sl_xvertex *xo[3];
+    int64_t box[4];
+    int boxed;
+    if (fate == SL_TRI_DROPPED)
+        return;
+    if (fate == SL_TRI_CULLED) {
+        d->r->stats.triangles_culled++;
+        return;
+    }
+    xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+    if (fate == SL_TRI_CLIPPED) {
+        sl_draw_flush(d);
+        sl_draw_culled(d, t, xo, NULL);
+    } else if ((boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) != 0) {
+        const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
+        batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
+                  boxed == 2);
+    } else {
+        d->r->stats.triangles_empty++;
+    }
+}
+
 static void draw_batched(sl_draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
-    sl_xvertex *cache = d->cache, *xo[3];
-    const cull_vert *cv = (const cull_vert *)(const void *)(cache + d->mesh->nverts);
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
     sl_renderer *r = d->r;
     const sl_framebuffer *fb = r->fb;
     int32_t band[3];
-    int t, cull = r->opts.cull_back;
+    int t = 0, cull = r->opts.cull_back, n = d->mesh->ntris;
     sl_batch batch;
     batch.n = batch.nlit = 0;
     batch.light4 = sl_light4_usable(&r->env);
@@ -271,27 +299,26 @@ static void draw_batched(sl_draw *d)
     band[0] = fb->full_width - 1;
     band[1] = fb->full_height - fb->y0 - fb->height;
     band[2] = fb->full_height - fb->y0 - 1;
-    for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
-        int fate = sl_cull_triangle(cv, ix, cull), boxed;
-        int64_t box[4];
-        if (fate == SL_TRI_DROPPED)
-            continue;
-        if (fate == SL_TRI_CULLED) {
-            r->stats.triangles_culled++;
-            continue;
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2)
+        for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
+            unsigned fr, bk, coded, todo;
+            sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
+            bk &= ~coded;
+            if (cull) {
+                r->stats.triangles_culled += __builtin_popcount(bk);
+                bk = 0;
+            }
+            for (todo = (fr & ~coded) | bk | coded; todo; todo &= todo - 1) {
+                int k = __builtin_ctz(todo);
+                int fate = coded >> k & 1 ? sl_cull_triangle(cv, ix + 3 * k, cull)
+                         : fr >> k & 1 ? SL_TRI_FRONT : SL_TRI_BACK;
+                batched_one(d, t + k, ix + 3 * k, fate, band);
+            }
         }
-        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        if (fate == SL_TRI_CLIPPED) {
-            sl_draw_flush(d);
-            sl_draw_culled(d, t, xo, NULL);
-        } else if ((boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) != 0) {
-            const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
-            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
-                      boxed == 2);
-        } else {
-            r->stats.triangles_empty++;
-        }
-    }
+#endif
+    for (; t < n; t++, ix += 3)
+        batched_one(d, t, ix, sl_cull_triangle(cv, ix, cull), band);
     sl_draw_flush(d);
     d->batch = NULL;
 }

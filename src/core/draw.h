@@ -55,6 +55,14 @@ static inline void sl_cull_box(const sl_framebuffer *fb, const cull_vert *cv, co
     sl_pixel_box(fb, X, Y, box);
 }
 
+#if SL_AVX2
+/* Triangles ix[0..23] (cull_avx2.c): bit k of *front set when triangle k
+ * is inside the clip volume and faces the viewer, of *back when it faces
+ * away, of *coded when a corner has an outcode (sl_cull_triangle's). */
+void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back,
+                   unsigned *coded);
+#endif
+
 /* Flat and Gouraud triangles inside the clip volume, culled and boxed,
  * waiting to be lit and set up together (SSE2 builds): their corners
  * counter-clockwise, the side shown, its flat colour; the corners still
