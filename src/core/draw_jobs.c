@@ -67,11 +67,35 @@ static void transform_job(void *arg, int k)
 static void light_job(void *arg, int k)
 {
     const jobs_draw *j = arg;
-    int first, end, i;
+    int first, end, i, n = 0;
+#if SL_SIMD
+    sl_xvertex *four[4];
+    int vec = j->d->r->simd && sl_light4_usable(&j->d->r->env);
+#endif
     job_range(j->d->mesh->nverts, j->njobs, k, &first, &end);
     for (i = first; i < end; i++)
-        if (j->need[i] && j->d->cache[i].lit != j->front)
+        if (j->need[i] && j->d->cache[i].lit != j->front) {
+#if SL_SIMD
+            if (vec) { /* four at a time (sl_light4: the same colours) */
+                four[n++] = &j->d->cache[i];
+                j->d->cache[i].lit = j->front;
+                if (n == 4) {
+                    sl_light4(j->d, j->front, j->back, four);
+                    n = 0;
+                }
+                continue;
+            }
+#endif
             sl_vertex_light(j->d, j->front, j->back, &j->d->cache[i]);
+        }
+#if SL_SIMD
+    if (n) {
+        for (i = n; i < 4; i++)
+            four[i] = four[0];
+        sl_light4(j->d, j->front, j->back, four);
+    }
+#endif
+    (void)n;
 }
 
 /* Phase 2, job k: the cull of draw.c's draw_cached over triangle range k,
@@ -86,13 +110,26 @@ static void cull_job(void *arg, int k)
     sl_render_stats *st = &j->stats[k];
     listed *out;
     int t, first, end, c, cull = d->r->opts.cull_back;
+    unsigned fr = 0, bk = 0, coded = 0xffu;
+    int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2;
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     out = j->list + first;
     j->first[k] = first;
     for (t = first; t < end; t++) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
-        int fate = sl_cull_triangle(cv, ix, cull);
+        int fate, b = (t - first) & 7;
         int64_t box[4];
+#if SL_AVX2
+        if (b == 0) { /* eight at a time (cull_avx2.c), the rest one by one */
+            coded = 0xffu;
+            if (avx2 && t + 8 <= end)
+                sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
+        }
+#endif
+        (void)avx2;
+        fate = coded >> b & 1 ? sl_cull_triangle(cv, ix, cull)
+             : fr >> b & 1 ? SL_TRI_FRONT
+             : !(bk >> b & 1) ? SL_TRI_DROPPED : cull ? SL_TRI_CULLED : SL_TRI_BACK;
         if (fate == SL_TRI_DROPPED)
             continue;
         if (fate == SL_TRI_CULLED) {
