@@ -22,6 +22,8 @@ typedef struct group {
      * 0..3, and its steps a row (ey) and four columns (ex4) */
     __m128i e[3][4];
     int32_t ey[3][4], ex4[3][4];
+    /* phong: the planes of 1/w and of P/w, N/w: [plane][a0, dx, dy][lane] */
+    float pw[3][4], pv[6][3][4];
 } group;
 
 /* The four 3-byte pixels of rgb's lanes (r | g << 8 | b << 16), stored at

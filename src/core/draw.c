@@ -63,7 +63,7 @@ void sl_draw_flush(sl_draw *d)
         sl_light4(d, b->front, b->back, v);
     }
     b->nlit = 0;
-    if (!d->gouraud)
+    if (d->r->opts.shading == SL_SHADE_FLAT)
         for (i = 0; i < b->n; i += 4) /* flat: the colours, four at a time */
             flat_colours(d, b, i);
     sl_batch_flush(d->r, b);
@@ -133,10 +133,10 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
     b->back_face[k] = back_face;
     b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
     b->tiny[k] = tiny < 0 ? tiny_corners(xo) : tiny;
-    if (!d->gouraud) {
+    if (!d->gouraud) { /* flat: NULL when coloured; phong: the side's material */
         if (flat)
             b->flat[k] = flat[side];
-        b->mat[k] = flat ? NULL : side ? back : front; /* NULL: coloured */
+        b->mat[k] = flat ? NULL : side ? back : front;
     }
     if ((b->n = k + 1) == SL_BATCH)
         sl_draw_flush(d);
@@ -153,6 +153,20 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
+#if SL_SIMD
+    if (d->batch && d->r->opts.shading == SL_SHADE_PHONG) {
+        int tiny = tiny_corners(xo);
+        if (sl_batch_takes(d->r, box, tiny)) {
+            batch_add(d, xo, front, back, back_face, box, NULL, tiny);
+        } else { /* set up and drawn alone, after what waits */
+            sl_setup s;
+            sl_draw_flush(d);
+            sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, back_face, &s);
+            sl_draw_culled(d, t, xo, &s);
+        }
+        return;
+    }
+#endif
     if (!d->gouraud) {
         flat[0] = sl_flat_color(d, xv, front, 0);
         flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
@@ -277,8 +291,15 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
         sl_draw_culled(d, t, xo, NULL);
     } else if ((boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) != 0) {
         const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
-        batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
-                  boxed == 2);
+        if (sl_batch_takes(d->r, box, boxed == 2)) {
+            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
+                      boxed == 2);
+        } else { /* phong, not tiny: set up and drawn alone, after what waits */
+            sl_setup s;
+            sl_draw_flush(d);
+            sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, fate == SL_TRI_BACK, &s);
+            sl_draw_culled(d, t, xo, &s);
+        }
     } else {
         d->r->stats.triangles_empty++;
     }
@@ -335,7 +356,7 @@ static void draw_cached(sl_draw *d)
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
 #if SL_SIMD
-    if (d->plain && sl_batch_usable(r)) {
+    if ((d->plain || r->opts.shading == SL_SHADE_PHONG) && sl_batch_usable(r)) {
         draw_batched(d);
         return;
     }

@@ -82,8 +82,15 @@ typedef struct sl_batch {
     const sl_material *front, *back;
     int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */
 } sl_batch;
-/* 1 when the renderer's plain triangles can go through a batch. */
+/* 1 when the renderer's flat, Gouraud or Phong triangles inside the clip
+ * volume can go through a batch. */
 int sl_batch_usable(const sl_renderer *r);
+/* ... and this one (Phong: the tiny ones at most eight columns wide). */
+static inline int sl_batch_takes(const sl_renderer *r, const int64_t box[4], int tiny)
+{
+    return r->opts.shading != SL_SHADE_PHONG ||
+           (tiny && box[1] - box[0] < 8 && box[0] + 7 < r->fb->full_width);
+}
 /* Sets up and draws the batch's triangles, their corners lit; empties it. */
 void sl_batch_flush(sl_renderer *r, sl_batch *b);
 /* Gouraud: lights four vertices (light_simd.c; the same colours as

@@ -204,7 +204,7 @@ static void band_job(void *arg, int k)
     sl_batch batch;
     batch.n = batch.nlit = 0;
     batch.light4 = sl_light4_usable(&r.env);
-    d.batch = d.plain && sl_batch_usable(&r) ? &batch : NULL;
+    d.batch = (d.plain || r.opts.shading == SL_SHADE_PHONG) && sl_batch_usable(&r) ? &batch : NULL;
 #endif
     for (seg = 0; seg < j->njobs; seg++)
     for (i = 0; i < j->count[seg]; i++) {
@@ -220,7 +220,7 @@ static void band_job(void *arg, int k)
                 sl_draw_flush(&d);
 #endif
             sl_draw_culled(&d, (int)(l->e >> 2), xo, NULL);
-        } else if (d.plain) {
+        } else if (d.plain || d.batch) { /* (phong: through the batch) */
             for (c = 0; c < 4; c++)
                 s.box[c] = l->box[c];
             s.box[2] = s.box[2] < rlo ? rlo : s.box[2];

@@ -19,13 +19,13 @@
 
 typedef struct v3x4 { __m128 x, y, z; } v3x4;
 
-static inline __m128 dot4(v3x4 a, v3x4 b)
+SL_SPAN_LOOP __m128 dot4(v3x4 a, v3x4 b)
 {
     return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a.x, b.x), _mm_mul_ps(a.y, b.y)), _mm_mul_ps(a.z, b.z));
 }
 
 /* sl_v3_normalize: the zero vector where |a|^2 is 0, infinite or NaN. */
-static inline v3x4 normalize4(v3x4 a)
+SL_SPAN_LOOP v3x4 normalize4(v3x4 a)
 {
     __m128 len2 = dot4(a, a);
     __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
@@ -36,7 +36,7 @@ static inline v3x4 normalize4(v3x4 a)
     return a;
 }
 
-static inline v3x4 set3(sl_vec3 v)
+SL_SPAN_LOOP v3x4 set3(sl_vec3 v)
 {
     v3x4 o;
     o.x = _mm_set1_ps(v.x);
@@ -56,7 +56,7 @@ int sl_light4_usable(const sl_lighting *env)
 
 /* One light's terms added to the lanes' sums (light.c's light_terms with
  * w = 1: no attenuation, no spot). */
-static void light4(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x4 P,
+SL_SPAN_LOOP void light4(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x4 P,
                    v3x4 N, v3x4 V, int live, v3x4 *amb, v3x4 *dif, v3x4 *spe)
 {
     float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;

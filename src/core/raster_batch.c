@@ -25,10 +25,14 @@
 
 int sl_batch_usable(const sl_renderer *r)
 {
-    return r->simd && !r->count_only && r->fb->depth && r->fb->format == SL_RGB888 &&
-           !r->opts.separate_specular &&
+    if (!(r->simd && !r->count_only && r->fb->depth && r->fb->format == SL_RGB888))
+        return 0;
+    if (r->opts.shading == SL_SHADE_PHONG) /* the equation in lanes: sl_shade4 */
+        return sl_light4_usable(&r->env);
+    return !r->opts.separate_specular &&
            (r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD);
 }
+
 
 #define T4(a, b, c, d) _MM_TRANSPOSE4_PS(a, b, c, d)
 
@@ -118,6 +122,33 @@ static void edge4(group *q, int i, const __m128i X[3], const __m128i Y[3], __m12
     _mm_storeu_si128((__m128i *)(void *)q->ex4[i], _mm_slli_epi32(A, 10));
 }
 
+/* Phong: the planes of 1/w and of the corners' eye-space P/w and N/w. */
+static void phong_planes(const sl_batch *b, int g, const shape4 *s, __m128 wv[3][4], group *q)
+{
+    __m128 v[3][8], p[3];
+    int c, l, k;
+    for (c = 0; c < 3; c++) {
+        const sl_xvertex *x[4];
+        for (l = 0; l < 4; l++)
+            x[l] = b->v[g + l][c];
+        for (l = 0; l < 4; l++) { /* eye x y z, n x; n y z and two more */
+            v[c][l] = _mm_loadu_ps(&x[l]->eye.x);
+            v[c][4 + l] = _mm_loadu_ps(&x[l]->n.y);
+        }
+        T4(v[c][0], v[c][1], v[c][2], v[c][3]);
+        T4(v[c][4], v[c][5], v[c][6], v[c][7]);
+    }
+    plane4(s, wv[0][3], wv[1][3], wv[2][3], p);
+    for (k = 0; k < 3; k++)
+        _mm_storeu_ps(q->pw[k], p[k]);
+    for (k = 0; k < 6; k++) { /* P x y z, N x y z: what sl_corner_varyings puts, times 1/w */
+        plane4(s, _mm_mul_ps(v[0][k], wv[0][3]), _mm_mul_ps(v[1][k], wv[1][3]),
+               _mm_mul_ps(v[2][k], wv[2][3]), p);
+        for (l = 0; l < 3; l++)
+            _mm_storeu_ps(q->pv[k][l], p[l]);
+    }
+}
+
 static void group_setup(const sl_renderer *r, const sl_batch *b, int g, group *q)
 {
     int gouraud = r->opts.shading == SL_SHADE_GOURAUD, c, k;
@@ -143,6 +174,8 @@ static void group_setup(const sl_renderer *r, const sl_batch *b, int g, group *q
     _mm_storeu_ps(q->za0, p[0][0]);
     _mm_storeu_ps(q->zdx, p[0][1]);
     _mm_storeu_ps(q->zdy, p[0][2]);
+    if (r->opts.shading == SL_SHADE_PHONG) /* 1/w, and (P, N)/w */
+        phong_planes(b, g, &s, wv, q);
     if (gouraud) {
         plane4(&s, wv[0][3], wv[1][3], wv[2][3], p[1]);
         for (k = 0; k < 3; k++) /* colour/w */
@@ -294,6 +327,76 @@ SL_SPAN_LOOP long draw_tiny(const sl_renderer *r, const group *q, int l, const i
     return fragments;
 }
 
+/* Phong, lane l of the group: a tiny triangle at most four (two: eight)
+ * columns wide, row by row in four-column groups: depth first, then P and
+ * N at the passing centres, the equation by sl_shade4 — shade.c's
+ * span_phong, the same operations lane by lane. */
+SL_SPAN_LOOP long phong_tiny(const sl_renderer *r, const group *q, int l, const int64_t *box, int two)
+{
+    const sl_framebuffer *fb = r->fb;
+    const sl_batch *b = q->b;
+    const sl_material *m = b->mat[q->g + l];
+    int x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), row, g, k;
+    int sep = r->opts.separate_specular != 0;
+    const __m128i lanes = _mm_setr_epi32(0, 1, 2, 3);
+    __m128i cols[2], e[2][3], ey[3];
+    __m128 xc[2], dz = _mm_set1_ps(q->zdx[l]), dw = _mm_set1_ps(q->pw[1][l]), dq[6];
+    __m128 sign = _mm_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
+    ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - (int)box[2];
+    ptrdiff_t zo = br0 * fb->full_width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
+    long fragments = 0;
+    cols[0] = _mm_cmplt_epi32(lanes, _mm_set1_epi32(ncols));
+    cols[1] = _mm_cmplt_epi32(_mm_add_epi32(lanes, _mm_set1_epi32(4)), _mm_set1_epi32(ncols));
+    xc[0] = centres4(x0);
+    xc[1] = centres4(x0 + 4);
+    for (k = 0; k < 3; k++) {
+        e[0][k] = q->e[k][l];
+        e[1][k] = _mm_add_epi32(e[0][k], _mm_set1_epi32(q->ex4[k][l]));
+        ey[k] = _mm_set1_epi32(q->ey[k][l]);
+    }
+    for (k = 0; k < 6; k++)
+        dq[k] = _mm_set1_ps(q->pv[k][1][l]);
+    for (row = (int)box[2]; row <= (int)box[3]; row++, zo -= fb->full_width, co -= (ptrdiff_t)fb->stride) {
+        float yc = (float)row + 0.5f;
+        for (g = 0; g <= two; g++) {
+            __m128i in = _mm_and_si128(cols[g], _mm_cmpgt_epi32(
+                _mm_or_si128(_mm_or_si128(e[g][0], e[g][1]), e[g][2]), _mm_set1_epi32(-1)));
+            int cm = _mm_movemask_ps(_mm_castsi128_ps(in)), pm;
+            float *zb = fb->depth + zo + 4 * g;
+            __m128 z, old, pass, inv, P[3], N[3], c[3], sec[3];
+            for (k = 0; k < 3; k++)
+                e[g][k] = _mm_add_epi32(e[g][k], ey[k]);
+            if (!cm)
+                continue;
+            fragments += bits4[cm];
+            /* the depth test (sl_depth_pass: the row's part, then the column's) */
+            z = sse_clamp01(_mm_add_ps(_mm_set1_ps(q->za0[l] + q->zdy[l] * yc), _mm_mul_ps(dz, xc[g])));
+            old = _mm_loadu_ps(zb);
+            pass = _mm_and_ps(_mm_cmplt_ps(z, old), _mm_castsi128_ps(in));
+            if (!(pm = _mm_movemask_ps(pass)))
+                continue;
+            _mm_storeu_ps(zb, sse_select(pass, z, old));
+            inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_add_ps(_mm_set1_ps(q->pw[0][l] + q->pw[2][l] * yc),
+                                                           _mm_mul_ps(dw, xc[g])));
+            for (k = 0; k < 3; k++) { /* P = (P/w) w, N = ((N/w) w) sign */
+                __m128 pr = _mm_set1_ps(q->pv[k][0][l] + q->pv[k][2][l] * yc);
+                __m128 nr = _mm_set1_ps(q->pv[3 + k][0][l] + q->pv[3 + k][2][l] * yc);
+                P[k] = _mm_mul_ps(_mm_add_ps(pr, _mm_mul_ps(dq[k], xc[g])), inv);
+                N[k] = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(nr, _mm_mul_ps(dq[3 + k], xc[g])), inv), sign);
+            }
+            sl_shade4(&r->env, m, sep, P, N, pm, c, sec);
+            if (sep)
+                for (k = 0; k < 3; k++)
+                    c[k] = _mm_add_ps(c[k], sec[k]);
+            sl_store12(fb->color + co + 12 * g,
+                       _mm_or_si128(sse_unorm8(c[0]), _mm_or_si128(_mm_slli_epi32(sse_unorm8(c[1]), 8),
+                                                                   _mm_slli_epi32(sse_unorm8(c[2]), 16))),
+                       pm);
+        }
+    }
+    return fragments;
+}
+
 /* Lane l of the group by raster_rows.c's loops, from its planes. */
 static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
 {
@@ -351,7 +454,9 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
         for (l = 0; l < q.n; l++) {
             const int64_t *box = b->box[g + l];
             r->stats.triangles_drawn++;
-            if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
+            if (r->opts.shading == SL_SHADE_PHONG) /* tiny ones only (sl_batch_takes) */
+                fragments += box[1] - box[0] < 4 ? phong_tiny(r, &q, l, box, 0) : phong_tiny(r, &q, l, box, 1);
+            else if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
                 draw_rows(r, &q, l, gouraud);
 #if SL_AVX2
             else if (r->simd >= SL_SIMD_AVX2)
