@@ -58,6 +58,8 @@ static inline void sl_store12(uint8_t *p, __m128i rgb, int m)
  * four-column groups; returns the fragments tested. */
 #if SL_AVX2
 long sl_draw_tiny_avx2(const sl_renderer *r, const group *q, int l, const int64_t *box, int gouraud);
+/* ... and exact Phong's (shade_avx2.c). */
+long sl_phong_tiny_avx2(const sl_renderer *r, const group *q, int l, const int64_t *box);
 #endif
 
 #endif

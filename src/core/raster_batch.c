@@ -397,6 +397,16 @@ SL_SPAN_LOOP long phong_tiny(const sl_renderer *r, const group *q, int l, const 
     return fragments;
 }
 
+/* Phong, lane l: eight lanes a step with AVX2, else four. */
+static long phong_one(const sl_renderer *r, const group *q, int l, const int64_t *box)
+{
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2)
+        return sl_phong_tiny_avx2(r, q, l, box);
+#endif
+    return box[1] - box[0] < 4 ? phong_tiny(r, q, l, box, 0) : phong_tiny(r, q, l, box, 1);
+}
+
 /* Lane l of the group by raster_rows.c's loops, from its planes. */
 static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
 {
@@ -455,7 +465,7 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
             const int64_t *box = b->box[g + l];
             r->stats.triangles_drawn++;
             if (r->opts.shading == SL_SHADE_PHONG) /* tiny ones only (sl_batch_takes) */
-                fragments += box[1] - box[0] < 4 ? phong_tiny(r, &q, l, box, 0) : phong_tiny(r, &q, l, box, 1);
+                fragments += phong_one(r, &q, l, box);
             else if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
                 draw_rows(r, &q, l, gouraud);
 #if SL_AVX2

@@ -1,0 +1,266 @@
+/* shade_avx2.c — exact Phong's tiny triangles eight fragments at a time
+ * (AVX2, chosen at run time: sl_renderer.simd = SL_SIMD_AVX2).
+ *
+ * raster_batch.c's phong_tiny draws a tiny triangle as four-column groups
+ * and evaluates the equation in four lanes (sl_shade4).  Here a step is a
+ * 4x2 stamp (boxes at most four columns wide) or 8x1 (up to eight), and
+ * the equation is evaluated in eight lanes by shade8: sl_illuminate's
+ * operations in the same order in each lane, IEEE single precision, no
+ * fused multiply-add, the scalar power of each lane that needs one.  The
+ * bytes are those of the scalar span loop.
+ */
+#include <string.h>
+#include "batch.h"
+
+#if SL_SIMD && SL_AVX2
+#include <immintrin.h>
+
+#define AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+
+typedef struct v3x8 { __m256 x, y, z; } v3x8;
+
+AVX2_FN __m256 dot8(v3x8 a, v3x8 b)
+{
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a.x, b.x), _mm256_mul_ps(a.y, b.y)),
+                         _mm256_mul_ps(a.z, b.z));
+}
+
+/* sl_v3_normalize: the zero vector where |a|^2 is 0, infinite or NaN. */
+AVX2_FN v3x8 normalize8(v3x8 a)
+{
+    __m256 len2 = dot8(a, a);
+    __m256 ok = _mm256_and_ps(_mm256_cmp_ps(len2, _mm256_setzero_ps(), _CMP_GT_OQ),
+                              _mm256_cmp_ps(len2, _mm256_set1_ps(INFINITY), _CMP_LT_OQ));
+    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_sqrt_ps(len2));
+    a.x = _mm256_and_ps(ok, _mm256_mul_ps(a.x, inv));
+    a.y = _mm256_and_ps(ok, _mm256_mul_ps(a.y, inv));
+    a.z = _mm256_and_ps(ok, _mm256_mul_ps(a.z, inv));
+    return a;
+}
+
+AVX2_FN v3x8 set3_8(sl_vec3 v)
+{
+    v3x8 o;
+    o.x = _mm256_set1_ps(v.x);
+    o.y = _mm256_set1_ps(v.y);
+    o.z = _mm256_set1_ps(v.z);
+    return o;
+}
+
+AVX2_FN __m256 clamp01_8(__m256 v) /* sl_clampf(v, 0, 1), NaN -> 0 */
+{
+    return _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
+}
+
+AVX2_FN __m256i unorm8_8(__m256 c)
+{
+    __m256 t = _mm256_add_ps(_mm256_mul_ps(clamp01_8(c), _mm256_set1_ps(255.0f)), _mm256_set1_ps(12582912.0f));
+    return _mm256_and_si256(_mm256_castps_si256(t), _mm256_set1_epi32(0xff));
+}
+
+/* One light added to the lanes' sums (light_simd.c's light4, w = 1). */
+AVX2_FN void light8(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x8 P,
+                    v3x8 N, v3x8 V, int live, v3x8 *amb, v3x8 *dif, v3x8 *spe)
+{
+    float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    __m256 NdotL, lit, base, pw;
+    v3x8 L;
+    int front, k;
+    if (l->directional) {
+        L = set3_8(l->pos);
+    } else {
+        v3x8 toL;
+        toL.x = _mm256_sub_ps(_mm256_set1_ps(l->pos.x), P.x);
+        toL.y = _mm256_sub_ps(_mm256_set1_ps(l->pos.y), P.y);
+        toL.z = _mm256_sub_ps(_mm256_set1_ps(l->pos.z), P.z);
+        L = normalize8(toL);
+    }
+    NdotL = dot8(N, L);
+    /* Ka*Ia + Kd*IL*max(N.L,0) */
+    amb->x = _mm256_add_ps(amb->x, _mm256_set1_ps((m->ka.x * l->Ia.x) * 1.0f));
+    amb->y = _mm256_add_ps(amb->y, _mm256_set1_ps((m->ka.y * l->Ia.y) * 1.0f));
+    amb->z = _mm256_add_ps(amb->z, _mm256_set1_ps((m->ka.z * l->Ia.z) * 1.0f));
+    lit = _mm256_mul_ps(_mm256_set1_ps(1.0f), _mm256_max_ps(NdotL, _mm256_setzero_ps()));
+    dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(_mm256_set1_ps(m->kd.x * l->IL.x), lit));
+    dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(_mm256_set1_ps(m->kd.y * l->IL.y), lit));
+    dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(_mm256_set1_ps(m->kd.z * l->IL.z), lit));
+    front = _mm256_movemask_ps(_mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ)) & live;
+    if (!front || !((m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
+                    (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f)))
+        return; /* f_i = 0, or Ks*Is = 0: nothing added */
+    if (env->form == SL_SPECULAR_REFLECT) { /* R = 2(N.L)N - L, R.V */
+        __m256 two = _mm256_mul_ps(_mm256_set1_ps(2.0f), NdotL);
+        v3x8 R;
+        R.x = _mm256_sub_ps(_mm256_mul_ps(N.x, two), L.x);
+        R.y = _mm256_sub_ps(_mm256_mul_ps(N.y, two), L.y);
+        R.z = _mm256_sub_ps(_mm256_mul_ps(N.z, two), L.z);
+        base = dot8(R, V);
+    } else { /* H = (L+V)/|L+V|, N.H */
+        v3x8 H;
+        H.x = _mm256_add_ps(L.x, V.x);
+        H.y = _mm256_add_ps(L.y, V.y);
+        H.z = _mm256_add_ps(L.z, V.z);
+        base = dot8(N, normalize8(H));
+    }
+    {
+        float b[8], p[8];
+        _mm256_storeu_ps(b, base);
+        for (k = 0; k < 8; k++)
+            p[k] = front >> k & 1 ? 1.0f * sl_spec_pow(b[k], n) : 0.0f;
+        pw = _mm256_loadu_ps(p);
+    }
+    /* Ks*Is*max(R.V,0)^n */
+    spe->x = _mm256_add_ps(spe->x, _mm256_mul_ps(_mm256_set1_ps(m->ks.x * l->Is.x), pw));
+    spe->y = _mm256_add_ps(spe->y, _mm256_mul_ps(_mm256_set1_ps(m->ks.y * l->Is.y), pw));
+    spe->z = _mm256_add_ps(spe->z, _mm256_mul_ps(_mm256_set1_ps(m->ks.z * l->Is.z), pw));
+}
+
+/* sl_shade4 in eight lanes: the colour (sl_terms_color) at P, N. */
+AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 P, v3x8 N, int live,
+                    __m256 c[3])
+{
+    v3x8 V, amb, dif, spe;
+    int i;
+    if (env->viewer == SL_VIEWER_INFINITE) {
+        V = set3_8(sl_v3(0.0f, 0.0f, 1.0f));
+    } else { /* V = normalize(-P) */
+        __m256 sign = _mm256_set1_ps(-0.0f);
+        V.x = _mm256_xor_ps(P.x, sign);
+        V.y = _mm256_xor_ps(P.y, sign);
+        V.z = _mm256_xor_ps(P.z, sign);
+        V = normalize8(V);
+    }
+    N = normalize8(N);
+    amb = set3_8(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
+    dif = spe = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
+    for (i = 0; i < env->nlights; i++)
+        light8(env, &env->light[i], m, P, N, V, live, &amb, &dif, &spe);
+    /* Ke + the sums, clamped together, or apart and then summed */
+    amb.x = _mm256_add_ps(_mm256_set1_ps(m->ke.x), amb.x);
+    amb.y = _mm256_add_ps(_mm256_set1_ps(m->ke.y), amb.y);
+    amb.z = _mm256_add_ps(_mm256_set1_ps(m->ke.z), amb.z);
+    if (sep) {
+        c[0] = _mm256_add_ps(clamp01_8(_mm256_add_ps(amb.x, dif.x)), clamp01_8(spe.x));
+        c[1] = _mm256_add_ps(clamp01_8(_mm256_add_ps(amb.y, dif.y)), clamp01_8(spe.y));
+        c[2] = _mm256_add_ps(clamp01_8(_mm256_add_ps(amb.z, dif.z)), clamp01_8(spe.z));
+    } else {
+        c[0] = clamp01_8(_mm256_add_ps(amb.x, _mm256_add_ps(dif.x, spe.x)));
+        c[1] = clamp01_8(_mm256_add_ps(amb.y, _mm256_add_ps(dif.y, spe.y)));
+        c[2] = clamp01_8(_mm256_add_ps(amb.z, _mm256_add_ps(dif.z, spe.z)));
+    }
+}
+
+/* sl_store12 of a vector's four lanes where m is set, packed by a byte
+ * shuffle. */
+AVX2_FN void store4(uint8_t *p, __m128i rgb, int m)
+{
+    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+    __m128i v = _mm_shuffle_epi8(rgb, pack);
+    uint64_t lo = (uint64_t)_mm_cvtsi128_si64(v);
+    uint32_t hi = (uint32_t)_mm_extract_epi32(v, 2);
+    if (m != 15) {
+        uint64_t olo;
+        uint32_t ohi;
+        memcpy(&olo, p, 8);
+        memcpy(&ohi, p + 8, 4);
+        lo = (lo & sl_keep_lo[m]) | (olo & ~sl_keep_lo[m]);
+        hi = (hi & sl_keep_hi[m]) | (ohi & ~sl_keep_hi[m]);
+    }
+    memcpy(p, &lo, 8);
+    memcpy(p + 8, &hi, 4);
+}
+
+/* Varying k of lane l at the centres (xc, yc): (a0 + dy*yc) + dx*xc. */
+AVX2_FN __m256 pv8(const group *q, int k, int l, __m256 yc, __m256 xc)
+{
+    return _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pv[k][0][l]), _mm256_mul_ps(_mm256_set1_ps(q->pv[k][2][l]), yc)),
+                         _mm256_mul_ps(_mm256_set1_ps(q->pv[k][1][l]), xc));
+}
+
+/* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1). */
+AVX2_FN long phong8(const sl_renderer *r, const group *q, int l, const int64_t *box, const int wide)
+{
+    const sl_framebuffer *fb = r->fb;
+    const sl_batch *b = q->b;
+    const sl_material *m = b->mat[q->g + l];
+    const int rows = wide ? 1 : 2, last = (int)box[3], sep = r->opts.separate_specular != 0;
+    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), i;
+    ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - row, width = fb->full_width;
+    ptrdiff_t zo = br0 * width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
+    const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m128 xc4 = _mm_add_ps(_mm_set1_ps((float)x0 + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
+    const __m256 xc = wide ? _mm256_set_m128(_mm_add_ps(xc4, _mm_set1_ps(4.0f)), xc4) : _mm256_set_m128(xc4, xc4);
+    const __m256 up = wide ? _mm256_setzero_ps() : _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
+    const __m256i cols = _mm256_cmpgt_epi32(_mm256_set1_epi32(ncols),
+                                            wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)));
+    const __m256 sign = _mm256_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
+    __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pw[1][l]), xc);
+    __m256i e[3], st[3];
+    long fragments = 0;
+    for (i = 0; i < 3; i++) {
+        __m128i f = q->e[i][l];
+        __m128i hi = _mm_add_epi32(f, _mm_set1_epi32(wide ? q->ex4[i][l] : q->ey[i][l]));
+        e[i] = _mm256_inserti128_si256(_mm256_castsi128_si256(f), hi, 1);
+        st[i] = _mm256_set1_epi32(rows * q->ey[i][l]);
+    }
+    for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
+        __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
+            _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
+        int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
+        __m256 yc, z, old, pass, inv, c[3];
+        float *zb = fb->depth + zo;
+        v3x8 P, N;
+        e[0] = _mm256_add_epi32(e[0], st[0]);
+        e[1] = _mm256_add_epi32(e[1], st[1]);
+        e[2] = _mm256_add_epi32(e[2], st[2]);
+        if (!upper)
+            cm &= 15; /* the box's last row: the upper lanes are past it */
+        if (!cm)
+            continue;
+        fragments += __builtin_popcount((unsigned)cm);
+        /* each lane's row centre, (float)row + 0.5f; the planes' row parts, then the column's */
+        yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
+        z = clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
+                                                  _mm256_mul_ps(_mm256_set1_ps(q->zdy[l]), yc)), cz));
+        old = _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : _mm_loadu_ps(zb), _mm_loadu_ps(zb));
+        pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
+        if (!(pm = _mm256_movemask_ps(pass) & cm))
+            continue;
+        {
+            __m256 nz = _mm256_blendv_ps(old, z, pass);
+            _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
+            if (pm >> 4)
+                _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+        }
+        inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
+                            _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pw[0][l]),
+                                                        _mm256_mul_ps(_mm256_set1_ps(q->pw[2][l]), yc)), cw));
+        /* P = (P/w) w, N = ((N/w) w) sign */
+        P.x = _mm256_mul_ps(pv8(q, 0, l, yc, xc), inv);
+        P.y = _mm256_mul_ps(pv8(q, 1, l, yc, xc), inv);
+        P.z = _mm256_mul_ps(pv8(q, 2, l, yc, xc), inv);
+        N.x = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 3, l, yc, xc), inv), sign);
+        N.y = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 4, l, yc, xc), inv), sign);
+        N.z = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 5, l, yc, xc), inv), sign);
+        shade8(&r->env, m, sep, P, N, pm, c);
+        {
+            __m256i rgb = _mm256_or_si256(unorm8_8(c[0]), _mm256_or_si256(_mm256_slli_epi32(unorm8_8(c[1]), 8),
+                                                                           _mm256_slli_epi32(unorm8_8(c[2]), 16)));
+            uint8_t *cp = fb->color + co;
+            if (pm & 15)
+                store4(cp, _mm256_castsi256_si128(rgb), pm & 15);
+            if (pm >> 4)
+                store4(cp + hc, _mm256_extracti128_si256(rgb, 1), pm >> 4);
+        }
+    }
+    return fragments;
+}
+
+__attribute__((target("avx2"))) long sl_phong_tiny_avx2(const sl_renderer *r, const group *q, int l,
+                                                       const int64_t *box)
+{
+    return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0) : phong8(r, q, l, box, 1);
+}
+
+#endif
