@@ -184,13 +184,13 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #else
 #define SL_SIMD 0
 #endif
+#endif
 /* SL_AVX2 1: the AVX2 loops are built too (x86-64, gcc or clang: function
- * attributes), chosen at run time when the processor has AVX2. */
+ * attributes, no -march), chosen at run time when the processor has AVX2. */
 #if SL_SIMD && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SL_AVX2 1
 #else
 #define SL_AVX2 0
-#endif
 #endif
 
 static inline int sl_depth_pass_k(sl_span *s, int x, int rgb888_zf32)

@@ -120,77 +120,229 @@ static __m128 wvert_ok4(__m128 wx, __m128 wy, __m128 wz, __m128 iw)
 static inline __m128i widen_lo(__m128i v) { return _mm_unpacklo_epi32(v, _mm_srai_epi32(v, 31)); }
 static inline __m128i widen_hi(__m128i v) { return _mm_unpackhi_epi32(v, _mm_srai_epi32(v, 31)); }
 
+/* A four-lane result of the vertex stage. */
+typedef struct out4 {
+    v4 e, n, c;                 /* eye position (w unused), normal, clip position */
+    __m128 wx, wy, wz, iw;      /* window position */
+    __m128i code, X, Y;         /* outcode, snapped position */
+    int ok, slow;               /* lanes usable (sl_wvert_ok); beyond the fast snap */
+} out4;
+
+/* Lanes of o into the records x[0..3], and the cull's packed copies
+ * cv[0..3]: the vectors transposed. */
+static void store4(const sl_renderer *r, const out4 *o, sl_xvertex *x, cull_vert *cv)
+{
+    __m128 t0, t1, t2, t3;
+    __m128i X01, X23, Y01, Y23;
+    int32_t cd[4];
+    int k;
+    _mm_storeu_si128((__m128i *)(void *)cd, o->code);
+    /* clip: x y z w of each vertex */
+    t0 = o->c.x; t1 = o->c.y; t2 = o->c.z; t3 = o->c.w;
+    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
+    _mm_storeu_ps(&x[0].clip.x, t0); _mm_storeu_ps(&x[1].clip.x, t1);
+    _mm_storeu_ps(&x[2].clip.x, t2); _mm_storeu_ps(&x[3].clip.x, t3);
+    /* eye x y z and n x, then n y z */
+    t0 = o->e.x; t1 = o->e.y; t2 = o->e.z; t3 = o->n.x;
+    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
+    _mm_storeu_ps(&x[0].eye.x, t0); _mm_storeu_ps(&x[1].eye.x, t1);
+    _mm_storeu_ps(&x[2].eye.x, t2); _mm_storeu_ps(&x[3].eye.x, t3);
+    t0 = _mm_unpacklo_ps(o->n.y, o->n.z); /* y0 z0 y1 z1 */
+    t1 = _mm_unpackhi_ps(o->n.y, o->n.z);
+    _mm_storel_pi((__m64 *)(void *)&x[0].n.y, t0); _mm_storeh_pi((__m64 *)(void *)&x[1].n.y, t0);
+    _mm_storel_pi((__m64 *)(void *)&x[2].n.y, t1); _mm_storeh_pi((__m64 *)(void *)&x[3].n.y, t1);
+    /* the window position: wx wy wz iw, then X and Y widened */
+    t0 = o->wx; t1 = o->wy; t2 = o->wz; t3 = o->iw;
+    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
+    _mm_storeu_ps(&x[0].win.wx, t0); _mm_storeu_ps(&x[1].win.wx, t1);
+    _mm_storeu_ps(&x[2].win.wx, t2); _mm_storeu_ps(&x[3].win.wx, t3);
+    X01 = widen_lo(o->X); X23 = widen_hi(o->X);
+    Y01 = widen_lo(o->Y); Y23 = widen_hi(o->Y);
+    _mm_storeu_si128((__m128i *)(void *)&x[0].win.X, _mm_unpacklo_epi64(X01, Y01));
+    _mm_storeu_si128((__m128i *)(void *)&x[1].win.X, _mm_unpackhi_epi64(X01, Y01));
+    _mm_storeu_si128((__m128i *)(void *)&x[2].win.X, _mm_unpacklo_epi64(X23, Y23));
+    _mm_storeu_si128((__m128i *)(void *)&x[3].win.X, _mm_unpackhi_epi64(X23, Y23));
+    for (k = 0; k < 4; k++) {
+        x[k].code = (unsigned)cd[k];
+        x[k].lit = NULL;
+        x[k].win.ok = o->ok >> k & 1;
+        if (!cd[k] && (o->slow >> k & 1)) { /* beyond the fast snap's range */
+            float cl[4];
+            cl[0] = x[k].clip.x; cl[1] = x[k].clip.y; cl[2] = x[k].clip.z; cl[3] = x[k].clip.w;
+            sl_project_vertex(r, cl, &x[k].win);
+        }
+        cv[k].code = x[k].code;
+        if (!x[k].code) {
+            cv[k].X = (int32_t)x[k].win.X;
+            cv[k].Y = (int32_t)x[k].win.Y;
+            cv[k].code = x[k].win.ok ? 0u : NOT_OK;
+        }
+    }
+}
+
 /* Vertex positions pos[0..3] (normals nrm) into o[0..3], and the cull's
- * packed copies cv[0..3]: the vectors transposed into the records. */
+ * packed copies cv[0..3]. */
 static void transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
                        const sl_vec3 *nrm, float gx, float gy, sl_xvertex *o, cull_vert *cv)
 {
     const sl_framebuffer *fb = r->fb;
     __m128 x, y, z, sx = _mm_set1_ps(0.5f * (float)fb->full_width), sy = _mm_set1_ps(0.5f * (float)fb->full_height);
-    __m128 one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f), iw, wx, wy, wz, ok;
-    __m128 t0, t1, t2, t3;
-    __m128i code, X, Y, X01, X23, Y01, Y23;
-    int32_t cd[4], okm, k, slow = 0;
-    v4 e, n, c;
+    __m128 one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f);
+    out4 q;
+    q.slow = 0;
     load3(pos, &x, &y, &z);
-    e = mul4(&mt->mv, x, y, z, one);
+    q.e = mul4(&mt->mv, x, y, z, one);
     load3(nrm, &x, &y, &z);
-    n = mul4(&mt->nm, x, y, z, _mm_setzero_ps());
-    normalize4(&n.x, &n.y, &n.z);
-    c = mul4(&mt->proj, e.x, e.y, e.z, e.w);
-    code = outcode4(&c, gx, gy);
+    q.n = mul4(&mt->nm, x, y, z, _mm_setzero_ps());
+    normalize4(&q.n.x, &q.n.y, &q.n.z);
+    q.c = mul4(&mt->proj, q.e.x, q.e.y, q.e.z, q.e.w);
+    q.code = outcode4(&q.c, gx, gy);
     /* sl_project_vertex: iw = 1/w, wx = x iw sx + sx, ..., wz = z iw 0.5 + 0.5 */
-    iw = _mm_div_ps(one, c.w);
-    wx = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.x, iw), sx), sx);
-    wy = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.y, iw), sy), sy);
-    wz = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(c.z, iw), half), half);
-    X = snap4(wx, &slow);
-    Y = snap4(wy, &slow);
-    ok = wvert_ok4(wx, wy, wz, iw);
-    okm = _mm_movemask_ps(ok);
-    _mm_storeu_si128((__m128i *)(void *)cd, code);
-    /* clip: x y z w of each vertex */
-    t0 = c.x; t1 = c.y; t2 = c.z; t3 = c.w;
-    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
-    _mm_storeu_ps(&o[0].clip.x, t0); _mm_storeu_ps(&o[1].clip.x, t1);
-    _mm_storeu_ps(&o[2].clip.x, t2); _mm_storeu_ps(&o[3].clip.x, t3);
-    /* eye x y z and n x, then n y z */
-    t0 = e.x; t1 = e.y; t2 = e.z; t3 = n.x;
-    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
-    _mm_storeu_ps(&o[0].eye.x, t0); _mm_storeu_ps(&o[1].eye.x, t1);
-    _mm_storeu_ps(&o[2].eye.x, t2); _mm_storeu_ps(&o[3].eye.x, t3);
-    t0 = _mm_unpacklo_ps(n.y, n.z); /* y0 z0 y1 z1 */
-    t1 = _mm_unpackhi_ps(n.y, n.z);
-    _mm_storel_pi((__m64 *)(void *)&o[0].n.y, t0); _mm_storeh_pi((__m64 *)(void *)&o[1].n.y, t0);
-    _mm_storel_pi((__m64 *)(void *)&o[2].n.y, t1); _mm_storeh_pi((__m64 *)(void *)&o[3].n.y, t1);
-    /* the window position: wx wy wz iw, then X and Y widened */
-    t0 = wx; t1 = wy; t2 = wz; t3 = iw;
-    _MM_TRANSPOSE4_PS(t0, t1, t2, t3);
-    _mm_storeu_ps(&o[0].win.wx, t0); _mm_storeu_ps(&o[1].win.wx, t1);
-    _mm_storeu_ps(&o[2].win.wx, t2); _mm_storeu_ps(&o[3].win.wx, t3);
-    X01 = widen_lo(X); X23 = widen_hi(X);
-    Y01 = widen_lo(Y); Y23 = widen_hi(Y);
-    _mm_storeu_si128((__m128i *)(void *)&o[0].win.X, _mm_unpacklo_epi64(X01, Y01));
-    _mm_storeu_si128((__m128i *)(void *)&o[1].win.X, _mm_unpackhi_epi64(X01, Y01));
-    _mm_storeu_si128((__m128i *)(void *)&o[2].win.X, _mm_unpacklo_epi64(X23, Y23));
-    _mm_storeu_si128((__m128i *)(void *)&o[3].win.X, _mm_unpackhi_epi64(X23, Y23));
-    for (k = 0; k < 4; k++) {
-        o[k].code = (unsigned)cd[k];
-        o[k].lit = NULL;
-        o[k].win.ok = okm >> k & 1;
-        if (!cd[k] && (slow >> k & 1)) { /* beyond the fast snap's range */
-            float cl[4];
-            cl[0] = o[k].clip.x; cl[1] = o[k].clip.y; cl[2] = o[k].clip.z; cl[3] = o[k].clip.w;
-            sl_project_vertex(r, cl, &o[k].win);
-        }
-        cv[k].code = o[k].code;
-        if (!o[k].code) {
-            cv[k].X = (int32_t)o[k].win.X;
-            cv[k].Y = (int32_t)o[k].win.Y;
-            cv[k].code = o[k].win.ok ? 0u : NOT_OK;
+    q.iw = _mm_div_ps(one, q.c.w);
+    q.wx = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(q.c.x, q.iw), sx), sx);
+    q.wy = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(q.c.y, q.iw), sy), sy);
+    q.wz = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(q.c.z, q.iw), half), half);
+    q.X = snap4(q.wx, &q.slow);
+    q.Y = snap4(q.wy, &q.slow);
+    q.ok = _mm_movemask_ps(wvert_ok4(q.wx, q.wy, q.wz, q.iw));
+    store4(r, &q, o, cv);
+}
+
+#if SL_AVX2
+#include <immintrin.h>
+#define AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+
+typedef struct v8 { __m256 x, y, z, w; } v8;
+
+/* row4, mul4 in eight lanes (m: each element broadcast). */
+AVX2_FN __m256 row8(const __m256 *m, int r, __m256 x, __m256 y, __m256 z, __m256 w)
+{
+    return _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m[r], x), _mm256_mul_ps(m[4 + r], y)),
+                                       _mm256_mul_ps(m[8 + r], z)),
+                         _mm256_mul_ps(m[12 + r], w));
+}
+
+AVX2_FN v8 mul8(const __m256 *m, __m256 x, __m256 y, __m256 z, __m256 w)
+{
+    v8 o;
+    o.x = row8(m, 0, x, y, z, w);
+    o.y = row8(m, 1, x, y, z, w);
+    o.z = row8(m, 2, x, y, z, w);
+    o.w = row8(m, 3, x, y, z, w);
+    return o;
+}
+
+AVX2_FN __m256i not_ge0_8(__m256 v, int bit) /* !(v >= 0) ? bit : 0 */
+{
+    return _mm256_andnot_si256(_mm256_castps_si256(_mm256_cmp_ps(v, _mm256_setzero_ps(), _CMP_GE_OQ)),
+                               _mm256_set1_epi32(bit));
+}
+
+AVX2_FN __m256 finite8(__m256 v) /* v - v == 0 */
+{
+    return _mm256_cmp_ps(_mm256_sub_ps(v, v), _mm256_setzero_ps(), _CMP_EQ_OQ);
+}
+
+AVX2_FN __m256i snap8(__m256 v, int *slow)
+{
+    __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(0.5f)), _mm256_set1_ps((float)SL_SUBPIXEL));
+    __m256 fast = _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(-4194304.0f), _CMP_GT_OQ),
+                                _mm256_cmp_ps(t, _mm256_set1_ps(4194304.0f), _CMP_LT_OQ));
+    __m256 u = _mm256_add_ps(t, _mm256_set1_ps(12582912.0f));
+    *slow |= ~_mm256_movemask_ps(fast) & 255;
+    return _mm256_cvttps_epi32(_mm256_and_ps(fast, _mm256_sub_ps(u, _mm256_set1_ps(12582912.0f))));
+}
+
+/* transform4 in eight lanes: vertices i .. i+7, the positions and normals
+ * gathered; the results stored four lanes at a time by store4. */
+__attribute__((target("avx2"))) static void transform8(const sl_renderer *r, const __m256 *mv,
+                                                       const __m256 *nm, const __m256 *pj,
+                                                       const sl_vec3 *pos, const sl_vec3 *nrm, float gx,
+                                                       float gy, sl_xvertex *o, cull_vert *cv)
+{
+    const sl_framebuffer *fb = r->fb;
+    const __m256i idx = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+    const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
+    const __m256 sx = _mm256_set1_ps(0.5f * (float)fb->full_width), sy = _mm256_set1_ps(0.5f * (float)fb->full_height);
+    const float *p = &pos->x, *n = &nrm->x;
+    __m256 len2, ok, s, gxw, gyw, fin, iw, wx, wy, wz, lim, nlim;
+    __m256i code;
+    v8 e, nn, c;
+    out4 q[2];
+    int slow = 0, okm, h;
+    e = mul8(mv, _mm256_i32gather_ps(p, idx, 4), _mm256_i32gather_ps(p + 1, idx, 4),
+             _mm256_i32gather_ps(p + 2, idx, 4), one);
+    nn = mul8(nm, _mm256_i32gather_ps(n, idx, 4), _mm256_i32gather_ps(n + 1, idx, 4),
+              _mm256_i32gather_ps(n + 2, idx, 4), zero);
+    /* sl_v3_normalize */
+    len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nn.x, nn.x), _mm256_mul_ps(nn.y, nn.y)), _mm256_mul_ps(nn.z, nn.z));
+    ok = _mm256_and_ps(_mm256_cmp_ps(len2, zero, _CMP_GT_OQ), _mm256_cmp_ps(len2, _mm256_set1_ps(INFINITY), _CMP_LT_OQ));
+    s = _mm256_div_ps(one, _mm256_sqrt_ps(len2));
+    nn.x = _mm256_and_ps(ok, _mm256_mul_ps(nn.x, s));
+    nn.y = _mm256_and_ps(ok, _mm256_mul_ps(nn.y, s));
+    nn.z = _mm256_and_ps(ok, _mm256_mul_ps(nn.z, s));
+    c = mul8(pj, e.x, e.y, e.z, e.w);
+    /* sl_clip_outcode */
+    gxw = _mm256_mul_ps(_mm256_set1_ps(gx), c.w);
+    gyw = _mm256_mul_ps(_mm256_set1_ps(gy), c.w);
+    fin = _mm256_and_ps(_mm256_and_ps(finite8(c.x), finite8(c.y)), _mm256_and_ps(finite8(c.z), finite8(c.w)));
+    code = _mm256_or_si256(not_ge0_8(_mm256_add_ps(c.z, c.w), 1), not_ge0_8(_mm256_sub_ps(c.w, c.z), 2));
+    code = _mm256_or_si256(code, not_ge0_8(_mm256_sub_ps(gxw, c.x), 4));
+    code = _mm256_or_si256(code, not_ge0_8(_mm256_add_ps(gxw, c.x), 8));
+    code = _mm256_or_si256(code, not_ge0_8(_mm256_sub_ps(gyw, c.y), 16));
+    code = _mm256_or_si256(code, not_ge0_8(_mm256_add_ps(gyw, c.y), 32));
+    code = _mm256_or_si256(_mm256_and_si256(_mm256_castps_si256(fin), code),
+                           _mm256_andnot_si256(_mm256_castps_si256(fin), _mm256_set1_epi32(SL_CLIP_NONFINITE | 0x3f)));
+    /* sl_project_vertex */
+    iw = _mm256_div_ps(one, c.w);
+    wx = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c.x, iw), sx), sx);
+    wy = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c.y, iw), sy), sy);
+    wz = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(c.z, iw), half), half);
+    /* sl_wvert_ok */
+    lim = _mm256_set1_ps(2.0f * SL_GUARD_BAND + (float)SL_MAX_IMAGE_SIDE);
+    nlim = _mm256_sub_ps(zero, lim);
+    ok = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(wx, nlim, _CMP_GT_OQ), _mm256_cmp_ps(wx, lim, _CMP_LT_OQ)),
+                       _mm256_and_ps(_mm256_cmp_ps(wy, nlim, _CMP_GT_OQ), _mm256_cmp_ps(wy, lim, _CMP_LT_OQ)));
+    ok = _mm256_and_ps(ok, finite8(wz));
+    ok = _mm256_and_ps(ok, _mm256_and_ps(_mm256_cmp_ps(iw, zero, _CMP_GT_OQ),
+                                         _mm256_cmp_ps(iw, _mm256_set1_ps(INFINITY), _CMP_LT_OQ)));
+    okm = _mm256_movemask_ps(ok);
+    {
+        __m256i X = snap8(wx, &slow), Y = snap8(wy, &slow);
+        for (h = 0; h < 2; h++) {
+#define SL_HALF(v) (h ? _mm256_extractf128_ps(v, 1) : _mm256_castps256_ps128(v))
+#define SL_HALFI(v) (h ? _mm256_extracti128_si256(v, 1) : _mm256_castsi256_si128(v))
+            q[h].e.x = SL_HALF(e.x); q[h].e.y = SL_HALF(e.y); q[h].e.z = SL_HALF(e.z); q[h].e.w = SL_HALF(e.w);
+            q[h].n.x = SL_HALF(nn.x); q[h].n.y = SL_HALF(nn.y); q[h].n.z = SL_HALF(nn.z); q[h].n.w = q[h].n.z;
+            q[h].c.x = SL_HALF(c.x); q[h].c.y = SL_HALF(c.y); q[h].c.z = SL_HALF(c.z); q[h].c.w = SL_HALF(c.w);
+            q[h].wx = SL_HALF(wx); q[h].wy = SL_HALF(wy); q[h].wz = SL_HALF(wz); q[h].iw = SL_HALF(iw);
+            q[h].code = SL_HALFI(code); q[h].X = SL_HALFI(X); q[h].Y = SL_HALFI(Y);
+#undef SL_HALF
+#undef SL_HALFI
+            q[h].ok = okm >> (4 * h) & 15;
+            q[h].slow = slow >> (4 * h) & 15;
+            store4(r, &q[h], o + 4 * h, cv + 4 * h);
         }
     }
 }
+
+/* Vertices [first, end) eight at a time; returns where it stopped. */
+__attribute__((target("avx2"))) static int transform_avx2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
+                          int first, int end, float gx, float gy, sl_xvertex *cache)
+{
+    cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
+    __m256 m[3][16];
+    int i, k, n = first + ((end - first) & ~7);
+    for (k = 0; k < 16; k++) {
+        m[0][k] = _mm256_set1_ps(mv->m[k]);
+        m[1][k] = _mm256_set1_ps(nm->m[k]);
+        m[2][k] = _mm256_set1_ps(r->proj.m[k]);
+    }
+    for (i = first; i < n; i += 8)
+        transform8(r, m[0], m[1], m[2], mesh->pos + i, mesh->nrm + i, gx, gy, cache + i, cv + i);
+    return n;
+}
+#endif
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
                       int first, int end, float gx, float gy, sl_xvertex *cache)
@@ -198,6 +350,10 @@ int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
     int i, n = first + ((end - first) & ~3);
     cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
     mats mt;
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2) /* eight at a time, then four */
+        first = transform_avx2(r, mv, nm, mesh, first, end, gx, gy, cache);
+#endif
     broadcast(mv, &mt.mv);
     broadcast(nm, &mt.nm);
     broadcast(&r->proj, &mt.proj);
