@@ -68,7 +68,7 @@ void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, uns
  * counter-clockwise, the side shown, its flat colour; the corners still
  * to light, all with one material pair.  They are drawn in the order they
  * came, so the bytes are those of one at a time. */
-#define SL_BATCH 8
+#define SL_BATCH 16
 typedef struct sl_batch {
     int n, nlit;
     const sl_xvertex *v[SL_BATCH][3];

@@ -80,6 +80,7 @@ typedef struct rows {
     uint8_t *color;
     size_t stride;
     int width, gl_top;            /* band row of GL row `row`: gl_top - row */
+    int avx2;                     /* 1: the walk's AVX2 rows (SL_SIMD_AVX2) */
     long fragments;
 } rows;
 
@@ -106,6 +107,7 @@ static void rows_init(rows *k, sl_renderer *r, const sl_tri *t)
     k->stride = fb->stride;
     k->width = fb->full_width;
     k->gl_top = fb->full_height - 1 - fb->y0;
+    k->avx2 = SL_AVX2 && r->simd >= SL_SIMD_AVX2;
     k->fragments = 0;
 }
 
@@ -283,6 +285,115 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
     }
 }
 
+#if SL_AVX2
+#include <immintrin.h>
+#define AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+
+AVX2_FN __m256 clamp01_8(__m256 v) /* sse_clamp01 in eight lanes */
+{
+    return _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
+}
+
+AVX2_FN __m256i unorm8_8(__m256 c)
+{
+    __m256 t = _mm256_add_ps(_mm256_mul_ps(clamp01_8(c), _mm256_set1_ps(255.0f)), _mm256_set1_ps(12582912.0f));
+    return _mm256_and_si256(_mm256_castps_si256(t), _mm256_set1_epi32(0xff));
+}
+
+/* The 3-byte pixels of rgb's four lanes where m is set, at p. */
+AVX2_FN void store4_8(uint8_t *p, __m128i rgb, int m)
+{
+    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+    __m128i v = _mm_shuffle_epi8(rgb, pack);
+    uint32_t px[4];
+    if (m == 15) {
+        uint64_t lo = (uint64_t)_mm_cvtsi128_si64(v);
+        uint32_t hi = (uint32_t)_mm_extract_epi32(v, 2);
+        memcpy(p, &lo, 8);
+        memcpy(p + 8, &hi, 4);
+        return;
+    }
+    _mm_storeu_si128((__m128i *)(void *)px, rgb);
+    while (m) {
+        int l = __builtin_ctz((unsigned)m);
+        memcpy(p + 3 * l, &px[l], 3);
+        m &= m - 1;
+    }
+}
+
+/* shade_row eight columns a step (AVX2): the same operations as shade4 in
+ * each lane; the columns past the row's last eight, the scalar loop's. */
+AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
+{
+    size_t br = (size_t)(k->gl_top - row);
+    float *zb = k->depth + br * (size_t)k->width;
+    uint8_t *crow = k->color + br * k->stride;
+    const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+    row_base b;
+    __m256 bz, bw, bR, bG, bB, dz = _mm256_set1_ps(_mm_cvtss_f32(k->dz));
+    __m256 dw = _mm256_setzero_ps(), dr = dw, dg = dw, db = dw;
+    __m256i px = _mm256_setzero_si256();
+    int x;
+    row_base_at(k, row, &b, gouraud);
+    bz = _mm256_set_m128(b.z, b.z);
+    bw = bR = bG = bB = bz;
+    if (gouraud) {
+        bw = _mm256_set_m128(b.w, b.w); bR = _mm256_set_m128(b.r, b.r);
+        bG = _mm256_set_m128(b.g, b.g); bB = _mm256_set_m128(b.b, b.b);
+        dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
+        dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
+    } else {
+        px = _mm256_set1_epi32((int)k->px[0]);
+    }
+    k->fragments += hi - lo + 1;
+    for (x = lo; x <= hi; x += 8) {
+        __m256 xc, z, old, live, pass;
+        int m;
+        if (x + 7 >= k->width) { /* a step would pass the row's end */
+            row_pixels(k->t, zb, NULL, crow, SL_RGB888, (float)row + 0.5f, x, hi);
+            return;
+        }
+        xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes);
+        live = _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ);
+        z = clamp01_8(_mm256_add_ps(bz, _mm256_mul_ps(dz, xc)));
+        old = _mm256_loadu_ps(zb + x);
+        pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), live);
+        if (!(m = _mm256_movemask_ps(pass)))
+            continue;
+        _mm256_storeu_ps(zb + x, _mm256_blendv_ps(old, z, pass));
+        if (gouraud) {
+            __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(bw, _mm256_mul_ps(dw, xc)));
+            __m256i r8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(bR, _mm256_mul_ps(dr, xc)), inv));
+            __m256i g8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(bG, _mm256_mul_ps(dg, xc)), inv));
+            __m256i b8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(bB, _mm256_mul_ps(db, xc)), inv));
+            px = _mm256_or_si256(r8, _mm256_or_si256(_mm256_slli_epi32(g8, 8), _mm256_slli_epi32(b8, 16)));
+        }
+        if (m & 15)
+            store4_8(crow + 3 * (size_t)x, _mm256_castsi256_si128(px), m & 15);
+        if (m >> 4)
+            store4_8(crow + 3 * (size_t)x + 12, _mm256_extracti128_si256(px, 1), m >> 4);
+    }
+}
+
+/* rows_walk with eight-column steps. */
+__attribute__((target("avx2"))) static void rows_walk8(rows *k, const int64_t *X, const int64_t *Y,
+                                                       const int64_t *box, int gouraud)
+{
+    edge e[3];
+    int64_t row, lo, hi, wmax = k->width - 1;
+    edges_setup(e, X, Y, box);
+    for (row = box[2]; row <= box[3]; row++) {
+        edges_row(e, row, wmax, &lo, &hi);
+        if (lo <= hi) {
+            if (gouraud)
+                shade_row8(k, (int)row, (int)lo, (int)hi, 1);
+            else
+                shade_row8(k, (int)row, (int)lo, (int)hi, 0);
+        }
+    }
+}
+#endif
+
 /* One method's raster: narrow triangles from their edge lanes, the
  * others by the walk. */
 SL_SPAN_LOOP void rows_draw(rows *k, const int64_t *X, const int64_t *Y, const int64_t *box,
@@ -292,6 +403,10 @@ SL_SPAN_LOOP void rows_draw(rows *k, const int64_t *X, const int64_t *Y, const i
         rows_narrow(k, X, Y, box, gouraud, 0);
     else if (box[1] - box[0] < 8 && box[0] + 7 < k->width)
         rows_narrow(k, X, Y, box, gouraud, 1);
+#if SL_AVX2
+    else if (k->avx2)
+        rows_walk8(k, X, Y, box, gouraud);
+#endif
     else
         rows_walk(k, X, Y, box, gouraud);
 }
