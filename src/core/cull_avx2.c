@@ -18,7 +18,7 @@
 static const unsigned char spread4[16] = {0x00, 0x01, 0x04, 0x05, 0x10, 0x11, 0x14, 0x15,
                                           0x40, 0x41, 0x44, 0x45, 0x50, 0x51, 0x54, 0x55};
 
-__attribute__((target("avx2"))) void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix,
+__attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix,
                                                    unsigned *front, unsigned *back, unsigned *coded)
 {
     const int *base = (const int *)(const void *)cv;

@@ -327,7 +327,7 @@ static void draw_batched(sl_draw *d)
             sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
             bk &= ~coded;
             if (cull) {
-                r->stats.triangles_culled += __builtin_popcount(bk);
+                r->stats.triangles_culled += sl_bits8(bk);
                 bk = 0;
             }
             for (todo = (fr & ~coded) | bk | coded; todo; todo &= todo - 1) {

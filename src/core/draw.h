@@ -22,6 +22,14 @@ typedef struct cull_vert {
 /* SL_SCRATCH_VERTEX_BYTES (render.h) counts it as 12 bytes */
 typedef char sl_cull_vert_is_12_bytes[sizeof(cull_vert) == 3 * sizeof(int32_t) ? 1 : -1];
 
+/* The bits set in an 8-bit mask (no popcount instruction in the baseline
+ * x86-64: __builtin_popcount would be a call). */
+static inline int sl_bits8(unsigned m)
+{
+    static const unsigned char n4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    return n4[m & 15] + n4[m >> 4 & 15];
+}
+
 /* What the cull makes of a triangle (its corners' indices ix, their packed
  * copies cv; cull: back faces dropped). */
 enum { SL_TRI_DROPPED, SL_TRI_CLIPPED, SL_TRI_CULLED, SL_TRI_FRONT, SL_TRI_BACK };

@@ -18,7 +18,7 @@
 #if SL_SIMD && SL_AVX2
 #include <immintrin.h>
 
-#define SL_AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+#define SL_AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
 
 SL_AVX2_FN __m256 clamp01_8(__m256 v)
 {
@@ -150,7 +150,7 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group *q, int l, const int64_t
     return fragments;
 }
 
-__attribute__((target("avx2"))) long sl_draw_tiny_avx2(const sl_renderer *r, const group *q, int l,
+__attribute__((target("avx2,popcnt"))) long sl_draw_tiny_avx2(const sl_renderer *r, const group *q, int l,
                                                       const int64_t *box, int gouraud)
 {
     if (box[1] - box[0] < 4)

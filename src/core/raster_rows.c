@@ -287,7 +287,7 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 
 #if SL_AVX2
 #include <immintrin.h>
-#define AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+#define AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
 
 AVX2_FN __m256 clamp01_8(__m256 v) /* sse_clamp01 in eight lanes */
 {
@@ -376,7 +376,7 @@ AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
 }
 
 /* rows_walk with eight-column steps. */
-__attribute__((target("avx2"))) static void rows_walk8(rows *k, const int64_t *X, const int64_t *Y,
+__attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int64_t *X, const int64_t *Y,
                                                        const int64_t *box, int gouraud)
 {
     edge e[3];

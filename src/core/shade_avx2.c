@@ -15,7 +15,7 @@
 #if SL_SIMD && SL_AVX2
 #include <immintrin.h>
 
-#define AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+#define AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
 
 typedef struct v3x8 { __m256 x, y, z; } v3x8;
 
@@ -257,7 +257,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group *q, int l, const int64_t *
     return fragments;
 }
 
-__attribute__((target("avx2"))) long sl_phong_tiny_avx2(const sl_renderer *r, const group *q, int l,
+__attribute__((target("avx2,popcnt"))) long sl_phong_tiny_avx2(const sl_renderer *r, const group *q, int l,
                                                        const int64_t *box)
 {
     return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0) : phong8(r, q, l, box, 1);

@@ -84,7 +84,7 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
 int sl_simd_best(void)
 {
 #if SL_AVX2
-    if (__builtin_cpu_supports("avx2"))
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"))
         return SL_SIMD_AVX2;
 #endif
     return SL_SIMD ? SL_SIMD_SSE2 : SL_SIMD_SCALAR;

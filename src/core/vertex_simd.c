@@ -210,7 +210,7 @@ static void transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
 
 #if SL_AVX2
 #include <immintrin.h>
-#define AVX2_FN static inline __attribute__((target("avx2"), always_inline))
+#define AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
 
 typedef struct v8 { __m256 x, y, z, w; } v8;
 
@@ -255,7 +255,7 @@ AVX2_FN __m256i snap8(__m256 v, int *slow)
 
 /* transform4 in eight lanes: vertices i .. i+7, the positions and normals
  * gathered; the results stored four lanes at a time by store4. */
-__attribute__((target("avx2"))) static void transform8(const sl_renderer *r, const __m256 *mv,
+__attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer *r, const __m256 *mv,
                                                        const __m256 *nm, const __m256 *pj,
                                                        const sl_vec3 *pos, const sl_vec3 *nrm, float gx,
                                                        float gy, sl_xvertex *o, cull_vert *cv)
@@ -327,7 +327,7 @@ __attribute__((target("avx2"))) static void transform8(const sl_renderer *r, con
 }
 
 /* Vertices [first, end) eight at a time; returns where it stopped. */
-__attribute__((target("avx2"))) static int transform_avx2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
+__attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
                           int first, int end, float gx, float gy, sl_xvertex *cache)
 {
     cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
