@@ -22,7 +22,7 @@
 #define SL_BUILD_DIR "build"
 #endif
 #define CLI SL_BUILD_DIR "/scanlit"
-#define SWEEP "bench --size 64x64 --repeat 1 --tess 4,8 --methods flat,phong"
+#define SWEEP "bench --size 64x64 --repeat 1 --tess 4,8 --methods flat,phong --cores 2"
 #define HEADER "scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr," \
                "within1,coverage_mismatch,truth"
 #define MAX_ROWS 256
@@ -153,12 +153,18 @@ static void test_header_and_row_count(void **state)
     (void)state;
     assert_memory_equal(csv_text, HEADER "\n", strlen(HEADER) + 1);
     assert_int_equal(lines - 1, nrows);
-    /* 2 scenes x 2 methods x 2 tessellations */
+    /* 2 scenes x 2 methods x 2 tessellations, on one thread and on two (--cores 2) */
     assert_int_equal(rows_of("scanlit"), 8);
-    /* OpenGL: Gouraud and Phong at each tessellation; softpipe at 8 only */
+    assert_int_equal(rows_of("scanlit-mt"), 8);
+    /* OpenGL: Gouraud and Phong at each tessellation, with LP_NUM_THREADS=1
+     * and 0, the faster of the two, and with llvmpipe's default threads;
+     * softpipe at 8 only */
     assert_int_equal(rows_of("osmesa-llvmpipe"), gl ? 8 : 0);
+    assert_int_equal(rows_of("osmesa-llvmpipe-lp0"), gl ? 8 : 0);
+    assert_int_equal(rows_of("osmesa-llvmpipe-faster"), gl ? 8 : 0);
+    assert_int_equal(rows_of("osmesa-llvmpipe-mt"), gl ? 8 : 0);
     assert_int_equal(rows_of("osmesa-softpipe"), gl ? 4 : 0);
-    assert_int_equal(nrows, 8 + (gl ? 12 : 0));
+    assert_int_equal(nrows, 16 + (gl ? 36 : 0));
     assert_false(tu_exists("out/test-tmp/bench.csv.tmp"));
     {
         int i;
@@ -218,7 +224,8 @@ static void test_front_lines(void **state)
         long tess;
         double ms, rmse, ratio;
         int j;
-        if (!strcmp(g->renderer, "scanlit"))
+        if (!strcmp(g->renderer, "scanlit") || !strcmp(g->renderer, "scanlit-mt") ||
+            !strcmp(g->renderer, "osmesa-llvmpipe-mt")) /* the second front: one line */
             continue;
         snprintf(want, sizeof want, "front: %s %s %s tess %ld: ", g->scene, g->renderer, g->method,
                  g->tess);
@@ -245,9 +252,23 @@ static void test_front_lines(void **state)
                 fail_msg("%s: scanlit %s tess %ld is faster and as accurate", want,
                          rows[j].method, rows[j].tess);
     }
-    assert_int_equal(lines, rows_of("osmesa-llvmpipe") + rows_of("osmesa-softpipe"));
+    assert_int_equal(lines, rows_of("osmesa-llvmpipe") + rows_of("osmesa-llvmpipe-lp0") +
+                                rows_of("osmesa-llvmpipe-faster") + rows_of("osmesa-softpipe"));
     if (rows_of("osmesa-llvmpipe") == 0)
         return;
+    /* the faster llvmpipe point is the faster of the two settings' */
+    for (i = 0; i < nrows; i++) {
+        const row *g = &rows[i], *a, *b;
+        if (strcmp(g->renderer, "osmesa-llvmpipe-faster"))
+            continue;
+        a = find(g->scene, "osmesa-llvmpipe", g->method, g->tess);
+        b = find(g->scene, "osmesa-llvmpipe-lp0", g->method, g->tess);
+        assert_non_null(a);
+        assert_non_null(b);
+        assert_true(fabs(g->ms - (a->ms < b->ms ? a->ms : b->ms)) < 1e-9);
+    }
+    assert_non_null(strstr(err_text, "front: against osmesa-llvmpipe-faster, the least speed-up"));
+    assert_non_null(strstr(err_text, "front (threads): scanlit on every core is at least "));
     assert_non_null(strstr(err_text, "front: against osmesa-llvmpipe, the least speed-up"));
     /* per scene, the least of that scene's ratios */
     for (k = 0; k < 2; k++) {
@@ -446,7 +467,7 @@ static void test_no_gl_to_stdout(void **state)
     char *out;
     (void)state;
     assert_int_equal(run("bench models/sphere.scene --no-gl --size 32x32 --repeat 1 --tess 4 "
-                         "--methods gouraud", "bench_stdout.csv"), 0);
+                         "--methods gouraud --cores 1", "bench_stdout.csv"), 0);
     out = tu_read_file("out/test-tmp/bench_stdout.csv", NULL);
     assert_non_null(out);
     assert_int_equal(count(out, "\n"), 2);
@@ -550,7 +571,8 @@ static void test_mesh_scene(void **state)
     fputs("camera eye 0.5 0.8 3 at 0 0 0\nlight point 2 3 4\nmesh oct.obj crease 90\n", f);
     fclose(f);
     assert_int_equal(run("bench out/test-tmp/oct.scene --size 48x48 --repeat 1 --tess 4,8 "
-                         "--methods flat,phong --csv out/test-tmp/bench_mesh.csv", "bench_m.txt"), 0);
+                         "--methods flat,phong --cores 1 --csv out/test-tmp/bench_mesh.csv",
+                         "bench_m.txt"), 0);
     err = tu_read_file(tu_tmp_path("bench_stderr.txt"), NULL);
     assert_non_null(err);
     assert_null(strstr(err, "no analytic truth"));
@@ -579,7 +601,8 @@ static void test_mesh_scene(void **state)
     assert_int_equal(scanlit, 2);
     assert_int_equal(llvm, gl ? 2 : 0);
     assert_int_equal(soft, gl ? 2 : 0);
-    assert_int_equal(n, 2 + (gl ? 4 : 0));
+    /* (llvmpipe also with LP_NUM_THREADS=0, and the faster of the two) */
+    assert_int_equal(n, 2 + (gl ? 8 : 0));
     /* Phong is the mesh truth's own method, flat is not */
     assert_true(phong >= 0.0 && flat > phong);
     assert_true(phong < 1.0);

@@ -75,6 +75,10 @@ int sl_gl_probe(const sl_scene *s, sl_error *err);
 /* Destroys the context and frees its framebuffer; the next call makes a new
  * one.  Safe to call at any time, also when nothing was made. */
 void sl_gl_shutdown(void);
+/* The reference pins llvmpipe to one rasterizer thread (LP_NUM_THREADS=1
+ * unless the environment sets it); after this call it leaves the variable
+ * as it is, unset included (Mesa's own default: a thread a processor). */
+void sl_gl_keep_lp_threads(void);
 
 /* How s would be drawn, in words ("fixed function, GL_SMOOTH", "GLSL
  * per-fragment", ...).  Static string; needs no GL. */

@@ -59,6 +59,13 @@ typedef struct bench_config {
     int gl;                   /* 1: add the OSMesa points */
     int threads;              /* scanlit's threads (--threads; 1: the caller's alone) */
     const sl_jobs *jobs;      /* ... their pool, NULL for one */
+    int cores;                /* > 1: the second front, scanlit on this many threads
+                                 ("scanlit-mt") beside llvmpipe on its own default
+                                 ("osmesa-llvmpipe-mt") */
+    const sl_jobs *mt_jobs;   /* ... scanlit's pool of them */
+    char lp[8];               /* the LP_NUM_THREADS of this process's llvmpipe points:
+                                 "1" (the default) or "0"; the other is measured too,
+                                 in a child ("osmesa-llvmpipe-lp0" / "-lp1") */
     int progress;             /* 1: progress line on stderr */
     int done, total;          /* progress counter */
 } bench_config;
@@ -90,6 +97,9 @@ int bench_run_scene(bench_config *cfg, int index, bench_points *out);
 /* The softpipe points of every scene, measured in a child process; must run
  * before this process makes any GL context.  Returns 0 or an exit status. */
 int bench_run_softpipe(bench_config *cfg, bench_points *out);
+/* The same for llvmpipe's other LP_NUM_THREADS setting and, when
+ * cfg->cores > 1, its default threads: each in a child of its own. */
+int bench_run_llvmpipe_children(bench_config *cfg, bench_points *out);
 /* Renders one scene once with `method` at `tess` (-1: the scene's own),
  * with scanlit or (gl) through OpenGL, and prints the render statistics and
  * the RMSE against the analytic truth: the hidden --callgrind-probe mode. */

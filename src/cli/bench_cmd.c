@@ -54,7 +54,14 @@ static void bench_usage(FILE *f)
         "                      4 to 256 in steps of about 1.5x, and auto)\n"
         "  --no-gl             leave out the OpenGL points\n"
         "  --threads N         time scanlit drawing with N threads (default 1); run\n"
-        "                      once with 1 and once with N for the speed-up\n");
+        "                      once with 1 and once with N for the speed-up\n"
+        "  --cores N           the second front: scanlit on N threads (scanlit-mt)\n"
+        "                      beside llvmpipe with its default threads\n"
+        "                      (osmesa-llvmpipe-mt); default: the processors, 1: none\n"
+        "llvmpipe is measured with LP_NUM_THREADS=1 (osmesa-llvmpipe; 0 when the\n"
+        "environment says 0) and, in a second process, with the other setting\n"
+        "(osmesa-llvmpipe-lp0 or -lp1); the faster of the two at each point is\n"
+        "osmesa-llvmpipe-faster, the one the speed front is read against.\n");
 }
 
 static int parse_int(const char *s, int lo, int hi, int *out)
@@ -132,6 +139,7 @@ static int parse_valued(bench_config *c, const char **csv, const char **svg, con
     else if (!strcmp(opt, "--repeat")) ok = parse_int(val, 1, BENCH_MAX_REPEAT, &c->repeat);
     else if (!strcmp(opt, "--rounds")) ok = parse_int(val, 1, BENCH_MAX_ROUNDS, &c->rounds);
     else if (!strcmp(opt, "--threads")) ok = parse_int(val, 1, 256, &c->threads);
+    else if (!strcmp(opt, "--cores")) ok = parse_int(val, 1, 256, &c->cores);
     else if (!strcmp(opt, "--methods"))
         ok = parse_list(val, c->methods, &c->nmethods, BENCH_MAX_METHODS, one_method);
     else ok = parse_list(val, c->tess, &c->ntess, BENCH_MAX_TESS, one_tess);
@@ -168,6 +176,7 @@ static void config_defaults(bench_config *c)
     c->rounds = 1;
     c->gl = 1;
     c->threads = 1;
+    c->cores = sl_cpu_count();
     for (k = 0; k < sl_shading_count() && k < BENCH_MAX_METHODS; k++)
         c->methods[c->nmethods++] = k;
     for (k = 0; k < (int)(sizeof default_tess / sizeof default_tess[0]); k++)
@@ -254,13 +263,62 @@ static void merge_rounds(bench_points *l)
     l->n = n;
 }
 
+/* Each llvmpipe point with its match of the other LP_NUM_THREADS setting
+ * (same scene, method and mesh) as one "osmesa-llvmpipe-faster" point: the
+ * faster of the two. */
+static int add_faster(bench_points *l)
+{
+    int i, j, n = l->n;
+    for (i = 0; i < n; i++) {
+        if (strcmp(l->v[i].renderer, "osmesa-llvmpipe"))
+            continue;
+        for (j = 0; j < n; j++) {
+            bench_point p;
+            if (strncmp(l->v[j].renderer, "osmesa-llvmpipe-lp", 18) || l->v[j].scene != l->v[i].scene ||
+                l->v[j].tess != l->v[i].tess || strcmp(l->v[j].method, l->v[i].method))
+                continue;
+            p = l->v[j].ms < l->v[i].ms ? l->v[j] : l->v[i];
+            snprintf(p.renderer, sizeof p.renderer, "osmesa-llvmpipe-faster");
+            if (bench_points_add(l, &p) != 0) {
+                fprintf(stderr, "bench: out of memory\n");
+                return EXIT_BAD_INPUT;
+            }
+            break;
+        }
+    }
+    return 0;
+}
+
+/* The second front: each point of llvmpipe on its default threads against
+ * the fastest scanlit point on every core as accurate ("front (threads)"). */
+static void print_mt_front(FILE *f, const bench_point *v, int n)
+{
+    double least = 0.0;
+    int i, j, pairs = 0;
+    for (i = 0; i < n; i++) {
+        int best = -1;
+        if (strcmp(v[i].renderer, "osmesa-llvmpipe-mt"))
+            continue;
+        for (j = 0; j < n; j++)
+            if (!strcmp(v[j].renderer, "scanlit-mt") && v[j].scene == v[i].scene &&
+                v[j].rmse <= v[i].rmse && (best < 0 || v[j].ms < v[best].ms))
+                best = j;
+        if (best >= 0 && (pairs++ == 0 || v[i].ms / v[best].ms < least))
+            least = v[i].ms / v[best].ms;
+    }
+    if (pairs)
+        fprintf(f, "front (threads): scanlit on every core is at least %.2fx as fast as llvmpipe "
+                   "on its default threads at the same or lower RMSE (%d points)\n", least, pairs);
+}
+
 static int run(bench_config *c, const char *csv, const char *svg)
 {
     bench_points l = {NULL, 0, 0};
     int i, rc = 0;
     const char *lp = getenv("LP_NUM_THREADS");
-    sl_thread_pool *pool;
-    sl_jobs jobs;
+    sl_thread_pool *pool, *mt_pool;
+    sl_jobs jobs, mt_jobs;
+    snprintf(c->lp, sizeof c->lp, "%s", lp && !strcmp(lp, "0") ? "0" : "1");
     if (c->gl && !sl_gl_available()) {
         fprintf(stderr, "bench: OpenGL reference not built (OSMesa); OpenGL points skipped\n");
         c->gl = 0;
@@ -271,24 +329,34 @@ static int run(bench_config *c, const char *csv, const char *svg)
     else if (c->gl && lp && strcmp(lp, "1") != 0)
         fprintf(stderr, "bench: note: LP_NUM_THREADS=%s: llvmpipe is not single-threaded\n", lp);
     pick_softpipe_tess(c);
-    c->total = c->nscenes * (c->rounds * (c->nmethods * c->ntess + (c->gl ? 2 * c->ntess : 0)) +
-                             (c->gl ? 2 * c->nsoft_tess : 0));
+    c->total = c->nscenes * (c->rounds * (c->nmethods * c->ntess * (c->cores > 1 ? 2 : 1) +
+                                          (c->gl ? 2 * c->ntess : 0)) +
+                             (c->gl ? 2 * c->nsoft_tess + 2 * c->ntess * (c->cores > 1 ? 2 : 1) : 0));
     c->progress = isatty(STDERR_FILENO);
     rc = bench_run_softpipe(c, &l); /* first: before this process makes a GL context */
-    pool = c->threads > 1 ? sl_jobs_start(&jobs, c->threads) : NULL; /* after the fork */
+    if (!rc)
+        rc = bench_run_llvmpipe_children(c, &l);
+    pool = c->threads > 1 ? sl_jobs_start(&jobs, c->threads) : NULL; /* after the forks */
     c->jobs = pool ? &jobs : NULL;
+    mt_pool = c->cores > 1 ? sl_jobs_start(&mt_jobs, c->cores) : NULL;
+    c->mt_jobs = mt_pool ? &mt_jobs : NULL;
     for (c->round = 0; c->round < c->rounds && !rc; c->round++)
         for (i = 0; i < c->nscenes && !rc; i++)
             rc = bench_run_scene(c, i, &l);
     bench_progress_end(c);
     sl_jobs_stop(pool);
-    c->jobs = NULL;
+    sl_jobs_stop(mt_pool);
+    c->jobs = c->mt_jobs = NULL;
     merge_rounds(&l);
+    if (!rc)
+        rc = add_faster(&l);
     sl_gl_shutdown();
     if (!rc)
         rc = write_outputs(c, &l, csv, svg);
-    if (!rc)
+    if (!rc) {
         bench_front_print(stderr, l.v, l.n);
+        print_mt_front(stderr, l.v, l.n);
+    }
     bench_points_free(&l);
     return rc;
 }
@@ -324,7 +392,7 @@ static int probe_main(int argc, char **argv)
 int cmd_bench(int argc, char **argv)
 {
     static const char *const valued[] = {"--csv", "--svg", "--size", "--repeat", "--rounds",
-                                         "--methods", "--tess", "--threads", NULL};
+                                         "--methods", "--tess", "--threads", "--cores", NULL};
     bench_config c;
     const char *csv = NULL, *svg = NULL;
     int i, k;

@@ -65,12 +65,14 @@ static void print_least(FILE *f, const bench_point *v, const char *name, const c
 
 void bench_front_print(FILE *f, const bench_point *v, int n)
 {
-    static const char *const gl_renderers[] = {"osmesa-llvmpipe", "osmesa-softpipe"};
+    static const char *const gl_renderers[] = {"osmesa-llvmpipe", "osmesa-llvmpipe-lp0",
+                                               "osmesa-llvmpipe-lp1", "osmesa-llvmpipe-faster",
+                                               "osmesa-softpipe"};
     int r, i, nscenes = 0;
     for (i = 0; i < n; i++)
         if (v[i].scene + 1 > nscenes)
             nscenes = v[i].scene + 1;
-    for (r = 0; r < 2; r++) {
+    for (r = 0; r < (int)(sizeof gl_renderers / sizeof gl_renderers[0]); r++) {
         const char *name = gl_renderers[r];
         double worst = 0.0;
         int worst_at, none = 0, points = 0, sc;

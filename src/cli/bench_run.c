@@ -222,7 +222,8 @@ static int time_frames(scene_ctx *c, sl_framebuffer *fb, int repeat, double *ms,
     return SL_OK;
 }
 
-static int scanlit_point(bench_config *cfg, scene_ctx *c, int method, int tess, bench_point *p)
+static int scanlit_point(bench_config *cfg, scene_ctx *c, int method, int tess, const char *label,
+                         bench_point *p)
 {
     size_t n = (size_t)c->s.width * (size_t)c->s.height, i;
     const char *name = sl_shading_name((sl_shading)method);
@@ -230,7 +231,7 @@ static int scanlit_point(bench_config *cfg, scene_ctx *c, int method, int tess, 
     sl_metrics m;
     sl_error err;
     double ms;
-    bench_progress(cfg, c->name, "scanlit", name, tess);
+    bench_progress(cfg, c->name, label, name, tess);
     c->s.opts.shading = (sl_shading)method;
     if (build(c, tess, &err) != SL_OK)
         goto fail;
@@ -242,7 +243,7 @@ static int scanlit_point(bench_config *cfg, scene_ctx *c, int method, int tess, 
     if (sl_metrics_compute(c->s.width, c->s.height, c->rgb, c->mask, c->truth[0], c->tmask[0],
                            NULL, &m, &err) != SL_OK)
         goto fail;
-    fill_point(c, "scanlit", name, tess, ms, &m, p);
+    fill_point(c, label, name, tess, ms, &m, p);
     return 0;
 fail:
     cli_print_error(&err);
@@ -269,7 +270,7 @@ static int gl_fixed_function(const sl_scene *s)
  * driver: "llvmpipe" or "softpipe", checked against GL_RENDERER.
  * Returns 0 with *got = 1 on a point, 0 with *got = 0 when skipped. */
 static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int repeat,
-                    const char *driver, bench_point *p, int *got)
+                    const char *driver, const char *name, bench_point *p, int *got)
 {
     sl_render_opts keep = c->s.opts;
     char renderer[128] = "", label[sizeof p->renderer];
@@ -278,7 +279,7 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
     double ms = 0.0;
     int rc = SL_OK;
     *got = 0;
-    snprintf(label, sizeof label, "osmesa-%s", driver);
+    snprintf(label, sizeof label, "%s", name);
     bench_progress(cfg, c->name, label, gouraud ? "gouraud" : "phong", tess);
     gl_opts(&c->s, gouraud);
     if (gouraud && !gl_fixed_function(&c->s)) {
@@ -322,7 +323,7 @@ static int llvmpipe_points(bench_config *cfg, scene_ctx *c, bench_points *out)
     for (k = 0; k < sweep_count(c, cfg->ntess) && cfg->gl; k++)
         for (g = 1; g >= 0 && cfg->gl; g--) {
             if ((rc = gl_point(cfg, c, g, sweep_tess(c, cfg->tess, k), cfg->repeat, "llvmpipe",
-                               &p, &got)) != 0)
+                               "osmesa-llvmpipe", &p, &got)) != 0)
                 return rc;
             if (got && (rc = add(out, &p)) != 0)
                 return rc;
@@ -342,8 +343,17 @@ int bench_run_scene(bench_config *cfg, int index, bench_points *out)
     for (j = 0; j < cfg->nmethods && !rc; j++)
         for (k = 0; k < sweep_count(&c, cfg->ntess) && !rc; k++)
             if ((rc = scanlit_point(cfg, &c, cfg->methods[j], sweep_tess(&c, cfg->tess, k),
-                                    &p)) == 0)
+                                    "scanlit", &p)) == 0)
                 rc = add(out, &p);
+    if (cfg->mt_jobs) { /* the second front: scanlit on every core */
+        c.s.jobs = cfg->mt_jobs;
+        for (j = 0; j < cfg->nmethods && !rc; j++)
+            for (k = 0; k < sweep_count(&c, cfg->ntess) && !rc; k++)
+                if ((rc = scanlit_point(cfg, &c, cfg->methods[j], sweep_tess(&c, cfg->tess, k),
+                                        "scanlit-mt", &p)) == 0)
+                    rc = add(out, &p);
+        c.s.jobs = cfg->jobs;
+    }
     if (!rc && cfg->gl && cfg->round % 2 == 0)
         rc = llvmpipe_points(cfg, &c, out);
     ctx_free(&c);
@@ -389,8 +399,8 @@ static int softpipe_child(bench_config *cfg, int fd)
             break;
         for (k = 0; k < sweep_count(&c, cfg->nsoft_tess) && !rc && cfg->gl; k++)
             for (g = 1; g >= 0 && !rc && cfg->gl; g--) {
-                rc = gl_point(cfg, &c, g, sweep_tess(&c, cfg->soft_tess, k), 1, "softpipe", &p,
-                              &got);
+                rc = gl_point(cfg, &c, g, sweep_tess(&c, cfg->soft_tess, k), 1, "softpipe",
+                              "osmesa-softpipe", &p, &got);
                 if (!rc && got && write_full(fd, &p, sizeof p) != 0)
                     rc = EXIT_BAD_INPUT;
             }
@@ -400,22 +410,62 @@ static int softpipe_child(bench_config *cfg, int fd)
     return rc;
 }
 
-int bench_run_softpipe(bench_config *cfg, bench_points *out)
+/* In a child: llvmpipe's points of every scene with LP_NUM_THREADS lp
+ * (NULL: unset, Mesa's own default), labelled name, written to fd. */
+static int llvmpipe_child(bench_config *cfg, int fd, const char *lp, const char *name)
 {
+    scene_ctx c;
+    bench_point p;
+    int i, k, g, got, rc = 0;
+    setenv("GALLIUM_DRIVER", "llvmpipe", 1);
+    if (lp)
+        setenv("LP_NUM_THREADS", lp, 1);
+    else
+        unsetenv("LP_NUM_THREADS");
+    sl_gl_keep_lp_threads(); /* the reference would set 1 otherwise */
+    for (i = 0; i < cfg->nscenes && !rc && cfg->gl; i++) {
+        if ((rc = ctx_open(cfg, i, 2, &c)) != 0)
+            break;
+        for (k = 0; k < sweep_count(&c, cfg->ntess) && !rc && cfg->gl; k++)
+            for (g = 1; g >= 0 && !rc && cfg->gl; g--) {
+                rc = gl_point(cfg, &c, g, sweep_tess(&c, cfg->tess, k), cfg->repeat, "llvmpipe", name,
+                              &p, &got);
+                if (!rc && got && write_full(fd, &p, sizeof p) != 0)
+                    rc = EXIT_BAD_INPUT;
+            }
+        ctx_free(&c);
+    }
+    sl_gl_shutdown();
+    return rc;
+}
+
+/* Runs child k (0: softpipe; 1: llvmpipe with the other LP_NUM_THREADS;
+ * 2: llvmpipe with its default threads) and takes its points. */
+static int run_child(bench_config *cfg, bench_points *out, int k)
+{
+    static const char *const what[] = {"softpipe", "llvmpipe (the other LP_NUM_THREADS)",
+                                       "llvmpipe (its default threads)"};
+    char name[24];
     bench_point p;
     int fd[2], st, rc = 0;
     pid_t pid;
-    if (!cfg->gl || cfg->nsoft_tess == 0)
-        return 0;
     fflush(stdout);
     fflush(stderr);
     if (pipe(fd) != 0 || (pid = fork()) < 0) {
-        fprintf(stderr, "bench: cannot start the softpipe process; softpipe points skipped\n");
+        fprintf(stderr, "bench: cannot start the %s process; its points are skipped\n", what[k]);
         return 0;
     }
     if (pid == 0) {
         close(fd[0]);
-        st = softpipe_child(cfg, fd[1]);
+        if (k == 0) {
+            st = softpipe_child(cfg, fd[1]);
+        } else if (k == 1) {
+            const char *other = strcmp(cfg->lp, "0") ? "0" : "1";
+            snprintf(name, sizeof name, "osmesa-llvmpipe-lp%s", other);
+            st = llvmpipe_child(cfg, fd[1], other, name);
+        } else {
+            st = llvmpipe_child(cfg, fd[1], NULL, "osmesa-llvmpipe-mt");
+        }
         close(fd[1]);
         _exit(st);
     }
@@ -429,13 +479,30 @@ int bench_run_softpipe(bench_config *cfg, bench_points *out)
         fprintf(stderr, "bench: cannot wait for the softpipe process: %s; its remaining points "
                 "are missing\n", strerror(errno));
     else if (WIFSIGNALED(st))
-        fprintf(stderr, "bench: the softpipe process (OSMesa with GALLIUM_DRIVER=softpipe) was "
-                "killed by signal %d (%s); its remaining points are missing\n", WTERMSIG(st),
-                strsignal(WTERMSIG(st)));
+        fprintf(stderr, "bench: the %s process (OSMesa) was killed by signal %d (%s); its "
+                "remaining points are missing\n", what[k], WTERMSIG(st), strsignal(WTERMSIG(st)));
     else if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
-        fprintf(stderr, "bench: the softpipe points stopped at the error above (the process "
-                "measuring them exited with status %d); the rest are missing\n",
+        fprintf(stderr, "bench: the %s points stopped at the error above (the process "
+                "measuring them exited with status %d); the rest are missing\n", what[k],
                 WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+    return rc;
+}
+
+int bench_run_softpipe(bench_config *cfg, bench_points *out)
+{
+    if (!cfg->gl || cfg->nsoft_tess == 0)
+        return 0;
+    return run_child(cfg, out, 0);
+}
+
+int bench_run_llvmpipe_children(bench_config *cfg, bench_points *out)
+{
+    int rc = 0;
+    if (!cfg->gl)
+        return 0;
+    rc = run_child(cfg, out, 1);
+    if (!rc && cfg->cores > 1)
+        rc = run_child(cfg, out, 2);
     return rc;
 }
 

@@ -21,6 +21,13 @@
 #include <time.h>
 #include "gl_internal.h"
 
+static int keep_lp_threads;
+
+void sl_gl_keep_lp_threads(void)
+{
+    keep_lp_threads = 1;
+}
+
 #ifdef SL_HAVE_OSMESA
 
 #define SL_GL_WANT_OSMESA
@@ -66,7 +73,8 @@ static int make_context(int w, int h, sl_error *err)
     const char *driver;
     sl_gl_shutdown();
     setenv("GALLIUM_DRIVER", "llvmpipe", 0); /* 0: the environment wins */
-    setenv("LP_NUM_THREADS", "1", 0);
+    if (!keep_lp_threads)
+        setenv("LP_NUM_THREADS", "1", 0);
     driver = getenv("GALLIUM_DRIVER");
     gl.buf = malloc((size_t)w * (size_t)h * 4);
     if (!gl.buf)
