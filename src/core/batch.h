@@ -57,9 +57,36 @@ static inline void sl_store12(uint8_t *p, __m128i rgb, int m)
  * columns wide) or 8x1 stamps, the same operations as raster_batch.c's
  * four-column groups; returns the fragments tested. */
 #if SL_AVX2
-long sl_draw_tiny_avx2(const sl_renderer *r, const group *q, int l, const int64_t *box, int gouraud);
-/* ... and exact Phong's (shade_avx2.c). */
-long sl_phong_tiny_avx2(const sl_renderer *r, const group *q, int l, const int64_t *box);
+#include <immintrin.h>
+/* Eight triangles of the batch, set up (raster_avx2.c): lane l is triangle
+ * g + l; each plane a0, dx, dy as arrays over the lanes. */
+typedef struct group8 {
+    const sl_batch *b;
+    int g, n;
+    float za0[8], zdx[8], zdy[8];  /* depth */
+    float pl[4][3][8];             /* gouraud: 1/w, r/w, g/w, b/w (phong: 1/w) */
+    float pv[6][3][8];             /* phong: P/w, N/w */
+    int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
+                                            centre (minus its bias), its steps a column
+                                            and a row */
+} group8;
+/* Lane l: edge i's functions at the first step's eight centres, and its
+ * step a step (4x2: two rows; 8x1: one). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void sl_edges8(const group8 *q, int l, int i, int wide, __m256i *e, __m256i *st)
+{
+    const __m256i cols = wide ? _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7) : _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3);
+    __m256i f = _mm256_add_epi32(_mm256_set1_epi32(q->F[i][l]),
+                                 _mm256_mullo_epi32(_mm256_set1_epi32(q->ex[i][l]), cols));
+    if (!wide) /* the upper four lanes: the row above */
+        f = _mm256_add_epi32(f, _mm256_setr_epi32(0, 0, 0, 0, q->ey[i][l], q->ey[i][l], q->ey[i][l], q->ey[i][l]));
+    *e = f;
+    *st = _mm256_set1_epi32((wide ? 1 : 2) * q->ey[i][l]);
+}
+
+/* The batch eight triangles at a time (sl_batch_flush with AVX2). */
+void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b);
+/* Exact Phong's tiny triangle, lane l (shade_avx2.c). */
+long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box);
 #endif
 
 #endif

@@ -129,6 +129,9 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
     b->v[k][0] = xo[0];
     b->v[k][1] = back_face ? xo[2] : xo[1]; /* counter-clockwise */
     b->v[k][2] = back_face ? xo[1] : xo[2];
+    b->vi[0][k] = (uint32_t)(b->v[k][0] - b->cache);
+    b->vi[1][k] = (uint32_t)(b->v[k][1] - b->cache);
+    b->vi[2][k] = (uint32_t)(b->v[k][2] - b->cache);
     b->side[k] = side;
     b->back_face[k] = back_face;
     b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
@@ -316,6 +319,7 @@ static void draw_batched(sl_draw *d)
     sl_batch batch;
     batch.n = batch.nlit = 0;
     batch.light4 = sl_light4_usable(&r->env);
+    batch.cache = d->cache;
     d->batch = &batch;
     band[0] = fb->full_width - 1;
     band[1] = fb->full_height - fb->y0 - fb->height;

@@ -86,6 +86,8 @@ typedef struct sl_batch {
     sl_vec3 flat[SL_BATCH];
     const sl_material *mat[SL_BATCH]; /* flat, lit at the flush: the side's material */
     int back_face[SL_BATCH];
+    const sl_xvertex *cache; /* the cache v[][] points into, and the corners' indices in */
+    uint32_t vi[3][SL_BATCH]; /* it, corner by corner (AVX2: gathered) */
     sl_xvertex *lit[3 * SL_BATCH];
     const sl_material *front, *back;
     int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */

@@ -204,6 +204,7 @@ static void band_job(void *arg, int k)
     sl_batch batch;
     batch.n = batch.nlit = 0;
     batch.light4 = sl_light4_usable(&r.env);
+    batch.cache = d.cache;
     d.batch = (d.plain || r.opts.shading == SL_SHADE_PHONG) && sl_batch_usable(&r) ? &batch : NULL;
 #endif
     for (seg = 0; seg < j->njobs; seg++)

@@ -1,17 +1,21 @@
-/* raster_avx2.c — a batch's tiny triangles eight lanes at a time (AVX2,
- * chosen at run time: sl_renderer.simd = SL_SIMD_AVX2).
+/* raster_avx2.c — a batch's triangles eight at a time (AVX2, chosen at
+ * run time: sl_renderer.simd = SL_SIMD_AVX2).
  *
- * raster_batch.c draws a tiny triangle (under 64 px each way, its box at
- * most eight columns wide) as four-column groups of 32-bit edge lanes, one
- * row at a time.  Here a step covers eight centres: two rows of four
- * columns (a 4x2 stamp) when the box is at most four columns wide, one
- * row of eight (8x1) when it is wider.  Each lane does what the four-lane
- * code does at its centre — the edge functions stepped exactly in
+ * Set-up: the corners of eight triangles gathered from the vertex cache
+ * (window position, colour or eye-space P and N), then the planes of
+ * depth, 1/w and the varyings over w (shade.h's sl_plane_setup: the same
+ * operations in each lane, so the same floats), and for the tiny
+ * triangles (under 64 px each way) the edge functions at the box's first
+ * centre, E = dx (Y0 - Yi) + A (X0 - Xi) - bias, exact in 32 bits.
+ * Drawing: a tiny triangle at most eight columns wide as 4x2 stamps (at
+ * most four columns) or 8x1, eight centres a step, each lane doing what
+ * the four-lane code does at its centre — the edge functions stepped in
  * integers; depth (a0 + dy*yc) + dx*xc clamped and tested "less" before
- * the colour; Gouraud's colour (c/w) / (1/w) — with the same IEEE single
- * precision operations and no fused multiply-add, so the bytes are the
- * same as SSE2's and the scalar loops'.
+ * the colour; Gouraud's colour (c/w) / (1/w) — in IEEE single precision
+ * with no fused multiply-add; any other by raster_rows.c's row loops.  The
+ * bytes are those of the scalar loops.
  */
+#include <stddef.h>
 #include <string.h>
 #include "batch.h"
 
@@ -57,7 +61,113 @@ SL_AVX2_FN void store4(uint8_t *p, __m128i rgb, int m)
 /* Lane l of the group: a 4x2 stamp a step (wide 0: the box at most four
  * columns wide; lanes 4-7 are the row above) or 8x1 (wide 1: lanes 4-7 are
  * columns 4-7). */
-SL_AVX2_FN long tiny8(const sl_renderer *r, const group *q, int l, const int64_t *box,
+/* Eight lanes of the float at float offset `off` of the corners with cache indices idx*/
+#define SL_XV_FLOATS ((int)(sizeof(sl_xvertex) / sizeof(float)))
+typedef char sl_xvertex_is_floats[sizeof(sl_xvertex) % sizeof(float) == 0 ? 1 : -1];
+#define OFF(f) ((int)(offsetof(sl_xvertex, f) / sizeof(float)))
+
+SL_AVX2_FN __m256 gather8(const float *base, __m256i idx, int off)
+{
+    return _mm256_i32gather_ps(base + off, idx, 4);
+}
+
+/* sl_plane_setup in eight lanes, into o[0..2][8] (a0, dx, dy). */
+SL_AVX2_FN void plane8(const __m256 s[7], __m256 a0, __m256 a1, __m256 a2, float o[3][8])
+{
+    /* s: x0, y0, dx1, dy1, dx2, dy2, inv_area */
+    __m256 da1 = _mm256_sub_ps(a1, a0), da2 = _mm256_sub_ps(a2, a0);
+    __m256 dx = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(da1, s[5]), _mm256_mul_ps(da2, s[3])), s[6]);
+    __m256 dy = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(da2, s[2]), _mm256_mul_ps(da1, s[4])), s[6]);
+    _mm256_storeu_ps(o[0], _mm256_sub_ps(_mm256_sub_ps(a0, _mm256_mul_ps(dx, s[0])), _mm256_mul_ps(dy, s[1])));
+    _mm256_storeu_ps(o[1], dx);
+    _mm256_storeu_ps(o[2], dy);
+}
+
+/* Triangles g .. g+7 of the batch (spare entries: copies of the first). */
+__attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, const sl_batch *b,
+                                                          int g, group8 *q)
+{
+    const float *base = (const float *)(const void *)b->cache;
+    const __m256i stride = _mm256_set1_epi32(SL_XV_FLOATS);
+    int shading = r->opts.shading, affine = r->opts.interp == SL_INTERP_AFFINE, c, k;
+    __m256i idx[3], X[3], Y[3], X0, Y0, zero = _mm256_setzero_si256();
+    __m256 x[3], y[3], z[3], w[3], s[7], area, ok, zb[3];
+    q->b = b;
+    q->g = g;
+    q->n = b->n - g < 8 ? b->n - g : 8;
+    for (c = 0; c < 3; c++) {
+        idx[c] = _mm256_mullo_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->vi[c][g]), stride);
+        x[c] = gather8(base, idx[c], OFF(win.wx));
+        y[c] = gather8(base, idx[c], OFF(win.wy));
+        z[c] = gather8(base, idx[c], OFF(win.wz));
+        w[c] = affine ? _mm256_set1_ps(1.0f) : gather8(base, idx[c], OFF(win.iw));
+        X[c] = _mm256_i32gather_epi32((const int *)(const void *)base + OFF(win.X), idx[c], 4); /* low halves */
+        Y[c] = _mm256_i32gather_epi32((const int *)(const void *)base + OFF(win.Y), idx[c], 4);
+    }
+    /* sl_tri_shape_init */
+    s[0] = x[0];
+    s[1] = y[0];
+    s[2] = _mm256_sub_ps(x[1], x[0]);
+    s[3] = _mm256_sub_ps(y[1], y[0]);
+    s[4] = _mm256_sub_ps(x[2], x[0]);
+    s[5] = _mm256_sub_ps(y[2], y[0]);
+    area = _mm256_sub_ps(_mm256_mul_ps(s[2], s[5]), _mm256_mul_ps(s[4], s[3]));
+    ok = _mm256_and_ps(_mm256_or_ps(_mm256_cmp_ps(area, _mm256_set1_ps(1e-30f), _CMP_GT_OQ),
+                                    _mm256_cmp_ps(area, _mm256_set1_ps(-1e-30f), _CMP_LT_OQ)),
+                       _mm256_cmp_ps(_mm256_sub_ps(area, area), _mm256_setzero_ps(), _CMP_EQ_OQ));
+    s[6] = _mm256_and_ps(ok, _mm256_div_ps(_mm256_set1_ps(1.0f), area));
+    {
+        float t[3][8];
+        plane8(s, z[0], z[1], z[2], t);
+        memcpy(q->za0, t[0], sizeof q->za0);
+        memcpy(q->zdx, t[1], sizeof q->zdx);
+        memcpy(q->zdy, t[2], sizeof q->zdy);
+    }
+    if (shading == SL_SHADE_GOURAUD || shading == SL_SHADE_PHONG)
+        plane8(s, w[0], w[1], w[2], q->pl[0]);
+    if (shading == SL_SHADE_GOURAUD) {
+        /* the side's colour: color[side] */
+        __m256i side = _mm256_mullo_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->side[g]),
+                                          _mm256_set1_epi32(3));
+        for (c = 0; c < 3; c++)
+            idx[c] = _mm256_add_epi32(idx[c], side);
+        for (k = 0; k < 3; k++) { /* colour/w */
+            for (c = 0; c < 3; c++)
+                zb[c] = _mm256_mul_ps(gather8(base, idx[c], OFF(color[0].x) + k), w[c]);
+            plane8(s, zb[0], zb[1], zb[2], q->pl[1 + k]);
+        }
+        for (c = 0; c < 3; c++)
+            idx[c] = _mm256_sub_epi32(idx[c], side);
+    } else if (shading == SL_SHADE_PHONG) {
+        for (k = 0; k < 6; k++) { /* P/w, N/w: what sl_corner_varyings puts, times 1/w */
+            int off = k < 3 ? OFF(eye.x) + k : OFF(n.x) + k - 3;
+            for (c = 0; c < 3; c++)
+                zb[c] = _mm256_mul_ps(gather8(base, idx[c], off), w[c]);
+            plane8(s, zb[0], zb[1], zb[2], q->pv[k]);
+        }
+    }
+    /* the edges at the boxes' first centres (valid in the tiny lanes) */
+    {
+        const __m256i eight = _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28); /* box[k] in 32-bit units */
+        const int *bx = (const int *)(const void *)b->box[g];
+        X0 = _mm256_slli_epi32(_mm256_i32gather_epi32(bx, eight, 8), 8);
+        Y0 = _mm256_slli_epi32(_mm256_i32gather_epi32(bx + 4, eight, 8), 8);
+    }
+    for (c = 0; c < 3; c++) {
+        int j = c == 2 ? 0 : c + 1;
+        __m256i A = _mm256_sub_epi32(Y[c], Y[j]), dx = _mm256_sub_epi32(X[j], X[c]);
+        __m256i owns = _mm256_or_si256(_mm256_cmpgt_epi32(A, zero),
+                                       _mm256_and_si256(_mm256_cmpeq_epi32(A, zero), _mm256_cmpgt_epi32(dx, zero)));
+        __m256i F = _mm256_add_epi32(_mm256_mullo_epi32(dx, _mm256_sub_epi32(Y0, Y[c])),
+                                     _mm256_mullo_epi32(A, _mm256_sub_epi32(X0, X[c])));
+        F = _mm256_sub_epi32(F, _mm256_andnot_si256(owns, _mm256_set1_epi32(1)));
+        _mm256_storeu_si256((__m256i *)(void *)q->F[c], F);
+        _mm256_storeu_si256((__m256i *)(void *)q->ex[c], _mm256_slli_epi32(A, 8));
+        _mm256_storeu_si256((__m256i *)(void *)q->ey[c], _mm256_slli_epi32(dx, 8));
+    }
+}
+
+SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box,
                       const int gouraud, const int wide)
 {
     const sl_framebuffer *fb = r->fb;
@@ -81,25 +191,17 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group *q, int l, const int64_t
     __m256 aw = cw, ar = cw, ag = cw, ab = cw, yw = cw, yr = cw, yg = cw, yb = cw;
     __m256i px = _mm256_setzero_si256();
     long fragments = 0;
-    for (i = 0; i < 3; i++) {
-        __m128i f = q->e[i][l];
-        __m128i hi = _mm_add_epi32(f, _mm_set1_epi32(wide ? q->ex4[i][l] : q->ey[i][l]));
-        e[i] = _mm256_inserti128_si256(_mm256_castsi128_si256(f), hi, 1);
-        st[i] = _mm256_set1_epi32(rows * q->ey[i][l]);
-    }
+    for (i = 0; i < 3; i++)
+        sl_edges8(q, l, i, wide, &e[i], &st[i]);
     if (gouraud) {
-        float a0[4], dx[4], dy[4];
-        _mm_storeu_ps(a0, q->a0[l]);
-        _mm_storeu_ps(dx, q->dx[l]);
-        _mm_storeu_ps(dy, q->dy[l]);
-        cw = _mm256_mul_ps(_mm256_set1_ps(dx[0]), xc);
-        cr = _mm256_mul_ps(_mm256_set1_ps(dx[1]), xc);
-        cg = _mm256_mul_ps(_mm256_set1_ps(dx[2]), xc);
-        cb = _mm256_mul_ps(_mm256_set1_ps(dx[3]), xc);
-        aw = _mm256_set1_ps(a0[0]); ar = _mm256_set1_ps(a0[1]);
-        ag = _mm256_set1_ps(a0[2]); ab = _mm256_set1_ps(a0[3]);
-        yw = _mm256_set1_ps(dy[0]); yr = _mm256_set1_ps(dy[1]);
-        yg = _mm256_set1_ps(dy[2]); yb = _mm256_set1_ps(dy[3]);
+        cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
+        cr = _mm256_mul_ps(_mm256_set1_ps(q->pl[1][1][l]), xc);
+        cg = _mm256_mul_ps(_mm256_set1_ps(q->pl[2][1][l]), xc);
+        cb = _mm256_mul_ps(_mm256_set1_ps(q->pl[3][1][l]), xc);
+        aw = _mm256_set1_ps(q->pl[0][0][l]); ar = _mm256_set1_ps(q->pl[1][0][l]);
+        ag = _mm256_set1_ps(q->pl[2][0][l]); ab = _mm256_set1_ps(q->pl[3][0][l]);
+        yw = _mm256_set1_ps(q->pl[0][2][l]); yr = _mm256_set1_ps(q->pl[1][2][l]);
+        yg = _mm256_set1_ps(q->pl[2][2][l]); yb = _mm256_set1_ps(q->pl[3][2][l]);
     } else {
         uint8_t c[3];
         sl_row_store(c, SL_RGB888, 0, q->b->flat[q->g + l]);
@@ -150,12 +252,63 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group *q, int l, const int64_t
     return fragments;
 }
 
-__attribute__((target("avx2,popcnt"))) long sl_draw_tiny_avx2(const sl_renderer *r, const group *q, int l,
-                                                      const int64_t *box, int gouraud)
+/* Lane l by raster_rows.c's row loops, from its planes. */
+static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
 {
-    if (box[1] - box[0] < 4)
-        return gouraud ? tiny8(r, q, l, box, 1, 0) : tiny8(r, q, l, box, 0, 0);
-    return gouraud ? tiny8(r, q, l, box, 1, 1) : tiny8(r, q, l, box, 0, 1);
+    const sl_batch *b = q->b;
+    int i = q->g + l, c;
+    int64_t X[3], Y[3];
+    sl_tri t;
+    for (c = 0; c < 3; c++) {
+        X[c] = b->v[i][c]->win.X;
+        Y[c] = b->v[i][c]->win.Y;
+    }
+    t.mode = r->opts.shading;
+    t.nvary = gouraud ? 3 : 0;
+    t.sep_spec = 0;
+    t.rgb888_zf32 = 1;
+    t.simd = 1;
+    t.span = sl_span_rows;
+    t.z.a0 = q->za0[l];
+    t.z.dx = q->zdx[l];
+    t.z.dy = q->zdy[l];
+    t.flat_bytes = gouraud ? 0 : 3;
+    if (gouraud) {
+        t.w.a0 = q->pl[0][0][l]; t.w.dx = q->pl[0][1][l]; t.w.dy = q->pl[0][2][l];
+        for (c = 0; c < 3; c++) {
+            t.vary[c].a0 = q->pl[1 + c][0][l];
+            t.vary[c].dx = q->pl[1 + c][1][l];
+            t.vary[c].dy = q->pl[1 + c][2][l];
+        }
+    } else {
+        sl_row_store(t.flat_px, SL_RGB888, 0, b->flat[i]);
+    }
+    sl_raster_rows_sse2(r, &t, X, Y, b->box[i]);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)
+{
+    int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, phong = r->opts.shading == SL_SHADE_PHONG;
+    int width = r->fb->full_width;
+    long fragments = 0;
+    group8 q;
+    for (g = 0; g < b->n; g += 8) {
+        setup8(r, b, g, &q);
+        for (l = 0; l < q.n; l++) {
+            const int64_t *box = b->box[g + l];
+            r->stats.triangles_drawn++;
+            if (phong) /* tiny ones only (sl_batch_takes) */
+                fragments += sl_phong_tiny8(r, &q, l, box);
+            else if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
+                rows8(r, &q, l, gouraud);
+            else if (box[1] - box[0] < 4)
+                fragments += gouraud ? tiny8(r, &q, l, box, 1, 0) : tiny8(r, &q, l, box, 0, 0);
+            else
+                fragments += gouraud ? tiny8(r, &q, l, box, 1, 1) : tiny8(r, &q, l, box, 0, 1);
+        }
+    }
+    r->stats.fragments_tested += fragments;
+    b->n = 0;
 }
 
 #endif

@@ -397,13 +397,9 @@ SL_SPAN_LOOP long phong_tiny(const sl_renderer *r, const group *q, int l, const 
     return fragments;
 }
 
-/* Phong, lane l: eight lanes a step with AVX2, else four. */
+/* Phong, lane l. */
 static long phong_one(const sl_renderer *r, const group *q, int l, const int64_t *box)
 {
-#if SL_AVX2
-    if (r->simd >= SL_SIMD_AVX2)
-        return sl_phong_tiny_avx2(r, q, l, box);
-#endif
     return box[1] - box[0] < 4 ? phong_tiny(r, q, l, box, 0) : phong_tiny(r, q, l, box, 1);
 }
 
@@ -458,7 +454,18 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
         b->v[l][2] = b->v[0][2];
         b->side[l] = b->side[0];
         memcpy(b->box[l], b->box[0], sizeof b->box[0]);
+        b->vi[0][l] = b->vi[0][0];
+        b->vi[1][l] = b->vi[1][0];
+        b->vi[2][l] = b->vi[2][0];
+        b->mat[l] = b->mat[0];
+        b->flat[l] = b->flat[0];
     }
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2) { /* eight at a time */
+        sl_batch_flush_avx2(r, b);
+        return;
+    }
+#endif
     for (g = 0; g < b->n; g += 4) {
         group_setup(r, b, g, &q);
         for (l = 0; l < q.n; l++) {
@@ -468,10 +475,6 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
                 fragments += phong_one(r, &q, l, box);
             else if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
                 draw_rows(r, &q, l, gouraud);
-#if SL_AVX2
-            else if (r->simd >= SL_SIMD_AVX2)
-                fragments += sl_draw_tiny_avx2(r, &q, l, box, gouraud);
-#endif
             else if (box[1] - box[0] < 4)
                 fragments += gouraud ? draw_tiny(r, &q, l, box, 1, 0) : draw_tiny(r, &q, l, box, 0, 0);
             else

@@ -171,14 +171,14 @@ AVX2_FN void store4(uint8_t *p, __m128i rgb, int m)
 }
 
 /* Varying k of lane l at the centres (xc, yc): (a0 + dy*yc) + dx*xc. */
-AVX2_FN __m256 pv8(const group *q, int k, int l, __m256 yc, __m256 xc)
+AVX2_FN __m256 pv8(const group8 *q, int k, int l, __m256 yc, __m256 xc)
 {
     return _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pv[k][0][l]), _mm256_mul_ps(_mm256_set1_ps(q->pv[k][2][l]), yc)),
                          _mm256_mul_ps(_mm256_set1_ps(q->pv[k][1][l]), xc));
 }
 
 /* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1). */
-AVX2_FN long phong8(const sl_renderer *r, const group *q, int l, const int64_t *box, const int wide)
+AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide)
 {
     const sl_framebuffer *fb = r->fb;
     const sl_batch *b = q->b;
@@ -195,15 +195,11 @@ AVX2_FN long phong8(const sl_renderer *r, const group *q, int l, const int64_t *
     const __m256i cols = _mm256_cmpgt_epi32(_mm256_set1_epi32(ncols),
                                             wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)));
     const __m256 sign = _mm256_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
-    __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pw[1][l]), xc);
+    __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
     __m256i e[3], st[3];
     long fragments = 0;
-    for (i = 0; i < 3; i++) {
-        __m128i f = q->e[i][l];
-        __m128i hi = _mm_add_epi32(f, _mm_set1_epi32(wide ? q->ex4[i][l] : q->ey[i][l]));
-        e[i] = _mm256_inserti128_si256(_mm256_castsi128_si256(f), hi, 1);
-        st[i] = _mm256_set1_epi32(rows * q->ey[i][l]);
-    }
+    for (i = 0; i < 3; i++)
+        sl_edges8(q, l, i, wide, &e[i], &st[i]);
     for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
@@ -234,8 +230,8 @@ AVX2_FN long phong8(const sl_renderer *r, const group *q, int l, const int64_t *
                 _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
         }
         inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
-                            _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pw[0][l]),
-                                                        _mm256_mul_ps(_mm256_set1_ps(q->pw[2][l]), yc)), cw));
+                            _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pl[0][0][l]),
+                                                        _mm256_mul_ps(_mm256_set1_ps(q->pl[0][2][l]), yc)), cw));
         /* P = (P/w) w, N = ((N/w) w) sign */
         P.x = _mm256_mul_ps(pv8(q, 0, l, yc, xc), inv);
         P.y = _mm256_mul_ps(pv8(q, 1, l, yc, xc), inv);
@@ -257,8 +253,8 @@ AVX2_FN long phong8(const sl_renderer *r, const group *q, int l, const int64_t *
     return fragments;
 }
 
-__attribute__((target("avx2,popcnt"))) long sl_phong_tiny_avx2(const sl_renderer *r, const group *q, int l,
-                                                       const int64_t *box)
+__attribute__((target("avx2,popcnt"))) long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l,
+                                                          const int64_t *box)
 {
     return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0) : phong8(r, q, l, box, 1);
 }
