@@ -57,7 +57,17 @@ void sl_draw_flush(sl_draw *d)
     int i, l;
     if (!b->n)
         return;
-    for (i = 0; i < b->nlit; i += 4) { /* four at a time, the last repeated */
+    i = 0;
+#if SL_AVX2
+    if (d->r->simd >= SL_SIMD_AVX2 && !d->sep_spec)
+        for (; i + 4 < b->nlit; i += 8) { /* eight at a time while more than four are left */
+            sl_xvertex *v8[8];
+            for (l = 0; l < 8; l++)
+                v8[l] = b->lit[i + l < b->nlit ? i + l : b->nlit - 1];
+            sl_light8(d, b->front, b->back, v8);
+        }
+#endif
+    for (; i < b->nlit; i += 4) { /* four at a time, the last repeated */
         for (l = 0; l < 4; l++)
             v[l] = b->lit[i + l < b->nlit ? i + l : b->nlit - 1];
         sl_light4(d, b->front, b->back, v);

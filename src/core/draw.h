@@ -108,6 +108,11 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b);
 struct sl_draw;
 void sl_light4(const struct sl_draw *d, const sl_material *front, const sl_material *back,
                sl_xvertex *const v[4]);
+#if SL_AVX2
+/* sl_light4 for eight vertices (shade_avx2.c; no separate specular). */
+void sl_light8(const struct sl_draw *d, const sl_material *front, const sl_material *back,
+               sl_xvertex *const v[8]);
+#endif
 /* Flat: the colours of the batch's triangles k .. k+3, all of material m
  * (light_simd.c; the same colours as sl_flat_color). */
 void sl_flat4(const struct sl_draw *d, sl_batch *b, int k, const sl_material *m);

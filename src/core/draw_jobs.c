@@ -64,23 +64,43 @@ static void transform_job(void *arg, int k)
     sl_transform_range(j->d, first, end);
 }
 
+#if SL_SIMD
+/* Lights the n (at most 8) vertices of v, the rest of the group repeating
+ * the first: eight at a time with AVX2, else four. */
+static void light_group(const sl_draw *d, const sl_material *front, const sl_material *back,
+                        sl_xvertex **v, int n, int width)
+{
+    int i;
+    for (i = n; i < width; i++)
+        v[i] = v[0];
+#if SL_AVX2
+    if (width == 8) {
+        sl_light8(d, front, back, v);
+        return;
+    }
+#endif
+    sl_light4(d, front, back, v);
+}
+#endif
+
 static void light_job(void *arg, int k)
 {
     const jobs_draw *j = arg;
     int first, end, i, n = 0;
 #if SL_SIMD
-    sl_xvertex *four[4];
+    sl_xvertex *group[8];
     int vec = j->d->r->simd && sl_light4_usable(&j->d->r->env);
+    int width = SL_AVX2 && j->d->r->simd >= SL_SIMD_AVX2 && !j->d->sep_spec ? 8 : 4;
 #endif
     job_range(j->d->mesh->nverts, j->njobs, k, &first, &end);
     for (i = first; i < end; i++)
         if (j->need[i] && j->d->cache[i].lit != j->front) {
 #if SL_SIMD
-            if (vec) { /* four at a time (sl_light4: the same colours) */
-                four[n++] = &j->d->cache[i];
+            if (vec) { /* a group at a time (sl_light4, sl_light8: the same colours) */
+                group[n++] = &j->d->cache[i];
                 j->d->cache[i].lit = j->front;
-                if (n == 4) {
-                    sl_light4(j->d, j->front, j->back, four);
+                if (n == width) {
+                    light_group(j->d, j->front, j->back, group, n, width);
                     n = 0;
                 }
                 continue;
@@ -89,11 +109,8 @@ static void light_job(void *arg, int k)
             sl_vertex_light(j->d, j->front, j->back, &j->d->cache[i]);
         }
 #if SL_SIMD
-    if (n) {
-        for (i = n; i < 4; i++)
-            four[i] = four[0];
-        sl_light4(j->d, j->front, j->back, four);
-    }
+    if (n)
+        light_group(j->d, j->front, j->back, group, n, width);
 #endif
     (void)n;
 }

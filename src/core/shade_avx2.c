@@ -9,6 +9,7 @@
  * fused multiply-add, the scalar power of each lane that needs one.  The
  * bytes are those of the scalar span loop.
  */
+#include <stddef.h>
 #include <string.h>
 #include "batch.h"
 
@@ -257,6 +258,46 @@ __attribute__((target("avx2,popcnt"))) long sl_phong_tiny8(const sl_renderer *r,
                                                           const int64_t *box)
 {
     return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0) : phong8(r, q, l, box, 1);
+}
+
+/* Gouraud: the colour of one side of eight vertices lit with m (the
+ * batch has no separate specular): light_vertex's, lane by lane. */
+AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *const v[8], int side)
+{
+    const float *base = (const float *)(const void *)d->cache;
+    const int stride = (int)(sizeof(sl_xvertex) / sizeof(float));
+    const int pe = (int)(offsetof(sl_xvertex, eye) / sizeof(float)), pn = (int)(offsetof(sl_xvertex, n) / sizeof(float));
+    __m256i idx = _mm256_mullo_epi32(_mm256_setr_epi32((int)(v[0] - d->cache), (int)(v[1] - d->cache),
+                                                       (int)(v[2] - d->cache), (int)(v[3] - d->cache),
+                                                       (int)(v[4] - d->cache), (int)(v[5] - d->cache),
+                                                       (int)(v[6] - d->cache), (int)(v[7] - d->cache)),
+                                     _mm256_set1_epi32(stride));
+    __m256 c[3], sign = _mm256_set1_ps(side ? -0.0f : 0.0f);
+    float out[3][8];
+    v3x8 P, N;
+    int l;
+    P.x = _mm256_i32gather_ps(base + pe, idx, 4);
+    P.y = _mm256_i32gather_ps(base + pe + 1, idx, 4);
+    P.z = _mm256_i32gather_ps(base + pe + 2, idx, 4);
+    N.x = _mm256_xor_ps(_mm256_i32gather_ps(base + pn, idx, 4), sign); /* the back: -N */
+    N.y = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 1, idx, 4), sign);
+    N.z = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 2, idx, 4), sign);
+    shade8(&d->r->env, m, 0, P, N, 255, c);
+    _mm256_storeu_ps(out[0], c[0]);
+    _mm256_storeu_ps(out[1], c[1]);
+    _mm256_storeu_ps(out[2], c[2]);
+    for (l = 0; l < 8; l++) {
+        v[l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
+        v[l]->spec[side] = sl_v3(0.0f, 0.0f, 0.0f);
+    }
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl_material *front,
+                                                     const sl_material *back, sl_xvertex *const v[8])
+{
+    light_side8(d, front, v, 0);
+    if (d->two_sided)
+        light_side8(d, back, v, 1);
 }
 
 #endif
