@@ -19,7 +19,8 @@ static const unsigned char spread4[16] = {0x00, 0x01, 0x04, 0x05, 0x10, 0x11, 0x
                                           0x40, 0x41, 0x44, 0x45, 0x50, 0x51, 0x54, 0x55};
 
 __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix,
-                                                   unsigned *front, unsigned *back, unsigned *coded)
+                                                   unsigned *front, unsigned *back, unsigned *coded,
+                                                   const int32_t band[3], sl_box8 *boxes)
 {
     const int *base = (const int *)(const void *)cv;
     const __m256i step = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), three = _mm256_set1_epi32(3);
@@ -46,6 +47,30 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, c
     *front = (unsigned)(spread4[pe] | spread4[po] << 1);
     *back = (unsigned)(spread4[ne] | spread4[no] << 1);
     *coded = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(any, zero))) ^ 0xffu;
+    if (boxes) { /* sl_cull_box32 in eight lanes (meaningful where no outcode) */
+        const __m256i bias = _mm256_set1_epi32(1 << 30), lim = _mm256_set1_epi32(64 * SL_SUBPIXEL);
+        __m256i xl = _mm256_min_epi32(_mm256_min_epi32(ax, bx), cx), xh = _mm256_max_epi32(_mm256_max_epi32(ax, bx), cx);
+        __m256i yl = _mm256_min_epi32(_mm256_min_epi32(ay, by), cy), yh = _mm256_max_epi32(_mm256_max_epi32(ay, by), cy);
+        __m256i tiny = _mm256_and_si256(_mm256_cmpgt_epi32(lim, _mm256_sub_epi32(xh, xl)),
+                                        _mm256_cmpgt_epi32(lim, _mm256_sub_epi32(yh, yl)));
+        __m256i off = _mm256_set1_epi32(1 << 22), up = _mm256_set1_epi32(SL_SUBPIXEL - 1);
+        /* floor(a / 256) = ((a + 2^30) >> 8) - 2^22; ceil: of a + 255 */
+        xl = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(xl, up), bias), 8), off);
+        yl = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(yl, up), bias), 8), off);
+        xh = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(xh, bias), 8), off);
+        yh = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(yh, bias), 8), off);
+        xl = _mm256_max_epi32(xl, zero);
+        xh = _mm256_min_epi32(xh, _mm256_set1_epi32(band[0]));
+        yl = _mm256_max_epi32(yl, _mm256_set1_epi32(band[1]));
+        yh = _mm256_min_epi32(yh, _mm256_set1_epi32(band[2]));
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[0], xl);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[1], xh);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[2], yl);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[3], yh);
+        boxes->tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(tiny));
+        boxes->empty = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+            _mm256_or_si256(_mm256_cmpgt_epi32(xl, xh), _mm256_cmpgt_epi32(yl, yh))));
+    }
 }
 
 #endif

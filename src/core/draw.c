@@ -286,10 +286,12 @@ static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
 #endif
-static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, const int32_t band[3])
+static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, const int32_t band[3],
+                               const int32_t *box8)
 {
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
     sl_xvertex *xo[3];
+    const sl_material *front;
     int64_t box[4];
     int boxed;
     if (fate == SL_TRI_DROPPED)
@@ -302,19 +304,26 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
     if (fate == SL_TRI_CLIPPED) {
         sl_draw_flush(d);
         sl_draw_culled(d, t, xo, NULL);
-    } else if ((boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) != 0) {
-        const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
-        if (sl_batch_takes(d->r, box, boxed == 2)) {
-            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
-                      boxed == 2);
-        } else { /* phong, not tiny: set up and drawn alone, after what waits */
-            sl_setup s;
-            sl_draw_flush(d);
-            sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, fate == SL_TRI_BACK, &s);
-            sl_draw_culled(d, t, xo, &s);
-        }
+        return;
+    }
+    if (box8) { /* the cull's: 0 empty, 1, 2 tiny; then the box */
+        boxed = box8[0];
+        box[0] = box8[1]; box[1] = box8[2]; box[2] = box8[3]; box[3] = box8[4];
     } else {
+        boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
+    }
+    if (!boxed) {
         d->r->stats.triangles_empty++;
+        return;
+    }
+    front = d->front ? d->front : sl_tri_material(d, t);
+    if (sl_batch_takes(d->r, box, boxed == 2)) {
+        batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL, boxed == 2);
+    } else { /* phong, not tiny: set up and drawn alone, after what waits */
+        sl_setup s;
+        sl_draw_flush(d);
+        sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, fate == SL_TRI_BACK, &s);
+        sl_draw_culled(d, t, xo, &s);
     }
 }
 
@@ -338,7 +347,8 @@ static void draw_batched(sl_draw *d)
     if (r->simd >= SL_SIMD_AVX2)
         for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
             unsigned fr, bk, coded, todo;
-            sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
+            sl_box8 boxes;
+            sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;
             if (cull) {
                 r->stats.triangles_culled += sl_bits8(bk);
@@ -346,14 +356,19 @@ static void draw_batched(sl_draw *d)
             }
             for (todo = (fr & ~coded) | bk | coded; todo; todo &= todo - 1) {
                 int k = __builtin_ctz(todo);
-                int fate = coded >> k & 1 ? sl_cull_triangle(cv, ix + 3 * k, cull)
-                         : fr >> k & 1 ? SL_TRI_FRONT : SL_TRI_BACK;
-                batched_one(d, t + k, ix + 3 * k, fate, band);
+                if (coded >> k & 1) {
+                    batched_one(d, t + k, ix + 3 * k, sl_cull_triangle(cv, ix + 3 * k, cull), band, NULL);
+                } else { /* the box from the lanes: 0 empty, 1, 2 tiny; then the box */
+                    int32_t bx[5];
+                    bx[0] = boxes.empty >> k & 1 ? 0 : 1 + (int)(boxes.tiny >> k & 1);
+                    bx[1] = boxes.b[0][k]; bx[2] = boxes.b[1][k]; bx[3] = boxes.b[2][k]; bx[4] = boxes.b[3][k];
+                    batched_one(d, t + k, ix + 3 * k, fr >> k & 1 ? SL_TRI_FRONT : SL_TRI_BACK, band, bx);
+                }
             }
         }
 #endif
     for (; t < n; t++, ix += 3)
-        batched_one(d, t, ix, sl_cull_triangle(cv, ix, cull), band);
+        batched_one(d, t, ix, sl_cull_triangle(cv, ix, cull), band, NULL);
     sl_draw_flush(d);
     d->batch = NULL;
 }

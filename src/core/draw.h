@@ -64,11 +64,19 @@ static inline void sl_cull_box(const sl_framebuffer *fb, const cull_vert *cv, co
 }
 
 #if SL_AVX2
+/* The pixel boxes of eight triangles (sl_cull_box32): columns b[0..1],
+ * GL rows b[2..3] of each; bit k of tiny: under 64 px each way, of empty:
+ * no pixel centre of the band. */
+typedef struct sl_box8 {
+    int32_t b[4][8];
+    unsigned tiny, empty;
+} sl_box8;
 /* Triangles ix[0..23] (cull_avx2.c): bit k of *front set when triangle k
  * is inside the clip volume and faces the viewer, of *back when it faces
- * away, of *coded when a corner has an outcode (sl_cull_triangle's). */
+ * away, of *coded when a corner has an outcode (sl_cull_triangle's); with
+ * boxes, their pixel boxes in the band (band as for sl_cull_box32). */
 void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back,
-                   unsigned *coded);
+                   unsigned *coded, const int32_t band[3], sl_box8 *boxes);
 #endif
 
 /* Flat and Gouraud triangles inside the clip volume, culled and boxed,

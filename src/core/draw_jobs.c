@@ -140,7 +140,7 @@ static void cull_job(void *arg, int k)
         if (b == 0) { /* eight at a time (cull_avx2.c), the rest one by one */
             coded = 0xffu;
             if (avx2 && t + 8 <= end)
-                sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
+                sl_cull8_avx2(cv, ix, &fr, &bk, &coded, NULL, NULL);
         }
 #endif
         (void)avx2;
