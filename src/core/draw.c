@@ -282,6 +282,30 @@ static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo
 /* draw_cached for flat and Gouraud through a batch: the cull, the box and
  * the batch's list in one loop; a triangle to clip has what waits drawn
  * first, so that the order stays. */
+/* A triangle inside the clip volume with its pixel box into the batch, or
+ * (phong, not tiny) set up and drawn alone after what waits. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batch_boxed(sl_draw *d, int t, sl_xvertex *const xo[3], const sl_material *front,
+                               int back_face, const int64_t box[4], int tiny)
+{
+    if (sl_batch_takes(d->r, box, tiny)) {
+        batch_add(d, xo, front, d->back ? d->back : front, back_face, box, NULL, tiny);
+    } else {
+        sl_setup s;
+        sl_draw_flush(d);
+        sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, back_face, &s);
+        sl_draw_culled(d, t, xo, &s);
+    }
+}
+
+void sl_draw_listed(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4],
+                    int tiny)
+{
+    batch_boxed(d, t, xo, sl_tri_material(d, t), back_face, box, tiny);
+}
+
 /* One triangle of draw_batched after its cull (fate). */
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
@@ -317,14 +341,7 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
         return;
     }
     front = d->front ? d->front : sl_tri_material(d, t);
-    if (sl_batch_takes(d->r, box, boxed == 2)) {
-        batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL, boxed == 2);
-    } else { /* phong, not tiny: set up and drawn alone, after what waits */
-        sl_setup s;
-        sl_draw_flush(d);
-        sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, fate == SL_TRI_BACK, &s);
-        sl_draw_culled(d, t, xo, &s);
-    }
+    batch_boxed(d, t, xo, front, fate == SL_TRI_BACK, box, boxed == 2);
 }
 
 static void draw_batched(sl_draw *d)

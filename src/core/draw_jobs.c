@@ -29,9 +29,10 @@
 #define SL_JOBS_MIN_TRIANGLES 4096
 #endif
 
-/* A triangle left to draw: t << 2 | crosses a plane << 1 | back face, and
- * (inside the clip volume) its pixel box in the frame, so that a band
- * passes over what it does not hold without touching the vertices. */
+/* A triangle left to draw: t << 3 | tiny << 2 | crosses a plane << 1 |
+ * back face, and (inside the clip volume) its pixel box in the frame, so
+ * that a band passes over what it does not hold without touching the
+ * vertices; tiny: under 64 px each way (the batch's). */
 typedef struct listed {
     uint32_t e;
     int32_t box[4];
@@ -128,7 +129,14 @@ static void cull_job(void *arg, int k)
     listed *out;
     int t, first, end, c, cull = d->r->opts.cull_back;
     unsigned fr = 0, bk = 0, coded = 0xffu;
-    int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2;
+    int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2, boxed;
+    int32_t band[3];
+#if SL_AVX2
+    sl_box8 boxes;
+#endif
+    band[0] = fb->full_width - 1; /* the frame's (the jobs' bands narrow it) */
+    band[1] = fb->full_height - fb->y0 - fb->height;
+    band[2] = fb->full_height - fb->y0 - 1;
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     out = j->list + first;
     j->first[k] = first;
@@ -140,7 +148,7 @@ static void cull_job(void *arg, int k)
         if (b == 0) { /* eight at a time (cull_avx2.c), the rest one by one */
             coded = 0xffu;
             if (avx2 && t + 8 <= end)
-                sl_cull8_avx2(cv, ix, &fr, &bk, &coded, NULL, NULL);
+                sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
         }
 #endif
         (void)avx2;
@@ -154,16 +162,22 @@ static void cull_job(void *arg, int k)
             continue;
         }
         if (fate == SL_TRI_CLIPPED) { /* counted and lit on the caller's thread, after */
-            (out++)->e = (uint32_t)t << 2 | 2u;
+            (out++)->e = (uint32_t)t << 3 | 2u;
             continue;
         }
-        sl_cull_box(fb, cv, ix, box);
-        if (!(box[0] <= box[1] && box[2] <= box[3])) {
+#if SL_AVX2
+        if (!(coded >> b & 1)) { /* the cull's box */
+            boxed = boxes.empty >> b & 1 ? 0 : 1 + (int)(boxes.tiny >> b & 1);
+            box[0] = boxes.b[0][b]; box[1] = boxes.b[1][b]; box[2] = boxes.b[2][b]; box[3] = boxes.b[3][b];
+        } else
+#endif
+        boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
+        if (!boxed) {
             st->triangles_empty++;
             continue;
         }
         st->triangles_drawn++;
-        out->e = (uint32_t)t << 2 | (fate == SL_TRI_BACK ? 1u : 0u);
+        out->e = (uint32_t)t << 3 | (boxed == 2 ? 4u : 0u) | (fate == SL_TRI_BACK ? 1u : 0u);
         for (c = 0; c < 4; c++)
             out->box[c] = (int32_t)box[c];
         out++;
@@ -186,11 +200,11 @@ static void after_cull(jobs_draw *j)
         r->stats.triangles_drawn += j->stats[k].triangles_drawn;
         for (i = 0; i < j->count[k]; i++) {
             const listed *l = &j->list[j->first[k] + i];
-            const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 2);
+            const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
             if (l->e & 2) {
                 xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
                 r->count_only = 1;
-                sl_draw_culled(d, (int)(l->e >> 2), xo, NULL);
+                sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
                 r->count_only = 0;
             } else if (d->gouraud) {
                 j->need[ix[0]] = j->need[ix[1]] = j->need[ix[2]] = 1;
@@ -227,7 +241,7 @@ static void band_job(void *arg, int k)
     for (seg = 0; seg < j->njobs; seg++)
     for (i = 0; i < j->count[seg]; i++) {
         const listed *l = &j->list[j->first[seg] + i];
-        const uint32_t *ix = tri + 3 * (size_t)(l->e >> 2);
+        const uint32_t *ix = tri + 3 * (size_t)(l->e >> 3);
         sl_setup s;
         if (!(l->e & 2) && (l->box[3] < rlo || l->box[2] > rhi))
             continue; /* not in this band */
@@ -237,16 +251,21 @@ static void band_job(void *arg, int k)
             if (d.batch) /* what waits is drawn first: the order stays */
                 sl_draw_flush(&d);
 #endif
-            sl_draw_culled(&d, (int)(l->e >> 2), xo, NULL);
+            sl_draw_culled(&d, (int)(l->e >> 3), xo, NULL);
         } else if (d.plain || d.batch) { /* (phong: through the batch) */
             for (c = 0; c < 4; c++)
                 s.box[c] = l->box[c];
             s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
             s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
-            sl_draw_plain(&d, (int)(l->e >> 2), xo, (int)(l->e & 1), s.box);
+#if SL_SIMD
+            if (d.batch)
+                sl_draw_listed(&d, (int)(l->e >> 3), xo, (int)(l->e & 1), s.box, (int)(l->e >> 2 & 1));
+            else
+#endif
+            sl_draw_plain(&d, (int)(l->e >> 3), xo, (int)(l->e & 1), s.box);
         } else {
             sl_setup_inside(&r, &xo[0]->win, &xo[1]->win, &xo[2]->win, (int)(l->e & 1), &s);
-            sl_draw_culled(&d, (int)(l->e >> 2), xo, &s);
+            sl_draw_culled(&d, (int)(l->e >> 3), xo, &s);
         }
     }
 #if SL_SIMD
@@ -264,6 +283,7 @@ int sl_draw_by_jobs(sl_draw *d)
     jobs_draw j;
     int k;
     if (!jobs || !jobs->run || jobs->threads <= 1 || r->opts.shading == SL_SHADE_ADAPTIVE ||
+        m->ntris >= (1 << 28) || /* the list's t << 3 */
         (d->plain && m->ntris < SL_JOBS_MIN_TRIANGLES) ||
         r->scratch_bytes < sl_scratch_bytes_for_mesh(m->nverts, m->ntris) ||
         (!d->front && m->materials && m->nmaterials > 1 && m->tri_material))
