@@ -26,6 +26,13 @@
 #define SL_MAX_SCENE_TRIANGLES (1 << 25)
 #endif
 
+/* `auto` tessellation refines each procedural object until its estimated
+ * error is within the target or its mesh has this many triangles (about:
+ * the last refinement pass may pass it by its closure). */
+#ifndef SL_TESS_AUTO_MAX_TRIANGLES
+#define SL_TESS_AUTO_MAX_TRIANGLES (1 << 18)
+#endif
+
 typedef enum sl_object_kind {
     SL_OBJ_SPHERE = 0, SL_OBJ_TORUS, SL_OBJ_PLANE, SL_OBJ_CUBE, SL_OBJ_MESH
 } sl_object_kind;
@@ -45,6 +52,7 @@ typedef struct sl_object {
     float size;           /* plane and cube side */
     int tess;             /* stacks (sphere: N stacks x 2N slices; torus: 2N x N;
                              plane: N divisions); 0 = auto */
+    float tess_error;     /* auto: the target error (`tess auto:E`), 0 = the default */
     float crease_degrees; /* OBJ normal generation */
     int material;         /* index into scene materials, -1: the mesh's own */
     int back_material;    /* -1: same as front */
@@ -67,6 +75,7 @@ typedef struct sl_scene {
     sl_object *objects;
     sl_render_opts opts;
     int tess_override;    /* -1: none; 0: auto; N: stacks for every procedural object */
+    float tess_error;     /* with tess_override 0: auto's target error, 0 = the default */
     const sl_jobs *jobs;  /* how sl_scene_render draws: NULL (sl_scene_init) on the caller's
                              thread, else by these jobs (the same bytes for any count) */
 } sl_scene;
@@ -108,6 +117,11 @@ int sl_scene_precision_warning(const sl_scene *s, sl_error *warn);
 /* Pixels the object's bounding sphere covers in radius on screen (for
  * `auto` tessellation); 0 when it is behind the camera. */
 float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float object_radius);
+
+/* E of `auto:E`, the text after the colon: a number above 0 and at most
+ * 255 (the tessellation's RMS error, in 8-bit steps, over the object's
+ * pixels).  1 and *out set, or 0. */
+int sl_tess_error_parse(const char *text, float *out);
 
 /* The canonical camera: eye (0,0,3), at origin, up y,
  * tan(fovy/2) = 0.5, near 1, far 10. */

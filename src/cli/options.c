@@ -19,8 +19,8 @@ const char *cli_render_opts_help =
     "                              adaptive (README: Shading methods)\n"
     "  --specular reflect|halfway  (R.V)^n or (N.H)^n\n"
     "  --viewer local|infinite     V = normalize(-P) or (0,0,1)\n"
-    "  --tess N|auto               procedural tessellation (sphere: N stacks x 2N\n"
-    "                              slices)\n"
+    "  --tess N|auto|auto:E        procedural tessellation (sphere: N stacks x 2N\n"
+    "                              slices; auto: refined to error E, 8-bit steps)\n"
     "  --interp perspective|affine attribute interpolation\n"
     "  --lighting textbook|gl      lecture-notes equation or OpenGL fixed function\n"
     "  --cull back|none            back-face culling\n"
@@ -67,11 +67,12 @@ static int parse_size(const char *val, int *w, int *h)
     return 1;
 }
 
-static int parse_tess(const char *val, int *tess)
+static int parse_tess(const char *val, int *tess, float *target)
 {
     char *end;
     long n;
-    if (strcmp(val, "auto") == 0) {
+    *target = 0.0f;
+    if (strcmp(val, "auto") == 0 || (!strncmp(val, "auto:", 5) && sl_tess_error_parse(val + 5, target))) {
         *tess = 0;
         return 1;
     }
@@ -133,8 +134,9 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
             return -1;
         }
     } else if (!strcmp(opt, "--tess")) {
-        if (!parse_tess(val, &o->tess)) {
-            fprintf(stderr, "scanlit: --tess: '%s' is not auto or a whole number 1..%d\n", val, SL_MAX_TESS);
+        if (!parse_tess(val, &o->tess, &o->tess_error)) {
+            fprintf(stderr, "scanlit: --tess: '%s' is not auto, auto:E (0 < E <= 255) or a whole "
+                    "number 1..%d\n", val, SL_MAX_TESS);
             return -1;
         }
     } else if (!strcmp(opt, "--threads")) {

@@ -44,6 +44,7 @@ static void apply(const cli_render_opts *o, sl_scene *s)
     if (o->two_sided >= 0) s->opts.two_sided = o->two_sided;
     if (o->sep_spec >= 0) s->opts.separate_specular = o->sep_spec;
     if (o->tess >= -1) s->tess_override = o->tess;
+    if (o->tess == 0) s->tess_error = o->tess_error;
 }
 
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)

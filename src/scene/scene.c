@@ -3,11 +3,10 @@
  * sl_scene_load reads a scene file and hands its text to sl_scene_parse
  * (scene_parse.c).  sl_scene_build makes each object's mesh, resolving
  * tessellation: an explicit N means sphere N stacks x 2N slices, torus
- * 2N rings x N sides, plane N x N; `auto` (0) sizes a sphere or a torus
- * from its radius on screen — enough for a silhouette within half a pixel
- * (sl_tess_slices_for_radius) and, for the smooth methods, for shading within
- * half an 8-bit step (sl_tess_slices_for_shading) — and keeps a plane at
- * one quad, which is all flat geometry needs.  sl_scene_render draws a built scene without allocating.
+ * 2N rings x N sides, plane N x N; `auto` (0) refines a sphere, a torus or
+ * a plane where the render needs it, for its camera, lights, method and
+ * lighting equation, until the estimated error is within the target
+ * (tess_auto.c).  sl_scene_render draws a built scene without allocating.
  */
 #include <errno.h>
 #include <math.h>
@@ -15,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scanlit/scene.h"
+#include "tess_auto.h"
 
 #define MAX_SCENE_BYTES (64L * 1024 * 1024)
 
@@ -158,59 +158,28 @@ float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float objec
     return r < 1e30 ? (float)r : 1e30f;
 }
 
-/* Slices the object's shading needs (smooth methods only: flat shows its
- * facets whatever their number). */
-static int shading_slices(const sl_scene *s, const sl_object *o, float radius_px)
-{
-    const sl_material *m;
-    float ksis = 0.0f, kdil = 0.0f;
-    int i;
-    if (s->opts.shading == SL_SHADE_FLAT || o->material < 0 || o->material >= s->nmaterials)
-        return 0;
-    m = &s->materials[o->material];
-    for (i = 0; i < s->nlights; i++) {
-        float a = sl_v3_max(sl_v3_mul(m->ks, s->lights[i].specular));
-        float b = sl_v3_max(sl_v3_mul(m->kd, s->lights[i].diffuse));
-        ksis = a > ksis ? a : ksis;
-        kdil = b > kdil ? b : kdil;
-    }
-    return sl_tess_slices_for_shading(m->n, ksis, kdil, radius_px);
-}
-
-/* Slices for a circle of radius `radius` (object units) on screen: enough
- * for a silhouette within half a pixel and for the shading within half a
- * step, even, and no more than the densest explicit tessellation. */
-static int auto_slices(const sl_scene *s, const sl_object *o, float radius)
-{
-    float r_px = sl_object_screen_radius(s, o, radius);
-    int n = sl_tess_slices_for_radius(r_px), m = shading_slices(s, o, r_px);
-    if (m > n)
-        n = m;
-    if (n > 2 * SL_MAX_TESS)
-        n = 2 * SL_MAX_TESS;
-    if (n < 4)
-        n = 4;
-    return n + (n & 1);
-}
-
-/* A procedural shape's divisions at `tess` (0: auto): sphere stacks a and
- * slices b, torus rings a and sides b, plane a x a quads; returns the
- * triangles they make (12 for a cube, 0 for a mesh). */
+/* A procedural shape's divisions at `tess`: sphere stacks a and slices b,
+ * torus rings a and sides b, plane a x a quads; returns the triangles they
+ * make (12 for a cube; 0 for a mesh and for `auto`, 0, which are counted
+ * once built). */
 static long long shape_dims(const sl_scene *s, const sl_object *o, int tess, int *a, int *b)
 {
+    (void)s;
+    if (tess == 0 && sl_object_min_tess(o->kind) > 0) {
+        *a = *b = 0;
+        return 0;
+    }
     switch (o->kind) {
     case SL_OBJ_SPHERE:
-        *b = tess ? 2 * tess : auto_slices(s, o, o->radius);
-        *a = tess ? tess : *b / 2;
+        *b = 2 * tess;
+        *a = tess;
         return 2LL * *b * (*a - 1); /* two pole fans and the bands between */
     case SL_OBJ_TORUS:
-        *a = tess ? 2 * tess : auto_slices(s, o, o->radius + o->minor_radius);
-        *b = tess ? tess : auto_slices(s, o, o->minor_radius);
+        *a = 2 * tess;
+        *b = tess;
         return 2LL * *a * *b;
     case SL_OBJ_PLANE:
-        /* auto: one quad.  Gouraud under a point light would show the light
-         * better with more, but nothing of the plane's shape needs them. */
-        *a = *b = tess ? tess : 1;
+        *a = *b = tess;
         return 2LL * *a * *a;
     default:
         *a = *b = 0;
@@ -218,14 +187,36 @@ static long long shape_dims(const sl_scene *s, const sl_object *o, int tess, int
     }
 }
 
+int sl_tess_error_parse(const char *text, float *out)
+{
+    char *end;
+    double e;
+    if (!text || !*text)
+        return 0;
+    errno = 0;
+    e = strtod(text, &end);
+    if (end == text || *end || errno == ERANGE || !(e > 0.0 && e <= 255.0))
+        return 0;
+    *out = (float)e;
+    return *out > 0.0f;
+}
+
 static int object_tess(const sl_scene *s, const sl_object *o)
 {
     return s->tess_override >= 0 ? s->tess_override : o->tess;
 }
 
+/* auto's target error for the object: the override's or the object's own. */
+static double object_tess_error(const sl_scene *s, const sl_object *o)
+{
+    return s->tess_override == 0 ? s->tess_error : o->tess_error;
+}
+
 static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
 {
     int a, b;
+    if (tess == 0 && sl_object_min_tess(o->kind) > 0)
+        return sl_tess_auto_mesh(s, o, object_tess_error(s, o), &o->mesh, err);
     shape_dims(s, o, tess, &a, &b);
     switch (o->kind) {
     case SL_OBJ_SPHERE:

@@ -162,11 +162,15 @@ int sl_parser_whole(sl_parser *p, const char *what, long lo, long hi, int *out)
     return SL_OK;
 }
 
-/* `N` or `auto` (0). */
+/* `N`, `auto` (0) or `auto:E` (0, E in p->tess_error). */
 int sl_parser_tess(sl_parser *p, int *out)
 {
     const char *t = peek(p);
-    if (t && strcmp(t, "auto") == 0) {
+    p->tess_error = 0.0f;
+    if (t && strncmp(t, "auto", 4) == 0 && (t[4] == 0 || t[4] == ':')) {
+        if (t[4] == ':' && !sl_tess_error_parse(t + 5, &p->tess_error))
+            return sl_parser_fail(p, "'tess %s': the target error after 'auto:' must be a "
+                                  "number above 0 and at most 255", t);
         p->pos++;
         *out = 0;
         return SL_OK;

@@ -26,6 +26,7 @@ typedef struct sl_parser {
     char *tok[SL_SCENE_MAX_TOKENS];
     int ntok, pos;
     int cap_materials, cap_objects;
+    float tess_error;                 /* E of the last `auto:E` sl_parser_tess read, 0 for `auto` */
     sl_error *err;
 } sl_parser;
 
@@ -48,7 +49,8 @@ int sl_parser_color(sl_parser *p, const char *what, sl_vec3 *out);
 int sl_parser_one_or_three(sl_parser *p, const char *what, int positive, sl_vec3 *out);
 /* A whole number in lo..hi. */
 int sl_parser_whole(sl_parser *p, const char *what, long lo, long hi, int *out);
-/* `N` (1..SL_MAX_TESS) or `auto` (0). */
+/* `N` (1..SL_MAX_TESS), `auto` (0) or `auto:E` (0, with E, a positive
+ * number up to 255, in p->tess_error). */
 int sl_parser_tess(sl_parser *p, int *out);
 /* The index of names[] (two or three words; names[2] may be NULL) equal
  * to the next word. */

@@ -358,6 +358,7 @@ static int st_object(sl_parser *p)
     option opts[8];
     unsigned seen = 0;
     int n, rc;
+    float seen_tess_error = 0.0f;
     sl_object_kind kind = SL_OBJ_SPHERE;
     while (strcmp(sl_object_kind_name(kind), kw) != 0) /* kw is one of them */
         kind++;
@@ -372,11 +373,14 @@ static int st_object(sl_parser *p)
             rc = transform(p, &o.model, t) != SL_OK ? SL_FAIL : 1;
         else
             rc = option_parse(p, opts, n, t, &seen);
+        if (strcmp(t, "tess") == 0)
+            seen_tess_error = p->tess_error;
         if (rc == SL_FAIL)
             return SL_FAIL;
         if (rc == 0)
             return sl_parser_fail(p, "unknown option '%s' for '%s'", t, kw);
     }
+    o.tess_error = seen_tess_error;
     if (o.tess != 0 && o.tess < sl_object_min_tess(kind))
         return sl_parser_fail(p, "'tess %d' is too coarse for a %s (at least %d)", o.tess, kw,
                               sl_object_min_tess(kind));
@@ -444,7 +448,12 @@ static int st_setting(sl_parser *p)
     return SL_OK;
 }
 
-static int st_tess(sl_parser *p) { return sl_parser_tess(p, &p->s->tess_override); }
+static int st_tess(sl_parser *p)
+{
+    int rc = sl_parser_tess(p, &p->s->tess_override);
+    p->s->tess_error = p->tess_error;
+    return rc;
+}
 
 static const struct statement {
     const char *keyword;
