@@ -18,9 +18,11 @@
  * marked edge, until none is left, so that bisecting every triangle along
  * its marked refinement edge (again, until no triangle has a marked edge)
  * leaves no hanging vertex: every edge is shared by two triangles, once in
- * each direction, as in the uniform meshes.  Triangles below half a pixel
- * are not split for shading; the passes stop when nothing is marked or the
- * mesh reaches SL_TESS_AUTO_MAX_TRIANGLES.  Everything is deterministic:
+ * each direction, as in the uniform meshes.  Triangles below a tenth of a
+ * pixel (flat: half a pixel) are not split for shading; the passes stop
+ * when nothing is marked or the mesh reaches half of
+ * SL_TESS_AUTO_MAX_TRIANGLES, and a pass marks for shading at most a
+ * quarter of what is left below it.  Everything is deterministic:
  * the same scene makes the same mesh, bit for bit.
  */
 #include <math.h>
@@ -30,7 +32,8 @@
 #include "scanlit/mesh.h"
 #include "tess_auto.h"
 
-#define MIN_AREA 0.5      /* pixels: smaller triangles are not split for shading */
+#define MIN_AREA 0.1      /* pixels: smaller triangles are not split for shading ... */
+#define MIN_AREA_FLAT 2.0 /* ... or, flat, smaller facets than two pixels */
 #define MAX_LEVEL 60      /* bisections from the base mesh */
 #define MAX_PASSES 400
 #define NO_VERTEX UINT32_MAX
@@ -53,6 +56,7 @@ typedef struct tess {
     uint32_t *val;
     size_t hcap, hcount;
     int failed;           /* out of memory */
+    double min_area;      /* MIN_AREA or MIN_AREA_FLAT */
 } tess;
 
 static uint64_t edge_key(uint32_t a, uint32_t b)
@@ -242,9 +246,9 @@ static int cmp_desc(const void *a, const void *b)
     return (x < y) - (x > y);
 }
 
-static int splittable(const ttri *t)
+static int splittable(const tess *ts, const ttri *t)
 {
-    return t->level < MAX_LEVEL && t->area >= MIN_AREA && t->sq > 0.0f;
+    return t->level < MAX_LEVEL && t->area >= ts->min_area && t->sq > 0.0f;
 }
 
 /* The least squared error a triangle must carry to be split for shading
@@ -253,7 +257,7 @@ static double shading_threshold(tess *ts, double target)
 {
     double sum = 0.0, area = 0.0, budget, need, acc = 0.0, thr = HUGE_VAL;
     float *sq;
-    int i, n = 0;
+    int i, n = 0, limit = (SL_TESS_AUTO_MAX_TRIANGLES - ts->nt) / 4;
     for (i = 0; i < ts->nt; i++) {
         sum += ts->t[i].sq;
         area += ts->t[i].area;
@@ -264,11 +268,11 @@ static double shading_threshold(tess *ts, double target)
     if (!(sq = malloc((size_t)ts->nt * sizeof *sq)))
         return ts->failed = 1, -1.0;
     for (i = 0; i < ts->nt; i++)
-        if (splittable(&ts->t[i]))
+        if (splittable(ts, &ts->t[i]))
             sq[n++] = ts->t[i].sq;
     qsort(sq, (size_t)n, sizeof *sq, cmp_desc);
-    need = 0.25 * sum < 1.5 * (sum - budget) ? 0.25 * sum : 1.5 * (sum - budget);
-    for (i = 0; i < n && acc < need; i++) {
+    need = 0.5 * sum < 1.5 * (sum - budget) ? 0.5 * sum : 1.5 * (sum - budget);
+    for (i = 0; i < n && i < limit && acc < need; i++) {
         acc += sq[i];
         thr = sq[i];
     }
@@ -285,7 +289,7 @@ static int mark_pass(tess *ts, double target)
         return -1;
     for (i = 0; i < ts->nt; i++) {
         const ttri *t = &ts->t[i];
-        int sh = splittable(t) && t->sq >= thr;
+        int sh = splittable(ts, t) && t->sq >= thr;
         int sil = t->level < MAX_LEVEL && t->sag > TESS_SAG_PX;
         if (!sh && !sil)
             continue;
@@ -415,7 +419,7 @@ static int refine(tess *ts, double target)
     int pass, marked = 1;
     for (pass = 0; pass < MAX_PASSES && marked > 0; pass++) {
         estimate_fresh(ts);
-        if (ts->nt >= SL_TESS_AUTO_MAX_TRIANGLES / 4)
+        if (ts->nt >= SL_TESS_AUTO_MAX_TRIANGLES / 2)
             break;
         if ((marked = mark_pass(ts, target)) < 0 || !closure(ts) || !split_marked(ts))
             return 0;
@@ -433,6 +437,7 @@ int sl_tess_auto_mesh(const sl_scene *s, const sl_object *o, double target, sl_m
     memset(&ts, 0, sizeof ts);
     tess_view_init(&view, s, o);
     ts.view = &view;
+    ts.min_area = s->opts.shading == SL_SHADE_FLAT ? MIN_AREA_FLAT : MIN_AREA;
     if (!(target > 0.0))
         target = TESS_DEFAULT_ERROR;
     ok = o->kind == SL_OBJ_SPHERE ? base_sphere(&ts)

@@ -237,29 +237,42 @@ typedef struct sampling {
     double sag;      /* largest on-screen distance mesh point -> surface */
 } sampling;
 
-static void sample_point(const tess_view *v, const lit_tri *t, const sl_vec3 p[3],
-                         const float b[3], int lit, sampling *s)
+/* The on-screen distance from mesh point pl to the surface, into s->sag. */
+static void sag_at(const tess_view *v, const double pl[3], sampling *s)
 {
-    double pl[3], q[3], nq[3], toe[3], xy0[2], xy1[2];
-    int k;
-    for (k = 0; k < 3; k++)
-        pl[k] = b[0] * (double)comp(p[0], k) + b[1] * (double)comp(p[1], k) +
-                b[2] * (double)comp(p[2], k);
+    double q[3], nq[3], xy0[2], xy1[2];
     tess_surface_project(v, pl, q, nq);
     if (to_screen(v, pl, xy0) > 0.0 && to_screen(v, q, xy1) > 0.0) {
         double d = hypot(xy1[0] - xy0[0], xy1[1] - xy0[1]);
         s->sag = d > s->sag ? d : s->sag;
     }
+}
+
+/* One point: its sag when the triangle holds a contour or the point's ray
+ * leaves the surface; its error when the triangle is lit (not culled). */
+static void sample_point(const tess_view *v, const lit_tri *t, const sl_vec3 p[3],
+                         const float b[3], int lit, int contour, sampling *s)
+{
+    double pl[3], q[3], nq[3], toe[3];
+    int k;
+    for (k = 0; k < 3; k++)
+        pl[k] = b[0] * comp(p[0], k) + b[1] * comp(p[1], k) + b[2] * comp(p[2], k);
+    if (contour)
+        sag_at(v, pl, s);
     if (!lit)
         return;
     if (!ray_hit(v, pl, q, nq)) {
         s->off++;
+        if (!contour)
+            sag_at(v, pl, s);
         return;
     }
     for (k = 0; k < 3; k++)
         toe[k] = v->eye[k] - q[k];
     if (dot3(nq, toe) * t->sign <= 0.0 && !(v->two_sided && !v->cull_back)) {
         s->off++;
+        if (!contour)
+            sag_at(v, pl, s);
         return;
     }
     {
@@ -333,7 +346,7 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
         return; /* off screen, or culled and nowhere near the outline */
     light_tri(v, p, n, back, &t);
     k = near ? MAX_K : (int)ceil(longest / SAMPLE_PX);
-    k = k < 2 ? 2 : k > MAX_K ? MAX_K : k;
+    k = k < 3 ? 3 : k > MAX_K ? MAX_K : k;
     for (i = 0; i <= k; i++) {
         for (j = 0; i + j <= k; j++) {
             float b[3];
@@ -342,7 +355,7 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
             b[0] = (float)i / (float)k;
             b[1] = (float)j / (float)k;
             b[2] = 1.0f - b[0] - b[1];
-            sample_point(v, &t, p, b, !culled, &s);
+            sample_point(v, &t, p, b, !culled, contour, &s);
         }
     }
     if (near)
