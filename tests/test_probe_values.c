@@ -358,8 +358,11 @@ static void check_flat(const canon *c, const char *out, const printed_tri *pt)
     near3(v, cen, 3e-6, "centroid");
     vec_after(fl, "N = normalize((P1-P0) x (P2-P0)) = ", v);
     near3(v, N, 3e-5, "face normal");
-    check_lighting(c, fl, cen, N, "flat V");
-    textbook(c, cen, N, t);
+    /* lit with the normal the renderer found: on a small facet its float
+     * cross product differs from the double one by more than the lighting
+     * checks' tolerance, which then test the lighting alone */
+    check_lighting(c, fl, cen, v, "flat V");
+    textbook(c, cen, v, t);
     check_8bit(printed_8bit(fl), t[0] + t[1] + t[2], "flat 8-bit");
 }
 

@@ -156,13 +156,12 @@ static void test_canonical_file(void **state)
     /* auto: r_px = 256 * 1 / (sqrt(3^2 - 1) * 0.5) */
     assert_near(sl_object_screen_radius(&s, o, 1.0f), 256.0 / (sqrt(8.0) * 0.5), 1e-3);
     assert_int_equal(sl_scene_build(&s, &err), SL_OK);
-    /* auto: the silhouette's slices or, for smooth shading, the shading's
-     * (n = 50, Ks*Is = 1, Kd*IL = 0.8), whichever is more */
-    slices = sl_tess_slices_for_radius((float)(256.0 / (sqrt(8.0) * 0.5)));
-    if (sl_tess_slices_for_shading(50.0f, 1.0f, 0.8f, (float)(256.0 / (sqrt(8.0) * 0.5))) > slices)
-        slices = sl_tess_slices_for_shading(50.0f, 1.0f, 0.8f, (float)(256.0 / (sqrt(8.0) * 0.5)));
-    assert_true(slices == 114);
-    assert_int_equal(s.objects[0].mesh.ntris, 2 * slices * (slices / 2 - 1));
+    /* auto: refined from the cube's 12 triangles (tests/test_tess_auto.c
+     * measures its error), the same mesh when built again */
+    slices = s.objects[0].mesh.ntris;
+    assert_true(slices > 12 && slices <= SL_TESS_AUTO_MAX_TRIANGLES);
+    assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+    assert_int_equal(s.objects[0].mesh.ntris, slices);
     sl_scene_release(&s);
 }
 
@@ -715,17 +714,14 @@ static void test_tessellation(void **state)
     assert_int_equal(ntris(&s, 1), 2 * 10 * 5);  /* 10 rings x 5 sides */
     assert_int_equal(ntris(&s, 2), 2 * 3 * 3);
     assert_int_equal(ntris(&s, 3), 12);
-    assert_int_equal(ntris(&s, 4), 2);           /* auto plane: one quad */
-    {   /* auto torus: rings from R + r, sides from r, at distance 5 */
-        double t = 0.5, d = 5.0;
-        int rings = sl_tess_slices_for_radius((float)(256 * 1.25 / (sqrt(d * d - 1.5625) * t)));
-        int sides = sl_tess_slices_for_radius((float)(256 * 0.25 / (sqrt(d * d - 0.0625) * t)));
-        assert_int_equal(ntris(&s, 5), 2 * rings * sides);
-    }
-    /* behind the camera: radius 0 on screen, the coarsest auto sphere */
+    /* auto, no light: the plane keeps its quad, nothing to shade wrong */
+    assert_int_equal(ntris(&s, 4), 2);
+    /* auto torus: its 8 x 4 base refined for its outline on screen */
+    assert_true(ntris(&s, 5) > 2 * 8 * 4);
+    /* behind the camera: nothing of it is seen, the cube's 12 triangles */
     assert_near(sl_object_screen_radius(&s, &s.objects[6], 1.0f), 0.0, 0.0);
-    n = sl_tess_slices_for_radius(0.0f);
-    assert_int_equal(ntris(&s, 6), 2 * n * (n / 2 - 1));
+    n = 12;
+    assert_int_equal(ntris(&s, 6), n);
     /* the override wins over each object's own tess, auto or not */
     s.tess_override = 4;
     assert_int_equal(sl_scene_build(&s, &err), SL_OK);

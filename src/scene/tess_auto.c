@@ -427,6 +427,30 @@ static int refine(tess *ts, double target)
     return 1;
 }
 
+static int size_ok(float v)
+{
+    return v > 0.0f && v <= 1e30f; /* false for NaN and Inf */
+}
+
+/* The shape's own sizes, refused with the messages of primitives.c. */
+static int shape_ok(const sl_object *o, sl_error *err)
+{
+    if (o->kind == SL_OBJ_SPHERE && !size_ok(o->radius))
+        return sl_error_set(err, "", 0, "sphere: radius must be positive and at most 1e30 (got %g)",
+                            (double)o->radius);
+    if (o->kind == SL_OBJ_TORUS && (!size_ok(o->radius) || !size_ok(o->minor_radius)))
+        return sl_error_set(err, "", 0, "torus: radii must be positive and at most 1e30 (got R %g, r %g)",
+                            (double)o->radius, (double)o->minor_radius);
+    if (o->kind == SL_OBJ_TORUS && !(o->minor_radius < o->radius))
+        return sl_error_set(err, "", 0,
+                            "torus: tube radius %g must be smaller than the major radius %g",
+                            (double)o->minor_radius, (double)o->radius);
+    if (o->kind == SL_OBJ_PLANE && !size_ok(o->size))
+        return sl_error_set(err, "", 0, "plane: size must be positive and at most 1e30 (got %g)",
+                            (double)o->size);
+    return SL_OK;
+}
+
 int sl_tess_auto_mesh(const sl_scene *s, const sl_object *o, double target, sl_mesh *out,
                       sl_error *err)
 {
@@ -434,6 +458,8 @@ int sl_tess_auto_mesh(const sl_scene *s, const sl_object *o, double target, sl_m
     tess ts;
     int ok;
     memset(out, 0, sizeof *out);
+    if (shape_ok(o, err) != SL_OK)
+        return SL_FAIL;
     memset(&ts, 0, sizeof ts);
     tess_view_init(&view, s, o);
     ts.view = &view;
