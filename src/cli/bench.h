@@ -101,6 +101,11 @@ int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err
  * each ("front: ..."). */
 int bench_front_match(const bench_point *v, int n, int gl);
 void bench_front_print(FILE *f, const bench_point *v, int n);
+/* For each llvmpipe `auto` point (scanlit's auto mesh of that method): its
+ * time against scanlit's on the same triangles (the renderer's ratio) and
+ * against llvmpipe's fastest uniform mesh as accurate (the model's), one
+ * line each ("lead: ..."); bench_front_print ends with them. */
+void bench_lead_print(FILE *f, const bench_point *v, int n);
 
 int cmd_bench(int argc, char **argv);
 

@@ -9,6 +9,12 @@
  * over the whole run.
  * Printed on stderr after the sweep, so that the CSV on stdout stays
  * clean.
+ *
+ * Where the lead comes from ("lead: ..." lines): llvmpipe's `auto` point
+ * draws the very triangles of scanlit's `auto` point of the same method,
+ * so their ratio is the renderers' alone; llvmpipe's fastest uniform mesh
+ * as accurate as its own drawing of the auto mesh, against that drawing,
+ * is the model's share; the product is the lead at that error.
  */
 #include <stdio.h>
 #include <string.h>
@@ -63,6 +69,56 @@ static void print_least(FILE *f, const bench_point *v, const char *name, const c
             none ? "; some of its points no scanlit point reaches" : "");
 }
 
+/* The point of renderer/method at `auto` of scene sc, or -1. */
+static int auto_point(const bench_point *v, int n, int sc, const char *renderer,
+                      const char *method)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        if (v[i].scene == sc && v[i].tess == BENCH_TESS_AUTO && !strcmp(v[i].renderer, renderer) &&
+            !strcmp(v[i].method, method))
+            return i;
+    return -1;
+}
+
+/* The fastest uniform point of renderer/method in scene sc with RMSE at
+ * most rmse, or -1. */
+static int uniform_match(const bench_point *v, int n, int sc, const char *renderer,
+                         const char *method, double rmse)
+{
+    int i, best = -1;
+    for (i = 0; i < n; i++)
+        if (v[i].scene == sc && v[i].tess != BENCH_TESS_AUTO && !strcmp(v[i].renderer, renderer) &&
+            !strcmp(v[i].method, method) && v[i].rmse <= rmse && (best < 0 || v[i].ms < v[best].ms))
+            best = i;
+    return best;
+}
+
+void bench_lead_print(FILE *f, const bench_point *v, int n)
+{
+    static const char gl[] = "osmesa-llvmpipe";
+    int i;
+    for (i = 0; i < n; i++) {
+        int s, u;
+        char t[16];
+        if (strcmp(v[i].renderer, gl) || v[i].tess != BENCH_TESS_AUTO)
+            continue;
+        if ((s = auto_point(v, n, v[i].scene, "scanlit", v[i].method)) < 0)
+            continue;
+        fprintf(f, "lead: %s %s: auto mesh, %ld triangles: llvmpipe %.3f ms (rmse %.4f), scanlit "
+                   "%.3f ms (rmse %.4f): renderer %.2fx", v[i].scene_name, v[i].method,
+                v[i].triangles, v[i].ms, v[i].rmse, v[s].ms, v[s].rmse, v[i].ms / v[s].ms);
+        u = uniform_match(v, n, v[i].scene, gl, v[i].method, v[i].rmse);
+        if (u < 0)
+            fprintf(f, "; no uniform llvmpipe mesh is as accurate\n");
+        else
+            fprintf(f, "; llvmpipe's fastest uniform mesh as accurate: tess %s, %ld triangles, "
+                       "%.3f ms (rmse %.4f): model %.2fx; together %.2fx\n",
+                    bench_tess_name(v[u].tess, t, sizeof t), v[u].triangles, v[u].ms, v[u].rmse,
+                    v[u].ms / v[i].ms, v[u].ms / v[s].ms);
+    }
+}
+
 void bench_front_print(FILE *f, const bench_point *v, int n)
 {
     static const char *const gl_renderers[] = {"osmesa-llvmpipe", "osmesa-softpipe"};
@@ -106,4 +162,5 @@ void bench_front_print(FILE *f, const bench_point *v, int n)
         else if (points > 0)
             fprintf(f, "front: no scanlit point is as accurate as any %s point\n", name);
     }
+    bench_lead_print(f, v, n);
 }

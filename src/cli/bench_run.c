@@ -231,6 +231,9 @@ static int gl_fixed_function(const sl_scene *s)
 
 /* An OSMesa point: fixed-function Gouraud (halfway form, against the
  * halfway truth) or GLSL per-fragment Phong (the scene's own equation).
+ * At `auto` it draws scanlit's auto mesh of the same method, built for the
+ * scene's equation: the same triangles as scanlit's auto point, so that
+ * the two times compare the renderers alone.
  * driver: "llvmpipe" or "softpipe", checked against GL_RENDERER.
  * Returns 0 with *got = 1 on a point, 0 with *got = 0 when skipped. */
 static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int repeat,
@@ -245,11 +248,19 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
     *got = 0;
     snprintf(label, sizeof label, "osmesa-%s", driver);
     bench_progress(cfg, c->name, label, gouraud ? "gouraud" : "phong", tess);
+    if (tess == BENCH_TESS_AUTO) {
+        /* scanlit's own auto mesh of the method, the triangles scanlit's
+         * auto point draws (refined for the scene's equation) */
+        c->s.opts.shading = gouraud ? SL_SHADE_GOURAUD : SL_SHADE_PHONG;
+        rc = build(c, tess, &err);
+    }
     gl_opts(&c->s, gouraud);
-    if (gouraud && !gl_fixed_function(&c->s)) {
+    if (rc != SL_OK) {
+        /* reported below */
+    } else if (gouraud && !gl_fixed_function(&c->s)) {
         fprintf(stderr, "bench: %s: OpenGL would draw Gouraud with %s, not fixed function; "
                 "point skipped\n", c->name, sl_gl_method(&c->s, SL_GL_AUTO));
-    } else if ((rc = build(c, tess, &err)) == SL_OK &&
+    } else if ((tess == BENCH_TESS_AUTO || (rc = build(c, tess, &err)) == SL_OK) &&
                (rc = sl_gl_render(&c->s, c->rgb, c->mask, renderer, sizeof renderer, &err)) == SL_OK) {
         if (!strstr(renderer, driver)) {
             fprintf(stderr, "bench: the GL renderer is '%s', not %s; %s points skipped\n", renderer,
