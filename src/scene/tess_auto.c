@@ -394,12 +394,76 @@ static void tess_free(tess *ts)
     free(ts->val);
 }
 
-/* Hands the arrays over to *out as an owned mesh. */
+/* Bits 0..9 of v spread to every third bit. */
+static uint64_t spread3(uint64_t v)
+{
+    uint64_t r = 0;
+    int b;
+    for (b = 0; b < 10; b++)
+        r |= (v >> b & 1u) << (3 * b);
+    return r;
+}
+
+typedef struct order {
+    uint64_t key;   /* Morton code of the centroid, then the index: a total order */
+} order;
+
+static int cmp_order(const void *a, const void *b)
+{
+    uint64_t x = ((const order *)a)->key, y = ((const order *)b)->key;
+    return (x > y) - (x < y);
+}
+
+/* The triangles in the order of their centroids along a Morton curve
+ * through the shape's bounding box: neighbours on screen are drawn one
+ * after the other, as in the uniform meshes' rows, and the depth and colour
+ * rows they touch stay in cache.  0: no memory. */
+static int sort_triangles(tess *ts)
+{
+    order *o = malloc((size_t)ts->nt * sizeof *o);
+    ttri *t = malloc((size_t)ts->nt * sizeof *t);
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    int i, k;
+    if (!o || !t) {
+        free(o);
+        free(t);
+        return 0;
+    }
+    for (i = 0; i < ts->nv; i++)
+        for (k = 0; k < 3; k++) {
+            double c = k == 0 ? ts->pos[i].x : k == 1 ? ts->pos[i].y : ts->pos[i].z;
+            lo[k] = c < lo[k] ? c : lo[k];
+            hi[k] = c > hi[k] ? c : hi[k];
+        }
+    for (i = 0; i < ts->nt; i++) {
+        uint64_t code = 0;
+        for (k = 0; k < 3; k++) {
+            const uint32_t *v = ts->t[i].v;
+            double c = k == 0 ? (double)ts->pos[v[0]].x + ts->pos[v[1]].x + ts->pos[v[2]].x
+                     : k == 1 ? (double)ts->pos[v[0]].y + ts->pos[v[1]].y + ts->pos[v[2]].y
+                              : (double)ts->pos[v[0]].z + ts->pos[v[1]].z + ts->pos[v[2]].z;
+            double u = hi[k] > lo[k] ? (c / 3.0 - lo[k]) / (hi[k] - lo[k]) : 0.0;
+            uint64_t q = (uint64_t)(u < 0.0 ? 0.0 : u > 1.0 ? 1023.0 : u * 1023.0);
+            code |= spread3(q) << k;
+        }
+        o[i].key = code << 32 | (uint64_t)i;
+    }
+    qsort(o, (size_t)ts->nt, sizeof *o, cmp_order);
+    for (i = 0; i < ts->nt; i++)
+        t[i] = ts->t[o[i].key & 0xffffffffu];
+    free(ts->t);
+    free(o);
+    ts->t = t;
+    ts->capt = ts->nt;
+    return 1;
+}
+
+/* Hands the arrays over to *out as an owned mesh, the triangles sorted. */
 static int finish(tess *ts, sl_mesh *out)
 {
-    uint32_t *tri = malloc((size_t)ts->nt * 3 * sizeof *tri);
+    uint32_t *tri;
     int i;
-    if (!tri)
+    if (!sort_triangles(ts) || !(tri = malloc((size_t)ts->nt * 3 * sizeof *tri)))
         return 0;
     for (i = 0; i < ts->nt; i++)
         memcpy(tri + 3 * (size_t)i, ts->t[i].v, sizeof ts->t[i].v);
