@@ -14,12 +14,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include "testutil.h"
 #include "scanlit/scanlit.h"
 #include "scanlit/truth.h"
 #include "scanlit/metrics.h"
+#include "scanlit/reference.h"
 
 #define MEM "mem.scene"
+#ifndef SL_BUILD_DIR
+#define SL_BUILD_DIR "build"
+#endif
 
 /* The canonical scene; the torus of models/torus.scene; a plane under a
  * near light; each also with a grazing light (the terminator across it). */
@@ -405,6 +410,64 @@ static void test_parse(void **state)
     assert_false(sl_tess_error_parse("0.5x", &e));
 }
 
+/* The triangles of the CSV row of renderer/method at tess auto, -1 if none. */
+static long auto_triangles(const char *csv, const char *renderer, const char *method)
+{
+    char want[128];
+    const char *at;
+    long n;
+    snprintf(want, sizeof want, "\nsphere,%s,%s,auto,", renderer, method);
+    if (!(at = strstr(csv, want)) || sscanf(at + strlen(want), "%ld", &n) != 1)
+        return -1;
+    return n;
+}
+
+static int count(const char *s, const char *what)
+{
+    int n = 0;
+    for (; (s = strstr(s, what)) != NULL; s++)
+        n++;
+    return n;
+}
+
+/* The bench: llvmpipe's auto point draws the triangles of scanlit's auto
+ * point of its method, and a "lead:" line a method splits the lead; the
+ * chart marks the auto points. */
+static void test_bench_lead(void **state)
+{
+    static const char *const methods[] = {"gouraud", "phong"};
+    char cmd[2048], want[128], *csv, *err, *svg, pcsv[512], perr[512], psvg[512];
+    int st, k, gl = sl_gl_available();
+    (void)state;
+    snprintf(pcsv, sizeof pcsv, "%s", tu_tmp_path("tess_bench.csv"));
+    snprintf(perr, sizeof perr, "%s", tu_tmp_path("tess_bench.err"));
+    snprintf(psvg, sizeof psvg, "%s", tu_tmp_path("tess_bench.svg"));
+    snprintf(cmd, sizeof cmd, "%s/scanlit bench models/sphere.scene --size 96x96 --repeat 1 "
+             "--tess 8,auto --methods gouraud,phong --csv %s --svg %s 2>%s", SL_BUILD_DIR, pcsv,
+             psvg, perr);
+    st = system(cmd);
+    assert_true(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    csv = tu_read_file(pcsv, NULL);
+    err = tu_read_file(perr, NULL);
+    svg = tu_read_file(psvg, NULL);
+    assert_true(csv && err && svg);
+    for (k = 0; k < 2; k++) {
+        long n = auto_triangles(csv, "scanlit", methods[k]);
+        assert_true(n > 12);
+        if (!gl)
+            continue;
+        assert_int_equal(auto_triangles(csv, "osmesa-llvmpipe", methods[k]), n);
+        snprintf(want, sizeof want, "lead: sphere %s: auto mesh, %ld triangles: llvmpipe ",
+                 methods[k], n);
+        if (!strstr(err, want))
+            fail_msg("no '%s' in:\n%s", want, err);
+    }
+    assert_int_equal(count(svg, "<g class=\"auto\">"), gl ? 4 : 2);
+    free(csv);
+    free(err);
+    free(svg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -415,6 +478,7 @@ int main(void)
         cmocka_unit_test(test_count_grows),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_capped),
+        cmocka_unit_test(test_bench_lead),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

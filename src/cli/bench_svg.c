@@ -6,11 +6,13 @@
  * Each scanlit method is one series: a <polyline data-method="NAME"> through
  * its fixed tessellations in increasing order, a marker a point (colour and
  * shape from the method's index, so a method looks the same in every run),
- * and its `auto` point as a marker labelled "auto".  The Pareto front over
+ * and its `auto` point as a hollow marker labelled "auto" (in a <g
+ * class="auto">).  The Pareto front over
  * all scanlit points of the scene (no other point is both faster and more
  * accurate) is a wide grey step line beneath.  The OpenGL points are hollow
  * black (llvmpipe) or grey (softpipe) squares (Gouraud) and diamonds
- * (Phong) on dashed lines, each labelled with its stacks.  Ticks at 1, 2, 5
+ * (Phong) on dashed lines, each labelled with its stacks; their `auto`
+ * point, drawn on scanlit's own auto mesh, filled and labelled "auto mesh".  Ticks at 1, 2, 5
  * times a power of ten (labels at the powers only when the range is wide),
  * a legend on the right.  Plain SVG 1.1 text; nothing but stdio.
  */
@@ -245,8 +247,9 @@ static void scanlit_series(FILE *f, const axis *ax, const axis *ay, const bench_
         marker(f, slot, map(ax, xval(v[i])), map(ay, yval(v[i])), colour, colour);
     if (autop) {
         double x = map(ax, xval(autop)), y = map(ay, yval(autop));
+        fprintf(f, "<g class=\"auto\">");
         marker(f, slot, x, y, "white", colour);
-        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"%s\">auto</text>\n",
+        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"%s\">auto</text></g>\n",
                 x + 7, y + 12, colour);
     }
 }
@@ -266,9 +269,12 @@ static void ref_series(FILE *f, const axis *ax, const axis *ay, const bench_poin
     polyline(f, ax, ay, v, autop ? m - 1 : m);
     for (i = 0; i < m; i++) {
         double x = map(ax, xval(v[i])), y = map(ay, yval(v[i]));
-        marker(f, r->shape, x, y, "white", r->colour);
-        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"%s\">%s</text>\n", x + 6,
-                y - 6, r->colour, bench_tess_name(v[i]->tess, t, sizeof t));
+        int a = v[i]->tess == BENCH_TESS_AUTO; /* scanlit's auto mesh: filled */
+        fputs(a ? "<g class=\"auto\">" : "", f);
+        marker(f, r->shape, x, y, a ? r->colour : "white", r->colour);
+        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"%s\">%s</text>%s\n",
+                x + 6, y - 6, r->colour, a ? "auto mesh" : bench_tess_name(v[i]->tess, t, sizeof t),
+                a ? "</g>" : "");
     }
 }
 
@@ -366,6 +372,8 @@ static void legend(FILE *f, const bench_point *p, int n, int scene, const char *
                "</text>\n", LEGEND_X, PLOT_T + 20 + 19.0 * row);
     fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">numbers: stacks"
                "</text>\n", LEGEND_X, PLOT_T + 34 + 19.0 * row);
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">filled OpenGL: "
+               "scanlit's auto mesh</text>\n", LEGEND_X, PLOT_T + 48 + 19.0 * row);
 }
 
 static void panel(FILE *f, const bench_point *p, int n, int scene, int row)
