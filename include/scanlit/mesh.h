@@ -53,7 +53,9 @@ int sl_mesh_plane(sl_mesh *out, float size, int divisions, sl_error *err);
 /* Axis-aligned cube of side `size`, faces flat (24 vertices, 12 triangles). */
 int sl_mesh_cube(sl_mesh *out, float size, sl_error *err);
 
-/* Slices a sphere of `radius_px` pixels needs for a silhouette within half a
+/* Two uniform rules for callers that choose N themselves (the scene's `tess
+ * auto` refines by error instead, scene.h).
+ * Slices a sphere of `radius_px` pixels needs for a silhouette within half a
  * pixel: pi / acos(1 - 0.5/r), at least 8, rounded up to an even count. */
 int sl_tess_slices_for_radius(float radius_px);
 

@@ -2,9 +2,12 @@
  *
  * A scene is what a scene file describes (format in README.md, "Scene
  * files").  Parsing allocates (materials, objects); sl_scene_build() then
- * makes each object's mesh — procedural shapes at their tessellation, with
- * `auto` resolved from the object's size on screen — and sl_scene_render()
- * draws the built scene into a caller-owned framebuffer.  sl_scene_release()
+ * makes each object's mesh — procedural shapes at their tessellation; at
+ * `auto`, a mesh refined for this camera, these lights and this shading
+ * method until its estimated error is within the target (tess_error) —
+ * and sl_scene_render() draws the built scene into a caller-owned
+ * framebuffer.  An `auto` mesh holds for the view and lights it was built
+ * for: a caller that changes them calls sl_scene_build again.  sl_scene_release()
  * frees everything.  Coordinates in the file are world space.
  */
 #ifndef SCANLIT_SCENE_H
@@ -114,8 +117,9 @@ void sl_scene_release(sl_scene *s);
  * be drawn.  0 otherwise. */
 int sl_scene_precision_warning(const sl_scene *s, sl_error *warn);
 
-/* Pixels the object's bounding sphere covers in radius on screen (for
- * `auto` tessellation); 0 when it is behind the camera. */
+/* Pixels the object's bounding sphere covers in radius on screen (with
+ * sl_tess_slices_for_radius, a uniform N for its size); 0 when it is
+ * behind the camera. */
 float sl_object_screen_radius(const sl_scene *s, const sl_object *o, float object_radius);
 
 /* E of `auto:E`, the text after the colon: a number above 0 and at most
