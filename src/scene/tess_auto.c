@@ -35,6 +35,7 @@
 #define MIN_AREA 0.1      /* pixels: smaller triangles are not split for shading ... */
 #define MIN_AREA_FLAT 2.0 /* ... or, flat, smaller facets than two pixels */
 #define MAX_LEVEL 60      /* bisections from the base mesh */
+#define LOCAL_SHARE 0.25
 #define MAX_PASSES 400
 #define NO_VERTEX UINT32_MAX
 #define EMPTY_KEY UINT64_MAX
@@ -57,6 +58,7 @@ typedef struct tess {
     size_t hcap, hcount;
     int failed;           /* out of memory */
     double min_area;      /* MIN_AREA or MIN_AREA_FLAT */
+    double target2;       /* the target error, squared */
 } tess;
 
 static uint64_t edge_key(uint32_t a, uint32_t b)
@@ -246,9 +248,15 @@ static int cmp_desc(const void *a, const void *b)
     return (x < y) - (x > y);
 }
 
+/* A triangle the shading may split: not too small, and not already within
+ * the target on its own by a wide margin (mean squared error per pixel
+ * over LOCAL_SHARE x target^2), so that error no split can reduce (a
+ * discontinuity at a terminator, under triangles at the least size) does
+ * not make the rest of the mesh uniformly fine. */
 static int splittable(const tess *ts, const ttri *t)
 {
-    return t->level < MAX_LEVEL && t->area >= ts->min_area && t->sq > 0.0f;
+    return t->level < MAX_LEVEL && t->area >= ts->min_area &&
+           t->sq > LOCAL_SHARE * ts->target2 * t->area;
 }
 
 /* The least squared error a triangle must carry to be split for shading
@@ -530,6 +538,7 @@ int sl_tess_auto_mesh(const sl_scene *s, const sl_object *o, double target, sl_m
     ts.min_area = s->opts.shading == SL_SHADE_FLAT ? MIN_AREA_FLAT : MIN_AREA;
     if (!(target > 0.0))
         target = TESS_DEFAULT_ERROR;
+    ts.target2 = target * target;
     ok = o->kind == SL_OBJ_SPHERE ? base_sphere(&ts)
        : o->kind == SL_OBJ_TORUS ? base_torus(&ts) : base_plane(&ts, o->size);
     ok = ok && refine(&ts, target) && finish(&ts, out);

@@ -168,6 +168,7 @@ typedef struct lit_tri {
     sl_vec3 P[3], N[3];     /* eye space */
     sl_vec3 C[3];           /* Gouraud's vertex colours */
     sl_vec3 flat;
+    int near;               /* the near plane cuts it: points behind it are skipped */
 } lit_tri;
 
 static void light_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3], int back,
@@ -257,6 +258,8 @@ static void sample_point(const tess_view *v, const lit_tri *t, const sl_vec3 p[3
     int k;
     for (k = 0; k < 3; k++)
         pl[k] = b[0] * comp(p[0], k) + b[1] * comp(p[1], k) + b[2] * comp(p[2], k);
+    if (t->near && !(to_screen(v, pl, q) >= v->znear))
+        return; /* not drawn */
     if (contour)
         sag_at(v, pl, s);
     if (!lit)
@@ -284,31 +287,49 @@ static void sample_point(const tess_view *v, const lit_tri *t, const sl_vec3 p[3
     }
 }
 
-/* Pixels the triangle covers on screen (its window area, at most the
- * image's), 0 when it lies wholly outside the image; -1 when a corner is
- * nearer than the near plane (no window position). */
-static double screen_area(const tess_view *v, const sl_vec3 p[3], double *longest)
+/* Pixels the triangle covers on screen: its window area, the part nearer
+ * than the near plane cut away (Sutherland-Hodgman on w >= near), at most
+ * the image's; 0 when it lies wholly outside the image or behind the near
+ * plane.  *longest: its longest edge on screen, pixels; *near: 1 when the
+ * near plane cuts it. */
+static double screen_area(const tess_view *v, const sl_vec3 p[3], double *longest, int *near)
 {
-    double xy[3][2], a, lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-    int i, k;
+    sl_vec4 c[3], poly[4];
+    double xy[4][2], a = 0.0, lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, zn = v->znear;
+    int i, k, n = 0;
+    for (i = 0; i < 3; i++)
+        c[i] = sl_mat4_mul_vec4(&v->mvp, sl_v4(p[i].x, p[i].y, p[i].z, 1.0f));
     for (i = 0; i < 3; i++) {
-        double q[3] = {p[i].x, p[i].y, p[i].z};
-        if (!(to_screen(v, q, xy[i]) >= v->znear * 0.999))
-            return -1.0;
+        sl_vec4 a0 = c[i], b0 = c[(i + 1) % 3];
+        if (a0.w >= zn)
+            poly[n++] = a0;
+        if ((a0.w >= zn) != (b0.w >= zn)) {
+            float t = (float)((zn - a0.w) / (b0.w - a0.w));
+            poly[n++] = sl_v4(a0.x + t * (b0.x - a0.x), a0.y + t * (b0.y - a0.y),
+                              a0.z + t * (b0.z - a0.z), (float)zn);
+        }
+    }
+    *near = n != 3 || c[0].w < zn || c[1].w < zn || c[2].w < zn;
+    *longest = 0.0;
+    if (n < 3)
+        return 0.0;
+    for (i = 0; i < n; i++) {
+        xy[i][0] = ((double)poly[i].x / poly[i].w + 1.0) * 0.5 * v->width;
+        xy[i][1] = ((double)poly[i].y / poly[i].w + 1.0) * 0.5 * v->height;
         for (k = 0; k < 2; k++) {
             lo[k] = xy[i][k] < lo[k] ? xy[i][k] : lo[k];
             hi[k] = xy[i][k] > hi[k] ? xy[i][k] : hi[k];
         }
     }
-    *longest = 0.0;
-    for (i = 0; i < 3; i++) {
-        double d = hypot(xy[(i + 1) % 3][0] - xy[i][0], xy[(i + 1) % 3][1] - xy[i][1]);
+    for (i = 0; i < n; i++) {
+        const double *q = xy[i], *r = xy[(i + 1) % n];
+        double d = hypot(r[0] - q[0], r[1] - q[1]);
         *longest = d > *longest ? d : *longest;
+        a += q[0] * r[1] - r[0] * q[1];
     }
     if (hi[0] < 0.0 || hi[1] < 0.0 || lo[0] > v->width || lo[1] > v->height)
         return 0.0;
-    a = 0.5 * fabs((xy[1][0] - xy[0][0]) * (xy[2][1] - xy[0][1]) -
-                   (xy[2][0] - xy[0][0]) * (xy[1][1] - xy[0][1]));
+    a = 0.5 * fabs(a);
     return a < (double)v->width * v->height ? a : (double)v->width * v->height;
 }
 
@@ -331,8 +352,9 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
                        tess_estimate *out)
 {
     sl_vec3 f = sl_v3_cross(sl_v3_sub(p[1], p[0]), sl_v3_sub(p[2], p[0]));
-    double toe = 0.0, longest = 0.0, area = screen_area(v, p, &longest);
-    int back, contour, culled, near = area < 0.0, i, j, k;
+    double toe = 0.0, longest = 0.0;
+    int back, contour, culled, near, i, j, k;
+    double area = screen_area(v, p, &longest, &near);
     sampling s;
     lit_tri t;
     memset(out, 0, sizeof *out);
@@ -345,7 +367,8 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
     if (area == 0.0 || (culled && !contour))
         return; /* off screen, or culled and nowhere near the outline */
     light_tri(v, p, n, back, &t);
-    k = near ? MAX_K : (int)ceil(longest / SAMPLE_PX);
+    t.near = near;
+    k = (int)ceil(longest / SAMPLE_PX);
     k = k < 3 ? 3 : k > MAX_K ? MAX_K : k;
     for (i = 0; i <= k; i++) {
         for (j = 0; i + j <= k; j++) {
@@ -358,8 +381,6 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
             sample_point(v, &t, p, b, !culled, contour, &s);
         }
     }
-    if (near)
-        area = (double)v->width * v->height;
     out->area = culled ? 0.0 : area;
     out->sq = s.count > 0 ? out->area * s.sq / s.count : 0.0;
     out->sag = contour || s.off > 0 ? s.sag : 0.0;
