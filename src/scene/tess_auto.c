@@ -19,7 +19,8 @@
  * its marked refinement edge (again, until no triangle has a marked edge)
  * leaves no hanging vertex: every edge is shared by two triangles, once in
  * each direction, as in the uniform meshes.  Triangles below a tenth of a
- * pixel (flat: half a pixel) are not split for shading; the passes stop
+ * pixel (flat: two pixels), or whose own mean squared error per pixel is
+ * under LOCAL_SHARE x target^2, are not split for shading; the passes stop
  * when nothing is marked or the mesh reaches half of
  * SL_TESS_AUTO_MAX_TRIANGLES, and a pass marks for shading at most a
  * quarter of what is left below it.  Everything is deterministic:
