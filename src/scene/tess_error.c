@@ -368,8 +368,8 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
         return; /* off screen, or culled and nowhere near the outline */
     light_tri(v, p, n, back, &t);
     t.near = near;
-    k = (int)ceil(longest / SAMPLE_PX);
-    k = k < 3 ? 3 : k > MAX_K ? MAX_K : k;
+    k = longest < 3.0 * SAMPLE_PX ? 3 : longest < MAX_K * SAMPLE_PX ? (int)ceil(longest / SAMPLE_PX)
+                                                                  : MAX_K; /* NaN: 3 */
     for (i = 0; i <= k; i++) {
         for (j = 0; i + j <= k; j++) {
             float b[3];
