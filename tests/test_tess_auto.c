@@ -2,7 +2,8 @@
  * each method's auto mesh of the sphere, the torus and the plane against
  * the analytic truth, with the scene's light and with a grazing one; the
  * meshes closed (no T-junction: every edge once in each direction) and
- * watertight when drawn; vertices on the surface with its exact normals;
+ * watertight when drawn (no pixel missed inside the outline; each pixel
+ * written by as many front as back faces, triangle by triangle); vertices on the surface with its exact normals;
  * more triangles for a smaller target; the same mesh every build; the
  * refinement capped; `auto:E` parsed and refused. */
 #include <stdarg.h>
@@ -314,6 +315,78 @@ static void test_closed_and_exact(void **state)
     }
 }
 
+/* The fill rule on the auto meshes: each triangle drawn alone (no depth
+ * test, no culling, front faces red, back faces blue), every pixel is
+ * written by as many front faces as back faces (a ray enters the closed
+ * surface as often as it leaves it), at most once each for the convex
+ * sphere: no crack lets a ray through, no pixel is written twice. */
+static void check_fill_rule(const sl_scene *s, const sl_object *o, int convex)
+{
+    int w = s->width, h = s->height, t, i;
+    uint8_t *rgb = calloc((size_t)w * h * 3, 1);
+    int *nf = calloc((size_t)w * h, sizeof *nf), *nb = calloc((size_t)w * h, sizeof *nb);
+    sl_render_opts opts = sl_render_opts_default();
+    sl_material front, back;
+    sl_framebuffer fb;
+    sl_renderer r;
+    sl_error err;
+    long covered = 0;
+    assert_true(rgb && nf && nb);
+    memset(&front, 0, sizeof front);
+    back = front;
+    front.ke = sl_v3(1, 0, 0);
+    back.ke = sl_v3(0, 0, 1);
+    opts.shading = SL_SHADE_FLAT;
+    opts.cull_back = 0;
+    opts.two_sided = 1;
+    sl_framebuffer_init(&fb, w, h, rgb, NULL);
+    sl_renderer_init(&r, &fb, &s->camera, NULL, 0, sl_v3(0, 0, 0), &opts);
+    for (t = 0; t < o->mesh.ntris; t++) {
+        sl_mesh one = o->mesh;
+        one.tri = o->mesh.tri + 3 * t;
+        one.ntris = 1;
+        assert_int_equal(sl_draw_mesh(&r, &one, &o->model, &front, &back, &err), SL_OK);
+        for (i = 0; i < w * h; i++) {
+            uint8_t *q = rgb + 3 * i;
+            nf[i] += q[0] == 255;
+            nb[i] += q[2] == 255;
+            q[0] = q[1] = q[2] = 0;
+        }
+    }
+    for (i = 0; i < w * h; i++) {
+        if (nf[i] != nb[i] || (convex && nf[i] > 1))
+            fail_msg("pixel (%d,%d) written by %d front and %d back faces", i % w, i / w, nf[i],
+                     nb[i]);
+        covered += nf[i] > 0;
+    }
+    assert_true(covered > w * h / 10);
+    free(rgb);
+    free(nf);
+    free(nb);
+}
+
+static void test_fill_rule(void **state)
+{
+    static const char *const sphere96 =
+        "size 96 96\nlight point 2 2 5 color 1 1 1\nmaterial gray color 1 1 1 ka 0.2 kd 0.8 ks 1 n 50\n"
+        "sphere radius 1 tess auto material gray\n";
+    static const char *const torus96 =
+        "size 96 96\ncamera eye 0 0 4 at 0 0 0\nlight point 5 0.2 0 color 1 1 1\n"
+        "material copper color 0.95 0.55 0.3 ka 0.2 kd 0.8 ks 0.9 n 40\n"
+        "torus radius 1 tube 0.35 material copper rotate 60 1 0 0\n";
+    int mode;
+    (void)state;
+    for (mode = 0; mode < 3; mode++) {
+        sl_scene s;
+        load(&s, sphere96, (sl_shading)mode, 0, 0.0f);
+        check_fill_rule(&s, &s.objects[0], 1);
+        sl_scene_release(&s);
+        load(&s, torus96, (sl_shading)mode, 0, 0.0f);
+        check_fill_rule(&s, &s.objects[0], 0);
+        sl_scene_release(&s);
+    }
+}
+
 /* A smaller target, more triangles and a smaller error. */
 static void test_count_grows(void **state)
 {
@@ -475,6 +548,7 @@ int main(void)
         cmocka_unit_test(test_canonical_budget),
         cmocka_unit_test(test_error_bound),
         cmocka_unit_test(test_closed_and_exact),
+        cmocka_unit_test(test_fill_rule),
         cmocka_unit_test(test_count_grows),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_capped),
