@@ -30,6 +30,10 @@
 #include "scanlit/mesh.h"
 #include "scanlit/error.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* SL_FAST_METHODS 0 leaves phong-fast, bishop-weimer and adaptive out of
  * the build (about 10.6 KiB of Cortex-M4 code, docs/embedded.md); those modes then shade as
  * phong and sl_shading_count() lists only flat, gouraud and phong. */
@@ -171,12 +175,24 @@ typedef struct sl_renderer {
     int small_box;          /* triangles at most this many pixel columns wide are
                                scanned centre by centre, not edge-walked (same
                                pixels; sl_renderer_init sets SL_SMALL_BOX, 0 = never) */
-    int simd;               /* 1 (sl_renderer_init): SSE2 span loops where built in
-                               (same pixels); 0: the scalar loops */
+    int simd;               /* the vector loops in use, SL_SIMD_*: the best the build
+                               and the processor have (sl_renderer_init); the same
+                               pixels for each (sl_renderer_set_simd) */
     const sl_jobs *jobs;    /* NULL (sl_renderer_init): one thread */
     int count_only;         /* internal: count the triangles, draw nothing */
     sl_render_stats stats;
 } sl_renderer;
+
+/* The vector loops a renderer can use: none (the portable C), SSE2 (the
+ * x86-64 baseline) or AVX2 (chosen at run time on processors that have
+ * it).  Each gives the same bytes as the portable loops for flat, Gouraud
+ * and the fast methods. */
+enum { SL_SIMD_SCALAR = 0, SL_SIMD_SSE2 = 1, SL_SIMD_AVX2 = 2 };
+/* The best this build and processor have. */
+int sl_simd_best(void);
+/* Uses level (SL_SIMD_*) or the best below it that there is; returns the
+ * level in use. */
+int sl_renderer_set_simd(sl_renderer *r, int level);
 
 void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
                       const sl_light *lights, int nlights, sl_vec3 global_ambient,
@@ -215,5 +231,9 @@ static inline uint8_t sl_unorm8(float c)
     v.f = t + 12582912.0f;
     return (uint8_t)(v.u & 0xffu);
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

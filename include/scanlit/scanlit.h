@@ -9,6 +9,7 @@
  *   render.h  framebuffer and the render path
  *   scene.h   scenes and the scene file
  *   image.h   PPM/PNG output
+ *   obj.h     OBJ warnings, the default scene around a mesh
  */
 #ifndef SCANLIT_SCANLIT_H
 #define SCANLIT_SCANLIT_H
@@ -20,7 +21,16 @@
 #include "scanlit/render.h"
 #include "scanlit/scene.h"
 #include "scanlit/image.h"
+#include "scanlit/obj.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define SL_VERSION "0.1.0"
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -16,6 +16,10 @@
 #include <stdio.h>
 #include "scanlit/render.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifndef SL_MAX_MATERIALS
 #define SL_MAX_MATERIALS 1024
 #endif
@@ -81,6 +85,8 @@ typedef struct sl_scene {
     float tess_error;     /* with tess_override 0: auto's target error, 0 = the default */
     const sl_jobs *jobs;  /* how sl_scene_render draws: NULL (sl_scene_init) on the caller's
                              thread, else by these jobs (the same bytes for any count) */
+    int simd;             /* the vector loops: -1 (sl_scene_init) the best there is, else
+                             SL_SIMD_* (sl_renderer_set_simd; the same bytes for each) */
 } sl_scene;
 
 /* Everything at its default: 512x512, black, the canonical camera, no lights. */
@@ -132,5 +138,9 @@ int sl_tess_error_parse(const char *text, float *out);
 sl_camera sl_camera_canonical(void);
 sl_mat4 sl_camera_view(const sl_camera *c);
 sl_mat4 sl_camera_projection(const sl_camera *c, int width, int height);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

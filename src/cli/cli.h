@@ -20,7 +20,11 @@ typedef struct cli_render_opts {
     int tess;                   /* -2: scene's; 0: auto; N */
     float tess_error;           /* auto:E: E; 0 for plain auto */
     int threads;                /* 0: the processors */
+    int simd;                   /* -1: SCANLIT_SIMD, else the best; SL_SIMD_* */
+    int view;                   /* --view for an OBJ file (sl_view); -1: front */
 } cli_render_opts;
+/* The names of SL_SIMD_SCALAR, _SSE2, _AVX2 (NULL-ended). */
+extern const char *const cli_simd_names[];
 
 void cli_render_opts_init(cli_render_opts *o);
 /* Tries argv[*i] (and its value) as a render option.  Returns 1 if it was
@@ -36,6 +40,13 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
 /* The name a scene read from standard input (SCENE "-") has in messages;
  * the files it names are found from the current folder. */
 #define CLI_STDIN_NAME "<stdin>"
+/* render_scene.c: reads SCENE into s: a scene file ("-": standard input),
+ * or an OBJ file (by its extension) with the scene sl_scene_from_obj makes
+ * around it, seen from `view` (sl_view; -1: front; a scene file ignores
+ * it).  The OBJ's warnings go to *warn.  SL_OK, or SL_FAIL with *err set. */
+int cli_read_scene(sl_scene *s, const char *path, int view, sl_warnings *warn, sl_error *err);
+/* The warnings, each as one "FILE:LINE: warning: ..." line on stderr. */
+void cli_print_warnings(const sl_warnings *w);
 /* render_scene.c: loads ("-": from standard input), overrides and builds the scene;
  * prints the error and returns the exit status on failure, 0 on success. */
 int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o);
@@ -60,6 +71,18 @@ double cli_now_ms(void);
  * ("models/sphere.scene" -> "sphere"), into buf. */
 void cli_base_name(const char *path, char *buf, size_t size);
 extern const char *cli_render_opts_help;
+/* Usage messages begin "scanlit CMD: " ("scanlit: " before a command is
+ * known); cli_command is that prefix, "scanlit render" etc., set by main. */
+extern const char *cli_command;
+/* heatmap.c: the difference heat map of a and b (masks may be NULL: every
+ * pixel covered) amplified amplify times, with its legend strip under it,
+ * written to path; prints its error and returns 0 or the exit status. */
+int cli_write_heatmap(const char *path, int width, int height, const uint8_t *a,
+                      const uint8_t *mask_a, const uint8_t *b, const uint8_t *mask_b,
+                      int amplify);
+/* The amplification `compare --diff` uses without --amplify: a 1-LSB
+ * difference maps to 32 of 255 on the ramp, a mid blue; 8 LSB is white. */
+#define CLI_DEFAULT_AMPLIFY 32
 
 int cmd_render(int argc, char **argv);
 int cmd_compare(int argc, char **argv);

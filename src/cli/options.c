@@ -27,7 +27,13 @@ const char *cli_render_opts_help =
     "  --two-sided on|off          light back faces with -N and the back material\n"
     "  --separate-specular on|off  GL_SEPARATE_SPECULAR_COLOR\n"
     "  --threads N                 draw with N threads (default: the processors;\n"
-    "                              the same image for every N)\n";
+    "                              the same image for every N)\n"
+    "  --simd scalar|sse2|avx2     the vector loops (default: SCANLIT_SIMD, else the\n"
+    "                              best the processor has; the same image for each)\n"
+    "  --view front|side|top|iso   for an OBJ file: the camera's direction\n"
+    "                              (README: Rendering an OBJ file)\n";
+
+const char *const cli_simd_names[] = {"scalar", "sse2", "avx2", NULL};
 
 void cli_render_opts_init(cli_render_opts *o)
 {
@@ -35,6 +41,8 @@ void cli_render_opts_init(cli_render_opts *o)
     o->shading = o->specular = o->viewer = o->interp = o->lighting = -1;
     o->cull = o->two_sided = o->sep_spec = -1;
     o->tess = -2;
+    o->simd = -1;
+    o->view = -1;
 }
 
 int cli_pick(const char *opt, const char *val, const char *const *names, int *out)
@@ -45,7 +53,7 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
             *out = i;
             return 1;
         }
-    fprintf(stderr, "scanlit: %s: unknown value '%s' (one of:", opt, val);
+    fprintf(stderr, "%s: %s: unknown value '%s' (one of:", cli_command, opt, val);
     for (i = 0; names[i]; i++)
         fprintf(stderr, " %s", names[i]);
     fprintf(stderr, ")\n");
@@ -85,7 +93,7 @@ static int parse_tess(const char *val, int *tess, float *target)
 
 static const char *const render_opt_names[] = {"--size", "--shading", "--specular", "--viewer",
     "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
-    "--threads", NULL};
+    "--threads", "--simd", "--view", NULL};
 
 static int render_opt_known(const char *opt)
 {
@@ -119,43 +127,46 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     static const char *const lighting[] = {"textbook", "gl", NULL};
     static const char *const cull[] = {"none", "back", NULL};
     static const char *const onoff[] = {"off", "on", NULL};
+    static const char *const views[] = {"front", "side", "top", "iso", NULL};
     const char *opt = argv[*i], *val;
     int k;
     if (!render_opt_known(opt))
         return 0;
     if (*i + 1 >= argc) {
-        fprintf(stderr, "scanlit: %s needs a value\n", opt);
+        fprintf(stderr, "%s: %s needs a value\n", cli_command, opt);
         return -1;
     }
     val = argv[*i + 1];
     if (!strcmp(opt, "--size")) {
         if (!parse_size(val, &o->width, &o->height)) {
-            fprintf(stderr, "scanlit: --size: '%s' is not WxH with sides 1..%d\n", val, SL_MAX_IMAGE_SIDE);
+            fprintf(stderr, "%s: --size: '%s' is not WxH with sides 1..%d\n", cli_command, val, SL_MAX_IMAGE_SIDE);
             return -1;
         }
     } else if (!strcmp(opt, "--tess")) {
         if (!parse_tess(val, &o->tess, &o->tess_error)) {
-            fprintf(stderr, "scanlit: --tess: '%s' is not auto, auto:E (0 < E <= 255) or a whole "
-                    "number 1..%d\n", val, SL_MAX_TESS);
+            fprintf(stderr, "%s: --tess: '%s' is not auto, auto:E (0 < E <= 255) or a whole "
+                    "number 1..%d\n", cli_command, val, SL_MAX_TESS);
             return -1;
         }
     } else if (!strcmp(opt, "--threads")) {
         char *end;
         long n = strtol(val, &end, 10);
         if (end == val || *end || n < 1 || n > 256) {
-            fprintf(stderr, "scanlit: --threads: '%s' is not a whole number 1..256\n", val);
+            fprintf(stderr, "%s: --threads: '%s' is not a whole number 1..256\n", cli_command, val);
             return -1;
         }
         o->threads = (int)n;
     } else if (!strcmp(opt, "--shading")) {
         if ((o->shading = sl_shading_parse(val)) < 0) {
-            fprintf(stderr, "scanlit: --shading: unknown method '%s' (one of:", val);
+            fprintf(stderr, "%s: --shading: unknown method '%s' (one of:", cli_command, val);
             for (k = 0; k < sl_shading_count(); k++)
                 fprintf(stderr, " %s", sl_shading_name((sl_shading)k));
             fprintf(stderr, ")\n");
             return -1;
         }
     }
+    else if (!strcmp(opt, "--simd")) { if (cli_pick(opt, val, cli_simd_names, &o->simd) < 0) return -1; }
+    else if (!strcmp(opt, "--view")) { if (cli_pick(opt, val, views, &o->view) < 0) return -1; }
     else if (!strcmp(opt, "--specular")) { if (cli_pick(opt, val, specular, &o->specular) < 0) return -1; }
     else if (!strcmp(opt, "--viewer")) { if (cli_pick(opt, val, viewer, &o->viewer) < 0) return -1; }
     else if (!strcmp(opt, "--interp")) { if (cli_pick(opt, val, interp, &o->interp) < 0) return -1; }

@@ -1,4 +1,4 @@
-/* render_cmd.c — `scanlit render SCENE [options]`. */
+/* render_cmd.c — `scanlit render SCENE|FILE.obj [options]`. */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,9 +10,9 @@
 
 static void render_usage(FILE *f)
 {
-    fprintf(f, "usage: scanlit render SCENE [options]\n"
+    fprintf(f, "usage: scanlit render SCENE|FILE.obj [options]\n"
                "Renders SCENE (- : read from standard input) to an image; options override\n"
-               "the scene file.\n"
+               "the scene file.  FILE.obj is drawn in a scene made around it (--view).\n"
                "  -o OUT                      output image (.png or .ppm; - : PPM on standard\n"
                "                              output)\n%s"
                "  --renderer scanlit|gl       gl: render through the OpenGL reference\n"
@@ -61,7 +61,7 @@ static int parse_render_only(int argc, char **argv, int *i, const char **output,
     if (strcmp(opt, "-o") && strcmp(opt, "--renderer"))
         return 0;
     if (*i + 1 >= argc) {
-        fprintf(stderr, "scanlit: %s needs a value\n", opt);
+        fprintf(stderr, "scanlit render: %s needs a value\n", opt);
         return -1;
     }
     *i += 1;
@@ -135,6 +135,7 @@ int cmd_render(int argc, char **argv)
         scene_path = argv[i];
     }
     if (!scene_path) {
+        fprintf(stderr, "scanlit render: missing SCENE\n");
         render_usage(stderr);
         return EXIT_USAGE;
     }

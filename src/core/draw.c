@@ -9,6 +9,7 @@
  */
 #include <string.h>
 #include "draw.h"
+#include "simd.h"
 
 /* The triangle crosses a clip plane: clip, then draw the polygon as a fan. */
 static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cvert cv[3], unsigned outside_any)
@@ -26,6 +27,124 @@ static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cver
             sl_raster_triangle(d->r, p, &poly[0], &poly[c], &poly[c + 1], &s);
 }
 
+#if SL_SIMD
+/* Flat: the colours of triangles k .. k+3 of the batch not yet coloured;
+ * four of one material in lanes, else one by one (as sl_draw_plain). */
+static void flat_colours(const sl_draw *d, sl_batch *b, int k)
+{
+    int n = b->n - k < 4 ? b->n - k : 4, l, same = n == 4 && b->light4;
+    for (l = 1; l < n; l++)
+        same = same && b->mat[k + l] == b->mat[k];
+    if (same && b->mat[k]) {
+        sl_flat4(d, b, k, b->mat[k]);
+        return;
+    }
+    for (l = 0; l < n; l++)
+        if (b->mat[k + l]) {
+            const sl_xvertex *xv[3];
+            int side = b->side[k + l];
+            xv[0] = b->v[k + l][0]; /* back in the order it came: 0 2 1 */
+            xv[1] = b->back_face[k + l] ? b->v[k + l][2] : b->v[k + l][1];
+            xv[2] = b->back_face[k + l] ? b->v[k + l][1] : b->v[k + l][2];
+            b->flat[k + l] = sl_flat_color(d, xv, b->mat[k + l], side);
+        }
+}
+
+void sl_draw_flush(sl_draw *d)
+{
+    sl_batch *b = d->batch;
+    sl_xvertex *v[4];
+    int i, l;
+    if (!b->n)
+        return;
+    for (i = 0; i < b->nlit; i += 4) { /* four at a time, the last repeated */
+        for (l = 0; l < 4; l++)
+            v[l] = b->lit[i + l < b->nlit ? i + l : b->nlit - 1];
+        sl_light4(d, b->front, b->back, v);
+    }
+    b->nlit = 0;
+    if (d->r->opts.shading == SL_SHADE_FLAT)
+        for (i = 0; i < b->n; i += 4) /* flat: the colours, four at a time */
+            flat_colours(d, b, i);
+    sl_batch_flush(d->r, b);
+}
+
+/* Gouraud: the corners of a triangle not yet lit with its material onto
+ * the batch's list (a corner lit before with another one first has the
+ * batch drawn: it must keep its colour for them); without the vector
+ * lighting, lit here. */
+static SL_NOINLINE void batch_light(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
+                                    const sl_material *back)
+{
+    sl_batch *b = d->batch;
+    int c;
+    if (!b->light4) {
+        sl_vertex_light_corners(d, front, back, xo);
+        return;
+    }
+    for (c = 0; c < 3; c++)
+        if (xo[c]->lit != front && (xo[c]->lit || (b->nlit && b->front != front))) {
+            sl_draw_flush(d);
+            break;
+        }
+    for (c = 0; c < 3; c++)
+        if (xo[c]->lit != front) {
+            xo[c]->lit = front;
+            b->lit[b->nlit++] = xo[c];
+        }
+    b->front = front;
+    b->back = back;
+}
+
+/* Under 64 px each way (the batch's tiny triangles). */
+static int tiny_corners(sl_xvertex *const xo[3])
+{
+    int64_t xl = xo[0]->win.X, xh = xl, yl = xo[0]->win.Y, yh = yl;
+    int c;
+    for (c = 1; c < 3; c++) {
+        xl = xo[c]->win.X < xl ? xo[c]->win.X : xl;
+        xh = xo[c]->win.X > xh ? xo[c]->win.X : xh;
+        yl = xo[c]->win.Y < yl ? xo[c]->win.Y : yl;
+        yh = xo[c]->win.Y > yh ? xo[c]->win.Y : yh;
+    }
+    return xh - xl < 64 * SL_SUBPIXEL && yh - yl < 64 * SL_SUBPIXEL;
+}
+
+/* A plain triangle into the batch (flat: its colours, NULL: found here;
+ * tiny: -1, found here), drawn when the batch is full. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
+                             const sl_material *back, int back_face, const int64_t box[4],
+                             const sl_vec3 flat[2], int tiny)
+{
+    sl_batch *b = d->batch;
+    int side = back_face && d->two_sided, k = b->n;
+    if (d->gouraud && (xo[0]->lit != front || xo[1]->lit != front || xo[2]->lit != front ||
+                       !b->light4)) {
+        batch_light(d, xo, front, back);
+        k = b->n;
+    }
+    b->v[k][0] = xo[0];
+    b->v[k][1] = back_face ? xo[2] : xo[1]; /* counter-clockwise */
+    b->v[k][2] = back_face ? xo[1] : xo[2];
+    b->side[k] = side;
+    b->back_face[k] = back_face;
+    b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
+    b->tiny[k] = tiny < 0 ? tiny_corners(xo) : tiny;
+    if (!d->gouraud) { /* flat: NULL when coloured; phong: the side's material */
+        if (flat)
+            b->flat[k] = flat[side];
+        b->mat[k] = flat ? NULL : side ? back : front;
+    }
+    if ((b->n = k + 1) == SL_BATCH)
+        sl_draw_flush(d);
+}
+#else
+#define batch_add(d, xo, front, back, back_face, box, flat, tiny) ((void)0)
+#endif
+
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
@@ -34,12 +153,30 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
-    if (d->gouraud) {
-        sl_vertex_light_corners(d, front, back, xo);
-    } else {
+#if SL_SIMD
+    if (d->batch && d->r->opts.shading == SL_SHADE_PHONG) {
+        int tiny = tiny_corners(xo);
+        if (sl_batch_takes(d->r, box, tiny)) {
+            batch_add(d, xo, front, back, back_face, box, NULL, tiny);
+        } else { /* set up and drawn alone, after what waits */
+            sl_setup s;
+            sl_draw_flush(d);
+            sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, back_face, &s);
+            sl_draw_culled(d, t, xo, &s);
+        }
+        return;
+    }
+#endif
+    if (!d->gouraud) {
         flat[0] = sl_flat_color(d, xv, front, 0);
         flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
     }
+    if (d->batch) {
+        batch_add(d, xo, front, back, back_face, box, flat, -1);
+        return;
+    }
+    if (d->gouraud)
+        sl_vertex_light_corners(d, front, back, xo);
     sl_raster_cached(d->r, xv, back_face, box, flat);
 }
 
@@ -128,6 +265,86 @@ static SL_NOINLINE void draw_plain_boxed(sl_draw *d, int t, sl_xvertex *const xo
         d->r->stats.triangles_empty++;
 }
 
+#if SL_SIMD
+/* draw_cached for flat and Gouraud through a batch: the cull, the box and
+ * the batch's list in one loop; a triangle to clip has what waits drawn
+ * first, so that the order stays. */
+/* One triangle of draw_batched after its cull (fate). */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, const int32_t band[3])
+{
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    sl_xvertex *xo[3];
+    int64_t box[4];
+    int boxed;
+    if (fate == SL_TRI_DROPPED)
+        return;
+    if (fate == SL_TRI_CULLED) {
+        d->r->stats.triangles_culled++;
+        return;
+    }
+    xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+    if (fate == SL_TRI_CLIPPED) {
+        sl_draw_flush(d);
+        sl_draw_culled(d, t, xo, NULL);
+    } else if ((boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box)) != 0) {
+        const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
+        if (sl_batch_takes(d->r, box, boxed == 2)) {
+            batch_add(d, xo, front, d->back ? d->back : front, fate == SL_TRI_BACK, box, NULL,
+                      boxed == 2);
+        } else { /* phong, not tiny: set up and drawn alone, after what waits */
+            sl_setup s;
+            sl_draw_flush(d);
+            sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, fate == SL_TRI_BACK, &s);
+            sl_draw_culled(d, t, xo, &s);
+        }
+    } else {
+        d->r->stats.triangles_empty++;
+    }
+}
+
+static void draw_batched(sl_draw *d)
+{
+    const uint32_t *ix = d->mesh->tri;
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    sl_renderer *r = d->r;
+    const sl_framebuffer *fb = r->fb;
+    int32_t band[3];
+    int t = 0, cull = r->opts.cull_back, n = d->mesh->ntris;
+    sl_batch batch;
+    batch.n = batch.nlit = 0;
+    batch.light4 = sl_light4_usable(&r->env);
+    d->batch = &batch;
+    band[0] = fb->full_width - 1;
+    band[1] = fb->full_height - fb->y0 - fb->height;
+    band[2] = fb->full_height - fb->y0 - 1;
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2)
+        for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
+            unsigned fr, bk, coded, todo;
+            sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
+            bk &= ~coded;
+            if (cull) {
+                r->stats.triangles_culled += __builtin_popcount(bk);
+                bk = 0;
+            }
+            for (todo = (fr & ~coded) | bk | coded; todo; todo &= todo - 1) {
+                int k = __builtin_ctz(todo);
+                int fate = coded >> k & 1 ? sl_cull_triangle(cv, ix + 3 * k, cull)
+                         : fr >> k & 1 ? SL_TRI_FRONT : SL_TRI_BACK;
+                batched_one(d, t + k, ix + 3 * k, fate, band);
+            }
+        }
+#endif
+    for (; t < n; t++, ix += 3)
+        batched_one(d, t, ix, sl_cull_triangle(cv, ix, cull), band);
+    sl_draw_flush(d);
+    d->batch = NULL;
+}
+#endif
+
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
  * reject and the back-face cull on the packed positions first, in one
  * tight loop, and only what survives goes on. */
@@ -138,6 +355,12 @@ static void draw_cached(sl_draw *d)
     const cull_vert *cv = (const cull_vert *)(const void *)(cache + d->mesh->nverts);
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
+#if SL_SIMD
+    if ((d->plain || r->opts.shading == SL_SHADE_PHONG) && sl_batch_usable(r)) {
+        draw_batched(d);
+        return;
+    }
+#endif
     for (t = 0; t < d->mesh->ntris; t++, ix += 3) {
         int fate = sl_cull_triangle(cv, ix, cull);
         sl_setup s;
@@ -167,24 +390,60 @@ void sl_transform_range(const sl_draw *d, int first, int end)
     /* in pieces, so that the cull's copy is made while they are in cache */
     while (i < end) {
         int piece = end - i < 256 ? end - i : 256;
-        k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx, d->gy,
-                                        d->cache) : i;
+        /* (the SSE2 stage writes the cull's copies as it goes) */
+        int k0 = k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx,
+                                                 d->gy, d->cache) : i;
         for (; k < i + piece; k++)
             sl_vertex_transform(d, k, &d->cache[k]);
-        cull_verts(d, i, i + piece);
+        cull_verts(d, k0, i + piece);
         i += piece;
     }
+}
+
+#if SL_SIMD
+/* Where the first block of sixteen indices with one at least nverts (> 0)
+ * starts, or the end of the whole blocks. */
+static int first_bad_block(const uint32_t *idx, int n, int nverts)
+{
+    const __m128i flip = _mm_set1_epi32((int)0x80000000u);
+    const __m128i last = _mm_xor_si128(_mm_set1_epi32(nverts - 1), flip);
+    int i;
+    for (i = 0; i + 16 <= n; i += 16) {
+        const __m128i *p = (const __m128i *)(const void *)(idx + i);
+        __m128i a = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p), flip), last);
+        __m128i b = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p + 1), flip), last);
+        __m128i c = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p + 2), flip), last);
+        __m128i e = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128(p + 3), flip), last);
+        if (_mm_movemask_epi8(_mm_or_si128(_mm_or_si128(a, b), _mm_or_si128(c, e))))
+            break;
+    }
+    return i;
+}
+#endif
+
+/* The first of the n indices at least nverts, or n when there is none. */
+static int first_bad_index(const uint32_t *idx, int n, int nverts)
+{
+    int i = 0;
+    if (nverts <= 0)
+        return 0;
+#if SL_SIMD
+    i = first_bad_block(idx, n, nverts);
+#endif
+    for (; i < n; i++)
+        if (idx[i] >= (uint32_t)nverts)
+            return i;
+    return n;
 }
 
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
     sl_draw d;
-    int t;
-    for (t = 0; t < 3 * mesh->ntris; t++)
-        if (mesh->tri[t] >= (uint32_t)mesh->nverts)
-            return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
-                                (unsigned long)mesh->tri[t], mesh->nverts);
+    int t = mesh->ntris > 0 ? first_bad_index(mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
+    if (t < 3 * mesh->ntris)
+        return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
+                            (unsigned long)mesh->tri[t], mesh->nverts);
     memset(&d, 0, sizeof d);
     d.r = r;
     d.mesh = mesh;

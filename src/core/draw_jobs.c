@@ -16,6 +16,7 @@
  */
 #include <string.h>
 #include "draw.h"
+#include "simd.h"
 
 #if SL_JOBS
 
@@ -66,11 +67,35 @@ static void transform_job(void *arg, int k)
 static void light_job(void *arg, int k)
 {
     const jobs_draw *j = arg;
-    int first, end, i;
+    int first, end, i, n = 0;
+#if SL_SIMD
+    sl_xvertex *four[4];
+    int vec = j->d->r->simd && sl_light4_usable(&j->d->r->env);
+#endif
     job_range(j->d->mesh->nverts, j->njobs, k, &first, &end);
     for (i = first; i < end; i++)
-        if (j->need[i] && j->d->cache[i].lit != j->front)
+        if (j->need[i] && j->d->cache[i].lit != j->front) {
+#if SL_SIMD
+            if (vec) { /* four at a time (sl_light4: the same colours) */
+                four[n++] = &j->d->cache[i];
+                j->d->cache[i].lit = j->front;
+                if (n == 4) {
+                    sl_light4(j->d, j->front, j->back, four);
+                    n = 0;
+                }
+                continue;
+            }
+#endif
             sl_vertex_light(j->d, j->front, j->back, &j->d->cache[i]);
+        }
+#if SL_SIMD
+    if (n) {
+        for (i = n; i < 4; i++)
+            four[i] = four[0];
+        sl_light4(j->d, j->front, j->back, four);
+    }
+#endif
+    (void)n;
 }
 
 /* Phase 2, job k: the cull of draw.c's draw_cached over triangle range k,
@@ -85,13 +110,26 @@ static void cull_job(void *arg, int k)
     sl_render_stats *st = &j->stats[k];
     listed *out;
     int t, first, end, c, cull = d->r->opts.cull_back;
+    unsigned fr = 0, bk = 0, coded = 0xffu;
+    int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2;
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     out = j->list + first;
     j->first[k] = first;
     for (t = first; t < end; t++) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
-        int fate = sl_cull_triangle(cv, ix, cull);
+        int fate, b = (t - first) & 7;
         int64_t box[4];
+#if SL_AVX2
+        if (b == 0) { /* eight at a time (cull_avx2.c), the rest one by one */
+            coded = 0xffu;
+            if (avx2 && t + 8 <= end)
+                sl_cull8_avx2(cv, ix, &fr, &bk, &coded);
+        }
+#endif
+        (void)avx2;
+        fate = coded >> b & 1 ? sl_cull_triangle(cv, ix, cull)
+             : fr >> b & 1 ? SL_TRI_FRONT
+             : !(bk >> b & 1) ? SL_TRI_DROPPED : cull ? SL_TRI_CULLED : SL_TRI_BACK;
         if (fate == SL_TRI_DROPPED)
             continue;
         if (fate == SL_TRI_CULLED) {
@@ -162,6 +200,12 @@ static void band_job(void *arg, int k)
     r.jobs = NULL;
     memset(&r.stats, 0, sizeof r.stats);
     d.r = &r;
+#if SL_SIMD
+    sl_batch batch;
+    batch.n = batch.nlit = 0;
+    batch.light4 = sl_light4_usable(&r.env);
+    d.batch = (d.plain || r.opts.shading == SL_SHADE_PHONG) && sl_batch_usable(&r) ? &batch : NULL;
+#endif
     for (seg = 0; seg < j->njobs; seg++)
     for (i = 0; i < j->count[seg]; i++) {
         const listed *l = &j->list[j->first[seg] + i];
@@ -171,8 +215,12 @@ static void band_job(void *arg, int k)
             continue; /* not in this band */
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
         if (l->e & 2) {
+#if SL_SIMD
+            if (d.batch) /* what waits is drawn first: the order stays */
+                sl_draw_flush(&d);
+#endif
             sl_draw_culled(&d, (int)(l->e >> 2), xo, NULL);
-        } else if (d.plain) {
+        } else if (d.plain || d.batch) { /* (phong: through the batch) */
             for (c = 0; c < 4; c++)
                 s.box[c] = l->box[c];
             s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
@@ -183,6 +231,10 @@ static void band_job(void *arg, int k)
             sl_draw_culled(&d, (int)(l->e >> 2), xo, &s);
         }
     }
+#if SL_SIMD
+    if (d.batch)
+        sl_draw_flush(&d);
+#endif
     j->fragments[k] = r.stats.fragments_tested;
 }
 

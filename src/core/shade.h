@@ -97,6 +97,8 @@ typedef struct sl_tri {
     int rgb888_zf32;          /* 1: the framebuffer is RGB888 with float depth, and the
                                  loops specialized for it are built (SL_SPAN_SPECIALIZE) */
     int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
+    int phong_sse2;           /* 1: exact Phong's SSE2 loop (simd, RGB888 + float depth,
+                                 and no attenuated or spot light) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
     const sl_material *mat;   /* phong: material of this side */
 #if SL_FAST_METHODS           /* (a small stack for the embedded build) */
@@ -182,6 +184,13 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #else
 #define SL_SIMD 0
 #endif
+#endif
+/* SL_AVX2 1: the AVX2 loops are built too (x86-64, gcc or clang: function
+ * attributes, no -march), chosen at run time when the processor has AVX2. */
+#if SL_SIMD && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SL_AVX2 1
+#else
+#define SL_AVX2 0
 #endif
 
 static inline int sl_depth_pass_k(sl_span *s, int x, int rgb888_zf32)

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scanlit/scene.h"
+#include "scanlit/obj.h"
 #include "tess_auto.h"
 
 #define MAX_SCENE_BYTES (64L * 1024 * 1024)
@@ -51,6 +52,7 @@ void sl_scene_init(sl_scene *s)
     s->global_ambient = sl_v3(0.0f, 0.0f, 0.0f);
     s->opts = sl_render_opts_default();
     s->tess_override = -1;
+    s->simd = -1;
 }
 
 /* All of stream f in a malloc'd buffer with a terminating NUL; `path`
@@ -212,7 +214,8 @@ static double object_tess_error(const sl_scene *s, const sl_object *o)
     return s->tess_override == 0 ? s->tess_error : o->tess_error;
 }
 
-static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
+static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_warnings *warn,
+                       sl_error *err)
 {
     int a, b;
     if (tess == 0 && sl_object_min_tess(o->kind) > 0)
@@ -228,7 +231,7 @@ static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_error *err)
     case SL_OBJ_CUBE:
         return sl_mesh_cube(&o->mesh, o->size, err);
     case SL_OBJ_MESH:
-        return sl_mesh_load_obj(&o->mesh, o->path, o->crease_degrees, err);
+        return sl_mesh_load_obj_warn(&o->mesh, o->path, o->crease_degrees, warn, err);
     }
     return sl_error_set(err, s->path, o->line, "unknown object kind %d", (int)o->kind);
 }
@@ -263,7 +266,7 @@ static const char *kind_name(sl_object_kind k)
     return name ? name : "object";
 }
 
-static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
+static int build_object(const sl_scene *s, sl_object *o, sl_warnings *warn, sl_error *err)
 {
     int tess = object_tess(s, o), least = sl_object_min_tess(o->kind);
     sl_error e;
@@ -275,7 +278,7 @@ static int build_object(const sl_scene *s, sl_object *o, sl_error *err)
         return sl_error_set(err, s->path, o->line, "material index out of range");
     sl_error_clear(&e);
     memset(&o->mesh, 0, sizeof o->mesh);
-    if (build_shape(s, o, tess, &e) == SL_OK)
+    if (build_shape(s, o, tess, warn, &e) == SL_OK)
         return SL_OK;
     memset(&o->mesh, 0, sizeof o->mesh);
     if (o->kind == SL_OBJ_MESH && e.file[0] && e.line > 0) /* the OBJ's own file and line */
@@ -304,6 +307,11 @@ static int too_many(const sl_scene *s, const sl_object *o, long long n, sl_error
 
 int sl_scene_build(sl_scene *s, sl_error *err)
 {
+    return sl_scene_build_warn(s, NULL, err);
+}
+
+int sl_scene_build_warn(sl_scene *s, sl_warnings *warn, sl_error *err)
+{
     long long total = 0;
     int i, a, b;
     if (!s)
@@ -318,7 +326,7 @@ int sl_scene_build(sl_scene *s, sl_error *err)
             return too_many(s, &s->objects[i], total, err);
     }
     for (i = 0, total = 0; i < s->nobjects; i++) {
-        if (build_object(s, &s->objects[i], err) != SL_OK ||
+        if (build_object(s, &s->objects[i], warn, err) != SL_OK ||
             ((total += s->objects[i].mesh.ntris) > SL_MAX_SCENE_TRIANGLES &&
              too_many(s, &s->objects[i], total, err))) {
             release_meshes(s);
@@ -381,6 +389,8 @@ int sl_scene_render(const sl_scene *s, sl_framebuffer *fb, void *scratch, size_t
     if (scratch && scratch_bytes > 0)
         sl_renderer_set_scratch(&r, scratch, scratch_bytes);
     sl_renderer_set_jobs(&r, s->jobs);
+    if (s->simd >= 0)
+        sl_renderer_set_simd(&r, s->simd);
     for (i = 0; i < s->nobjects; i++) {
         const sl_object *o = &s->objects[i];
         const sl_material *front = o->material >= 0 ? &s->materials[o->material] : NULL;
