@@ -6,12 +6,14 @@
  * Each scanlit method is one series: a <polyline data-method="NAME"> through
  * its fixed tessellations in increasing order, a marker a point (colour and
  * shape from the method's index, so a method looks the same in every run),
- * and its `auto` point as a hollow marker labelled "auto"; each fixed point
- * is labelled with its stacks.  The Pareto front over
- * all scanlit points of the scene (no other point is both faster and more
- * accurate) is a wide grey step line beneath.  The OpenGL points are hollow
- * black (llvmpipe) or grey (softpipe) squares (Gouraud) and diamonds
- * (Phong) on dashed lines, each labelled with its stacks.  Labels never
+ * and its `auto` point as a hollow marker labelled "auto" (in a <g
+ * class="auto">); each fixed point is labelled with its stacks.  The
+ * Pareto front over all scanlit points of the scene (no other point is
+ * both faster and more accurate) is a wide grey step line beneath.  The
+ * OpenGL points are hollow black (llvmpipe) or grey (softpipe) squares
+ * (Gouraud) and diamonds (Phong) on dashed lines, each labelled with its
+ * stacks; their `auto` point, drawn on scanlit's own auto mesh, filled and
+ * labelled "auto mesh".  Labels never
  * overlap one another or a marker (bench_labels.c places each beside its
  * point or drops it: the OpenGL points' first, then `auto`, then the
  * scanlit stacks, fewest stacks first).  Ticks at 1, 2, 5
@@ -263,7 +265,9 @@ static void scanlit_series(FILE *f, const axis *ax, const axis *ay, const bench_
     }
     if (autop) {
         double x = map(ax, xval(autop)), y = map(ay, yval(autop));
+        fprintf(f, "<g class=\"auto\">");
         marker(f, slot, x, y, "white", colour);
+        fprintf(f, "</g>\n");
         bench_labels_marker(lab, x, y, MARKER_R);
         bench_labels_want(lab, x, y, "auto", colour, PRI_AUTO);
     }
@@ -284,9 +288,13 @@ static void ref_series(FILE *f, const axis *ax, const axis *ay, const bench_poin
     polyline(f, ax, ay, v, autop ? m - 1 : m);
     for (i = 0; i < m; i++) {
         double x = map(ax, xval(v[i])), y = map(ay, yval(v[i]));
-        marker(f, r->shape, x, y, "white", r->colour);
+        int a = v[i]->tess == BENCH_TESS_AUTO; /* on scanlit's auto mesh: filled */
+        fputs(a ? "<g class=\"auto\">" : "", f);
+        marker(f, r->shape, x, y, a ? r->colour : "white", r->colour);
+        fputs(a ? "</g>\n" : "", f);
         bench_labels_marker(lab, x, y, MARKER_R);
-        bench_labels_want(lab, x, y, bench_tess_name(v[i]->tess, t, sizeof t), r->colour, PRI_REF);
+        bench_labels_want(lab, x, y, a ? "auto mesh" : bench_tess_name(v[i]->tess, t, sizeof t),
+                          r->colour, PRI_REF);
     }
 }
 
@@ -384,6 +392,8 @@ static void legend(FILE *f, const bench_point *p, int n, int scene, const char *
                "</text>\n", LEGEND_X, PLOT_T + 20 + 19.0 * row);
     fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">numbers: stacks"
                "</text>\n", LEGEND_X, PLOT_T + 34 + 19.0 * row);
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">filled OpenGL: "
+               "scanlit's auto mesh</text>\n", LEGEND_X, PLOT_T + 48 + 19.0 * row);
 }
 
 static void panel(FILE *f, const bench_point *p, int n, int scene, int row, bench_labels *lab)
