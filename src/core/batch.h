@@ -70,11 +70,14 @@ typedef struct group8 {
                                             centre (minus its bias), its steps a column
                                             and a row */
 } group8;
-/* Lane l: edge i's functions at the first step's eight centres, and its
- * step a step (4x2: two rows; 8x1: one). */
-static inline __attribute__((target("avx2,popcnt"), always_inline)) void sl_edges8(const group8 *q, int l, int i, int wide, __m256i *e, __m256i *st)
+/* Lane l: edge i's functions at the first step's eight centres, xoff
+ * columns on from the box's first, and its step a step (4x2: two rows;
+ * 8x1: one). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+sl_edges8(const group8 *q, int l, int i, int wide, int xoff, __m256i *e, __m256i *st)
 {
-    const __m256i cols = wide ? _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7) : _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3);
+    const __m256i cols = _mm256_add_epi32(_mm256_set1_epi32(xoff), wide ? _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)
+                                                                         : _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3));
     __m256i f = _mm256_add_epi32(_mm256_set1_epi32(q->F[i][l]),
                                  _mm256_mullo_epi32(_mm256_set1_epi32(q->ex[i][l]), cols));
     if (!wide) /* the upper four lanes: the row above */
@@ -85,8 +88,15 @@ static inline __attribute__((target("avx2,popcnt"), always_inline)) void sl_edge
 
 /* The batch eight triangles at a time (sl_batch_flush with AVX2). */
 void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b);
-/* Exact Phong's tiny triangle, lane l (shade_avx2.c). */
-long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box);
+/* Exact Phong's tiny triangle, lane l (shade_avx2.c): columns box[0..1]
+ * (at most eight), xoff columns on from the triangle's box. */
+long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int xoff);
+/* 1 when a tiny triangle's box is drawn by stamps: at most SL_STAMP_COLS
+ * columns, and the pieces' eight columns within the row. */
+static inline int sl_stamps_fit(const int64_t *box, int width)
+{
+    return box[1] - box[0] < SL_STAMP_COLS && box[0] + ((box[1] - box[0]) | 7) < width;
+}
 #endif
 
 #endif

@@ -103,11 +103,19 @@ typedef struct sl_batch {
 /* 1 when the renderer's flat, Gouraud or Phong triangles inside the clip
  * volume can go through a batch. */
 int sl_batch_usable(const sl_renderer *r);
-/* ... and this one (Phong: the tiny ones at most eight columns wide). */
+/* The widest box the AVX2 stamps draw, in eight-column pieces (a wider
+ * tiny triangle is walked row by row). */
+#define SL_STAMP_COLS 32
+/* ... and this one (Phong: the tiny ones at most eight columns wide,
+ * SL_STAMP_COLS with AVX2). */
 static inline int sl_batch_takes(const sl_renderer *r, const int64_t box[4], int tiny)
 {
-    return r->opts.shading != SL_SHADE_PHONG ||
-           (tiny && box[1] - box[0] < 8 && box[0] + 7 < r->fb->full_width);
+    if (r->opts.shading != SL_SHADE_PHONG)
+        return 1;
+    if (SL_AVX2 && r->simd >= SL_SIMD_AVX2) /* AVX2: stamps in pieces of eight columns */
+        return tiny && box[1] - box[0] < SL_STAMP_COLS &&
+               box[0] + ((box[1] - box[0]) | 7) < r->fb->full_width;
+    return tiny && box[1] - box[0] < 8 && box[0] + 7 < r->fb->full_width;
 }
 /* Sets up and draws the batch's triangles, their corners lit; empties it. */
 void sl_batch_flush(sl_renderer *r, sl_batch *b);

@@ -168,7 +168,7 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
 }
 
 SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box,
-                      const int gouraud, const int wide)
+                      const int gouraud, const int wide, int xoff)
 {
     const sl_framebuffer *fb = r->fb;
     const int rows = wide ? 1 : 2, last = (int)box[3];
@@ -192,7 +192,7 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
     __m256i px = _mm256_setzero_si256();
     long fragments = 0;
     for (i = 0; i < 3; i++)
-        sl_edges8(q, l, i, wide, &e[i], &st[i]);
+        sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
     if (gouraud) {
         cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
         cr = _mm256_mul_ps(_mm256_set1_ps(q->pl[1][1][l]), xc);
@@ -252,6 +252,18 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
     return fragments;
 }
 
+/* Lane l's columns box[0..1] (at most eight), xoff on from its box, by
+ * the kernel of its method. */
+SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud,
+                       int phong, int xoff)
+{
+    if (phong)
+        return sl_phong_tiny8(r, q, l, box, xoff);
+    if (box[1] - box[0] < 4)
+        return gouraud ? tiny8(r, q, l, box, 1, 0, xoff) : tiny8(r, q, l, box, 0, 0, xoff);
+    return gouraud ? tiny8(r, q, l, box, 1, 1, xoff) : tiny8(r, q, l, box, 0, 1, xoff);
+}
+
 /* Lane l by raster_rows.c's row loops, from its planes. */
 static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
 {
@@ -297,14 +309,25 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
         for (l = 0; l < q.n; l++) {
             const int64_t *box = b->box[g + l];
             r->stats.triangles_drawn++;
-            if (phong) /* tiny ones only (sl_batch_takes) */
-                fragments += sl_phong_tiny8(r, &q, l, box);
-            else if (!b->tiny[g + l] || box[1] - box[0] >= 8 || box[0] + 7 >= width)
+            if (!phong && (!b->tiny[g + l] || !sl_stamps_fit(box, width))) {
                 rows8(r, &q, l, gouraud);
-            else if (box[1] - box[0] < 4)
-                fragments += gouraud ? tiny8(r, &q, l, box, 1, 0) : tiny8(r, &q, l, box, 0, 0);
-            else
-                fragments += gouraud ? tiny8(r, &q, l, box, 1, 1) : tiny8(r, &q, l, box, 0, 1);
+                continue;
+            }
+            /* stamps (phong: the tiny ones only, sl_batch_takes); a box wider
+             * than eight columns in pieces of eight */
+            if (box[1] - box[0] < 8) {
+                fragments += stamps(r, &q, l, box, gouraud, phong, 0);
+            } else {
+                int64_t piece[4];
+                int xoff;
+                piece[2] = box[2];
+                piece[3] = box[3];
+                for (xoff = 0; box[0] + xoff <= box[1]; xoff += 8) {
+                    piece[0] = box[0] + xoff;
+                    piece[1] = piece[0] + 7 < box[1] ? piece[0] + 7 : box[1];
+                    fragments += stamps(r, &q, l, piece, gouraud, phong, xoff);
+                }
+            }
         }
     }
     r->stats.fragments_tested += fragments;

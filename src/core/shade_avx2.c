@@ -179,7 +179,8 @@ AVX2_FN __m256 pv8(const group8 *q, int k, int l, __m256 yc, __m256 xc)
 }
 
 /* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1). */
-AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide)
+AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide,
+                    int xoff)
 {
     const sl_framebuffer *fb = r->fb;
     const sl_batch *b = q->b;
@@ -200,7 +201,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     __m256i e[3], st[3];
     long fragments = 0;
     for (i = 0; i < 3; i++)
-        sl_edges8(q, l, i, wide, &e[i], &st[i]);
+        sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
     for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
@@ -255,9 +256,9 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
 }
 
 __attribute__((target("avx2,popcnt"))) long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l,
-                                                          const int64_t *box)
+                                                          const int64_t *box, int xoff)
 {
-    return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0) : phong8(r, q, l, box, 1);
+    return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0, xoff) : phong8(r, q, l, box, 1, xoff);
 }
 
 /* Gouraud: the colour of one side of eight vertices lit with m (the
