@@ -64,8 +64,13 @@ static void span_phong(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int 
     float qr[6], wr = t->w.a0 + t->w.dy * y, sign = t->side ? -1.0f : 1.0f;
     int k, x;
 #if SL_SIMD
-    if (t->phong_sse2)
+    if (t->phong_sse2) {
+#if SL_AVX2
+        if (r->simd >= SL_SIMD_AVX2) /* eight lanes first, then four */
+            xl = sl_span_phong_avx2(r, t, s, xl, xr, y);
+#endif
         xl = span_phong_sse2(r, t, s, xl, xr, y);
+    }
 #endif
     for (k = 0; k < 6; k++)
         qr[k] = t->vary[k].a0 + t->vary[k].dy * y;

@@ -301,4 +301,52 @@ __attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl
         light_side8(d, back, v, 1);
 }
 
+/* shade.c's span_phong_sse2 eight fragments a step: the same operations
+ * in each lane, the equation by shade8.  Returns where it stopped (the
+ * span's last one to seven fragments, or the row's last seven columns,
+ * are the four-lane and scalar loops'). */
+__attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, const sl_tri *t, sl_span *s,
+                                                             int xl, int xr, float y)
+{
+    const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+    __m256 qr[6], dq[6], wr = _mm256_set1_ps(t->w.a0 + t->w.dy * y), dw = _mm256_set1_ps(t->w.dx);
+    __m256 sign = _mm256_set1_ps(t->side ? -1.0f : 1.0f), zr = _mm256_set1_ps(s->zr), dz = _mm256_set1_ps(s->dz);
+    int k, x, width = r->fb->full_width;
+    for (k = 0; k < 6; k++) {
+        qr[k] = _mm256_set1_ps(t->vary[k].a0 + t->vary[k].dy * y);
+        dq[k] = _mm256_set1_ps(t->vary[k].dx);
+    }
+    for (x = xl; x + 7 <= xr && x + 7 < width; x += 8) {
+        __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes), inv, c[3], z, old, pass;
+        v3x8 P, N;
+        int m;
+        /* the depth test: sl_span_z, clamped, "less" */
+        z = clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
+        old = _mm256_loadu_ps(s->zb + x);
+        pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
+        if (!(m = _mm256_movemask_ps(pass)))
+            continue;
+        _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
+        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(wr, _mm256_mul_ps(dw, xc)));
+        /* P = (P/w) w, N = ((N/w) w) sign */
+        P.x = _mm256_mul_ps(_mm256_add_ps(qr[0], _mm256_mul_ps(dq[0], xc)), inv);
+        P.y = _mm256_mul_ps(_mm256_add_ps(qr[1], _mm256_mul_ps(dq[1], xc)), inv);
+        P.z = _mm256_mul_ps(_mm256_add_ps(qr[2], _mm256_mul_ps(dq[2], xc)), inv);
+        N.x = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[3], _mm256_mul_ps(dq[3], xc)), inv), sign);
+        N.y = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[4], _mm256_mul_ps(dq[4], xc)), inv), sign);
+        N.z = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[5], _mm256_mul_ps(dq[5], xc)), inv), sign);
+        shade8(&r->env, t->mat, t->sep_spec, P, N, m, c);
+        {
+            __m256i rgb = _mm256_or_si256(unorm8_8(c[0]), _mm256_or_si256(_mm256_slli_epi32(unorm8_8(c[1]), 8),
+                                                                           _mm256_slli_epi32(unorm8_8(c[2]), 16)));
+            uint8_t *p = s->crow + 3 * (size_t)x;
+            if (m & 15)
+                store4(p, _mm256_castsi256_si128(rgb), m & 15);
+            if (m >> 4)
+                store4(p + 12, _mm256_extracti128_si256(rgb, 1), m >> 4);
+        }
+    }
+    return x;
+}
+
 #endif

@@ -179,6 +179,11 @@ static inline __m128 sse_fast_spec(__m128 base, float n, float spec_min)
     return _mm_and_ps(live, sse_select(sat, one, pw));
 }
 
+#if SL_AVX2
+/* span_phong_sse2 eight fragments a step (shade_avx2.c); returns where it
+ * stopped. */
+int sl_span_phong_avx2(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
+#endif
 /* 1 when sl_light4 and sl_shade4 can light for env (no attenuation, no
  * spot). */
 int sl_light4_usable(const sl_lighting *env);
