@@ -243,6 +243,17 @@ AVX2_FN __m256 finite8(__m256 v) /* v - v == 0 */
     return _mm256_cmp_ps(_mm256_sub_ps(v, v), _mm256_setzero_ps(), _CMP_EQ_OQ);
 }
 
+/* Lanes 0-3 (h 0) or 4-7 (h 1) of v. */
+AVX2_FN __m128 half_ps(int h, __m256 v)
+{
+    return h ? _mm256_extractf128_ps(v, 1) : _mm256_castps256_ps128(v);
+}
+
+AVX2_FN __m128i half_si(int h, __m256i v)
+{
+    return h ? _mm256_extracti128_si256(v, 1) : _mm256_castsi256_si128(v);
+}
+
 AVX2_FN __m256i snap8(__m256 v, int *slow)
 {
     __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(0.5f)), _mm256_set1_ps((float)SL_SUBPIXEL));
@@ -310,15 +321,11 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     {
         __m256i X = snap8(wx, &slow), Y = snap8(wy, &slow);
         for (h = 0; h < 2; h++) {
-#define SL_HALF(v) (h ? _mm256_extractf128_ps(v, 1) : _mm256_castps256_ps128(v))
-#define SL_HALFI(v) (h ? _mm256_extracti128_si256(v, 1) : _mm256_castsi256_si128(v))
-            q[h].e.x = SL_HALF(e.x); q[h].e.y = SL_HALF(e.y); q[h].e.z = SL_HALF(e.z); q[h].e.w = SL_HALF(e.w);
-            q[h].n.x = SL_HALF(nn.x); q[h].n.y = SL_HALF(nn.y); q[h].n.z = SL_HALF(nn.z); q[h].n.w = q[h].n.z;
-            q[h].c.x = SL_HALF(c.x); q[h].c.y = SL_HALF(c.y); q[h].c.z = SL_HALF(c.z); q[h].c.w = SL_HALF(c.w);
-            q[h].wx = SL_HALF(wx); q[h].wy = SL_HALF(wy); q[h].wz = SL_HALF(wz); q[h].iw = SL_HALF(iw);
-            q[h].code = SL_HALFI(code); q[h].X = SL_HALFI(X); q[h].Y = SL_HALFI(Y);
-#undef SL_HALF
-#undef SL_HALFI
+            q[h].e.x = half_ps(h, e.x); q[h].e.y = half_ps(h, e.y); q[h].e.z = half_ps(h, e.z); q[h].e.w = half_ps(h, e.w);
+            q[h].n.x = half_ps(h, nn.x); q[h].n.y = half_ps(h, nn.y); q[h].n.z = half_ps(h, nn.z); q[h].n.w = q[h].n.z;
+            q[h].c.x = half_ps(h, c.x); q[h].c.y = half_ps(h, c.y); q[h].c.z = half_ps(h, c.z); q[h].c.w = half_ps(h, c.w);
+            q[h].wx = half_ps(h, wx); q[h].wy = half_ps(h, wy); q[h].wz = half_ps(h, wz); q[h].iw = half_ps(h, iw);
+            q[h].code = half_si(h, code); q[h].X = half_si(h, X); q[h].Y = half_si(h, Y);
             q[h].ok = okm >> (4 * h) & 15;
             q[h].slow = slow >> (4 * h) & 15;
             store4(r, &q[h], o + 4 * h, cv + 4 * h);
