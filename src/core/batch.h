@@ -26,38 +26,10 @@ typedef struct group {
     float pw[3][4], pv[6][3][4];
 } group;
 
-/* The four 3-byte pixels of rgb's lanes (r | g << 8 | b << 16), stored at
- * p where mask m is set: packed into 12 bytes, merged with what is there. */
-static const uint64_t sl_keep_lo[16] = {
-    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
-    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull,
-    0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
-    0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull};
-static const uint32_t sl_keep_hi[16] = {0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff, 0xffffff00u, 0xffffff00u,
-                                     0xffffff00u, 0xffffff00u, 0xffffffffu, 0xffffffffu,
-                                     0xffffffffu, 0xffffffffu};
-static inline void sl_store12(uint8_t *p, __m128i rgb, int m)
-{
-    uint64_t a = (uint64_t)_mm_cvtsi128_si64(rgb), b = (uint64_t)_mm_cvtsi128_si64(_mm_srli_si128(rgb, 8));
-    uint64_t lo = (a & 0xffffffu) | (a >> 32) << 24 | b << 48;
-    uint32_t hi = (uint32_t)((b >> 16) & 0xffu) | (uint32_t)(b >> 32) << 8;
-    if (m != 15) {
-        uint64_t olo;
-        uint32_t ohi;
-        memcpy(&olo, p, 8);
-        memcpy(&ohi, p + 8, 4);
-        lo = (lo & sl_keep_lo[m]) | (olo & ~sl_keep_lo[m]);
-        hi = (hi & sl_keep_hi[m]) | (ohi & ~sl_keep_hi[m]);
-    }
-    memcpy(p, &lo, 8);
-    memcpy(p + 8, &hi, 4);
-}
-
-/* AVX2 (x86-64, gcc or clang): tiny triangles as 4x2 (at most four
- * columns wide) or 8x1 stamps, the same operations as raster_batch.c's
- * four-column groups; returns the fragments tested. */
+/* AVX2 (x86-64, gcc or clang): the batch eight triangles at a time, tiny
+ * ones as 4x2 or 8x1 stamps (raster_avx2.c, shade_avx2.c). */
 #if SL_AVX2
-#include <immintrin.h>
+#include "simd_avx2.h"
 /* Eight triangles of the batch, set up (raster_avx2.c): lane l is triangle
  * g + l; each plane a0, dx, dy as arrays over the lanes. */
 typedef struct group8 {

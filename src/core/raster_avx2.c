@@ -20,44 +20,9 @@
 #include "batch.h"
 
 #if SL_SIMD && SL_AVX2
-#include <immintrin.h>
-
-#define SL_AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
-
-SL_AVX2_FN __m256 clamp01_8(__m256 v)
-{
-    /* max(v, 0) is v > 0 ? v : 0 (NaN -> 0), then min(., 1): sl_clampf */
-    return _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
-}
-
-SL_AVX2_FN __m256i unorm8_8(__m256 c) /* sse_unorm8 in eight lanes */
-{
-    __m256 t = _mm256_mul_ps(clamp01_8(c), _mm256_set1_ps(255.0f));
-    t = _mm256_add_ps(t, _mm256_set1_ps(12582912.0f));
-    return _mm256_and_si256(_mm256_castps_si256(t), _mm256_set1_epi32(0xff));
-}
-
 /* The 3-byte pixels of rgb's four lanes (r | g << 8 | b << 16) where m is
  * set, at p: packed into 12 bytes by one byte shuffle, merged with what is
  * there unless all four are set. */
-SL_AVX2_FN void store4(uint8_t *p, __m128i rgb, int m)
-{
-    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-    __m128i v = _mm_shuffle_epi8(rgb, pack);
-    uint64_t lo = (uint64_t)_mm_cvtsi128_si64(v);
-    uint32_t hi = (uint32_t)_mm_extract_epi32(v, 2);
-    if (m != 15) {
-        uint64_t olo;
-        uint32_t ohi;
-        memcpy(&olo, p, 8);
-        memcpy(&ohi, p + 8, 4);
-        lo = (lo & sl_keep_lo[m]) | (olo & ~sl_keep_lo[m]);
-        hi = (hi & sl_keep_hi[m]) | (ohi & ~sl_keep_hi[m]);
-    }
-    memcpy(p, &lo, 8);
-    memcpy(p + 8, &hi, 4);
-}
-
 /* Lane l of the group: a 4x2 stamp a step (wide 0: the box at most four
  * columns wide; lanes 4-7 are the row above) or 8x1 (wide 1: lanes 4-7 are
  * columns 4-7). */
@@ -219,7 +184,7 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
         if (m) {
             /* the lanes' rows' centres, (float)row + 0.5f each */
             __m256 yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
-            __m256 z = clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
+            __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
             float *zb = fb->depth + zo;
             uint8_t *cp = fb->color + co;
             __m128 olo = _mm_loadu_ps(zb);
@@ -237,15 +202,11 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
                 if (gouraud) {
                     __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
                                                _mm256_add_ps(_mm256_add_ps(aw, _mm256_mul_ps(yw, yc)), cw));
-                    __m256i r8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ar, _mm256_mul_ps(yr, yc)), cr), inv));
-                    __m256i g8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ag, _mm256_mul_ps(yg, yc)), cg), inv));
-                    __m256i b8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ab, _mm256_mul_ps(yb, yc)), cb), inv));
-                    rgb = _mm256_or_si256(r8, _mm256_or_si256(_mm256_slli_epi32(g8, 8), _mm256_slli_epi32(b8, 16)));
+                    rgb = sl_rgb8_8(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ar, _mm256_mul_ps(yr, yc)), cr), inv),
+                                    _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ag, _mm256_mul_ps(yg, yc)), cg), inv),
+                                    _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ab, _mm256_mul_ps(yb, yc)), cb), inv));
                 }
-                if (pm & 15)
-                    store4(cp, _mm256_castsi256_si128(rgb), pm & 15);
-                if (pm >> 4)
-                    store4(cp + hc, _mm256_extracti128_si256(rgb, 1), pm >> 4);
+                sl_store24_avx2(cp, cp + hc, rgb, pm);
             }
         }
     }

@@ -21,7 +21,7 @@
 #include <string.h>
 #include "shade.h"
 #include "edge.h"
-#include "simd.h"
+#include "simd_avx2.h"
 
 /* ---- portable: any framebuffer ------------------------------------------ */
 
@@ -286,40 +286,7 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 }
 
 #if SL_AVX2
-#include <immintrin.h>
-#define AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
-
-AVX2_FN __m256 clamp01_8(__m256 v) /* sse_clamp01 in eight lanes */
-{
-    return _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
-}
-
-AVX2_FN __m256i unorm8_8(__m256 c)
-{
-    __m256 t = _mm256_add_ps(_mm256_mul_ps(clamp01_8(c), _mm256_set1_ps(255.0f)), _mm256_set1_ps(12582912.0f));
-    return _mm256_and_si256(_mm256_castps_si256(t), _mm256_set1_epi32(0xff));
-}
-
-/* The 3-byte pixels of rgb's four lanes where m is set, at p. */
-AVX2_FN void store4_8(uint8_t *p, __m128i rgb, int m)
-{
-    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-    __m128i v = _mm_shuffle_epi8(rgb, pack);
-    uint32_t px[4];
-    if (m == 15) {
-        uint64_t lo = (uint64_t)_mm_cvtsi128_si64(v);
-        uint32_t hi = (uint32_t)_mm_extract_epi32(v, 2);
-        memcpy(p, &lo, 8);
-        memcpy(p + 8, &hi, 4);
-        return;
-    }
-    _mm_storeu_si128((__m128i *)(void *)px, rgb);
-    while (m) {
-        int l = __builtin_ctz((unsigned)m);
-        memcpy(p + 3 * l, &px[l], 3);
-        m &= m - 1;
-    }
-}
+#define AVX2_FN SL_AVX2_FN
 
 /* shade_row eight columns a step (AVX2): the same operations as shade4 in
  * each lane; the columns past the row's last eight, the scalar loop's. */
@@ -355,7 +322,7 @@ AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
         }
         xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes);
         live = _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ);
-        z = clamp01_8(_mm256_add_ps(bz, _mm256_mul_ps(dz, xc)));
+        z = sl_clamp01_8(_mm256_add_ps(bz, _mm256_mul_ps(dz, xc)));
         old = _mm256_loadu_ps(zb + x);
         pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), live);
         if (!(m = _mm256_movemask_ps(pass)))
@@ -363,15 +330,11 @@ AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
         _mm256_storeu_ps(zb + x, _mm256_blendv_ps(old, z, pass));
         if (gouraud) {
             __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(bw, _mm256_mul_ps(dw, xc)));
-            __m256i r8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(bR, _mm256_mul_ps(dr, xc)), inv));
-            __m256i g8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(bG, _mm256_mul_ps(dg, xc)), inv));
-            __m256i b8 = unorm8_8(_mm256_mul_ps(_mm256_add_ps(bB, _mm256_mul_ps(db, xc)), inv));
-            px = _mm256_or_si256(r8, _mm256_or_si256(_mm256_slli_epi32(g8, 8), _mm256_slli_epi32(b8, 16)));
+            px = sl_rgb8_8(_mm256_mul_ps(_mm256_add_ps(bR, _mm256_mul_ps(dr, xc)), inv),
+                           _mm256_mul_ps(_mm256_add_ps(bG, _mm256_mul_ps(dg, xc)), inv),
+                           _mm256_mul_ps(_mm256_add_ps(bB, _mm256_mul_ps(db, xc)), inv));
         }
-        if (m & 15)
-            store4_8(crow + 3 * (size_t)x, _mm256_castsi256_si128(px), m & 15);
-        if (m >> 4)
-            store4_8(crow + 3 * (size_t)x + 12, _mm256_extracti128_si256(px, 1), m >> 4);
+        sl_store24_avx2(crow + 3 * (size_t)x, crow + 3 * (size_t)x + 12, px, m);
     }
 }
 

@@ -14,9 +14,7 @@
 #include "batch.h"
 
 #if SL_SIMD && SL_AVX2
-#include <immintrin.h>
-
-#define AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
+#define AVX2_FN SL_AVX2_FN
 
 typedef struct v3x8 { __m256 x, y, z; } v3x8;
 
@@ -46,17 +44,6 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
     o.y = _mm256_set1_ps(v.y);
     o.z = _mm256_set1_ps(v.z);
     return o;
-}
-
-AVX2_FN __m256 clamp01_8(__m256 v) /* sl_clampf(v, 0, 1), NaN -> 0 */
-{
-    return _mm256_min_ps(_mm256_max_ps(v, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
-}
-
-AVX2_FN __m256i unorm8_8(__m256 c)
-{
-    __m256 t = _mm256_add_ps(_mm256_mul_ps(clamp01_8(c), _mm256_set1_ps(255.0f)), _mm256_set1_ps(12582912.0f));
-    return _mm256_and_si256(_mm256_castps_si256(t), _mm256_set1_epi32(0xff));
 }
 
 /* One light added to the lanes' sums (light_simd.c's light4, w = 1). */
@@ -141,34 +128,14 @@ AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 
     amb.y = _mm256_add_ps(_mm256_set1_ps(m->ke.y), amb.y);
     amb.z = _mm256_add_ps(_mm256_set1_ps(m->ke.z), amb.z);
     if (sep) {
-        c[0] = _mm256_add_ps(clamp01_8(_mm256_add_ps(amb.x, dif.x)), clamp01_8(spe.x));
-        c[1] = _mm256_add_ps(clamp01_8(_mm256_add_ps(amb.y, dif.y)), clamp01_8(spe.y));
-        c[2] = _mm256_add_ps(clamp01_8(_mm256_add_ps(amb.z, dif.z)), clamp01_8(spe.z));
+        c[0] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.x, dif.x)), sl_clamp01_8(spe.x));
+        c[1] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.y, dif.y)), sl_clamp01_8(spe.y));
+        c[2] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.z, dif.z)), sl_clamp01_8(spe.z));
     } else {
-        c[0] = clamp01_8(_mm256_add_ps(amb.x, _mm256_add_ps(dif.x, spe.x)));
-        c[1] = clamp01_8(_mm256_add_ps(amb.y, _mm256_add_ps(dif.y, spe.y)));
-        c[2] = clamp01_8(_mm256_add_ps(amb.z, _mm256_add_ps(dif.z, spe.z)));
+        c[0] = sl_clamp01_8(_mm256_add_ps(amb.x, _mm256_add_ps(dif.x, spe.x)));
+        c[1] = sl_clamp01_8(_mm256_add_ps(amb.y, _mm256_add_ps(dif.y, spe.y)));
+        c[2] = sl_clamp01_8(_mm256_add_ps(amb.z, _mm256_add_ps(dif.z, spe.z)));
     }
-}
-
-/* sl_store12 of a vector's four lanes where m is set, packed by a byte
- * shuffle. */
-AVX2_FN void store4(uint8_t *p, __m128i rgb, int m)
-{
-    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-    __m128i v = _mm_shuffle_epi8(rgb, pack);
-    uint64_t lo = (uint64_t)_mm_cvtsi128_si64(v);
-    uint32_t hi = (uint32_t)_mm_extract_epi32(v, 2);
-    if (m != 15) {
-        uint64_t olo;
-        uint32_t ohi;
-        memcpy(&olo, p, 8);
-        memcpy(&ohi, p + 8, 4);
-        lo = (lo & sl_keep_lo[m]) | (olo & ~sl_keep_lo[m]);
-        hi = (hi & sl_keep_hi[m]) | (ohi & ~sl_keep_hi[m]);
-    }
-    memcpy(p, &lo, 8);
-    memcpy(p + 8, &hi, 4);
 }
 
 /* Varying k of lane l at the centres (xc, yc): (a0 + dy*yc) + dx*xc. */
@@ -219,7 +186,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         fragments += __builtin_popcount((unsigned)cm);
         /* each lane's row centre, (float)row + 0.5f; the planes' row parts, then the column's */
         yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
-        z = clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
+        z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
                                                   _mm256_mul_ps(_mm256_set1_ps(q->zdy[l]), yc)), cz));
         old = _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : _mm_loadu_ps(zb), _mm_loadu_ps(zb));
         pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
@@ -242,15 +209,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         N.y = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 4, l, yc, xc), inv), sign);
         N.z = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 5, l, yc, xc), inv), sign);
         shade8(&r->env, m, sep, P, N, pm, c);
-        {
-            __m256i rgb = _mm256_or_si256(unorm8_8(c[0]), _mm256_or_si256(_mm256_slli_epi32(unorm8_8(c[1]), 8),
-                                                                           _mm256_slli_epi32(unorm8_8(c[2]), 16)));
-            uint8_t *cp = fb->color + co;
-            if (pm & 15)
-                store4(cp, _mm256_castsi256_si128(rgb), pm & 15);
-            if (pm >> 4)
-                store4(cp + hc, _mm256_extracti128_si256(rgb, 1), pm >> 4);
-        }
+        sl_store24_avx2(fb->color + co, fb->color + co + hc, sl_rgb8_8(c[0], c[1], c[2]), pm);
     }
     return fragments;
 }
@@ -321,7 +280,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         v3x8 P, N;
         int m;
         /* the depth test: sl_span_z, clamped, "less" */
-        z = clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
+        z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
         old = _mm256_loadu_ps(s->zb + x);
         pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
         if (!(m = _mm256_movemask_ps(pass)))
@@ -336,15 +295,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         N.y = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[4], _mm256_mul_ps(dq[4], xc)), inv), sign);
         N.z = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[5], _mm256_mul_ps(dq[5], xc)), inv), sign);
         shade8(&r->env, t->mat, t->sep_spec, P, N, m, c);
-        {
-            __m256i rgb = _mm256_or_si256(unorm8_8(c[0]), _mm256_or_si256(_mm256_slli_epi32(unorm8_8(c[1]), 8),
-                                                                           _mm256_slli_epi32(unorm8_8(c[2]), 16)));
-            uint8_t *p = s->crow + 3 * (size_t)x;
-            if (m & 15)
-                store4(p, _mm256_castsi256_si128(rgb), m & 15);
-            if (m >> 4)
-                store4(p + 12, _mm256_extracti128_si256(rgb, 1), m >> 4);
-        }
+        sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
     }
     return x;
 }

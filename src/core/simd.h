@@ -103,6 +103,40 @@ static inline void sse_store_rgb(const sl_span *s, int x, __m128i r, __m128i g, 
     store3(s->crow + 3 * (size_t)x, px, m);
 }
 
+/* Four 3-byte pixels already packed into 12 bytes (lo: the first 8, hi:
+ * the last 4) stored at p where mask m is set: the whole 12 bytes, or
+ * merged with what is there (the lanes of m only). */
+static inline void sl_store12_packed(uint8_t *p, uint64_t lo, uint32_t hi, int m)
+{
+    static const uint64_t keep_lo[16] = {
+        0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
+        0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull,
+        0, 0xffffffull, 0xffffff000000ull, 0xffffffffffffull, 0xffff000000000000ull,
+        0xffff000000ffffffull, 0xffffffffff000000ull, 0xffffffffffffffffull};
+    static const uint32_t keep_hi[16] = {0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff, 0xffffff00u, 0xffffff00u,
+                                         0xffffff00u, 0xffffff00u, 0xffffffffu, 0xffffffffu,
+                                         0xffffffffu, 0xffffffffu};
+    if (m != 15) {
+        uint64_t olo;
+        uint32_t ohi;
+        memcpy(&olo, p, 8);
+        memcpy(&ohi, p + 8, 4);
+        lo = (lo & keep_lo[m]) | (olo & ~keep_lo[m]);
+        hi = (hi & keep_hi[m]) | (ohi & ~keep_hi[m]);
+    }
+    memcpy(p, &lo, 8);
+    memcpy(p + 8, &hi, 4);
+}
+
+/* The pixels of rgb's four lanes (r | g << 8 | b << 16) where m is set,
+ * at p: packed into 12 bytes by shifts (SSE2 has no byte shuffle). */
+static inline void sl_store12(uint8_t *p, __m128i rgb, int m)
+{
+    uint64_t a = (uint64_t)_mm_cvtsi128_si64(rgb), b = (uint64_t)_mm_cvtsi128_si64(_mm_srli_si128(rgb, 8));
+    sl_store12_packed(p, (a & 0xffffffu) | (a >> 32) << 24 | b << 48,
+                      (uint32_t)((b >> 16) & 0xffu) | (uint32_t)(b >> 32) << 8, m);
+}
+
 /* sl_v3_dot of three-lane-vector pairs: (a.x b.x + a.y b.y) + a.z b.z */
 static inline __m128 sse_dot(const __m128 *a, const __m128 *b)
 {

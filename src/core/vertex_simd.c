@@ -9,6 +9,7 @@
  * the cache it fills is bit for bit the scalar one.
  */
 #include "draw.h" /* SL_SIMD, cull_vert */
+#include "simd_avx2.h"
 
 #if SL_SIMD
 #include <emmintrin.h>
@@ -209,8 +210,7 @@ static void transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
 }
 
 #if SL_AVX2
-#include <immintrin.h>
-#define AVX2_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
+#define AVX2_FN SL_AVX2_FN
 
 typedef struct v8 { __m256 x, y, z, w; } v8;
 
