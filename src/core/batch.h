@@ -26,6 +26,11 @@ typedef struct group {
     float pw[3][4], pv[6][3][4];
 } group;
 
+/* Triangle i of the batch by raster_rows.c's row loops, from its planes:
+ * depth z (a0, dx, dy) and, Gouraud, pl = 1/w, r/w, g/w, b/w. */
+void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], float pl[4][3],
+                   int gouraud);
+
 /* AVX2 (x86-64, gcc or clang): the batch eight triangles at a time, tiny
  * ones as 4x2 or 8x1 stamps (raster_avx2.c, shade_avx2.c). */
 #if SL_AVX2

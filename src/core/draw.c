@@ -43,9 +43,9 @@ static void flat_colours(const sl_draw *d, sl_batch *b, int k)
         if (b->mat[k + l]) {
             const sl_xvertex *xv[3];
             int side = b->side[k + l];
-            xv[0] = b->v[k + l][0]; /* back in the order it came: 0 2 1 */
-            xv[1] = b->back_face[k + l] ? b->v[k + l][2] : b->v[k + l][1];
-            xv[2] = b->back_face[k + l] ? b->v[k + l][1] : b->v[k + l][2];
+            xv[0] = sl_batch_corner(b, k + l, 0); /* back in the order it came: 0 2 1 */
+            xv[1] = sl_batch_corner(b, k + l, b->back_face[k + l] ? 2 : 1);
+            xv[2] = sl_batch_corner(b, k + l, b->back_face[k + l] ? 1 : 2);
             b->flat[k + l] = sl_flat_color(d, xv, b->mat[k + l], side);
         }
 }
@@ -136,12 +136,9 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
         batch_light(d, xo, front, back);
         k = b->n;
     }
-    b->v[k][0] = xo[0];
-    b->v[k][1] = back_face ? xo[2] : xo[1]; /* counter-clockwise */
-    b->v[k][2] = back_face ? xo[1] : xo[2];
-    b->vi[0][k] = (uint32_t)(b->v[k][0] - b->cache);
-    b->vi[1][k] = (uint32_t)(b->v[k][1] - b->cache);
-    b->vi[2][k] = (uint32_t)(b->v[k][2] - b->cache);
+    b->vi[0][k] = (uint32_t)(xo[0] - b->cache);
+    b->vi[1][k] = (uint32_t)((back_face ? xo[2] : xo[1]) - b->cache); /* counter-clockwise */
+    b->vi[2][k] = (uint32_t)((back_face ? xo[1] : xo[2]) - b->cache);
     b->side[k] = side;
     b->back_face[k] = back_face;
     b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];

@@ -79,27 +79,32 @@ void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, uns
                    unsigned *coded, const int32_t band[3], sl_box8 *boxes);
 #endif
 
-/* Flat and Gouraud triangles inside the clip volume, culled and boxed,
- * waiting to be lit and set up together (SSE2 builds): their corners
- * counter-clockwise, the side shown, its flat colour; the corners still
- * to light, all with one material pair.  They are drawn in the order they
- * came, so the bytes are those of one at a time. */
+/* Flat, Gouraud and exact-Phong triangles inside the clip volume, culled
+ * and boxed, waiting to be lit and set up together (SSE2 builds): their
+ * corners counter-clockwise (as indices in the vertex cache), the side
+ * shown, its flat colour or material; the corners still to light, all
+ * with one material pair.  They are drawn in the order they came, so the
+ * bytes are those of one at a time. */
 #define SL_BATCH 16
 typedef struct sl_batch {
     int n, nlit;
-    const sl_xvertex *v[SL_BATCH][3];
+    const sl_xvertex *cache; /* the cache the corners are in */
+    uint32_t vi[3][SL_BATCH]; /* their indices, corner by corner (AVX2: gathered) */
     int side[SL_BATCH];
     int64_t box[SL_BATCH][4];
     int tiny[SL_BATCH];     /* under 64 px each way (raster_batch.c) */
     sl_vec3 flat[SL_BATCH];
     const sl_material *mat[SL_BATCH]; /* flat, lit at the flush: the side's material */
     int back_face[SL_BATCH];
-    const sl_xvertex *cache; /* the cache v[][] points into, and the corners' indices in */
-    uint32_t vi[3][SL_BATCH]; /* it, corner by corner (AVX2: gathered) */
     sl_xvertex *lit[3 * SL_BATCH];
     const sl_material *front, *back;
     int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */
 } sl_batch;
+/* Corner c (counter-clockwise) of the batch's triangle k. */
+static inline const sl_xvertex *sl_batch_corner(const sl_batch *b, int k, int c)
+{
+    return b->cache + b->vi[c][k];
+}
 /* 1 when the renderer's flat, Gouraud or Phong triangles inside the clip
  * volume can go through a batch. */
 int sl_batch_usable(const sl_renderer *r);

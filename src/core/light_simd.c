@@ -209,9 +209,9 @@ void sl_flat4(const sl_draw *d, sl_batch *b, int k, const sl_material *m)
     int l, c;
     for (l = 0; l < 4; l++) { /* the corners in the order they came */
         int back = b->back_face[k + l];
-        v[0][l] = b->v[k + l][0];
-        v[1][l] = back ? b->v[k + l][2] : b->v[k + l][1];
-        v[2][l] = back ? b->v[k + l][1] : b->v[k + l][2];
+        v[0][l] = sl_batch_corner(b, k + l, 0);
+        v[1][l] = sl_batch_corner(b, k + l, back ? 2 : 1);
+        v[2][l] = sl_batch_corner(b, k + l, back ? 1 : 2);
     }
     if (d->r->opts.lighting == SL_LIGHTING_GL) {
         for (c = 0; c < 3; c++) {

@@ -228,35 +228,13 @@ SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64
 /* Lane l by raster_rows.c's row loops, from its planes. */
 static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
 {
-    const sl_batch *b = q->b;
-    int i = q->g + l, c;
-    int64_t X[3], Y[3];
-    sl_tri t;
-    for (c = 0; c < 3; c++) {
-        X[c] = b->v[i][c]->win.X;
-        Y[c] = b->v[i][c]->win.Y;
-    }
-    t.mode = r->opts.shading;
-    t.nvary = gouraud ? 3 : 0;
-    t.sep_spec = 0;
-    t.rgb888_zf32 = 1;
-    t.simd = 1;
-    t.span = sl_span_rows;
-    t.z.a0 = q->za0[l];
-    t.z.dx = q->zdx[l];
-    t.z.dy = q->zdy[l];
-    t.flat_bytes = gouraud ? 0 : 3;
-    if (gouraud) {
-        t.w.a0 = q->pl[0][0][l]; t.w.dx = q->pl[0][1][l]; t.w.dy = q->pl[0][2][l];
-        for (c = 0; c < 3; c++) {
-            t.vary[c].a0 = q->pl[1 + c][0][l];
-            t.vary[c].dx = q->pl[1 + c][1][l];
-            t.vary[c].dy = q->pl[1 + c][2][l];
-        }
-    } else {
-        sl_row_store(t.flat_px, SL_RGB888, 0, b->flat[i]);
-    }
-    sl_raster_rows_sse2(r, &t, X, Y, b->box[i]);
+    float z[3], pl[4][3];
+    int k, c;
+    z[0] = q->za0[l]; z[1] = q->zdx[l]; z[2] = q->zdy[l];
+    for (k = 0; gouraud && k < 4; k++) /* [1/w, r/w, g/w, b/w] of the lane */
+        for (c = 0; c < 3; c++)
+            pl[k][c] = q->pl[k][c][l];
+    sl_batch_rows(r, q->b, q->g + l, z, pl, gouraud);
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)

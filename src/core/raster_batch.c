@@ -46,7 +46,7 @@ static void corners(const sl_renderer *r, const sl_batch *b, int g, int n, int c
     int l;
     (void)n; /* the batch's spare entries are copies of its first (sl_batch_flush) */
     for (l = 0; l < 4; l++)
-        v[l] = b->v[g + l][c];
+        v[l] = sl_batch_corner(b, g + l, c);
     for (l = 0; l < 4; l++) {
         wv[l] = _mm_loadu_ps(&v[l]->win.wx); /* wx wy wz iw */
         s[l] = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)(const void *)&v[l]->win.X),
@@ -130,7 +130,7 @@ static void phong_planes(const sl_batch *b, int g, const shape4 *s, __m128 wv[3]
     for (c = 0; c < 3; c++) {
         const sl_xvertex *x[4];
         for (l = 0; l < 4; l++)
-            x[l] = b->v[g + l][c];
+            x[l] = sl_batch_corner(b, g + l, c);
         for (l = 0; l < 4; l++) { /* eye x y z, n x; n y z and two more */
             v[c][l] = _mm_loadu_ps(&x[l]->eye.x);
             v[c][4 + l] = _mm_loadu_ps(&x[l]->n.y);
@@ -403,17 +403,15 @@ static long phong_one(const sl_renderer *r, const group *q, int l, const int64_t
     return box[1] - box[0] < 4 ? phong_tiny(r, q, l, box, 0) : phong_tiny(r, q, l, box, 1);
 }
 
-/* Lane l of the group by raster_rows.c's loops, from its planes. */
-static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
+void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], float pl[4][3],
+                   int gouraud)
 {
-    const sl_batch *b = q->b;
-    int i = q->g + l, c;
     int64_t X[3], Y[3];
-    float a0[4], dx[4], dy[4];
+    int c;
     sl_tri t;
     for (c = 0; c < 3; c++) {
-        X[c] = b->v[i][c]->win.X;
-        Y[c] = b->v[i][c]->win.Y;
+        X[c] = sl_batch_corner(b, i, c)->win.X;
+        Y[c] = sl_batch_corner(b, i, c)->win.Y;
     }
     t.mode = r->opts.shading;
     t.nvary = gouraud ? 3 : 0;
@@ -421,24 +419,40 @@ static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
     t.rgb888_zf32 = 1;
     t.simd = 1;
     t.span = sl_span_rows;
-    t.z.a0 = q->za0[l];
-    t.z.dx = q->zdx[l];
-    t.z.dy = q->zdy[l];
+    t.z.a0 = z[0];
+    t.z.dx = z[1];
+    t.z.dy = z[2];
     t.flat_bytes = gouraud ? 0 : 3;
     if (gouraud) {
-        _mm_storeu_ps(a0, q->a0[l]);
-        _mm_storeu_ps(dx, q->dx[l]);
-        _mm_storeu_ps(dy, q->dy[l]);
-        t.w.a0 = a0[0]; t.w.dx = dx[0]; t.w.dy = dy[0];
+        t.w.a0 = pl[0][0]; t.w.dx = pl[0][1]; t.w.dy = pl[0][2];
         for (c = 0; c < 3; c++) {
-            t.vary[c].a0 = a0[1 + c];
-            t.vary[c].dx = dx[1 + c];
-            t.vary[c].dy = dy[1 + c];
+            t.vary[c].a0 = pl[1 + c][0];
+            t.vary[c].dx = pl[1 + c][1];
+            t.vary[c].dy = pl[1 + c][2];
         }
     } else {
         sl_row_store(t.flat_px, SL_RGB888, 0, b->flat[i]);
     }
     sl_raster_rows_sse2(r, &t, X, Y, b->box[i]);
+}
+
+/* Lane l of the group by raster_rows.c's loops, from its planes. */
+static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
+{
+    float z[3], pl[4][3], a0[4], dx[4], dy[4];
+    int k;
+    z[0] = q->za0[l]; z[1] = q->zdx[l]; z[2] = q->zdy[l];
+    if (gouraud) { /* [1/w, r/w, g/w, b/w] of the lane */
+        _mm_storeu_ps(a0, q->a0[l]);
+        _mm_storeu_ps(dx, q->dx[l]);
+        _mm_storeu_ps(dy, q->dy[l]);
+        for (k = 0; k < 4; k++) {
+            pl[k][0] = a0[k];
+            pl[k][1] = dx[k];
+            pl[k][2] = dy[k];
+        }
+    }
+    sl_batch_rows(r, q->b, q->g + l, z, pl, gouraud);
 }
 
 void sl_batch_flush(sl_renderer *r, sl_batch *b)
@@ -449,9 +463,6 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
     if (!b->n)
         return;
     for (l = b->n; l < SL_BATCH; l++) { /* the spare lanes: copies of the first */
-        b->v[l][0] = b->v[0][0];
-        b->v[l][1] = b->v[0][1];
-        b->v[l][2] = b->v[0][2];
         b->side[l] = b->side[0];
         memcpy(b->box[l], b->box[0], sizeof b->box[0]);
         b->vi[0][l] = b->vi[0][0];
