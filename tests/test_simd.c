@@ -16,40 +16,15 @@
 #include "scanlit/scanlit.h"
 #include "testutil.h"
 
-typedef struct frame {
-    uint8_t *rgb;
-    float *depth;
-    sl_render_stats st;
-} frame;
-
-static void draw(sl_scene *s, int level, frame *f)
+static void draw(sl_scene *s, int level, tu_frame *f)
 {
-    size_t n = (size_t)s->width * (size_t)s->height, sb = sl_scene_scratch_bytes(s);
-    void *scratch = sb ? malloc(sb) : NULL;
-    sl_framebuffer fb;
-    sl_error err;
-    f->rgb = malloc(n * 3);
-    f->depth = malloc(n * sizeof *f->depth);
-    assert_non_null(f->rgb);
-    assert_non_null(f->depth);
-    assert_true(!sb || scratch);
-    sl_framebuffer_init(&fb, s->width, s->height, f->rgb, f->depth);
     s->simd = level;
-    assert_int_equal(sl_scene_render(s, &fb, scratch, sb, &f->st, &err), SL_OK);
-    free(scratch);
+    assert_int_equal(tu_frame_render(s, f), SL_OK);
 }
 
-static void release(frame *f)
+static int same(const sl_scene *s, const tu_frame *a, const tu_frame *b, int level)
 {
-    free(f->rgb);
-    free(f->depth);
-}
-
-static int same(const sl_scene *s, const frame *a, const frame *b, int level)
-{
-    size_t n = (size_t)s->width * (size_t)s->height;
-    if (memcmp(a->rgb, b->rgb, n * 3) || memcmp(a->depth, b->depth, n * sizeof *a->depth) ||
-        memcmp(&a->st, &b->st, sizeof a->st)) {
+    if (!tu_frame_same(s, a, b)) {
         print_message("%s, %s, %dx%d: %s differs from the scalar loops\n", s->path,
                       sl_shading_name(s->opts.shading), s->width, s->height,
                       level == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
@@ -77,7 +52,7 @@ static void test_every_level_draws_the_same_bytes(void **state)
                 for (z = 0; z < 2; z++) {
                     sl_scene s;
                     sl_error err;
-                    frame scalar, vec;
+                    tu_frame scalar, vec;
                     sl_scene_init(&s);
                     assert_int_equal(sl_scene_load(&s, g.gl_pathv[i], &err), SL_OK);
                     s.width = sizes[z][0];
@@ -90,9 +65,9 @@ static void test_every_level_draws_the_same_bytes(void **state)
                         draw(&s, level, &vec);
                         bad += !same(&s, &scalar, &vec, level);
                         compared++;
-                        release(&vec);
+                        tu_frame_release(&vec);
                     }
-                    release(&scalar);
+                    tu_frame_release(&scalar);
                     sl_scene_release(&s);
                 }
     globfree(&g);

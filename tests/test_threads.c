@@ -14,33 +14,10 @@
 #include "scanlit/scanlit.h"
 #include "testutil.h"
 
-typedef struct frame {
-    uint8_t *rgb;
-    float *depth;
-    sl_render_stats st;
-} frame;
-
-static void draw(sl_scene *s, const sl_jobs *jobs, frame *f)
+static void draw(sl_scene *s, const sl_jobs *jobs, tu_frame *f)
 {
-    size_t n = (size_t)s->width * (size_t)s->height, sb = sl_scene_scratch_bytes(s);
-    void *scratch = sb ? malloc(sb) : NULL;
-    sl_framebuffer fb;
-    sl_error err;
-    f->rgb = malloc(n * 3);
-    f->depth = malloc(n * sizeof *f->depth);
-    assert_non_null(f->rgb);
-    assert_non_null(f->depth);
-    assert_true(!sb || scratch);
-    sl_framebuffer_init(&fb, s->width, s->height, f->rgb, f->depth);
     s->jobs = jobs;
-    assert_int_equal(sl_scene_render(s, &fb, scratch, sb, &f->st, &err), SL_OK);
-    free(scratch);
-}
-
-static void release(frame *f)
-{
-    free(f->rgb);
-    free(f->depth);
+    assert_int_equal(tu_frame_render(s, f), SL_OK);
 }
 
 /* A caller's hook: the jobs one after another, the last first. */
@@ -52,11 +29,9 @@ static void run_backwards(void *ctx, int n, sl_job_fn job, void *arg)
         job(arg, k);
 }
 
-static int same(const sl_scene *s, const frame *a, const frame *b, const char *what)
+static int same(const sl_scene *s, const tu_frame *a, const tu_frame *b, const char *what)
 {
-    size_t n = (size_t)s->width * (size_t)s->height;
-    if (memcmp(a->rgb, b->rgb, n * 3) || memcmp(a->depth, b->depth, n * sizeof *a->depth) ||
-        memcmp(&a->st, &b->st, sizeof a->st)) {
+    if (!tu_frame_same(s, a, b)) {
         print_message("%s, %s, %s: differs from one thread\n", s->path,
                       sl_shading_name(s->opts.shading), what);
         tu_write_failure("threads", s->width, s->height, b->rgb, a->rgb, NULL);
@@ -91,7 +66,7 @@ static void test_same_bytes_for_every_thread_count(void **state)
             for (gl = 0; gl < 2; gl++) {
                 sl_scene s;
                 sl_error err;
-                frame one, other;
+                tu_frame one, other;
                 sl_scene_init(&s);
                 assert_int_equal(sl_scene_load(&s, g.gl_pathv[i], &err), SL_OK);
                 s.width = 97; /* odd sizes: bands of unequal heights */
@@ -104,12 +79,12 @@ static void test_same_bytes_for_every_thread_count(void **state)
                 for (k = 0; k < 3; k++) {
                     draw(&s, &pools[k], &other);
                     bad += !same(&s, &one, &other, counts[k] == 2 ? "2 threads" : counts[k] == 3 ? "3 threads" : "7 threads");
-                    release(&other);
+                    tu_frame_release(&other);
                 }
                 draw(&s, &hook, &other);
                 bad += !same(&s, &one, &other, "jobs run backwards");
-                release(&other);
-                release(&one);
+                tu_frame_release(&other);
+                tu_frame_release(&one);
                 sl_scene_release(&s);
             }
     globfree(&g);

@@ -86,3 +86,33 @@ int tu_exists(const char *path)
     struct stat st;
     return stat(path, &st) == 0;
 }
+
+int tu_frame_render(sl_scene *s, tu_frame *f)
+{
+    size_t n = (size_t)s->width * (size_t)s->height, sb = sl_scene_scratch_bytes(s);
+    void *scratch = sb ? malloc(sb) : NULL;
+    sl_framebuffer fb;
+    sl_error err;
+    int rc = SL_FAIL;
+    f->rgb = malloc(n * 3);
+    f->depth = malloc(n * sizeof *f->depth);
+    if (f->rgb && f->depth && (!sb || scratch)) {
+        sl_framebuffer_init(&fb, s->width, s->height, f->rgb, f->depth);
+        rc = sl_scene_render(s, &fb, scratch, sb, &f->st, &err);
+    }
+    free(scratch);
+    return rc;
+}
+
+void tu_frame_release(tu_frame *f)
+{
+    free(f->rgb);
+    free(f->depth);
+}
+
+int tu_frame_same(const sl_scene *s, const tu_frame *a, const tu_frame *b)
+{
+    size_t n = (size_t)s->width * (size_t)s->height;
+    return !memcmp(a->rgb, b->rgb, n * 3) && !memcmp(a->depth, b->depth, n * sizeof *a->depth) &&
+           !memcmp(&a->st, &b->st, sizeof a->st);
+}

@@ -4,6 +4,7 @@
 #define SCANLIT_TESTUTIL_H
 
 #include <stdint.h>
+#include "scanlit/scanlit.h"
 
 /* Writes out/test-failures/NAME_got.ppm, NAME_want.ppm and NAME_diff.ppm
  * (|got - want| amplified 16x, coverage mismatches magenta when a
@@ -21,5 +22,19 @@ char *tu_read_file(const char *path, long *size);
 
 /* 1 if path exists. */
 int tu_exists(const char *path);
+
+/* A built scene's frame: malloc'd colour (RGB888) and float depth at the
+ * scene's size, and the render's counts. */
+typedef struct tu_frame {
+    uint8_t *rgb;
+    float *depth;
+    sl_render_stats st;
+} tu_frame;
+/* Renders s into f (its scratch allocated for the frame): SL_OK, or
+ * SL_FAIL when the render fails or memory runs out.  Release f after. */
+int tu_frame_render(sl_scene *s, tu_frame *f);
+void tu_frame_release(tu_frame *f);
+/* 1 when a and b (frames of s) hold the same colours, depths and counts. */
+int tu_frame_same(const sl_scene *s, const tu_frame *a, const tu_frame *b);
 
 #endif
