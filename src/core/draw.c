@@ -28,26 +28,24 @@ static SL_NOINLINE void draw_clipped(sl_draw *d, const sl_prim *p, const sl_cver
 }
 
 #if SL_SIMD
-/* Flat: the colours of triangles k .. k+3 of the batch not yet coloured;
- * four of one material in lanes, else one by one (as sl_draw_plain). */
+/* Flat: the colours of triangles k .. k+3 of the batch; four of one
+ * material in lanes, else one by one (sl_flat_color). */
 static void flat_colours(const sl_draw *d, sl_batch *b, int k)
 {
     int n = b->n - k < 4 ? b->n - k : 4, l, same = n == 4 && b->light4;
     for (l = 1; l < n; l++)
         same = same && b->mat[k + l] == b->mat[k];
-    if (same && b->mat[k]) {
+    if (same) {
         sl_flat4(d, b, k, b->mat[k]);
         return;
     }
-    for (l = 0; l < n; l++)
-        if (b->mat[k + l]) {
-            const sl_xvertex *xv[3];
-            int side = b->side[k + l];
-            xv[0] = sl_batch_corner(b, k + l, 0); /* back in the order it came: 0 2 1 */
-            xv[1] = sl_batch_corner(b, k + l, b->back_face[k + l] ? 2 : 1);
-            xv[2] = sl_batch_corner(b, k + l, b->back_face[k + l] ? 1 : 2);
-            b->flat[k + l] = sl_flat_color(d, xv, b->mat[k + l], side);
-        }
+    for (l = 0; l < n; l++) {
+        const sl_xvertex *xv[3];
+        xv[0] = sl_batch_corner(b, k + l, 0); /* back in the order it came: 0 2 1 */
+        xv[1] = sl_batch_corner(b, k + l, b->back_face[k + l] ? 2 : 1);
+        xv[2] = sl_batch_corner(b, k + l, b->back_face[k + l] ? 1 : 2);
+        b->flat[k + l] = sl_flat_color(d, xv, b->mat[k + l], b->side[k + l]);
+    }
 }
 
 void sl_draw_flush(sl_draw *d)
@@ -106,28 +104,13 @@ static SL_NOINLINE void batch_light(sl_draw *d, sl_xvertex *const xo[3], const s
     b->back = back;
 }
 
-/* Under 64 px each way (the batch's tiny triangles). */
-static int tiny_corners(sl_xvertex *const xo[3])
-{
-    int64_t xl = xo[0]->win.X, xh = xl, yl = xo[0]->win.Y, yh = yl;
-    int c;
-    for (c = 1; c < 3; c++) {
-        xl = xo[c]->win.X < xl ? xo[c]->win.X : xl;
-        xh = xo[c]->win.X > xh ? xo[c]->win.X : xh;
-        yl = xo[c]->win.Y < yl ? xo[c]->win.Y : yl;
-        yh = xo[c]->win.Y > yh ? xo[c]->win.Y : yh;
-    }
-    return xh - xl < 64 * SL_SUBPIXEL && yh - yl < 64 * SL_SUBPIXEL;
-}
-
-/* A plain triangle into the batch (flat: its colours, NULL: found here;
- * tiny: -1, found here), drawn when the batch is full. */
+/* A triangle into the batch (tiny: under 64 px each way), drawn when the
+ * batch is full. */
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
 #endif
 static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_material *front,
-                             const sl_material *back, int back_face, const int64_t box[4],
-                             const sl_vec3 flat[2], int tiny)
+                             const sl_material *back, int back_face, const int64_t box[4], int tiny)
 {
     sl_batch *b = d->batch;
     int side = back_face && d->two_sided, k = b->n;
@@ -142,17 +125,12 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
     b->side[k] = side;
     b->back_face[k] = back_face;
     b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
-    b->tiny[k] = tiny < 0 ? tiny_corners(xo) : tiny;
-    if (!d->gouraud) { /* flat: NULL when coloured; phong: the side's material */
-        if (flat)
-            b->flat[k] = flat[side];
-        b->mat[k] = flat ? NULL : side ? back : front;
-    }
+    b->tiny[k] = tiny;
+    if (!d->gouraud) /* flat: lit at the flush (flat_colours); phong: shaded with it */
+        b->mat[k] = side ? back : front;
     if ((b->n = k + 1) == SL_BATCH)
         sl_draw_flush(d);
 }
-#else
-#define batch_add(d, xo, front, back, back_face, box, flat, tiny) ((void)0)
 #endif
 
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
@@ -163,27 +141,9 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
-#if SL_SIMD
-    if (d->batch && d->r->opts.shading == SL_SHADE_PHONG) {
-        int tiny = tiny_corners(xo);
-        if (sl_batch_takes(d->r, box, tiny)) {
-            batch_add(d, xo, front, back, back_face, box, NULL, tiny);
-        } else { /* set up and drawn alone, after what waits */
-            sl_setup s;
-            sl_draw_flush(d);
-            sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, back_face, &s);
-            sl_draw_culled(d, t, xo, &s);
-        }
-        return;
-    }
-#endif
     if (!d->gouraud) {
         flat[0] = sl_flat_color(d, xv, front, 0);
         flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : flat[0];
-    }
-    if (d->batch) {
-        batch_add(d, xo, front, back, back_face, box, flat, -1);
-        return;
     }
     if (d->gouraud)
         sl_vertex_light_corners(d, front, back, xo);
@@ -288,7 +248,7 @@ static inline void batch_boxed(sl_draw *d, int t, sl_xvertex *const xo[3], const
                                int back_face, const int64_t box[4], int tiny)
 {
     if (sl_batch_takes(d->r, box, tiny)) {
-        batch_add(d, xo, front, d->back ? d->back : front, back_face, box, NULL, tiny);
+        batch_add(d, xo, front, d->back ? d->back : front, back_face, box, tiny);
     } else {
         sl_setup s;
         sl_draw_flush(d);

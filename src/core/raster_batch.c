@@ -468,8 +468,6 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
         b->vi[0][l] = b->vi[0][0];
         b->vi[1][l] = b->vi[1][0];
         b->vi[2][l] = b->vi[2][0];
-        b->mat[l] = b->mat[0];
-        b->flat[l] = b->flat[0];
     }
 #if SL_AVX2
     if (r->simd >= SL_SIMD_AVX2) { /* eight at a time */
