@@ -268,7 +268,7 @@ void sl_draw_listed(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, c
 __attribute__((always_inline))
 #endif
 static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, const int32_t band[3],
-                               const int32_t *box8)
+                               const sl_box8 *boxes, int k)
 {
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
     sl_xvertex *xo[3];
@@ -287,12 +287,8 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
         sl_draw_culled(d, t, xo, NULL);
         return;
     }
-    if (box8) { /* the cull's: 0 empty, 1, 2 tiny; then the box */
-        boxed = box8[0];
-        box[0] = box8[1]; box[1] = box8[2]; box[2] = box8[3]; box[3] = box8[4];
-    } else {
-        boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
-    }
+    boxed = boxes ? sl_box8_get(boxes, k, box) /* the AVX2 cull's */
+                  : sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
     if (!boxed) {
         d->r->stats.triangles_empty++;
         return;
@@ -314,9 +310,7 @@ static void draw_batched(sl_draw *d)
     batch.light4 = sl_light4_usable(&r->env);
     batch.cache = d->cache;
     d->batch = &batch;
-    band[0] = fb->full_width - 1;
-    band[1] = fb->full_height - fb->y0 - fb->height;
-    band[2] = fb->full_height - fb->y0 - 1;
+    sl_cull_band(fb, band);
 #if SL_AVX2
     if (r->simd >= SL_SIMD_AVX2)
         for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
@@ -331,18 +325,16 @@ static void draw_batched(sl_draw *d)
             for (todo = (fr & ~coded) | bk | coded; todo; todo &= todo - 1) {
                 int k = __builtin_ctz(todo);
                 if (coded >> k & 1) {
-                    batched_one(d, t + k, ix + 3 * k, sl_cull_triangle(cv, ix + 3 * k, cull), band, NULL);
-                } else { /* the box from the lanes: 0 empty, 1, 2 tiny; then the box */
-                    int32_t bx[5];
-                    bx[0] = boxes.empty >> k & 1 ? 0 : 1 + (int)(boxes.tiny >> k & 1);
-                    bx[1] = boxes.b[0][k]; bx[2] = boxes.b[1][k]; bx[3] = boxes.b[2][k]; bx[4] = boxes.b[3][k];
-                    batched_one(d, t + k, ix + 3 * k, fr >> k & 1 ? SL_TRI_FRONT : SL_TRI_BACK, band, bx);
+                    batched_one(d, t + k, ix + 3 * k, sl_cull_triangle(cv, ix + 3 * k, cull), band, NULL, 0);
+                } else { /* the box from the lanes */
+                    batched_one(d, t + k, ix + 3 * k, fr >> k & 1 ? SL_TRI_FRONT : SL_TRI_BACK, band,
+                                &boxes, k);
                 }
             }
         }
 #endif
     for (; t < n; t++, ix += 3)
-        batched_one(d, t, ix, sl_cull_triangle(cv, ix, cull), band, NULL);
+        batched_one(d, t, ix, sl_cull_triangle(cv, ix, cull), band, NULL, 0);
     sl_draw_flush(d);
     d->batch = NULL;
 }

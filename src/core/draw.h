@@ -63,7 +63,15 @@ static inline void sl_cull_box(const sl_framebuffer *fb, const cull_vert *cv, co
     sl_pixel_box(fb, X, Y, box);
 }
 
-#if SL_AVX2
+/* sl_cull_box32's band for framebuffer fb: its last column, and the first
+ * and last GL rows it holds. */
+static inline void sl_cull_band(const sl_framebuffer *fb, int32_t band[3])
+{
+    band[0] = fb->full_width - 1;
+    band[1] = fb->full_height - fb->y0 - fb->height;
+    band[2] = fb->full_height - fb->y0 - 1;
+}
+
 /* The pixel boxes of eight triangles (sl_cull_box32): columns b[0..1],
  * GL rows b[2..3] of each; bit k of tiny: under 64 px each way, of empty:
  * no pixel centre of the band. */
@@ -71,6 +79,15 @@ typedef struct sl_box8 {
     int32_t b[4][8];
     unsigned tiny, empty;
 } sl_box8;
+/* Triangle k's box of boxes, returned as sl_cull_box32 returns it (0: no
+ * pixel centre, 2: tiny, else 1). */
+static inline int sl_box8_get(const sl_box8 *boxes, int k, int64_t box[4])
+{
+    box[0] = boxes->b[0][k]; box[1] = boxes->b[1][k]; box[2] = boxes->b[2][k]; box[3] = boxes->b[3][k];
+    return boxes->empty >> k & 1 ? 0 : 1 + (int)(boxes->tiny >> k & 1);
+}
+
+#if SL_AVX2
 /* Triangles ix[0..23] (cull_avx2.c): bit k of *front set when triangle k
  * is inside the clip volume and faces the viewer, of *back when it faces
  * away, of *coded when a corner has an outcode (sl_cull_triangle's); with

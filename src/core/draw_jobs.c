@@ -134,9 +134,7 @@ static void cull_job(void *arg, int k)
 #if SL_AVX2
     sl_box8 boxes;
 #endif
-    band[0] = fb->full_width - 1; /* the frame's (the jobs' bands narrow it) */
-    band[1] = fb->full_height - fb->y0 - fb->height;
-    band[2] = fb->full_height - fb->y0 - 1;
+    sl_cull_band(fb, band); /* the frame's (the jobs' bands narrow it) */
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     out = j->list + first;
     j->first[k] = first;
@@ -166,10 +164,9 @@ static void cull_job(void *arg, int k)
             continue;
         }
 #if SL_AVX2
-        if (!(coded >> b & 1)) { /* the cull's box */
-            boxed = boxes.empty >> b & 1 ? 0 : 1 + (int)(boxes.tiny >> b & 1);
-            box[0] = boxes.b[0][b]; box[1] = boxes.b[1][b]; box[2] = boxes.b[2][b]; box[3] = boxes.b[3][b];
-        } else
+        if (!(coded >> b & 1)) /* the cull's box */
+            boxed = sl_box8_get(&boxes, b, box);
+        else
 #endif
         boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
         if (!boxed) {
