@@ -264,6 +264,90 @@ AVX2_FN __m256i snap8(__m256 v, int *slow)
     return _mm256_cvttps_epi32(_mm256_and_ps(fast, _mm256_sub_ps(u, _mm256_set1_ps(12582912.0f))));
 }
 
+/* Four 8-lane vectors a, b, c, d as the quads (a b c d) of lanes 0..7,
+ * stored at p + 0, step, ..., 7 step (floats). */
+AVX2_FN void quads8(float *p, size_t step, __m256 a, __m256 b, __m256 c, __m256 d)
+{
+    __m256 t0 = _mm256_unpacklo_ps(a, b), t1 = _mm256_unpackhi_ps(a, b); /* a0 b0 a1 b1 | a4 ..; a2 b2 a3 b3 | a6 .. */
+    __m256 t2 = _mm256_unpacklo_ps(c, d), t3 = _mm256_unpackhi_ps(c, d);
+    __m256 u0 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0)); /* lanes 0 | 4 */
+    __m256 u1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2)); /* 1 | 5 */
+    __m256 u2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0)); /* 2 | 6 */
+    __m256 u3 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2)); /* 3 | 7 */
+    _mm_storeu_ps(p, _mm256_castps256_ps128(u0));
+    _mm_storeu_ps(p + step, _mm256_castps256_ps128(u1));
+    _mm_storeu_ps(p + 2 * step, _mm256_castps256_ps128(u2));
+    _mm_storeu_ps(p + 3 * step, _mm256_castps256_ps128(u3));
+    _mm_storeu_ps(p + 4 * step, _mm256_extractf128_ps(u0, 1));
+    _mm_storeu_ps(p + 5 * step, _mm256_extractf128_ps(u1, 1));
+    _mm_storeu_ps(p + 6 * step, _mm256_extractf128_ps(u2, 1));
+    _mm_storeu_ps(p + 7 * step, _mm256_extractf128_ps(u3, 1));
+}
+
+/* The snapped X, Y of four lanes (v: X | Y of lanes 0-3 widened) as
+ * int64 pairs at x[0..3].win.X. */
+AVX2_FN void pairs4(sl_xvertex *x, __m128i X, __m128i Y)
+{
+    __m256i X64 = _mm256_cvtepi32_epi64(X), Y64 = _mm256_cvtepi32_epi64(Y);
+    __m256i lo = _mm256_unpacklo_epi64(X64, Y64), hi = _mm256_unpackhi_epi64(X64, Y64); /* 0 | 2, 1 | 3 */
+    _mm_storeu_si128((__m128i *)(void *)&x[0].win.X, _mm256_castsi256_si128(lo));
+    _mm_storeu_si128((__m128i *)(void *)&x[1].win.X, _mm256_castsi256_si128(hi));
+    _mm_storeu_si128((__m128i *)(void *)&x[2].win.X, _mm256_extracti128_si256(lo, 1));
+    _mm_storeu_si128((__m128i *)(void *)&x[3].win.X, _mm256_extracti128_si256(hi, 1));
+}
+
+/* store4 in eight lanes: the records x[0..7] and the cull's copies
+ * cv[0..7] (okm: the usable lanes; slow: lanes beyond the fast snap). */
+AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n, __m256 wx, __m256 wy,
+                    __m256 wz, __m256 iw, __m256i code, __m256i X, __m256i Y, int okm, int slow,
+                    sl_xvertex *x, cull_vert *cv)
+{
+    const size_t step = sizeof(sl_xvertex) / sizeof(float);
+    int32_t cd[8], cx[8], cy[8], cc[8];
+    __m256i inside = _mm256_cmpeq_epi32(code, _mm256_setzero_si256()), okv, cvc;
+    __m256 ny = _mm256_unpacklo_ps(n->y, n->z), nz = _mm256_unpackhi_ps(n->y, n->z); /* y0 z0 y1 z1 | y4 ..; y2 z2 .. */
+    int k, coded;
+    quads8(&x[0].clip.x, step, c->x, c->y, c->z, c->w);
+    quads8(&x[0].eye.x, step, e->x, e->y, e->z, n->x);
+    quads8(&x[0].win.wx, step, wx, wy, wz, iw);
+    _mm_storel_pi((__m64 *)(void *)&x[0].n.y, _mm256_castps256_ps128(ny));
+    _mm_storeh_pi((__m64 *)(void *)&x[1].n.y, _mm256_castps256_ps128(ny));
+    _mm_storel_pi((__m64 *)(void *)&x[2].n.y, _mm256_castps256_ps128(nz));
+    _mm_storeh_pi((__m64 *)(void *)&x[3].n.y, _mm256_castps256_ps128(nz));
+    _mm_storel_pi((__m64 *)(void *)&x[4].n.y, _mm256_extractf128_ps(ny, 1));
+    _mm_storeh_pi((__m64 *)(void *)&x[5].n.y, _mm256_extractf128_ps(ny, 1));
+    _mm_storel_pi((__m64 *)(void *)&x[6].n.y, _mm256_extractf128_ps(nz, 1));
+    _mm_storeh_pi((__m64 *)(void *)&x[7].n.y, _mm256_extractf128_ps(nz, 1));
+    pairs4(x, _mm256_castsi256_si128(X), _mm256_castsi256_si128(Y));
+    pairs4(x + 4, _mm256_extracti128_si256(X, 1), _mm256_extracti128_si256(Y, 1));
+    /* the cull's copy: the outcode, or for a vertex inside, NOT_OK when unusable */
+    okv = _mm256_and_si256(_mm256_set1_epi32(okm), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128));
+    okv = _mm256_cmpeq_epi32(okv, _mm256_setzero_si256()); /* lanes not usable */
+    cvc = _mm256_or_si256(code, _mm256_and_si256(_mm256_and_si256(inside, okv), _mm256_set1_epi32((int)NOT_OK)));
+    _mm256_storeu_si256((__m256i *)(void *)cd, code);
+    _mm256_storeu_si256((__m256i *)(void *)cc, cvc);
+    _mm256_storeu_si256((__m256i *)(void *)cx, X);
+    _mm256_storeu_si256((__m256i *)(void *)cy, Y);
+    coded = ~_mm256_movemask_ps(_mm256_castsi256_ps(inside)) & 255;
+    for (k = 0; k < 8; k++) {
+        x[k].code = (unsigned)cd[k];
+        x[k].lit = NULL;
+        x[k].win.ok = okm >> k & 1;
+        cv[k].X = cx[k];
+        cv[k].Y = cy[k];
+        cv[k].code = (uint32_t)cc[k];
+    }
+    for (slow &= ~coded; slow; slow &= slow - 1) { /* inside, beyond the fast snap's range */
+        float cl[4];
+        k = __builtin_ctz((unsigned)slow);
+        cl[0] = x[k].clip.x; cl[1] = x[k].clip.y; cl[2] = x[k].clip.z; cl[3] = x[k].clip.w;
+        sl_project_vertex(r, cl, &x[k].win);
+        cv[k].X = (int32_t)x[k].win.X;
+        cv[k].Y = (int32_t)x[k].win.Y;
+        cv[k].code = x[k].win.ok ? 0u : NOT_OK;
+    }
+}
+
 /* transform4 in eight lanes: vertices i .. i+7, the positions and normals
  * gathered; the results stored four lanes at a time by store4. */
 __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer *r, const __m256 *mv,
@@ -279,8 +363,7 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     __m256 len2, ok, s, gxw, gyw, fin, iw, wx, wy, wz, lim, nlim;
     __m256i code;
     v8 e, nn, c;
-    out4 q[2];
-    int slow = 0, okm, h;
+    int slow = 0, okm;
     e = mul8(mv, _mm256_i32gather_ps(p, idx, 4), _mm256_i32gather_ps(p + 1, idx, 4),
              _mm256_i32gather_ps(p + 2, idx, 4), one);
     nn = mul8(nm, _mm256_i32gather_ps(n, idx, 4), _mm256_i32gather_ps(n + 1, idx, 4),
@@ -320,16 +403,7 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     okm = _mm256_movemask_ps(ok);
     {
         __m256i X = snap8(wx, &slow), Y = snap8(wy, &slow);
-        for (h = 0; h < 2; h++) {
-            q[h].e.x = half_ps(h, e.x); q[h].e.y = half_ps(h, e.y); q[h].e.z = half_ps(h, e.z); q[h].e.w = half_ps(h, e.w);
-            q[h].n.x = half_ps(h, nn.x); q[h].n.y = half_ps(h, nn.y); q[h].n.z = half_ps(h, nn.z); q[h].n.w = q[h].n.z;
-            q[h].c.x = half_ps(h, c.x); q[h].c.y = half_ps(h, c.y); q[h].c.z = half_ps(h, c.z); q[h].c.w = half_ps(h, c.w);
-            q[h].wx = half_ps(h, wx); q[h].wy = half_ps(h, wy); q[h].wz = half_ps(h, wz); q[h].iw = half_ps(h, iw);
-            q[h].code = half_si(h, code); q[h].X = half_si(h, X); q[h].Y = half_si(h, Y);
-            q[h].ok = okm >> (4 * h) & 15;
-            q[h].slow = slow >> (4 * h) & 15;
-            store4(r, &q[h], o + 4 * h, cv + 4 * h);
-        }
+        store8(r, &c, &e, &nn, wx, wy, wz, iw, code, X, Y, okm, slow, o, cv);
     }
 }
 
