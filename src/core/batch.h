@@ -35,6 +35,17 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
  * ones as 4x2 or 8x1 stamps (raster_avx2.c, shade_avx2.c). */
 #if SL_AVX2
 #include "simd_avx2.h"
+/* Exact Phong's fragments that passed the depth test, waiting to be shaded
+ * eight at a time (shade_avx2.c): the tiny triangles' stamps hold a few
+ * fragments each, the queue fills all eight lanes of the equation.  Their
+ * colours are written in the order the fragments passed, so a pixel ends
+ * with its last passing fragment's colour, as if shaded at once. */
+typedef struct sl_fragq {
+    float v[6][16];               /* P and N (not normalized) */
+    int32_t off[16];              /* the pixel's byte offset in the colour rows */
+    int n;                        /* waiting: fewer than eight between calls */
+    const sl_material *mat;       /* theirs */
+} sl_fragq;
 /* Eight triangles of the batch, set up (raster_avx2.c): lane l is triangle
  * g + l; each plane a0, dx, dy as arrays over the lanes. */
 typedef struct group8 {
@@ -46,6 +57,7 @@ typedef struct group8 {
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */
+    sl_fragq *fq;                  /* phong: the fragments waiting */
 } group8;
 /* Lane l: edge i's functions at the first step's eight centres, xoff
  * columns on from the box's first, and its step a step (4x2: two rows;
@@ -68,6 +80,8 @@ void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b);
 /* Exact Phong's tiny triangle, lane l (shade_avx2.c): columns box[0..1]
  * (at most eight), xoff columns on from the triangle's box. */
 long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int xoff);
+/* Shades and writes the fragments waiting in fq (the batch's end). */
+void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq);
 /* 1 when a tiny triangle's box is drawn by stamps: at most SL_STAMP_COLS
  * columns, and the pieces' eight columns within the row. */
 static inline int sl_stamps_fit(const int64_t *box, int width)

@@ -242,7 +242,11 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
     int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, phong = r->opts.shading == SL_SHADE_PHONG;
     int width = r->fb->full_width;
     long fragments = 0;
+    sl_fragq fq;
     group8 q;
+    fq.n = 0;
+    fq.mat = NULL;
+    q.fq = &fq;
     for (g = 0; g < b->n; g += 8) {
         setup8(r, b, g, &q);
         for (l = 0; l < q.n; l++) {
@@ -269,6 +273,8 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
             }
         }
     }
+    if (phong)
+        sl_phong_drain8(r, &fq);
     r->stats.fragments_tested += fragments;
     b->n = 0;
 }

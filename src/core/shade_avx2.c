@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include <string.h>
 #include "batch.h"
+#include "pow_simd.h"
 
 #if SL_SIMD && SL_AVX2
 #define AVX2_FN SL_AVX2_FN
@@ -48,7 +49,7 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
 
 /* One light added to the lanes' sums (light_simd.c's light4, w = 1). */
 AVX2_FN void light8(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x8 P,
-                    v3x8 N, v3x8 V, int live, v3x8 *amb, v3x8 *dif, v3x8 *spe)
+                    v3x8 N, v3x8 V, int live, int vpow, v3x8 *amb, v3x8 *dif, v3x8 *spe)
 {
     float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
     __m256 NdotL, lit, base, pw;
@@ -90,7 +91,9 @@ AVX2_FN void light8(const sl_lighting *env, const sl_eye_light *l, const sl_mate
         H.z = _mm256_add_ps(L.z, V.z);
         base = dot8(N, normalize8(H));
     }
-    {
+    if (vpow && n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
+        pw = sl_pow8(base, n, sl_mask8(front));
+    } else { /* the scalar power of each lane: the bytes of the portable loops */
         float b[8], p[8];
         _mm256_storeu_ps(b, base);
         for (k = 0; k < 8; k++)
@@ -105,7 +108,7 @@ AVX2_FN void light8(const sl_lighting *env, const sl_eye_light *l, const sl_mate
 
 /* sl_shade4 in eight lanes: the colour (sl_terms_color) at P, N. */
 AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 P, v3x8 N, int live,
-                    __m256 c[3])
+                    int vpow, __m256 c[3])
 {
     v3x8 V, amb, dif, spe;
     int i;
@@ -122,7 +125,7 @@ AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 
     amb = set3_8(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
     dif = spe = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
     for (i = 0; i < env->nlights; i++)
-        light8(env, &env->light[i], m, P, N, V, live, &amb, &dif, &spe);
+        light8(env, &env->light[i], m, P, N, V, live, vpow, &amb, &dif, &spe);
     /* Ke + the sums, clamped together, or apart and then summed */
     amb.x = _mm256_add_ps(_mm256_set1_ps(m->ke.x), amb.x);
     amb.y = _mm256_add_ps(_mm256_set1_ps(m->ke.y), amb.y);
@@ -138,21 +141,78 @@ AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 
     }
 }
 
-/* Varying k of lane l at the centres (xc, yc): (a0 + dy*yc) + dx*xc. */
-AVX2_FN __m256 pv8(const group8 *q, int k, int l, __m256 yc, __m256 xc)
+/* The lanes of an 8-bit mask, in order, as byte indices: those of the
+ * low four bits, then those of the high four after them. */
+static const uint32_t compress_lo[16] = {
+    0x0, 0x0, 0x1, 0x100, 0x2, 0x200, 0x201, 0x20100, 0x3, 0x300, 0x301, 0x30100, 0x302,
+    0x30200, 0x30201, 0x3020100};
+
+AVX2_FN __m256i compress_perm(int m)
 {
-    return _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pv[k][0][l]), _mm256_mul_ps(_mm256_set1_ps(q->pv[k][2][l]), yc)),
-                         _mm256_mul_ps(_mm256_set1_ps(q->pv[k][1][l]), xc));
+    int lo = m & 15, hi = m >> 4, nlo = __builtin_popcount((unsigned)lo);
+    /* the high nibble's lanes are the low table's plus four */
+    uint64_t h = (uint64_t)(compress_lo[hi] + (hi ? 0x04040404u & (0xffffffffu >> (8 * (4 - __builtin_popcount((unsigned)hi)))) : 0u));
+    uint64_t idx = (uint64_t)compress_lo[lo] | h << (8 * nlo);
+    return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128((long long)idx));
 }
 
-/* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1). */
+/* Shades the queue's first eight fragments (live: the lanes in use) and
+ * writes their pixels. */
+AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int live)
+{
+    uint8_t *color = r->fb->color;
+    uint32_t px[8];
+    __m256 c[3];
+    v3x8 P, N;
+    int k;
+    P.x = _mm256_loadu_ps(fq->v[0]); P.y = _mm256_loadu_ps(fq->v[1]); P.z = _mm256_loadu_ps(fq->v[2]);
+    N.x = _mm256_loadu_ps(fq->v[3]); N.y = _mm256_loadu_ps(fq->v[4]); N.z = _mm256_loadu_ps(fq->v[5]);
+    shade8(&r->env, fq->mat, r->opts.separate_specular != 0, P, N, live, r->opts.shading == SL_SHADE_PHONG, c);
+    _mm256_storeu_si256((__m256i *)(void *)px, sl_rgb8_8(c[0], c[1], c[2]));
+    for (k = 0; k < 8 && live >> k & 1; k++) {
+        uint8_t *p = color + fq->off[k];
+        p[0] = (uint8_t)px[k];
+        p[1] = (uint8_t)(px[k] >> 8);
+        p[2] = (uint8_t)(px[k] >> 16);
+    }
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq)
+{
+    if (fq->n)
+        shade_queued(r, fq, (1 << fq->n) - 1);
+    fq->n = 0;
+}
+
+/* The fragments of lanes pm (P, N at them; off: their pixels) onto the
+ * queue, eight shaded once there are eight. */
+AVX2_FN void enqueue(const sl_renderer *r, sl_fragq *fq, int pm, const __m256 v[6], __m256i off)
+{
+    __m256i perm = compress_perm(pm);
+    int k, n = fq->n;
+    for (k = 0; k < 6; k++)
+        _mm256_storeu_ps(fq->v[k] + n, _mm256_permutevar8x32_ps(v[k], perm));
+    _mm256_storeu_si256((__m256i *)(void *)(fq->off + n), _mm256_permutevar8x32_epi32(off, perm));
+    n += __builtin_popcount((unsigned)pm);
+    if (n >= 8) {
+        shade_queued(r, fq, 255);
+        n -= 8;
+        for (k = 0; k < 6; k++) /* the rest to the front */
+            _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + 8));
+        _mm256_storeu_si256((__m256i *)(void *)fq->off, _mm256_loadu_si256((const __m256i *)(const void *)(fq->off + 8)));
+    }
+    fq->n = n;
+}
+
+/* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1); the passing
+ * fragments' P and N onto the queue. */
 AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide,
                     int xoff)
 {
     const sl_framebuffer *fb = r->fb;
     const sl_batch *b = q->b;
     const sl_material *m = b->mat[q->g + l];
-    const int rows = wide ? 1 : 2, last = (int)box[3], sep = r->opts.separate_specular != 0;
+    const int rows = wide ? 1 : 2, last = (int)box[3];
     int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), i;
     ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - row, width = fb->full_width;
     ptrdiff_t zo = br0 * width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
@@ -163,19 +223,34 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     const __m256 up = wide ? _mm256_setzero_ps() : _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
     const __m256i cols = _mm256_cmpgt_epi32(_mm256_set1_epi32(ncols),
                                             wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)));
+    /* each lane's pixel, from the step's first: 3 bytes a column; 4x2, the row above for the upper four */
+    const __m256i loff = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(lanes, _mm256_set1_epi32(wide ? 7 : 3)),
+                                                             _mm256_set1_epi32(3)),
+                                          _mm256_setr_epi32(0, 0, 0, 0, (int)hc - 12 * wide, (int)hc - 12 * wide,
+                                                            (int)hc - 12 * wide, (int)hc - 12 * wide));
     const __m256 sign = _mm256_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
     __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
+    __m256 pa[6], py[6], px[6];
     __m256i e[3], st[3];
+    sl_fragq *fq = q->fq;
     long fragments = 0;
+    if (fq->mat != m) { /* the queue holds one material's fragments */
+        sl_phong_drain8(r, fq);
+        fq->mat = m;
+    }
+    for (i = 0; i < 6; i++) {
+        pa[i] = _mm256_set1_ps(q->pv[i][0][l]);
+        py[i] = _mm256_set1_ps(q->pv[i][2][l]);
+        px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc);
+    }
     for (i = 0; i < 3; i++)
         sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
     for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
-        __m256 yc, z, old, pass, inv, c[3];
+        __m256 yc, z, old, pass, inv, v[6];
         float *zb = fb->depth + zo;
-        v3x8 P, N;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
@@ -201,15 +276,13 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
                             _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pl[0][0][l]),
                                                         _mm256_mul_ps(_mm256_set1_ps(q->pl[0][2][l]), yc)), cw));
-        /* P = (P/w) w, N = ((N/w) w) sign */
-        P.x = _mm256_mul_ps(pv8(q, 0, l, yc, xc), inv);
-        P.y = _mm256_mul_ps(pv8(q, 1, l, yc, xc), inv);
-        P.z = _mm256_mul_ps(pv8(q, 2, l, yc, xc), inv);
-        N.x = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 3, l, yc, xc), inv), sign);
-        N.y = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 4, l, yc, xc), inv), sign);
-        N.z = _mm256_mul_ps(_mm256_mul_ps(pv8(q, 5, l, yc, xc), inv), sign);
-        shade8(&r->env, m, sep, P, N, pm, c);
-        sl_store24_avx2(fb->color + co, fb->color + co + hc, sl_rgb8_8(c[0], c[1], c[2]), pm);
+        /* P = (P/w) w, N = ((N/w) w) sign; each plane (a0 + dy*yc) + dx*xc */
+        for (i = 0; i < 3; i++)
+            v[i] = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(pa[i], _mm256_mul_ps(py[i], yc)), px[i]), inv);
+        for (i = 3; i < 6; i++)
+            v[i] = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(pa[i], _mm256_mul_ps(py[i], yc)), px[i]),
+                                               inv), sign);
+        enqueue(r, fq, pm, v, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff));
     }
     return fragments;
 }
@@ -242,7 +315,7 @@ AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *con
     N.x = _mm256_xor_ps(_mm256_i32gather_ps(base + pn, idx, 4), sign); /* the back: -N */
     N.y = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 1, idx, 4), sign);
     N.z = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 2, idx, 4), sign);
-    shade8(&d->r->env, m, 0, P, N, 255, c);
+    shade8(&d->r->env, m, 0, P, N, 255, 0, c);
     _mm256_storeu_ps(out[0], c[0]);
     _mm256_storeu_ps(out[1], c[1]);
     _mm256_storeu_ps(out[2], c[2]);
@@ -294,7 +367,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         N.x = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[3], _mm256_mul_ps(dq[3], xc)), inv), sign);
         N.y = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[4], _mm256_mul_ps(dq[4], xc)), inv), sign);
         N.z = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[5], _mm256_mul_ps(dq[5], xc)), inv), sign);
-        shade8(&r->env, t->mat, t->sep_spec, P, N, m, c);
+        shade8(&r->env, t->mat, t->sep_spec, P, N, m, r->opts.shading == SL_SHADE_PHONG, c);
         sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
     }
     return x;
