@@ -335,8 +335,7 @@ __attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl
 
 /* shade.c's span_phong_sse2 eight fragments a step: the same operations
  * in each lane, the equation by shade8.  Returns where it stopped (the
- * span's last one to seven fragments, or the row's last seven columns,
- * are the four-lane and scalar loops'). */
+ * row's last seven columns are the four-lane and scalar loops'). */
 __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, const sl_tri *t, sl_span *s,
                                                              int xl, int xr, float y)
 {
@@ -348,14 +347,17 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         qr[k] = _mm256_set1_ps(t->vary[k].a0 + t->vary[k].dy * y);
         dq[k] = _mm256_set1_ps(t->vary[k].dx);
     }
-    for (x = xl; x + 7 <= xr && x + 7 < width; x += 8) {
+    for (x = xl; x <= xr && x + 7 < width; x += 8) {
         __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes), inv, c[3], z, old, pass;
         v3x8 P, N;
         int m;
-        /* the depth test: sl_span_z, clamped, "less" */
+        /* the depth test: sl_span_z, clamped, "less"; the span's last step
+         * only in its columns (the row holds all eight) */
         z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
         old = _mm256_loadu_ps(s->zb + x);
         pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
+        if (xr - x < 7)
+            pass = _mm256_and_ps(pass, _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(xr - x)), _CMP_LE_OQ));
         if (!(m = _mm256_movemask_ps(pass)))
             continue;
         _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
