@@ -155,6 +155,9 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
     __m256 cw = _mm256_setzero_ps(), cr = cw, cg = cw, cb = cw;
     __m256 aw = cw, ar = cw, ag = cw, ab = cw, yw = cw, yr = cw, yg = cw, yb = cw;
     __m256i px = _mm256_setzero_si256();
+    /* the pixels as 16-byte read-modify-writes where the 4 bytes past the
+     * stamp's columns are still in the row */
+    const int wide16 = x0 + (wide ? 10 : 6) <= width;
     long fragments = 0;
     for (i = 0; i < 3; i++)
         sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
@@ -171,6 +174,9 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
         uint8_t c[3];
         sl_row_store(c, SL_RGB888, 0, q->b->flat[q->g + l]);
         px = _mm256_set1_epi32((int)((uint32_t)c[0] | (uint32_t)c[1] << 8 | (uint32_t)c[2] << 16));
+        if (wide16) /* the same pixels in sl_rgb12_8's layout */
+            px = _mm256_shuffle_epi8(px, _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,
+                                                          0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1));
     }
     for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
@@ -202,11 +208,15 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
                 if (gouraud) {
                     __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
                                                _mm256_add_ps(_mm256_add_ps(aw, _mm256_mul_ps(yw, yc)), cw));
-                    rgb = sl_rgb8_8(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ar, _mm256_mul_ps(yr, yc)), cr), inv),
-                                    _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ag, _mm256_mul_ps(yg, yc)), cg), inv),
-                                    _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ab, _mm256_mul_ps(yb, yc)), cb), inv));
+                    __m256 cr8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ar, _mm256_mul_ps(yr, yc)), cr), inv);
+                    __m256 cg8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ag, _mm256_mul_ps(yg, yc)), cg), inv);
+                    __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ab, _mm256_mul_ps(yb, yc)), cb), inv);
+                    rgb = wide16 ? sl_rgb12_8(cr8, cg8, cb8) : sl_rgb8_8(cr8, cg8, cb8);
                 }
-                sl_store24_avx2(cp, cp + hc, rgb, pm);
+                if (wide16)
+                    sl_store12x2_avx2(cp, cp + hc, rgb, pm);
+                else
+                    sl_store24_avx2(cp, cp + hc, rgb, pm);
             }
         }
     }

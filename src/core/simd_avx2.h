@@ -35,6 +35,52 @@ SL_AVX2_FN __m256i sl_rgb8_8(__m256 r, __m256 g, __m256 b)
                                                             _mm256_slli_epi32(sl_unorm8_8(b), 16)));
 }
 
+/* sl_unorm8 of colours r, g, b in eight lanes, as each four lanes' 12
+ * bytes of pixels (lanes 0-3 in the low 128 bits, 4-7 in the high), each
+ * followed by four zero bytes.  min(255, c*255) rounded by the conversion
+ * and saturated by the packs is clamp(c)*255 rounded, NaN and infinities
+ * included (NaN and -inf convert to the negative integer the packs make 0). */
+SL_AVX2_FN __m256i sl_rgb12_8(__m256 r, __m256 g, __m256 b)
+{
+    const __m256 k = _mm256_set1_ps(255.0f);
+    const __m256i order = _mm256_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1,
+                                           0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1);
+    __m256i ir = _mm256_cvtps_epi32(_mm256_min_ps(k, _mm256_mul_ps(r, k)));
+    __m256i ig = _mm256_cvtps_epi32(_mm256_min_ps(k, _mm256_mul_ps(g, k)));
+    __m256i ib = _mm256_cvtps_epi32(_mm256_min_ps(k, _mm256_mul_ps(b, k)));
+    __m256i v = _mm256_packus_epi16(_mm256_packus_epi32(ir, ig), _mm256_packus_epi32(ib, _mm256_setzero_si256()));
+    return _mm256_shuffle_epi8(v, order); /* r0 r1 r2 r3 g0 .. b3 0 0 0 0 -> r0 g0 b0 r1 .. */
+}
+
+/* The byte mask of sl_rgb12_8's layout for the lanes of mask m. */
+SL_AVX2_FN __m256i sl_mask12_8(int m)
+{
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
+                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
+    __m256i lanes = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(m), bit), bit);
+    return _mm256_shuffle_epi8(lanes, spread);
+}
+
+/* The bytes of v where mask is set into p[0..15] (a read-modify-write of
+ * 16 bytes: the caller's own, within the row). */
+SL_AVX2_FN void sl_blend16(uint8_t *p, __m128i v, __m128i mask)
+{
+    __m128i old = _mm_loadu_si128((const __m128i *)(const void *)p);
+    _mm_storeu_si128((__m128i *)(void *)p, _mm_blendv_epi8(old, v, mask));
+}
+
+/* sl_rgb12_8's pixels where m is set: lanes 0-3 at p, 4-7 at p4, each as
+ * 16 bytes read and written (4 past the pixels: the caller's, in the row). */
+SL_AVX2_FN void sl_store12x2_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, int m)
+{
+    __m256i mask = sl_mask12_8(m);
+    if (m & 15)
+        sl_blend16(p, _mm256_castsi256_si128(rgb12), _mm256_castsi256_si128(mask));
+    if (m >> 4)
+        sl_blend16(p4, _mm256_extracti128_si256(rgb12, 1), _mm256_extracti128_si256(mask, 1));
+}
+
 /* sl_store12 with the four pixels packed by one byte shuffle. */
 SL_AVX2_FN void sl_store12_avx2(uint8_t *p, __m128i rgb, int m)
 {
