@@ -297,6 +297,46 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
     batch_boxed(d, t, xo, front, fate == SL_TRI_BACK, box, boxed == 2);
 }
 
+/* batched_one for a front face inside the clip volume with pixels (k:
+ * its lane in boxes), when the mesh has one material, one side shown and
+ * back faces culled: straight onto the batch's list, what batch_add and
+ * batch_light do reduced to that case. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl_box8 *boxes, int k)
+{
+    sl_batch *b = d->batch;
+    sl_xvertex *cache = d->cache;
+    const sl_material *front = d->front;
+    int n = b->n, tiny = (int)(boxes->tiny >> k & 1), c;
+    int64_t *box = b->box[n];
+    box[0] = boxes->b[0][k]; box[1] = boxes->b[1][k]; box[2] = boxes->b[2][k]; box[3] = boxes->b[3][k];
+    if (!sl_batch_takes(d->r, box, tiny)) { /* phong, not tiny: set up and drawn alone */
+        sl_xvertex *xo[3];
+        int64_t own[4];
+        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        own[0] = box[0]; own[1] = box[1]; own[2] = box[2]; own[3] = box[3];
+        batch_boxed(d, t, xo, front, 0, own, tiny);
+        return;
+    }
+    if (d->gouraud)
+        for (c = 0; c < 3; c++)
+            if (cache[ix[c]].lit != front) { /* its first triangle: lit at the flush */
+                cache[ix[c]].lit = front;
+                b->lit[b->nlit++] = cache + ix[c];
+            }
+    b->vi[0][n] = ix[0];
+    b->vi[1][n] = ix[1];
+    b->vi[2][n] = ix[2];
+    b->side[n] = 0;
+    b->back_face[n] = 0;
+    b->tiny[n] = tiny;
+    b->mat[n] = front;
+    if ((b->n = n + 1) == SL_BATCH)
+        sl_draw_flush(d);
+}
+
 static void draw_batched(sl_draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
@@ -312,6 +352,14 @@ static void draw_batched(sl_draw *d)
     d->batch = &batch;
     sl_cull_band(fb, band);
 #if SL_AVX2
+    /* one material, one side, back faces culled: the front faces straight
+     * onto the list (batched_front) */
+    int one = d->front && !d->two_sided && cull && batch.light4 &&
+              (d->gouraud || r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_PHONG);
+    if (one) {
+        batch.front = d->front;
+        batch.back = d->back ? d->back : d->front;
+    }
     if (r->simd >= SL_SIMD_AVX2)
         for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
             unsigned fr, bk, coded, todo;
@@ -321,6 +369,18 @@ static void draw_batched(sl_draw *d)
             if (cull) {
                 r->stats.triangles_culled += sl_bits8(bk);
                 bk = 0;
+            }
+            if (one) {
+                unsigned live = fr & ~coded & ~boxes.empty;
+                r->stats.triangles_empty += sl_bits8(fr & ~coded & boxes.empty);
+                for (todo = live | coded; todo; todo &= todo - 1) {
+                    int k = __builtin_ctz(todo);
+                    if (coded >> k & 1)
+                        batched_one(d, t + k, ix + 3 * k, sl_cull_triangle(cv, ix + 3 * k, cull), band, NULL, 0);
+                    else
+                        batched_front(d, t + k, ix + 3 * k, &boxes, k);
+                }
+                continue;
             }
             for (todo = (fr & ~coded) | bk | coded; todo; todo &= todo - 1) {
                 int k = __builtin_ctz(todo);
