@@ -104,8 +104,28 @@ static SL_NOINLINE void batch_light(sl_draw *d, sl_xvertex *const xo[3], const s
     b->back = back;
 }
 
-/* A triangle into the batch (tiny: under 64 px each way), drawn when the
- * batch is full. */
+/* A triangle into the batch (tiny: under 64 px each way), its corners
+ * ix in the order they came, drawn when the batch is full. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batch_put(sl_draw *d, const uint32_t ix[3], int back_face, int side,
+                             const int64_t box[4], int tiny, const sl_material *mat)
+{
+    sl_batch *b = d->batch;
+    int k = b->n;
+    b->vi[0][k] = ix[0];
+    b->vi[1][k] = back_face ? ix[2] : ix[1]; /* counter-clockwise */
+    b->vi[2][k] = back_face ? ix[1] : ix[2];
+    b->side[k] = side;
+    b->back_face[k] = back_face;
+    b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
+    b->tiny[k] = tiny;
+    b->mat[k] = mat; /* flat: lit at the flush (flat_colours); phong: shaded with it */
+    if ((b->n = k + 1) == SL_BATCH)
+        sl_draw_flush(d);
+}
+
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
 #endif
@@ -113,23 +133,15 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
                              const sl_material *back, int back_face, const int64_t box[4], int tiny)
 {
     sl_batch *b = d->batch;
-    int side = back_face && d->two_sided, k = b->n;
+    int side = back_face && d->two_sided;
+    uint32_t ix[3];
     if (d->gouraud && (xo[0]->lit != front || xo[1]->lit != front || xo[2]->lit != front ||
-                       !b->light4)) {
+                       !b->light4))
         batch_light(d, xo, front, back);
-        k = b->n;
-    }
-    b->vi[0][k] = (uint32_t)(xo[0] - b->cache);
-    b->vi[1][k] = (uint32_t)((back_face ? xo[2] : xo[1]) - b->cache); /* counter-clockwise */
-    b->vi[2][k] = (uint32_t)((back_face ? xo[1] : xo[2]) - b->cache);
-    b->side[k] = side;
-    b->back_face[k] = back_face;
-    b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
-    b->tiny[k] = tiny;
-    if (!d->gouraud) /* flat: lit at the flush (flat_colours); phong: shaded with it */
-        b->mat[k] = side ? back : front;
-    if ((b->n = k + 1) == SL_BATCH)
-        sl_draw_flush(d);
+    ix[0] = (uint32_t)(xo[0] - b->cache);
+    ix[1] = (uint32_t)(xo[1] - b->cache);
+    ix[2] = (uint32_t)(xo[2] - b->cache);
+    batch_put(d, ix, back_face, side, box, tiny, side ? back : front);
 }
 #endif
 
@@ -257,12 +269,6 @@ static inline void batch_boxed(sl_draw *d, int t, sl_xvertex *const xo[3], const
     }
 }
 
-void sl_draw_listed(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4],
-                    int tiny)
-{
-    batch_boxed(d, t, xo, sl_tri_material(d, t), back_face, box, tiny);
-}
-
 /* One triangle of draw_batched after its cull (fate). */
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
@@ -309,15 +315,13 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
     sl_batch *b = d->batch;
     sl_xvertex *cache = d->cache;
     const sl_material *front = d->front;
-    int n = b->n, tiny = (int)(boxes->tiny >> k & 1), c;
-    int64_t *box = b->box[n];
+    int tiny = (int)(boxes->tiny >> k & 1), c;
+    int64_t box[4];
     box[0] = boxes->b[0][k]; box[1] = boxes->b[1][k]; box[2] = boxes->b[2][k]; box[3] = boxes->b[3][k];
     if (!sl_batch_takes(d->r, box, tiny)) { /* phong, not tiny: set up and drawn alone */
         sl_xvertex *xo[3];
-        int64_t own[4];
         xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        own[0] = box[0]; own[1] = box[1]; own[2] = box[2]; own[3] = box[3];
-        batch_boxed(d, t, xo, front, 0, own, tiny);
+        batch_boxed(d, t, xo, front, 0, box, tiny);
         return;
     }
     if (d->gouraud)
@@ -326,15 +330,22 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
                 cache[ix[c]].lit = front;
                 b->lit[b->nlit++] = cache + ix[c];
             }
-    b->vi[0][n] = ix[0];
-    b->vi[1][n] = ix[1];
-    b->vi[2][n] = ix[2];
-    b->side[n] = 0;
-    b->back_face[n] = 0;
-    b->tiny[n] = tiny;
-    b->mat[n] = front;
-    if ((b->n = n + 1) == SL_BATCH)
-        sl_draw_flush(d);
+    batch_put(d, ix, 0, 0, box, tiny, front);
+}
+
+void sl_draw_listed_lit(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
+                        int tiny)
+{
+    const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
+    const sl_material *back = d->back ? d->back : front;
+    int side = back_face && d->two_sided;
+    if (!sl_batch_takes(d->r, box, tiny)) { /* phong, not tiny: set up and drawn alone */
+        sl_xvertex *xo[3];
+        xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+        batch_boxed(d, t, xo, front, back_face, box, tiny);
+        return;
+    }
+    batch_put(d, ix, back_face, side, box, tiny, side ? back : front);
 }
 
 static void draw_batched(sl_draw *d)

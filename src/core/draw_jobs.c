@@ -255,8 +255,8 @@ static void band_job(void *arg, int k)
             s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
             s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
 #if SL_SIMD
-            if (d.batch)
-                sl_draw_listed(&d, (int)(l->e >> 3), xo, (int)(l->e & 1), s.box, (int)(l->e >> 2 & 1));
+            if (d.batch) /* the corners lit in phase 3 */
+                sl_draw_listed_lit(&d, (int)(l->e >> 3), ix, (int)(l->e & 1), s.box, (int)(l->e >> 2 & 1));
             else
 #endif
             sl_draw_plain(&d, (int)(l->e >> 3), xo, (int)(l->e & 1), s.box);
