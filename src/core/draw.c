@@ -517,6 +517,8 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.nm = sl_mat4_normal_matrix(&d.mv);
     d.front = front;
     d.back = back;
+    if (!front && !(mesh->materials && mesh->nmaterials > 1 && mesh->tri_material))
+        d.front = sl_tri_material(&d, 0); /* one material for every triangle */
     d.gouraud = r->opts.shading == SL_SHADE_GOURAUD ||
                 (SL_FAST_METHODS && r->opts.shading == SL_SHADE_ADAPTIVE);
     d.plain = r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD;
