@@ -156,6 +156,14 @@ AVX2_FN __m256i compress_perm(int m)
     return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128((long long)idx));
 }
 
+/* The pixel r | g << 8 | b << 16 at p: two bytes, then one. */
+static inline void store_px(uint8_t *p, uint32_t v)
+{
+    uint16_t lo = (uint16_t)v;
+    memcpy(p, &lo, 2);
+    p[2] = (uint8_t)(v >> 16);
+}
+
 /* Shades the queue's first eight fragments (live: the lanes in use) and
  * writes their pixels. */
 AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int live)
@@ -169,12 +177,13 @@ AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int live)
     N.x = _mm256_loadu_ps(fq->v[3]); N.y = _mm256_loadu_ps(fq->v[4]); N.z = _mm256_loadu_ps(fq->v[5]);
     shade8(&r->env, fq->mat, r->opts.separate_specular != 0, P, N, live, r->opts.shading == SL_SHADE_PHONG, c);
     _mm256_storeu_si256((__m256i *)(void *)px, sl_rgb8_8(c[0], c[1], c[2]));
-    for (k = 0; k < 8 && live >> k & 1; k++) {
-        uint8_t *p = color + fq->off[k];
-        p[0] = (uint8_t)px[k];
-        p[1] = (uint8_t)(px[k] >> 8);
-        p[2] = (uint8_t)(px[k] >> 16);
+    if (live == 255) { /* the common case: all eight */
+        for (k = 0; k < 8; k++)
+            store_px(color + fq->off[k], px[k]);
+        return;
     }
+    for (k = 0; k < 8 && live >> k & 1; k++)
+        store_px(color + fq->off[k], px[k]);
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq)
