@@ -30,7 +30,7 @@ shared: $(SHARED)
 
 $(BUILD)/pic/src/core/%.o: src/core/%.c $(HEADERS) $(BUILD)/flags
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -fPIC -Isrc/core -c $< -o $@
+	$(CC) $(ALL_CFLAGS) $(CORE_CFLAGS) -fPIC -Isrc/core -c $< -o $@
 
 $(BUILD)/pic/%.o: %.c $(HEADERS) $(BUILD)/flags
 	@mkdir -p $(dir $@)

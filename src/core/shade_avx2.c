@@ -198,16 +198,18 @@ __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r
 AVX2_FN void enqueue(const sl_renderer *r, sl_fragq *fq, int pm, const __m256 v[6], __m256i off)
 {
     __m256i perm = compress_perm(pm);
-    int k, n = fq->n;
-    for (k = 0; k < 6; k++)
-        _mm256_storeu_ps(fq->v[k] + n, _mm256_permutevar8x32_ps(v[k], perm));
+    int n = fq->n;
+#define SL_ENQ(k) _mm256_storeu_ps(fq->v[k] + n, _mm256_permutevar8x32_ps(v[k], perm))
+    SL_ENQ(0); SL_ENQ(1); SL_ENQ(2); SL_ENQ(3); SL_ENQ(4); SL_ENQ(5); /* unrolled: -O2 keeps loops */
+#undef SL_ENQ
     _mm256_storeu_si256((__m256i *)(void *)(fq->off + n), _mm256_permutevar8x32_epi32(off, perm));
     n += __builtin_popcount((unsigned)pm);
     if (n >= 8) {
         shade_queued(r, fq, 255);
         n -= 8;
-        for (k = 0; k < 6; k++) /* the rest to the front */
-            _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + 8));
+#define SL_FRONT(k) _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + 8))
+        SL_FRONT(0); SL_FRONT(1); SL_FRONT(2); SL_FRONT(3); SL_FRONT(4); SL_FRONT(5); /* the rest to the front */
+#undef SL_FRONT
         _mm256_storeu_si256((__m256i *)(void *)fq->off, _mm256_loadu_si256((const __m256i *)(const void *)(fq->off + 8)));
     }
     fq->n = n;
@@ -222,7 +224,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     const sl_batch *b = q->b;
     const sl_material *m = b->mat[q->g + l];
     const int rows = wide ? 1 : 2, last = (int)box[3];
-    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), i;
+    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1);
     ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - row, width = fb->full_width;
     ptrdiff_t zo = br0 * width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
     const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
@@ -247,13 +249,13 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         sl_phong_drain8(r, fq);
         fq->mat = m;
     }
-    for (i = 0; i < 6; i++) {
-        pa[i] = _mm256_set1_ps(q->pv[i][0][l]);
-        py[i] = _mm256_set1_ps(q->pv[i][2][l]);
-        px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc);
-    }
-    for (i = 0; i < 3; i++)
-        sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
+#define SL_PLANE(i) (pa[i] = _mm256_set1_ps(q->pv[i][0][l]), py[i] = _mm256_set1_ps(q->pv[i][2][l]), \
+                     px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc))
+    SL_PLANE(0); SL_PLANE(1); SL_PLANE(2); SL_PLANE(3); SL_PLANE(4); SL_PLANE(5);
+#undef SL_PLANE
+    sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
+    sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
+    sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
     for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
@@ -286,11 +288,14 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
                             _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pl[0][0][l]),
                                                         _mm256_mul_ps(_mm256_set1_ps(q->pl[0][2][l]), yc)), cw));
         /* P = (P/w) w, N = ((N/w) w) sign; each plane (a0 + dy*yc) + dx*xc */
-        for (i = 0; i < 3; i++)
-            v[i] = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(pa[i], _mm256_mul_ps(py[i], yc)), px[i]), inv);
-        for (i = 3; i < 6; i++)
-            v[i] = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(pa[i], _mm256_mul_ps(py[i], yc)), px[i]),
-                                               inv), sign);
+#define SL_PV(i) _mm256_add_ps(_mm256_add_ps(pa[i], _mm256_mul_ps(py[i], yc)), px[i])
+        v[0] = _mm256_mul_ps(SL_PV(0), inv); /* unrolled: -O2 keeps loops */
+        v[1] = _mm256_mul_ps(SL_PV(1), inv);
+        v[2] = _mm256_mul_ps(SL_PV(2), inv);
+        v[3] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(3), inv), sign);
+        v[4] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(4), inv), sign);
+        v[5] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(5), inv), sign);
+#undef SL_PV
         enqueue(r, fq, pm, v, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff));
     }
     return fragments;

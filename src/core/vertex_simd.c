@@ -243,17 +243,6 @@ AVX2_FN __m256 finite8(__m256 v) /* v - v == 0 */
     return _mm256_cmp_ps(_mm256_sub_ps(v, v), _mm256_setzero_ps(), _CMP_EQ_OQ);
 }
 
-/* Lanes 0-3 (h 0) or 4-7 (h 1) of v. */
-AVX2_FN __m128 half_ps(int h, __m256 v)
-{
-    return h ? _mm256_extractf128_ps(v, 1) : _mm256_castps256_ps128(v);
-}
-
-AVX2_FN __m128i half_si(int h, __m256i v)
-{
-    return h ? _mm256_extracti128_si256(v, 1) : _mm256_castsi256_si128(v);
-}
-
 AVX2_FN __m256i snap8(__m256 v, int *slow)
 {
     __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(0.5f)), _mm256_set1_ps((float)SL_SUBPIXEL));
