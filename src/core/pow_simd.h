@@ -9,6 +9,10 @@
  *   t = n (e + ln m / ln 2);   t = k + f, k an integer, |f| <= 1/2,
  *   2^f = sum (f ln 2)^i / i!, i = 0 .. 11;   x^n = 2^f 2^k
  *
+ * (both series by Estrin's scheme, eight multiply-adds deep where
+ * Horner's rule is 16 and 22: the power is a dependency chain, and its
+ * latency was most of an exact Phong pixel's time).
+ *
  * The truncation errors are below 1e-12 relative (t is clamped at -200,
  * where the float result is 0), so the one rounding that counts is the
  * last, double to float: the result is powf's correctly rounded value,
@@ -44,32 +48,32 @@ static inline __m128d sl_pow2_sse2(__m128d x, __m128d n)
     e = _mm_add_pd(e, _mm_and_pd(big, _mm_set1_pd(1.0)));
     s = _mm_div_pd(_mm_sub_pd(m, _mm_set1_pd(1.0)), _mm_add_pd(m, _mm_set1_pd(1.0)));
     s2 = _mm_mul_pd(s, s);
-    p = _mm_set1_pd(1.0 / 17.0);
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 15.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 13.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 11.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 9.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 7.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 5.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0 / 3.0));
-    p = _mm_add_pd(_mm_mul_pd(p, s2), _mm_set1_pd(1.0));
+    {   /* Estrin's scheme: eight steps deep, not sixteen (Horner) */
+        __m128d z2 = _mm_mul_pd(s2, s2), z4 = _mm_mul_pd(z2, z2), z8 = _mm_mul_pd(z4, z4);
+        __m128d a0 = _mm_add_pd(_mm_set1_pd(1.0), _mm_mul_pd(s2, _mm_set1_pd(1.0 / 3.0)));
+        __m128d a1 = _mm_add_pd(_mm_set1_pd(1.0 / 5.0), _mm_mul_pd(s2, _mm_set1_pd(1.0 / 7.0)));
+        __m128d a2 = _mm_add_pd(_mm_set1_pd(1.0 / 9.0), _mm_mul_pd(s2, _mm_set1_pd(1.0 / 11.0)));
+        __m128d a3 = _mm_add_pd(_mm_set1_pd(1.0 / 13.0), _mm_mul_pd(s2, _mm_set1_pd(1.0 / 15.0)));
+        __m128d b0 = _mm_add_pd(a0, _mm_mul_pd(z2, a1)), b1 = _mm_add_pd(a2, _mm_mul_pd(z2, a3));
+        p = _mm_add_pd(_mm_add_pd(b0, _mm_mul_pd(z4, b1)), _mm_mul_pd(z8, _mm_set1_pd(1.0 / 17.0)));
+    }
     /* t = n (e + 2 s p / ln 2), at least -200 */
     t = _mm_mul_pd(n, _mm_add_pd(e, _mm_mul_pd(_mm_mul_pd(s, p), _mm_set1_pd(2.0 / SL_POW_LN2))));
     t = _mm_max_pd(t, _mm_set1_pd(-200.0));
     k = _mm_sub_pd(_mm_add_pd(t, _mm_set1_pd(SL_POW_MAGIC)), _mm_set1_pd(SL_POW_MAGIC));
     g = _mm_mul_pd(_mm_sub_pd(t, k), _mm_set1_pd(SL_POW_LN2));
-    p = _mm_set1_pd(1.0 / 39916800.0);
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 3628800.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 362880.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 40320.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 5040.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 720.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 120.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 24.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0 / 6.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(0.5));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0));
-    p = _mm_add_pd(_mm_mul_pd(p, g), _mm_set1_pd(1.0));
+    {   /* Estrin's scheme again: g^i / i!, i = 0 .. 11, eight steps deep */
+        __m128d g2 = _mm_mul_pd(g, g), g4 = _mm_mul_pd(g2, g2), g8 = _mm_mul_pd(g4, g4);
+        __m128d p0 = _mm_add_pd(_mm_set1_pd(1.0), g);
+        __m128d p1 = _mm_add_pd(_mm_set1_pd(0.5), _mm_mul_pd(g, _mm_set1_pd(1.0 / 6.0)));
+        __m128d p2 = _mm_add_pd(_mm_set1_pd(1.0 / 24.0), _mm_mul_pd(g, _mm_set1_pd(1.0 / 120.0)));
+        __m128d p3 = _mm_add_pd(_mm_set1_pd(1.0 / 720.0), _mm_mul_pd(g, _mm_set1_pd(1.0 / 5040.0)));
+        __m128d p4 = _mm_add_pd(_mm_set1_pd(1.0 / 40320.0), _mm_mul_pd(g, _mm_set1_pd(1.0 / 362880.0)));
+        __m128d p5 = _mm_add_pd(_mm_set1_pd(1.0 / 3628800.0), _mm_mul_pd(g, _mm_set1_pd(1.0 / 39916800.0)));
+        __m128d q0 = _mm_add_pd(p0, _mm_mul_pd(g2, p1)), q1 = _mm_add_pd(p2, _mm_mul_pd(g2, p3));
+        __m128d q2 = _mm_add_pd(p4, _mm_mul_pd(g2, p5));
+        p = _mm_add_pd(_mm_add_pd(q0, _mm_mul_pd(g4, q1)), _mm_mul_pd(g8, q2));
+    }
     /* 2^k: k + 1023 in the low bits of k + 1023 + magic, shifted into the exponent */
     scale = _mm_castsi128_pd(_mm_slli_epi64(_mm_castpd_si128(_mm_add_pd(k, _mm_set1_pd(1023.0 + SL_POW_MAGIC))), 52));
     return _mm_mul_pd(p, scale);
@@ -114,31 +118,31 @@ SL_POW_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
     e = _mm256_add_pd(e, _mm256_and_pd(big, _mm256_set1_pd(1.0)));
     s = _mm256_div_pd(_mm256_sub_pd(m, _mm256_set1_pd(1.0)), _mm256_add_pd(m, _mm256_set1_pd(1.0)));
     s2 = _mm256_mul_pd(s, s);
-    p = _mm256_set1_pd(1.0 / 17.0);
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 15.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 13.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 11.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 9.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 7.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 5.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0 / 3.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, s2), _mm256_set1_pd(1.0));
+    {   /* Estrin's scheme: eight steps deep, not sixteen (Horner) */
+        __m256d z2 = _mm256_mul_pd(s2, s2), z4 = _mm256_mul_pd(z2, z2), z8 = _mm256_mul_pd(z4, z4);
+        __m256d a0 = _mm256_add_pd(_mm256_set1_pd(1.0), _mm256_mul_pd(s2, _mm256_set1_pd(1.0 / 3.0)));
+        __m256d a1 = _mm256_add_pd(_mm256_set1_pd(1.0 / 5.0), _mm256_mul_pd(s2, _mm256_set1_pd(1.0 / 7.0)));
+        __m256d a2 = _mm256_add_pd(_mm256_set1_pd(1.0 / 9.0), _mm256_mul_pd(s2, _mm256_set1_pd(1.0 / 11.0)));
+        __m256d a3 = _mm256_add_pd(_mm256_set1_pd(1.0 / 13.0), _mm256_mul_pd(s2, _mm256_set1_pd(1.0 / 15.0)));
+        __m256d b0 = _mm256_add_pd(a0, _mm256_mul_pd(z2, a1)), b1 = _mm256_add_pd(a2, _mm256_mul_pd(z2, a3));
+        p = _mm256_add_pd(_mm256_add_pd(b0, _mm256_mul_pd(z4, b1)), _mm256_mul_pd(z8, _mm256_set1_pd(1.0 / 17.0)));
+    }
     t = _mm256_mul_pd(n, _mm256_add_pd(e, _mm256_mul_pd(_mm256_mul_pd(s, p), _mm256_set1_pd(2.0 / SL_POW_LN2))));
     t = _mm256_max_pd(t, _mm256_set1_pd(-200.0));
     k = _mm256_sub_pd(_mm256_add_pd(t, _mm256_set1_pd(SL_POW_MAGIC)), _mm256_set1_pd(SL_POW_MAGIC));
     g = _mm256_mul_pd(_mm256_sub_pd(t, k), _mm256_set1_pd(SL_POW_LN2));
-    p = _mm256_set1_pd(1.0 / 39916800.0);
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 3628800.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 362880.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 40320.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 5040.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 720.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 120.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 24.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0 / 6.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(0.5));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0));
-    p = _mm256_add_pd(_mm256_mul_pd(p, g), _mm256_set1_pd(1.0));
+    {   /* Estrin's scheme again: g^i / i!, i = 0 .. 11, eight steps deep */
+        __m256d g2 = _mm256_mul_pd(g, g), g4 = _mm256_mul_pd(g2, g2), g8 = _mm256_mul_pd(g4, g4);
+        __m256d p0 = _mm256_add_pd(_mm256_set1_pd(1.0), g);
+        __m256d p1 = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(g, _mm256_set1_pd(1.0 / 6.0)));
+        __m256d p2 = _mm256_add_pd(_mm256_set1_pd(1.0 / 24.0), _mm256_mul_pd(g, _mm256_set1_pd(1.0 / 120.0)));
+        __m256d p3 = _mm256_add_pd(_mm256_set1_pd(1.0 / 720.0), _mm256_mul_pd(g, _mm256_set1_pd(1.0 / 5040.0)));
+        __m256d p4 = _mm256_add_pd(_mm256_set1_pd(1.0 / 40320.0), _mm256_mul_pd(g, _mm256_set1_pd(1.0 / 362880.0)));
+        __m256d p5 = _mm256_add_pd(_mm256_set1_pd(1.0 / 3628800.0), _mm256_mul_pd(g, _mm256_set1_pd(1.0 / 39916800.0)));
+        __m256d q0 = _mm256_add_pd(p0, _mm256_mul_pd(g2, p1)), q1 = _mm256_add_pd(p2, _mm256_mul_pd(g2, p3));
+        __m256d q2 = _mm256_add_pd(p4, _mm256_mul_pd(g2, p5));
+        p = _mm256_add_pd(_mm256_add_pd(q0, _mm256_mul_pd(g4, q1)), _mm256_mul_pd(g8, q2));
+    }
     scale = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_castpd_si256(_mm256_add_pd(k, _mm256_set1_pd(1023.0 + SL_POW_MAGIC))), 52));
     return _mm256_mul_pd(p, scale);
 }
