@@ -23,6 +23,7 @@
 #define SCANLIT_LIGHT_H
 
 #include "scanlit/math.h"
+#include "scanlit/texture.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -57,11 +58,17 @@ typedef struct sl_light {
     float spot_cutoff;      /* degrees, 0..90; 180 means not a spotlight */
 } sl_light;
 
-/* Reflectances, RGB.  MTL's Ka Kd Ks Ke Ns map onto these one to one. */
+/* Reflectances, RGB.  MTL's Ka Kd Ks Ke Ns map onto these one to one,
+ * and map_Kd, map_Ka, map_Ks onto the maps (tex NULL: none).  A map's
+ * texel multiplies its reflectance per fragment (Phong and the methods
+ * shaded per fragment; map_Ka absent, map_Kd's texel multiplies Ka too);
+ * flat and Gouraud modulate the lit colour by map_Kd's texel as OpenGL's
+ * GL_MODULATE does (render.h). */
 typedef struct sl_material {
     char name[64];
     sl_vec3 ka, kd, ks, ke; /* ambient, diffuse, specular, emission */
     float n;                /* specular exponent (shininess) */
+    sl_texmap map_kd, map_ka, map_ks;
 } sl_material;
 
 /* A light prepared in eye space. */

@@ -1,6 +1,7 @@
 /* scanlit/mesh.h — indexed triangle meshes, procedural shapes, OBJ/MTL.
  *
- * A mesh is an array of vertices (position + unit normal, object space) and
+ * A mesh is an array of vertices (position + unit normal, object space,
+ * optionally texture coordinates) and
  * an array of triangles, three vertex indices each, counter-clockwise when
  * seen from the front.  The render path only reads a mesh, so a firmware can
  * point the arrays at const data.  Meshes made by the functions below own
@@ -41,6 +42,9 @@ typedef struct sl_mesh {
     const sl_material *materials;
     int nmaterials;
     int owned;                /* 1: the arrays are heap memory this mesh frees */
+    const float *uv;          /* 2 * nverts texture coordinates u v, or NULL */
+    sl_texture *const *textures; /* owned: the materials' textures, freed with it */
+    int ntextures;
 } sl_mesh;
 
 void sl_mesh_release(sl_mesh *m);

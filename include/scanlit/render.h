@@ -12,6 +12,16 @@
  *  - Attributes are interpolated perspective-correctly (or screen-linearly
  *    with SL_INTERP_AFFINE); depth linearly in screen space, in [0,1],
  *    tested with "less".
+ *  - Textures (a mesh with uv and a material with a map, scanlit/texture.h)
+ *    are sampled per fragment at the interpolated (u, v), perspective-
+ *    correct or affine as the other attributes, trilinear's level from the
+ *    exact screen-space derivatives of (u, v) at the pixel centre.  Flat
+ *    and Gouraud multiply the lit colour by map_Kd's texel (OpenGL's
+ *    GL_MODULATE; with separate specular, the specular colour is added
+ *    after); Phong and the methods lit per fragment multiply Kd and Ka by
+ *    it (Ks by map_Ks's) before lighting; the fast methods shade textured
+ *    triangles as Phong.  Textured meshes take the per-triangle path, not
+ *    the batched or banded one; meshes without maps are drawn as before.
  *  - Colour rows are stored top row first (row 0 = top of the image), the
  *    way image files store them; the rasterizer flips GL's y when it writes.
  *
@@ -77,6 +87,7 @@ typedef struct sl_render_opts {
     int cull_back;          /* 1: drop back faces */
     int two_sided;          /* 1: back faces lit with -N and the back material */
     int separate_specular;  /* 1: GL_SEPARATE_SPECULAR_COLOR */
+    int filter;             /* sl_tex_filter of texture maps: 0, trilinear, the default */
 } sl_render_opts;
 
 sl_render_opts sl_render_opts_default(void);

@@ -17,6 +17,7 @@
 typedef struct cli_render_opts {
     int width, height;          /* 0: from the scene */
     int shading, specular, viewer, interp, lighting, cull, two_sided, sep_spec; /* -1: scene's */
+    int filter;                   /* -1: scene's */
     int tess;                   /* -2: scene's; 0: auto; N */
     float tess_error;           /* auto:E: E; 0 for plain auto */
     int threads;                /* 0: the processors */

@@ -26,6 +26,8 @@ const char *cli_render_opts_help =
     "  --cull back|none            back-face culling\n"
     "  --two-sided on|off          light back faces with -N and the back material\n"
     "  --separate-specular on|off  GL_SEPARATE_SPECULAR_COLOR\n"
+    "  --filter trilinear|bilinear|nearest\n"
+    "                              texture filtering (default trilinear: mipmapped)\n"
     "  --threads N                 draw with N threads (default: the processors;\n"
     "                              the same image for every N)\n"
     "  --simd scalar|sse2|avx2     the vector loops (default: SCANLIT_SIMD, else the\n"
@@ -39,7 +41,7 @@ void cli_render_opts_init(cli_render_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->shading = o->specular = o->viewer = o->interp = o->lighting = -1;
-    o->cull = o->two_sided = o->sep_spec = -1;
+    o->cull = o->two_sided = o->sep_spec = o->filter = -1;
     o->tess = -2;
     o->simd = -1;
     o->view = -1;
@@ -93,7 +95,7 @@ static int parse_tess(const char *val, int *tess, float *target)
 
 static const char *const render_opt_names[] = {"--size", "--shading", "--specular", "--viewer",
     "--tess", "--interp", "--lighting", "--cull", "--two-sided", "--separate-specular",
-    "--threads", "--simd", "--view", NULL};
+    "--filter", "--threads", "--simd", "--view", NULL};
 
 static int render_opt_known(const char *opt)
 {
@@ -128,6 +130,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     static const char *const cull[] = {"none", "back", NULL};
     static const char *const onoff[] = {"off", "on", NULL};
     static const char *const views[] = {"front", "side", "top", "iso", NULL};
+    static const char *const filters[] = {"trilinear", "bilinear", "nearest", NULL};
     const char *opt = argv[*i], *val;
     int k;
     if (!render_opt_known(opt))
@@ -174,6 +177,7 @@ int cli_parse_render_opt(cli_render_opts *o, int argc, char **argv, int *i)
     else if (!strcmp(opt, "--cull")) { if (cli_pick(opt, val, cull, &o->cull) < 0) return -1; }
     else if (!strcmp(opt, "--two-sided")) { if (cli_pick(opt, val, onoff, &o->two_sided) < 0) return -1; }
     else if (!strcmp(opt, "--separate-specular")) { if (cli_pick(opt, val, onoff, &o->sep_spec) < 0) return -1; }
+    else if (!strcmp(opt, "--filter")) { if (cli_pick(opt, val, filters, &o->filter) < 0) return -1; }
     *i += 1;
     return 1;
 }

@@ -39,6 +39,7 @@ static void apply(const cli_render_opts *o, sl_scene *s)
     if (o->specular >= 0) s->opts.specular = (sl_specular_form)o->specular;
     if (o->viewer >= 0) s->opts.viewer = (sl_viewer)o->viewer;
     if (o->interp >= 0) s->opts.interp = (sl_interp)o->interp;
+    if (o->filter >= 0) s->opts.filter = o->filter;
     if (o->lighting >= 0) s->opts.lighting = (sl_lighting_model)o->lighting;
     if (o->cull >= 0) s->opts.cull_back = o->cull;
     if (o->two_sided >= 0) s->opts.two_sided = o->two_sided;

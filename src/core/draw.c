@@ -178,6 +178,10 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s)
     sl_prim_setup(d, xv, front, back, small, &p);
     for (c = 0; c < 3; c++)
         sl_corner_varyings(d, p.mode, xv[c], &cv[c]);
+#if SL_TEXTURES
+    if (p.tex)
+        sl_corner_uvs(d, t, &p, cv);
+#endif
     if (!s) {
         draw_clipped(d, &p, cv, xv[0]->code | xv[1]->code | xv[2]->code);
         return;
@@ -351,7 +355,7 @@ static void draw_cached(sl_draw *d)
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
 #if SL_SIMD
-    if ((d->plain || r->opts.shading == SL_SHADE_PHONG) && sl_batch_usable(r)) {
+    if ((d->plain || r->opts.shading == SL_SHADE_PHONG) && !d->tex && sl_batch_usable(r)) {
         draw_batched(d);
         return;
     }
@@ -449,6 +453,10 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.gouraud = r->opts.shading == SL_SHADE_GOURAUD ||
                 (SL_FAST_METHODS && r->opts.shading == SL_SHADE_ADAPTIVE);
     d.plain = r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_GOURAUD;
+#if SL_TEXTURES
+    d.tex = mesh->uv && sl_draw_textured(mesh, front, back);
+    d.plain = d.plain && !d.tex;
+#endif
     d.two_sided = r->opts.two_sided != 0;
     d.sep_spec = r->opts.separate_specular != 0;
     d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);

@@ -191,6 +191,8 @@ typedef struct sl_draw {
     float gx, gy;           /* guard band in clip-space units of w */
     int gouraud, two_sided, sep_spec;
     int plain;              /* flat or Gouraud: sl_raster_cached draws them */
+    int tex;                /* the mesh has uv and a material a map (SL_TEXTURES): every
+                               triangle through sl_draw_culled, one at a time */
     sl_batch *batch;        /* NULL, or where plain triangles wait (sl_batch_usable) */
 } sl_draw;
 
@@ -211,6 +213,12 @@ sl_vec3 sl_flat_color(const sl_draw *d, const sl_xvertex *const xv[3], const sl_
 void sl_corner_varyings(const sl_draw *d, sl_shading mode, const sl_xvertex *x, sl_cvert *o);
 void sl_prim_setup(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *front,
                    const sl_material *back, int small, sl_prim *p);
+#if SL_TEXTURES
+/* 1 when the mesh has uv and a material it is drawn with has a map. */
+int sl_draw_textured(const sl_mesh *m, const sl_material *front, const sl_material *back);
+/* A textured triangle t's corners' u v into cv[c].v[p->uv_at ..]. */
+void sl_corner_uvs(const sl_draw *d, int t, const sl_prim *p, sl_cvert cv[3]);
+#endif
 #if SL_FAST_METHODS
 int sl_adaptive_too_small(const sl_setup *s);
 #endif

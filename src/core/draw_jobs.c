@@ -279,7 +279,7 @@ int sl_draw_by_jobs(sl_draw *d)
     const sl_jobs *jobs = r->jobs;
     jobs_draw j;
     int k;
-    if (!jobs || !jobs->run || jobs->threads <= 1 || r->opts.shading == SL_SHADE_ADAPTIVE ||
+    if (!jobs || !jobs->run || jobs->threads <= 1 || r->opts.shading == SL_SHADE_ADAPTIVE || d->tex ||
         m->ntris >= (1 << 28) || /* the list's t << 3 */
         (d->plain && m->ntris < SL_JOBS_MIN_TRIANGLES) ||
         r->scratch_bytes < sl_scratch_bytes_for_mesh(m->nverts, m->ntris) ||

@@ -22,6 +22,8 @@
  *   flat     none (the colour is in sl_prim.flat)
  *   gouraud  front colour rgb [, front specular rgb] [, back ... when two-sided]
  *   phong    eye-space position xyz, eye-space normal xyz
+ * and, for a textured triangle (SL_TEXTURES), the texture coordinates u v
+ * after them (sl_prim.uv_at), for both sides.
  * Clipping may turn a triangle into a polygon of up to SL_MAX_CLIP_VERTS
  * vertices, which is drawn as a fan.
  */
@@ -48,7 +50,8 @@ static inline int64_t sl_floor_div(int64_t a, int64_t b)
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-#define SL_MAX_VARY 12
+/* Gouraud's 12 (two sides, separate specular), and u v when textured */
+#define SL_MAX_VARY (12 + 2 * SL_TEXTURES)
 /* 3 + one per clip plane (near, far, 4 guard band): clip.c adds at most one
  * vertex a plane, even when rounding makes the polygon non-convex. */
 #define SL_MAX_CLIP_VERTS 9
@@ -66,6 +69,12 @@ typedef struct sl_prim {
     int sep_spec;                /* gouraud: varyings hold colour and specular apart */
     sl_vec3 flat[2];             /* flat: colour of front and back face */
     const sl_material *mat[2];   /* phong: front and back material */
+#if SL_TEXTURES
+    int tex;                     /* 1: a side's material has a map: u v at uv_at */
+    int uv_at;
+    sl_vec3 flat_spec[2];        /* flat, textured, separate specular: the secondary
+                                    colour of each face (flat[] is then the primary) */
+#endif
 } sl_prim;
 
 /* adaptive: 1 when Gouraud shading of the triangle with these lit

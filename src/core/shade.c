@@ -157,6 +157,15 @@ static void tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side
         t->mode = SL_SHADE_PHONG;
 #endif
     t->span = span_loops[t->mode];
+    t->tex = 0;
+#if SL_TEXTURES
+    if (p->tex) {
+        t->tex = 1;
+        t->span = sl_span_tex;
+        t->flat_spec = p->flat_spec[side];
+        t->filter = (sl_tex_filter)r->opts.filter;
+    }
+#endif
 }
 
 
@@ -175,6 +184,12 @@ static void setup_planes(sl_tri *t, const sl_renderer *r, const sl_prim *p,
     sl_plane_setup(&t->w, &g, q0, q1, q2);
     for (k = 0; k < t->nvary; k++) /* a/w */
         sl_plane_setup(&t->vary[k], &g, v0[k] * q0, v1[k] * q1, v2[k] * q2);
+#if SL_TEXTURES
+    if (t->tex) /* u/w, v/w: the same for both sides */
+        for (k = 0; k < 2; k++)
+            sl_plane_setup(&t->uv[k], &g, v[0]->v[p->uv_at + k] * q0, v[1]->v[p->uv_at + k] * q1,
+                           v[2]->v[p->uv_at + k] * q2);
+#endif
 }
 
 void sl_tri_setup(sl_tri *t, const sl_renderer *r, const sl_prim *p, const sl_cvert *const v[3],

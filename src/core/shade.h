@@ -100,7 +100,13 @@ typedef struct sl_tri {
     int phong_sse2;           /* 1: exact Phong's SSE2 loop (simd, RGB888 + float depth,
                                  and no attenuated or spot light) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
-    const sl_material *mat;   /* phong: material of this side */
+    const sl_material *mat;   /* phong: material of this side; textured: every method's */
+    int tex;                  /* 1: textured (shade_tex.c), 0 without SL_TEXTURES */
+#if SL_TEXTURES
+    sl_plane uv[2];           /* u/w, v/w */
+    sl_vec3 flat_spec;        /* flat, separate specular: the secondary colour */
+    sl_tex_filter filter;
+#endif
 #if SL_FAST_METHODS           /* (a small stack for the embedded build) */
     float n;                  /* exponent in use (GL: clamped to 128) */
     sl_vec3 amb;              /* Ke + Ka*Ig + the constant ambient terms */
@@ -256,6 +262,14 @@ static inline void sl_phong_at(const float q[6], float inv, float sign, sl_vec3 
     *N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
 }
 
+
+#if SL_TEXTURES
+/* Textured triangles of every method (shade_tex.c): flat and Gouraud as
+ * GL_MODULATE (the lit colour times the texel, the separate specular
+ * added after), Phong per fragment with Kd and Ka (and Ks, given map_Ks)
+ * multiplied by the texels. */
+void sl_span_tex(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr, float y);
+#endif
 
 /* Fast methods (shade_fast.c, bishop_weimer.c). */
 void sl_fast_init(sl_tri *t, const sl_renderer *r);

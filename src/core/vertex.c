@@ -208,11 +208,11 @@ void sl_vertex_light_corners(const sl_draw *d, const sl_material *front, const s
 
 /* Flat colour of one side.  Textbook: the face lit once at its centroid with
  * its geometric normal.  GL: the colour lit at the last vertex. */
-sl_vec3 sl_flat_color(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *m, int side)
+static void flat_terms(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *m,
+                       int side, sl_terms *t)
 {
     const sl_lighting *env = &d->r->env;
     sl_vec3 N, P;
-    sl_terms t;
     if (d->r->opts.lighting == SL_LIGHTING_GL) {
         N = xv[2]->n;
         P = xv[2]->eye;
@@ -223,9 +223,73 @@ sl_vec3 sl_flat_color(const sl_draw *d, const sl_xvertex *const xv[3], const sl_
     }
     if (side)
         N = sl_v3_neg(N);
-    sl_illuminate(env, m, P, N, &t);
+    sl_illuminate(env, m, P, N, t);
+}
+
+sl_vec3 sl_flat_color(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *m, int side)
+{
+    sl_terms t;
+    flat_terms(d, xv, m, side, &t);
     return sl_terms_color(&t, d->sep_spec);
 }
+
+#if SL_TEXTURES
+static int has_map(const sl_material *m)
+{
+    return m && (m->map_kd.tex || m->map_ka.tex || m->map_ks.tex);
+}
+
+int sl_draw_textured(const sl_mesh *m, const sl_material *front, const sl_material *back)
+{
+    int i;
+    if (front)
+        return has_map(front) || has_map(back);
+    if (has_map(back))
+        return 1;
+    for (i = 0; m->materials && i < m->nmaterials; i++)
+        if (has_map(&m->materials[i]))
+            return 1;
+    return 0;
+}
+
+void sl_corner_uvs(const sl_draw *d, int t, const sl_prim *p, sl_cvert cv[3])
+{
+    const uint32_t *idx = d->mesh->tri + 3 * (size_t)t;
+    int c;
+    for (c = 0; c < 3; c++) {
+        cv[c].v[p->uv_at] = d->mesh->uv[2 * (size_t)idx[c]];
+        cv[c].v[p->uv_at + 1] = d->mesh->uv[2 * (size_t)idx[c] + 1];
+    }
+}
+
+/* A textured triangle's layout: u v after the other varyings; flat with
+ * separate specular keeps each face's primary and secondary colours apart
+ * (GL_MODULATE multiplies only the primary). */
+static void prim_textured(const sl_draw *d, const sl_xvertex *const xv[3], sl_prim *p)
+{
+    int side;
+    p->tex = has_map(p->mat[0]) || (d->two_sided && has_map(p->mat[1]));
+    if (!p->tex)
+        return;
+    if (p->mode > SL_SHADE_PHONG) /* the fast methods' loops have no texture: Phong's does */
+        p->mode = SL_SHADE_PHONG;
+    if (p->mode == SL_SHADE_PHONG)
+        p->nvary = 6;
+    p->uv_at = p->nvary;
+    p->nvary += 2;
+    if (p->mode == SL_SHADE_FLAT && d->sep_spec)
+        for (side = 0; side <= d->two_sided; side++) {
+            sl_terms tm;
+            flat_terms(d, xv, p->mat[side], side, &tm);
+            p->flat[side] = sl_terms_primary(&tm);
+            p->flat_spec[side] = sl_terms_secondary(&tm);
+            if (!d->two_sided) {
+                p->flat[1] = p->flat[0];
+                p->flat_spec[1] = p->flat_spec[0];
+            }
+        }
+}
+#endif
 
 static void put3(float *v, sl_vec3 a)
 {
@@ -307,5 +371,9 @@ void sl_prim_setup(const sl_draw *d, const sl_xvertex *const xv[3], const sl_mat
         p->flat[0] = sl_flat_color(d, xv, front, 0);
         p->flat[1] = d->two_sided ? sl_flat_color(d, xv, back, 1) : p->flat[0];
     }
+#if SL_TEXTURES
+    if (d->tex)
+        prim_textured(d, xv, p);
+#endif
 }
 

@@ -2,10 +2,12 @@
  *
  * MTL statements read: newmtl NAME (words joined by single spaces),
  * Ka/Kd/Ks/Ke (three numbers r g b, or one number for a gray), Ns (one
- * number, not negative).  A new material starts as sl_material_default()
- * and takes the statements that follow it.
- * Skipped with one warning a kind: texture maps (map_*, bump, disp, decal,
- * refl, norm), illum, transparency (d, Tr, Tf), Ni, sharpness, the PBR
+ * number, not negative), map_Kd, map_Ka and map_Ks (mtl_map.c: the
+ * options -s, -o, -clamp and a PNG or PPM file beside the MTL; read when
+ * the loader keeps textures, as the OBJ loader does).  A new material
+ * starts as sl_material_default() and takes the statements that follow it.
+ * Skipped with one warning a kind: the other texture maps (map_d, map_Ns,
+ * map_bump, bump, disp, decal, refl, norm), the map options not used, illum, transparency (d, Tr, Tf), Ni, sharpness, the PBR
  * extensions Pr Pm Ps Pc Pcr aniso anisor, and any unknown statement.
  * Errors: a colour given as `spectral` or `xyz`, a colour or Ns before the
  * first newmtl, a bad number, a name longer than 63 bytes, and an unknown
@@ -19,17 +21,38 @@
 #include "objtext.h"
 #include "grow.h"
 #include "quote.h"
+#include "mtl_map.h"
 
 /* What is read but not drawn, one warning a kind (sl_objtext_skip). */
-enum { MK_MAP, MK_ILLUM, MK_TRANSP, MK_OPTICS, MK_UNKNOWN, MK_NKINDS };
+enum { MK_MAP, MK_ILLUM, MK_TRANSP, MK_OPTICS, MK_UNKNOWN, MK_MAPOPT, MK_MAPS_OFF, MK_NKINDS };
 
 static const char *const mtl_skip_what[MK_NKINDS] = {
-    "texture maps are not drawn (no textures)",
+    "texture maps other than map_Kd, map_Ka and map_Ks are not drawn",
     "illumination models are not used: the scene's lighting model applies",
     "transparency is not drawn (every surface is opaque)",
     "optical and physically-based parameters are not used by the illumination model",
     "unknown MTL statement, skipped",
+    "texture map option read but not used (-s, -o and -clamp are)",
+    "texture maps are read only with the OBJ that names this file (sl_mesh_load_obj)",
 };
+
+/* Where the maps' textures go (NULL: maps skipped), and the warnings. */
+typedef struct mtl_ctx {
+    sl_tex_list *texs;
+    sl_warnings *warn;
+} mtl_ctx;
+
+/* Which of a material's maps statement k sets, or NULL. */
+static sl_texmap *map_of(sl_material *m, const char *k)
+{
+    if (!strcmp(k, "map_Kd"))
+        return &m->map_kd;
+    if (!strcmp(k, "map_Ka"))
+        return &m->map_ka;
+    if (!strcmp(k, "map_Ks"))
+        return &m->map_ks;
+    return NULL;
+}
 
 /* The kind of a statement skipped, or -1 for one read. */
 static int skip_kind(const char *k)
@@ -111,13 +134,22 @@ static int read_color(sl_objtext *t, sl_vec3 *out, sl_error *err)
 }
 
 static int mtl_statement(sl_objtext *t, sl_material **mats, int *n, int *cap, int first,
-                     sl_error *err)
+                         const mtl_ctx *ctx, sl_error *err)
 {
     const char *k = t->tok[0];
     sl_material *m = *n > first ? &(*mats)[*n - 1] : NULL;
     int color = !strcmp(k, "Ka") || !strcmp(k, "Kd") || !strcmp(k, "Ks") || !strcmp(k, "Ke");
     if (!strcmp(k, "newmtl"))
         return new_material(t, mats, n, cap, first, err);
+    if (!strcmp(k, "map_Kd") || !strcmp(k, "map_Ka") || !strcmp(k, "map_Ks")) {
+        if (!ctx->texs) {
+            sl_objtext_skip(t, MK_MAPS_OFF, k);
+            return SL_OK;
+        }
+        if (!m)
+            return sl_objtext_fail(t, err, "'%s' before any newmtl", k);
+        return sl_mtl_map(t, map_of(m, k), ctx->texs, ctx->warn, MK_MAPOPT, err);
+    }
     if (!color && strcmp(k, "Ns") && !sl_objtext_quotable(t, k))
         return sl_objtext_fail(t, err, "unknown keyword at the first statement: not an MTL file");
     if (!color && strcmp(k, "Ns")) {
@@ -147,8 +179,17 @@ int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_er
 int sl_material_load_mtl_warn(sl_material **mats, int *nmats, const char *path,
                               sl_warnings *warn, sl_error *err)
 {
+    return sl_mtl_load(mats, nmats, path, NULL, warn, err);
+}
+
+int sl_mtl_load(sl_material **mats, int *nmats, const char *path, sl_tex_list *texs,
+                sl_warnings *warn, sl_error *err)
+{
     sl_objtext *t;
     int n, cap, first, r;
+    mtl_ctx ctx;
+    ctx.texs = texs;
+    ctx.warn = warn;
     if (!mats || !nmats || !path || *nmats < 0)
         return sl_error_set(err, path ? path : "", 0, "no material array to fill");
     t = sl_objtext_open(path);
@@ -158,7 +199,7 @@ int sl_material_load_mtl_warn(sl_material **mats, int *nmats, const char *path,
     while ((r = sl_objtext_next(t, err)) == 1) {
         if (t->ntok == 0)
             continue;
-        if (mtl_statement(t, mats, &n, &cap, first, err))
+        if (mtl_statement(t, mats, &n, &cap, first, &ctx, err))
             break;
         t->statements++;
     }

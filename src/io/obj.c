@@ -2,8 +2,8 @@
  *
  * Read:    v x y z [w] (w ignored; x y z r g b also, its colour skipped),
  *          vn x y z (normalized; vn 0 0 0 is read as no normal: the corners
- *          naming it get computed ones), vt u [v [w]] (counted for index
- *          checks, otherwise skipped), f with 3 or more corners v, v/vt,
+ *          naming it get computed ones), vt u [v [w]] (u and v per corner;
+ *          v defaults to 0, w is ignored), f with 3 or more corners v, v/vt,
  *          v//vn, v/vt/vn, v/vt/ or v/ (all corners of a face written with
  *          a normal, or none), cut into triangles by obj_tri.c; s N, s off,
  *          s 0, s alone (s off); usemtl NAME (words joined by one space),
@@ -15,7 +15,7 @@
  *          the free-form statements (vp cstype deg bmat step curv curv2
  *          surf parm trim hole scrv sp end con mg ctech stech), the display
  *          attributes (bevel c_interp d_interp lod usemap maplib shadow_obj
- *          trace_obj), call and csh (never read, never run), vt, vertex
+ *          trace_obj), call and csh (never read, never run), vertex
  *          colours, zero normals, a usemtl naming no
  *          material of an earlier mtllib (material 0, the default), and,
  *          one warning each, an mtllib file that cannot be opened.
@@ -52,7 +52,7 @@ static const char *const skip_what[K_NKINDS] = {
     "line and point elements are not drawn",
     "free-form geometry (curves, surfaces) is not drawn",
     "display and render attributes are not used",
-    "texture coordinates are not used (no textures)",
+    NULL, /* (vt is read now) */
     "vertex colours are not drawn (the material's colour is)",
     "zero-length normal: the corners using it get normals computed from the faces",
     "no such material in any mtllib above: the default material is used",
@@ -139,7 +139,7 @@ static int parse_vn(sl_objtext *t, sl_obj_data *d, sl_error *err)
 
 static int parse_vt(sl_objtext *t, sl_obj_data *d, sl_error *err)
 {
-    float f[3];
+    float f[3] = {0.0f, 0.0f, 0.0f}, *q;
     int n = t->ntok - 1;
     if (n < 1 || n > 3)
         return sl_objtext_fail(t, err, "vt takes 1 to 3 numbers (u [v [w]]), got %d", n);
@@ -147,7 +147,11 @@ static int parse_vt(sl_objtext *t, sl_obj_data *d, sl_error *err)
         return sl_objtext_fail(t, err, "more than %d texture coordinates", SL_MAX_MESH_VERTICES);
     if (parse_floats(t, f, n, err))
         return SL_FAIL;
-    sl_objtext_skip(t, K_VT, "vt");
+    if (!(q = grow(d->vt, &d->cap_vt, d->nvt + 1, 2 * sizeof *q)))
+        return sl_objtext_fail(t, err, "out of memory");
+    d->vt = q;
+    d->vt[2 * d->nvt] = f[0];
+    d->vt[2 * d->nvt + 1] = f[1];
     d->nvt++;
     return SL_OK;
 }
@@ -181,18 +185,19 @@ static int parse_corner(sl_objtext *t, sl_obj_data *d, const char *tok, sl_obj_c
 {
     const char *s1 = strchr(tok, '/'), *s2 = s1 ? strchr(s1 + 1, '/') : NULL;
     size_t len = strlen(tok);
-    int vt;
     if (s2 && strchr(s2 + 1, '/'))
         return sl_objtext_fail(t, err, "bad face corner '%.40s'", tok);
     c->n = -1;
+    c->t = -1;
     if (parse_index(t, tok, tok, s1 ? (size_t)(s1 - tok) : len, d->nv, "vertex", &c->p, err))
         return SL_FAIL;
     if (!s1)
         return SL_OK;
     if (s2 ? s2 > s1 + 1 : s1[1] != 0) { /* a vt is given (v/ has none) */
         size_t n = s2 ? (size_t)(s2 - s1 - 1) : strlen(s1 + 1);
-        if (parse_index(t, tok, s1 + 1, n, d->nvt, "texture coordinate", &vt, err))
+        if (parse_index(t, tok, s1 + 1, n, d->nvt, "texture coordinate", &c->t, err))
             return SL_FAIL;
+        d->corners_vt++;
     }
     if (s2 && s2[1]) /* v/vt/ (nothing after the second '/'): no normal */
         return parse_index(t, tok, s2 + 1, strlen(s2 + 1), d->nvn, "normal", &c->n, err);
@@ -373,7 +378,7 @@ static int parse_mtllib(sl_objtext *t, sl_obj_data *d, sl_error *err)
                 return sl_objtext_fail(t, err, "out of memory");
             continue; /* its materials are known: reading it again adds none usemtl finds */
         }
-        if (sl_material_load_mtl_warn(&d->mats, &d->nmats, path, d->warn, err))
+        if (sl_mtl_load(&d->mats, &d->nmats, path, &d->texs, d->warn, err))
             return SL_FAIL;
         if (index_names(d, from))
             return sl_objtext_fail(t, err, "out of memory");
@@ -455,7 +460,8 @@ static int parse_file(sl_obj_data *d, const char *path, sl_error *err)
 
 static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crease, sl_error *err)
 {
-    sl_obj_verts o = {NULL, NULL, NULL, 0};
+    sl_obj_verts o = {NULL, NULL, NULL, NULL, 0};
+    float *uv = NULL;
     sl_vec3 *cn = malloc((size_t)d->nc * sizeof *cn);
     uint32_t *cv = malloc((size_t)d->nc * sizeof *cv);
     uint32_t *tri = malloc((size_t)d->ntris * 3 * sizeof *tri);
@@ -464,7 +470,8 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
     o.pos = malloc((size_t)d->nc * sizeof *o.pos);
     o.nrm = malloc((size_t)d->nc * sizeof *o.nrm);
     o.vp = malloc((size_t)d->nc * sizeof *o.vp);
-    if (!cn || !cv || !tri || (d->used_mtl && !tm) || !o.pos || !o.nrm || !o.vp ||
+    o.vt = malloc((size_t)d->nc * sizeof *o.vt);
+    if (!cn || !cv || !tri || (d->used_mtl && !tm) || !o.pos || !o.nrm || !o.vp || !o.vt ||
         sl_obj_corner_normals(d, cn, crease) || sl_obj_weld(d, cn, &o, cv))
         sl_error_set(err, path, 0, "out of memory (%d corners)", d->nc);
     else if (o.n > SL_MAX_MESH_VERTICES)
@@ -473,6 +480,15 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
         r = SL_OK;
     if (r == SL_OK && (fanned = sl_obj_triangles(d, cv, tri, tm, &line)) < 0)
         r = sl_error_set(err, path, 0, "out of memory (%d corners)", d->nc);
+    if (r == SL_OK && d->corners_vt > 0) { /* corners without a vt: (0, 0) */
+        int i;
+        if (!(uv = malloc(2 * (size_t)o.n * sizeof *uv)))
+            r = sl_error_set(err, path, 0, "out of memory (%d vertices)", o.n);
+        for (i = 0; uv && i < o.n; i++) {
+            uv[2 * i] = o.vt[i] >= 0 ? d->vt[2 * o.vt[i]] : 0.0f;
+            uv[2 * i + 1] = o.vt[i] >= 0 ? d->vt[2 * o.vt[i] + 1] : 0.0f;
+        }
+    }
     if (fanned > 0)
         sl_warnings_add(d->warn, path, line, "polygon that ear clipping cannot cut (it crosses "
                         "itself or has no area) fanned from its first corner instead; may "
@@ -486,6 +502,11 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
         out->ntris = d->ntris;
         out->tri_material = tm;
         out->owned = 1;
+        out->uv = uv;
+        out->textures = d->texs.tex;
+        out->ntextures = d->texs.n;
+        uv = NULL;
+        sl_tex_list_keep(&d->texs);
         if (d->used_mtl || d->nmats > 1) {
             out->materials = d->mats;
             out->nmaterials = d->nmats;
@@ -498,6 +519,8 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
     free(o.pos);
     free(o.nrm);
     free(o.vp);
+    free(o.vt);
+    free(uv);
     free(cn);
     free(cv);
     free(tri);
@@ -509,6 +532,8 @@ static void obj_data_free(sl_obj_data *d)
 {
     free(d->v);
     free(d->vn);
+    free(d->vt);
+    sl_tex_list_free(&d->texs);
     free(d->c);
     free(d->f);
     free(d->mats);

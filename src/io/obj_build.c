@@ -15,8 +15,9 @@
  * position shared by more than 1024 corners (a pathological fan) is left
  * flat but for its degenerate faces, which bounds the work to 1024 steps a
  * corner; the sorts make it O(c log c) for c corners besides.
- * Output vertices are shared by corners with the same position index and
- * the same final normal (bit for bit).  The faces are cut into triangles
+ * Output vertices are shared by corners with the same position index, the
+ * same final normal (bit for bit) and the same vt index (a seam of the
+ * texture splits a vertex, as a crease does).  The faces are cut into triangles
  * by obj_tri.c.
  */
 #include <math.h>
@@ -259,18 +260,18 @@ int sl_obj_corner_normals(const sl_obj_data *d, sl_vec3 *cn, float crease_degree
     return r;
 }
 
-static uint32_t vertex_hash(int p, sl_vec3 n)
+static uint32_t vertex_hash(int p, sl_vec3 n, int t)
 {
-    uint32_t h = (uint32_t)p * 0x9E3779B1u;
+    uint32_t h = (uint32_t)p * 0x9E3779B1u ^ (uint32_t)(t + 1) * 0x165667B1u;
     h = (h ^ float_bits(n.x)) * 0x85EBCA6Bu;
     h = (h ^ float_bits(n.y)) * 0xC2B2AE35u;
     h = (h ^ float_bits(n.z)) * 0x27D4EB2Fu;
     return h ^ (h >> 15);
 }
 
-static int same_vertex(const sl_obj_verts *o, int v, int p, sl_vec3 n)
+static int same_vertex(const sl_obj_verts *o, int v, int p, sl_vec3 n, int t)
 {
-    return o->vp[v] == p && float_bits(o->nrm[v].x) == float_bits(n.x) &&
+    return o->vp[v] == p && o->vt[v] == t && float_bits(o->nrm[v].x) == float_bits(n.x) &&
            float_bits(o->nrm[v].y) == float_bits(n.y) && float_bits(o->nrm[v].z) == float_bits(n.z);
 }
 
@@ -287,13 +288,14 @@ int sl_obj_weld(const sl_obj_data *d, const sl_vec3 *cn, sl_obj_verts *o, uint32
         return SL_FAIL;
     memset(table, 0xff, size * sizeof *table);
     for (i = 0; i < (size_t)d->nc; i++) {
-        int p = d->c[i].p;
-        size_t h = vertex_hash(p, cn[i]) & mask;
-        while (table[h] >= 0 && !same_vertex(o, table[h], p, cn[i]))
+        int p = d->c[i].p, t = d->c[i].t;
+        size_t h = vertex_hash(p, cn[i], t) & mask;
+        while (table[h] >= 0 && !same_vertex(o, table[h], p, cn[i], t))
             h = (h + 1) & mask;
         if (table[h] < 0) {
             table[h] = o->n;
             o->vp[o->n] = p;
+            o->vt[o->n] = t;
             o->pos[o->n] = d->v[p];
             o->nrm[o->n++] = cn[i];
         }

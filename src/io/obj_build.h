@@ -13,9 +13,11 @@
 #include <stdint.h>
 #include "scanlit/mesh.h"
 #include "scanlit/obj.h"
+#include "mtl_map.h"
 
 typedef struct sl_obj_corner {
     int p, n;                 /* position index; normal index or -1 */
+    int t;                    /* texture coordinate index or -1 */
 } sl_obj_corner;
 
 typedef struct sl_obj_face {
@@ -29,7 +31,10 @@ struct sl_obj_lib;
 
 typedef struct sl_obj_data {
     sl_vec3 *v, *vn;
-    int nv, cap_v, nvn, cap_vn, nvt;
+    int nv, cap_v, nvn, cap_vn, nvt, cap_vt;
+    float *vt;                /* 2 * nvt: u v */
+    int corners_vt;           /* corners that name a vt */
+    sl_tex_list texs;         /* the textures the materials' maps loaded */
     sl_obj_corner *c;
     int nc, cap_c;
     sl_obj_face *f;
@@ -43,10 +48,11 @@ typedef struct sl_obj_data {
     sl_warnings *warn;        /* what is skipped, or NULL */
 } sl_obj_data;
 
-/* Output vertices, one per distinct (position index, normal bits). */
+/* Output vertices, one per distinct (position index, normal bits,
+ * texture coordinate index). */
 typedef struct sl_obj_verts {
     sl_vec3 *pos, *nrm;
-    int *vp, n;
+    int *vp, *vt, n;
 } sl_obj_verts;
 
 /* cn[i], the normal of corner i: its vn, or one generated.  SL_FAIL when

@@ -18,7 +18,9 @@
 
 /* White, Ka = 0.2, Kd = 0.8, Ks = 1, n = 50: the canonical scene's material. */
 static const sl_material default_material = {
-    "default", {0.2f, 0.2f, 0.2f}, {0.8f, 0.8f, 0.8f}, {1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f}, 50.0f
+    "default", {0.2f, 0.2f, 0.2f}, {0.8f, 0.8f, 0.8f}, {1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f}, 50.0f,
+    {NULL, {1.0f, 1.0f}, {0.0f, 0.0f}, 0}, {NULL, {1.0f, 1.0f}, {0.0f, 0.0f}, 0},
+    {NULL, {1.0f, 1.0f}, {0.0f, 0.0f}, 0}
 };
 
 /* max(x,0)^n, with 0^0 = 1 and n <= 0 giving 1 (as light.h defines it). */

@@ -323,6 +323,10 @@ void sl_mesh_release(sl_mesh *m)
         free((void *)m->tri);
         free((void *)m->tri_material);
         free((void *)m->materials);
+        free((void *)m->uv);
+        for (int i = 0; i < m->ntextures; i++)
+            free(m->textures[i]);
+        free((void *)m->textures);
     }
     memset(m, 0, sizeof *m);
 }

@@ -403,6 +403,7 @@ static const struct setting {
     { "cull", { "none", "back", NULL } },
     { "two_sided", { "off", "on", NULL } },
     { "separate_specular", { "off", "on", NULL } },
+    { "filter", { "trilinear", "bilinear", "nearest" } },
 };
 
 /* `shading METHOD`: any method the renderer knows (sl_shading_parse). */
@@ -443,7 +444,8 @@ static int st_setting(sl_parser *p)
     case 4: o->lighting = (sl_lighting_model)v; break;
     case 5: o->cull_back = v; break;
     case 6: o->two_sided = v; break;
-    default: o->separate_specular = v; break;
+    case 7: o->separate_specular = v; break;
+    default: o->filter = v; break;
     }
     return SL_OK;
 }
@@ -469,6 +471,7 @@ static const struct statement {
     { "viewer", st_setting },      { "interp", st_setting },
     { "lighting", st_setting },    { "cull", st_setting },
     { "two_sided", st_setting },   { "separate_specular", st_setting },
+    { "filter", st_setting },
     { "tess", st_tess },
 };
 
