@@ -537,12 +537,12 @@ static void test_render_obj_warnings_and_errors(void **state)
     assert_int_equal(run("render out/test-tmp/cli_w.obj --size 32x32 -o out/test-tmp/cli_w.ppm"), 0);
     assert_true(tu_exists("out/test-tmp/cli_w.ppm"));
     assert_non_null(strstr(err_text, "cli_w.obj:1: warning: mtllib: cannot open"));
-    assert_non_null(strstr(err_text, "cli_w.obj:5: warning: 'vt': texture coordinates"));
+    assert_null(strstr(err_text, "'vt'")); /* texture coordinates are read */
     assert_non_null(strstr(err_text, "(2 lines skipped, the first here)"));
     assert_non_null(strstr(err_text, "cli_w.obj:7: warning: 'l': line and point elements"));
     assert_non_null(strstr(err_text, "cli_w.obj:9: warning: 'red': no such material"));
     assert_null(strstr(err_text, "cli_w.obj:8:"));
-    /* four lines, each told once (the OBJ is read twice: to frame it, then to draw it) */
+    /* three lines, each told once (the OBJ is read twice: to frame it, then to draw it) */
     second = strchr(err_text, '\n');
     assert_non_null(second);
     {
@@ -550,7 +550,7 @@ static void test_render_obj_warnings_and_errors(void **state)
         const char *c;
         for (c = err_text; *c; c++)
             lines += *c == '\n';
-        assert_int_equal(lines, 4);
+        assert_int_equal(lines, 3);
     }
     /* the same mesh named in a scene file warns the same, once */
     write_text("out/test-tmp/cli_w.scene", "mesh cli_w.obj\n");

@@ -58,9 +58,14 @@ static void test_corner_forms(void **state)
     assert_true(near3(tnrm(&m, 2, 2), sl_v3(0, 0, 1), 1e-7f));
     assert_true(near3(tpos(&m, 1, 2), sl_v3(0, 1, 0), 1e-7f));
     assert_true(near3(tpos(&m, 2, 2), sl_v3(0, 1, 0), 1e-7f));
-    /* face 1: p1 p2 p3 with +z; face 2: p1 p3 p4 with +x; face 3 reuses
-     * (p1,+z) and (p2,+z), the given vn equal to the generated normal */
-    assert_int_equal(m.nverts, 7);
+    /* face 1: p1 p2 p3 with +z; face 2: p1 p3 p4 with +x; face 3 has
+     * (p1,+z) and (p2,+z), the given vn equal to the generated normal, but
+     * with other vt than face 1's: vertices of their own */
+    assert_int_equal(m.nverts, 9);
+    assert_non_null(m.uv);
+    assert_true(m.uv[2 * m.tri[2]] == 1.0f && m.uv[2 * m.tri[2] + 1] == 1.0f); /* vt 1 1 0 */
+    assert_true(m.uv[2 * m.tri[6]] == 0.5f && m.uv[2 * m.tri[6] + 1] == 0.0f); /* vt 0.5 */
+    assert_true(m.uv[2 * m.tri[3]] == 0.0f && m.uv[2 * m.tri[3] + 1] == 0.0f); /* no vt */
     sl_mesh_release(&m);
 }
 

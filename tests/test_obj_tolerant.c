@@ -72,11 +72,10 @@ static void test_skipped_kinds_warn_once(void **state)
               "csh rm -rf /tmp/nothing\ncall other.obj\n",            /* 19-20 */
               &w);
     assert_int_equal(m.ntris, 2);
-    assert_int_equal(w.count, 6);
+    assert_int_equal(w.count, 5); /* vt is read, not skipped */
     expect_warning(&w, "skips.obj", 19, "'csh'|not read or run|2 lines");
     expect_warning(&w, "skips.obj", 7, "'l'|line and point elements|4 lines skipped|first here");
     expect_warning(&w, "skips.obj", 10, "'cstype'|free-form|5 lines skipped");
-    expect_warning(&w, "skips.obj", 5, "'vt'|texture coordinates|2 lines skipped");
     expect_warning(&w, "skips.obj", 1, "vertex colours|3 lines skipped");
     expect_warning(&w, "skips.obj", 15, "'bevel'|1 line skipped");
     sl_mesh_release(&m);
@@ -95,8 +94,10 @@ static void test_mtl_skipped_kinds(void **state)
                            "map_Ks -s 1 1 1 s.png\nd 0.5\nfoo 1\nbar\nNi 1.5\n"
                            "newmtl b\nKd 0 0 1\nillum 1\n");
     load_warn(&m, "maps.obj", "mtllib maps.mtl\n" V3 "usemtl red paint\nf 1 2 3\n", &w);
-    assert_int_equal(w.count, 5);
-    expect_warning(&w, "maps.mtl", 4, "'map_Kd'|texture maps are not drawn|2 lines");
+    assert_int_equal(w.count, 6);
+    /* maps are read; their files are missing: one warning each, drawn untextured */
+    expect_warning(&w, "maps.mtl", 4, "map_Kd: cannot open|red.png|drawn without it");
+    expect_warning(&w, "maps.mtl", 5, "map_Ks: cannot open|s.png");
     expect_warning(&w, "maps.mtl", 3, "'illum'|illumination models|2 lines");
     expect_warning(&w, "maps.mtl", 6, "'d'|transparency is not drawn|1 line");
     expect_warning(&w, "maps.mtl", 7, "'foo'|unknown MTL statement|2 lines");
@@ -159,8 +160,7 @@ static void test_exporter_spellings(void **state)
     assert_true(near3(tpos(&m, 2, 2), sl_v3(1, 1, 0), 1e-9f));
     /* `s` alone is `s off`: flat, the face's own normal */
     assert_true(near3(tnrm(&m, 0, 0), sl_v3(0, 0, 1), 1e-6f));
-    assert_int_equal(w.count, 1); /* the vt lines */
-    expect_warning(&w, "spell.obj", 8, "'vt'|3 lines");
+    assert_int_equal(w.count, 0); /* the vt lines are read */
     sl_mesh_release(&m);
 }
 

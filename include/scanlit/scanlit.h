@@ -16,6 +16,7 @@
 
 #include "scanlit/error.h"
 #include "scanlit/math.h"
+#include "scanlit/texture.h"
 #include "scanlit/light.h"
 #include "scanlit/mesh.h"
 #include "scanlit/render.h"
