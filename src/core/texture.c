@@ -141,7 +141,19 @@ static sl_vec3 nearest(const sl_texmap *m, int k, float s, float t)
 }
 
 /* The four texels around (s w - 1/2, t h - 1/2), weighted by the fractions
- * a, b: (1-a)(1-b) T00 + a(1-b) T10 + (1-a)b T01 + ab T11. */
+ * a, b: (1-a)(1-b) T00 + a(1-b) T10 + (1-a)b T01 + ab T11, evaluated as
+ * lerps, T0 = T00 + a (T10 - T00), T1 likewise, T0 + b (T1 - T0): equal
+ * texels give that texel exactly. */
+static float lerp(float x, float y, float a)
+{
+    return x + a * (y - x);
+}
+
+static sl_vec3 lerp3(sl_vec3 x, sl_vec3 y, float a)
+{
+    return sl_v3(lerp(x.x, y.x, a), lerp(x.y, y.y, a), lerp(x.z, y.z, a));
+}
+
 static sl_vec3 bilinear(const sl_texmap *m, int k, float s, float t)
 {
     const sl_texture *tx = m->tex;
@@ -157,12 +169,7 @@ static sl_vec3 bilinear(const sl_texmap *m, int k, float s, float t)
         a = 0.0f;
     if (!(b >= 0.0f && b <= 1.0f))
         b = 0.0f;
-    {
-        float w00 = (1.0f - a) * (1.0f - b), w10 = a * (1.0f - b), w01 = (1.0f - a) * b, w11 = a * b;
-        return sl_v3(w00 * t00.x + w10 * t10.x + w01 * t01.x + w11 * t11.x,
-                     w00 * t00.y + w10 * t10.y + w01 * t01.y + w11 * t11.y,
-                     w00 * t00.z + w10 * t10.z + w01 * t01.z + w11 * t11.z);
-    }
+    return lerp3(lerp3(t00, t10, a), lerp3(t01, t11, a), b);
 }
 
 float sl_texmap_lod(const sl_texmap *m, float dudx, float dvdx, float dudy, float dvdy)
@@ -201,6 +208,5 @@ sl_vec3 sl_texmap_sample(const sl_texmap *m, sl_tex_filter f, float u, float v, 
     fr = lambda - (float)d;
     a = bilinear(m, d, s, t);
     b = bilinear(m, d + 1, s, t);
-    return sl_v3((1.0f - fr) * a.x + fr * b.x, (1.0f - fr) * a.y + fr * b.y,
-                 (1.0f - fr) * a.z + fr * b.z);
+    return lerp3(a, b, fr); /* (1 - fr) a + fr b */
 }

@@ -271,10 +271,13 @@ static void prim_textured(const sl_draw *d, const sl_xvertex *const xv[3], sl_pr
     p->tex = has_map(p->mat[0]) || (d->two_sided && has_map(p->mat[1]));
     if (!p->tex)
         return;
-    if (p->mode > SL_SHADE_PHONG) /* the fast methods' loops have no texture: Phong's does */
+    if (d->r->opts.shading > SL_SHADE_PHONG) { /* the fast methods (adaptive's pick of
+                                                   Gouraud too) shade as Phong: its loop has
+                                                   the texture */
         p->mode = SL_SHADE_PHONG;
-    if (p->mode == SL_SHADE_PHONG)
         p->nvary = 6;
+        p->side_offset = 0;
+    }
     p->uv_at = p->nvary;
     p->nvary += 2;
     if (p->mode == SL_SHADE_FLAT && d->sep_spec)

@@ -1,0 +1,441 @@
+/* test_texture_render.c — textured OBJ files (src/io/mtl_map.c,
+ * texture_load.c) and their rendering (src/core/shade_tex.c): map
+ * statements and their options, a missing map (a warning, drawn
+ * untextured), malformed statements and hostile image files (one error
+ * naming file and line, no image written); a white texture drawing the
+ * same bytes as none in every method; GL_MODULATE's separate specular;
+ * and a tilted checkerboard, perspective-correct against affine, held
+ * against the plane ray-cast in double precision.  Every file is
+ * generated here, under out/test-tmp/texture_render/.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include "scanlit/scanlit.h"
+#define OBJ_FIXTURE_DIR "texture_render"
+#include "obj_fixture.h"
+
+#define CLI SL_BUILD_DIR "/scanlit"
+
+/* A w x h checkerboard of cells `cell` texels wide, colours a and b, the
+ * top-left texel of the file a, written as PPM. */
+static const char *write_checker(const char *name, int w, int h, int cell, const uint8_t a[3],
+                                 const uint8_t b[3])
+{
+    uint8_t *rgb = malloc(3 * (size_t)w * (size_t)h);
+    const char *p = tmp_path(name);
+    sl_error err;
+    int i, j;
+    assert_non_null(rgb);
+    for (j = 0; j < h; j++)
+        for (i = 0; i < w; i++)
+            memcpy(rgb + 3 * ((size_t)j * w + i), ((i / cell + j / cell) & 1) ? b : a, 3);
+    assert_int_equal(sl_image_write_ppm(p, w, h, rgb, &err), SL_OK);
+    free(rgb);
+    return p;
+}
+
+static const uint8_t ORANGE[3] = {230, 120, 40}, BLUE[3] = {30, 60, 200};
+
+/* The tilted plane: y = 0, x in [-4, 4], z from 3.5 (behind the eye:
+ * clipped by the near plane) to -40, uv 0..8 across each way, normal up. */
+#define PLANE_OBJ(mtl) \
+    "mtllib " mtl "\nv -4 0 3.5\nv 4 0 3.5\nv 4 0 -40\nv -4 0 -40\n" \
+    "vt 0 0\nvt 8 0\nvt 8 8\nvt 0 8\nvn 0 1 0\nusemtl m\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+#define PLANE_SCENE \
+    "size 160 120\ncamera eye 0 1 3 at 0 0 -4 up 0 1 0 fovy 60 near 0.5 far 100\n" \
+    "ambient 1 1 1\nmesh plane.obj\nshading phong\n"
+
+static void load_scene(sl_scene *s, const char *name, const char *text)
+{
+    sl_error err;
+    char buf[700];
+    sl_scene_init(s);
+    if (sl_scene_load(s, write_text(name, text), &err) != SL_OK ||
+        sl_scene_build(s, &err) != SL_OK)
+        fail_msg("%s", sl_error_format(&err, buf, sizeof buf));
+}
+
+static void test_maps_read(void **state)
+{
+    sl_mesh m;
+    sl_warnings w;
+    sl_error err;
+    const sl_material *mt;
+    (void)state;
+    write_checker("c.ppm", 16, 8, 4, ORANGE, BLUE);
+    write_checker("s.ppm", 2, 2, 1, BLUE, ORANGE);
+    write_text("maps.mtl", "newmtl m\nKd 1 1 1\n"
+               "map_Kd -s 2 3 -o 0.5 0.25 -clamp on -bm 1 c.ppm\n"
+               "map_Ka -s 4 c.ppm\nmap_Ks -o 0.5 -clamp off s.ppm\n");
+    sl_warnings_clear(&w);
+    if (sl_mesh_load_obj_warn(&m, write_text("maps.obj", PLANE_OBJ("maps.mtl")), 30.0f, &w, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(m.ntextures, 2); /* c.ppm once, for two maps */
+    assert_non_null(m.uv);
+    assert_non_null(m.tri_material);
+    mt = &m.materials[m.tri_material[0]];
+    assert_true(mt->map_kd.tex == mt->map_ka.tex && mt->map_kd.tex != NULL);
+    assert_true(mt->map_kd.scale[0] == 2.0f && mt->map_kd.scale[1] == 3.0f);
+    assert_true(mt->map_kd.offset[0] == 0.5f && mt->map_kd.offset[1] == 0.25f);
+    assert_int_equal(mt->map_kd.clamp, 1);
+    assert_true(mt->map_ka.scale[0] == 4.0f && mt->map_ka.scale[1] == 1.0f); /* v defaults to 1 */
+    assert_true(mt->map_ks.offset[0] == 0.5f && mt->map_ks.offset[1] == 0.0f);
+    assert_int_equal(mt->map_ks.clamp, 0);
+    assert_int_equal(mt->map_kd.tex->width[0], 16);
+    assert_int_equal(mt->map_kd.tex->levels, 5); /* 16x8 8x4 4x2 2x1 1x1 */
+    /* the file's top-left texel is the texture's (0, h-1): rows from the bottom */
+    {
+        sl_vec3 top_left = sl_texel(mt->map_kd.tex, 0, 0, 7), bottom_left = sl_texel(mt->map_kd.tex, 0, 0, 0);
+        assert_true(top_left.x == 230.0f / 255.0f && top_left.z == 40.0f / 255.0f);
+        /* the file's texel (0, 7): cells (0, 1), odd: blue */
+        assert_true(bottom_left.x == 30.0f / 255.0f && bottom_left.z == 200.0f / 255.0f);
+    }
+    assert_int_equal(w.count, 1);
+    expect_words("option warning", w.item[0].msg, "'-bm'|option read but not used");
+    assert_int_equal(w.item[0].line, 3);
+    sl_mesh_release(&m);
+}
+
+/* A render of a built scene: malloc'd RGB, coverage where depth < 1. */
+static uint8_t *render(const sl_scene *s, uint8_t **mask, sl_render_stats *st)
+{
+    size_t n = (size_t)s->width * (size_t)s->height, i, sb = sl_scene_scratch_bytes(s);
+    uint8_t *rgb = malloc(3 * n);
+    float *z = malloc(n * sizeof *z);
+    void *scratch = malloc(sb ? sb : 1);
+    sl_framebuffer fb;
+    sl_error err;
+    assert_non_null(rgb);
+    sl_framebuffer_init(&fb, s->width, s->height, rgb, z);
+    assert_int_equal(sl_scene_render(s, &fb, scratch, sb, st, &err), SL_OK);
+    if (mask) {
+        *mask = malloc(n);
+        for (i = 0; i < n; i++)
+            (*mask)[i] = z[i] < 1.0f;
+    }
+    free(z);
+    free(scratch);
+    return rgb;
+}
+
+static void test_missing_map_is_a_warning(void **state)
+{
+    sl_scene a, b;
+    sl_warnings w;
+    sl_mesh m;
+    sl_error err;
+    uint8_t *ia, *ib;
+    (void)state;
+    write_text("gone.mtl", "newmtl m\nKd 0.5 0.7 0.9\n\nmap_Kd -s 2 2 no-such-file.png\n");
+    write_text("bare.mtl", "newmtl m\nKd 0.5 0.7 0.9\n");
+    sl_warnings_clear(&w);
+    if (sl_mesh_load_obj_warn(&m, write_text("plane.obj", PLANE_OBJ("gone.mtl")), 30.0f, &w, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(w.count, 1);
+    assert_int_equal(w.item[0].line, 4);
+    assert_non_null(strstr(w.item[0].file, "gone.mtl"));
+    expect_words("missing map", w.item[0].msg, "warning: map_Kd: cannot open|no-such-file.png|"
+                 "drawn without it");
+    assert_null(m.materials[m.tri_material[0]].map_kd.tex);
+    assert_int_equal(m.ntextures, 0);
+    sl_mesh_release(&m);
+    /* drawn as the material without the map */
+    load_scene(&a, "gone.scene", PLANE_SCENE);
+    write_text("plane.obj", PLANE_OBJ("bare.mtl"));
+    load_scene(&b, "bare.scene", PLANE_SCENE);
+    ia = render(&a, NULL, NULL);
+    ib = render(&b, NULL, NULL);
+    assert_memory_equal(ia, ib, 3 * (size_t)a.width * a.height);
+    free(ia);
+    free(ib);
+    sl_scene_release(&a);
+    sl_scene_release(&b);
+}
+
+/* Loading fails at the MTL's line `line` with the words in want. */
+static void expect_mtl_error(const char *mtl, int line, const char *want)
+{
+    sl_mesh m;
+    sl_error err;
+    char where[64];
+    write_text("bad.mtl", mtl);
+    sl_error_clear(&err);
+    assert_int_equal(sl_mesh_load_obj(&m, write_text("bad.obj", PLANE_OBJ("bad.mtl")), 30.0f, &err),
+                     SL_FAIL);
+    snprintf(where, sizeof where, "%.40s", mtl);
+    if (!strstr(err.file, "bad.mtl") || err.line != line)
+        fail_msg("%s: error at %s:%d, want bad.mtl:%d (%s)", where, err.file, err.line, line, err.msg);
+    expect_words(where, err.msg, want);
+}
+
+static void test_bad_map_statements(void **state)
+{
+    (void)state;
+    write_checker("c.ppm", 4, 4, 2, ORANGE, BLUE);
+    expect_mtl_error("newmtl m\nmap_Kd\n", 2, "map_Kd takes a file name");
+    expect_mtl_error("newmtl m\nmap_Kd -s c.ppm\n", 2, "map_Kd -s takes 1 to 3 numbers");
+    expect_mtl_error("newmtl m\nmap_Ka -o 1 2 3 -4 c.ppm\n", 2, "unknown option '-4'");
+    expect_mtl_error("newmtl m\nKd 1 1 1\nmap_Kd -clamp maybe c.ppm\n", 3, "-clamp takes on or off");
+    expect_mtl_error("newmtl m\nmap_Ks -zz 1 c.ppm\n", 2, "unknown option '-zz'");
+    expect_mtl_error("newmtl m\nmap_Kd -clamp c.ppm\n", 2, "-clamp takes on or off");
+    expect_mtl_error("newmtl m\nmap_Kd -s 1 -clamp\n", 2, "takes a file name after its options");
+    expect_mtl_error("map_Kd c.ppm\nnewmtl m\n", 1, "'map_Kd' before any newmtl");
+    expect_mtl_error("newmtl m\nmap_Kd -imfchan\n", 2, "takes a file name after its options");
+}
+
+static int run_cli(const char *args)
+{
+    char cmd[1024];
+    int st;
+    snprintf(cmd, sizeof cmd, "%s %s >/dev/null 2>%s", CLI, args, tmp_path("cli_err.txt"));
+    st = system(cmd);
+    assert_true(st != -1 && WIFEXITED(st));
+    return WEXITSTATUS(st);
+}
+
+static void test_hostile_map_files(void **state)
+{
+    static const unsigned char png_huge[33] = {
+        0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+        0x7f, 0xff, 0xff, 0xff, 0x7f, 0xff, 0xff, 0xff, 8, 2, 0, 0, 0, 0, 0, 0, 0};
+    static const struct {
+        const char *name, *data;
+        size_t len;
+        const char *want;
+    } cases[] = {
+        {"trunc.ppm", "P6\n64 64\n255\n\1\2\3\4", 17, "trunc.ppm"},
+        {"huge.ppm", "P6\n100000 100000\n255\n", 21, "100000 x 100000|at most"},
+        {"wide.ppm", "P6\n9000 1\n255\n", 14, "9000 x 1|at most 8192"},
+        {"zero.ppm", "P6\n0 5\n255\n", 11, "zero.ppm"},
+        {"junk.png", "this is not an image", 20, "not a PNG or binary PPM"},
+        {"huge.png", (const char *)png_huge, sizeof png_huge, "2147483647 x 2147483647"},
+    };
+    size_t i;
+    char mtl[200], args[600], *err_text;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        write_bytes(cases[i].name, cases[i].data, cases[i].len);
+        snprintf(mtl, sizeof mtl, "newmtl m\nKd 1 1 1\nmap_Kd %s\n", cases[i].name);
+        expect_mtl_error(mtl, 3, cases[i].want);
+        /* the CLI: one line naming the MTL and its line, exit 1, no image */
+        remove(tmp_path("hostile.ppm"));
+        snprintf(args, sizeof args, "render %s -o %s", tmp_path("bad.obj"), tmp_path("hostile.ppm"));
+        assert_int_equal(run_cli(args), 1);
+        assert_false(tu_exists(tmp_path("hostile.ppm")));
+        err_text = tu_read_file(tmp_path("cli_err.txt"), NULL);
+        assert_non_null(err_text);
+        expect_words(cases[i].name, err_text, "bad.mtl:3: map_Kd");
+        assert_non_null(strchr(err_text, '\n'));
+        assert_true(strchr(err_text, '\n')[1] == 0); /* one line */
+        free(err_text);
+    }
+}
+
+/* The plane with material text mtl, drawn with method mode and separate
+ * specular sep, lit by one point light: its RGB. */
+static uint8_t *plane_render(const char *mtl, sl_shading mode, int sep, int two_sided, int filter)
+{
+    sl_scene s;
+    uint8_t *rgb;
+    write_text("mod.mtl", mtl);
+    write_text("plane.obj", PLANE_OBJ("mod.mtl"));
+    load_scene(&s, "mod.scene", "size 96 72\ncamera eye 0 1 3 at 0 0 -4 up 0 1 0 fovy 60 near 0.5 far 100\n"
+               "light point 1 3 1\nambient 0.1 0.1 0.1\nmesh plane.obj\n");
+    s.opts.shading = mode;
+    s.opts.separate_specular = sep;
+    s.opts.two_sided = two_sided;
+    s.opts.cull_back = !two_sided;
+    s.opts.filter = filter;
+    rgb = render(&s, NULL, NULL);
+    sl_scene_release(&s);
+    return rgb;
+}
+
+static void test_white_texture_draws_as_none(void **state)
+{
+    static const uint8_t WHITE[3] = {255, 255, 255};
+    const size_t n = 3 * 96 * 72;
+    int mode, sep;
+    (void)state;
+    write_checker("white.ppm", 8, 8, 4, WHITE, WHITE);
+    for (mode = 0; mode < sl_shading_count(); mode++) /* (all six, or three without the fast ones) */
+        for (sep = 0; sep < 2; sep++) {
+            /* the fast methods shade textured triangles as Phong */
+            sl_shading plain = mode > SL_SHADE_PHONG ? SL_SHADE_PHONG : (sl_shading)mode;
+            uint8_t *t = plane_render("newmtl m\nKd 0.6 0.5 0.4\nKs 0.5 0.5 0.5\nNs 20\n"
+                                      "map_Kd white.ppm\n", (sl_shading)mode, sep, sep, mode % 3);
+            uint8_t *u = plane_render("newmtl m\nKd 0.6 0.5 0.4\nKs 0.5 0.5 0.5\nNs 20\n",
+                                      plain, sep, sep, 0);
+            if (memcmp(t, u, n) != 0) {
+                tu_write_failure("white_texture", 96, 72, t, u, NULL);
+                fail_msg("%s, separate specular %d: a white texture changed the image",
+                         sl_shading_name((sl_shading)mode), sep);
+            }
+            free(t);
+            free(u);
+        }
+}
+
+/* GL_MODULATE: a black texture leaves flat and Gouraud black, but with
+ * separate specular their specular colour, added after, stays: the image
+ * of a material with no ambient or diffuse reflectance. */
+static void test_modulate_separate_specular(void **state)
+{
+    static const uint8_t BLACK[3] = {0, 0, 0};
+    const size_t n = 3 * 96 * 72;
+    int mode;
+    size_t i, lit = 0;
+    (void)state;
+    write_checker("black.ppm", 4, 4, 2, BLACK, BLACK);
+    for (mode = SL_SHADE_FLAT; mode <= SL_SHADE_GOURAUD; mode++) {
+        uint8_t *t = plane_render("newmtl m\nKa 0.5 0.5 0.5\nKd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\nNs 0\n"
+                                  "map_Kd black.ppm\n", (sl_shading)mode, 1, 0, 0);
+        uint8_t *u = plane_render("newmtl m\nKa 0 0 0\nKd 0 0 0\nKs 0.5 0.5 0.5\nNs 0\n",
+                                  (sl_shading)mode, 1, 0, 0);
+        uint8_t *k = plane_render("newmtl m\nKa 0.5 0.5 0.5\nKd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\nNs 0\n"
+                                  "map_Kd black.ppm\n", (sl_shading)mode, 0, 0, 0);
+        if (memcmp(t, u, n) != 0) {
+            tu_write_failure("modulate_sep", 96, 72, t, u, NULL);
+            fail_msg("%s: the separate specular is not what stays", sl_shading_name((sl_shading)mode));
+        }
+        for (i = 0; i < n; i++) {
+            lit += t[i] > 0;
+            assert_int_equal(k[i], 0); /* without it, the specular is modulated too */
+        }
+        free(t);
+        free(u);
+        free(k);
+    }
+    assert_true(lit > 100); /* a highlight was there to keep */
+}
+
+/* The checkerboard plane ray-cast at each pixel centre in double, sampled
+ * nearest: the truth perspective-correct interpolation approximates. */
+static void plane_truth(const sl_scene *s, const sl_texmap *map, uint8_t *rgb, uint8_t *mask)
+{
+    const sl_camera *c = &s->camera;
+    double f[3] = {c->at.x - c->eye.x, c->at.y - c->eye.y, c->at.z - c->eye.z}, r[3], u[3];
+    double up[3] = {c->up.x, c->up.y, c->up.z}, t = tan(c->fovy_degrees * 3.14159265358979323846 / 360.0);
+    double aspect = (double)s->width / s->height, len;
+    int x, y, k;
+    len = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (k = 0; k < 3; k++)
+        f[k] /= len;
+    r[0] = f[1] * up[2] - f[2] * up[1]; /* f x up */
+    r[1] = f[2] * up[0] - f[0] * up[2];
+    r[2] = f[0] * up[1] - f[1] * up[0];
+    len = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    for (k = 0; k < 3; k++)
+        r[k] /= len;
+    u[0] = r[1] * f[2] - r[2] * f[1]; /* r x f */
+    u[1] = r[2] * f[0] - r[0] * f[2];
+    u[2] = r[0] * f[1] - r[1] * f[0];
+    for (y = 0; y < s->height; y++)
+        for (x = 0; x < s->width; x++) {
+            double sx = (2.0 * (x + 0.5) / s->width - 1.0) * t * aspect;
+            double sy = (1.0 - 2.0 * (y + 0.5) / s->height) * t, d[3], h, px, pz;
+            size_t i = (size_t)y * s->width + x;
+            for (k = 0; k < 3; k++)
+                d[k] = f[k] + sx * r[k] + sy * u[k];
+            mask[i] = 0;
+            if (!(d[1] < 0.0))
+                continue;
+            h = -c->eye.y / d[1];
+            px = c->eye.x + h * d[0];
+            pz = c->eye.z + h * d[2];
+            /* d's component along the view is 1: h is the eye depth */
+            if (px < -4.0 || px > 4.0 || pz > 3.5 || pz < -40.0 || h < 0.5 || h > 100.0)
+                continue;
+            {
+                sl_vec3 col = sl_texmap_sample(map, SL_FILTER_NEAREST, (float)(8.0 * (px + 4.0) / 8.0),
+                                               (float)(8.0 * (3.5 - pz) / 43.5), 0.0f);
+                rgb[3 * i] = sl_unorm8(col.x);
+                rgb[3 * i + 1] = sl_unorm8(col.y);
+                rgb[3 * i + 2] = sl_unorm8(col.z);
+                mask[i] = 1;
+            }
+        }
+}
+
+/* Channels of pixels both cover that differ, per covered pixel. */
+static double mismatch(const uint8_t *a, const uint8_t *ma, const uint8_t *b, const uint8_t *mb,
+                       size_t n)
+{
+    size_t i, both = 0, diff = 0;
+    for (i = 0; i < n; i++)
+        if (ma[i] && mb[i]) {
+            both++;
+            diff += memcmp(a + 3 * i, b + 3 * i, 3) != 0;
+        }
+    assert_true(both > n / 3);
+    return (double)diff / (double)both;
+}
+
+static void test_perspective_and_affine(void **state)
+{
+    sl_scene s;
+    sl_texture *tex;
+    sl_texmap map;
+    sl_error err;
+    sl_render_stats st;
+    uint8_t *truth, *tmask, *rgb[2], *mask[2];
+    double miss[2];
+    size_t n;
+    int k;
+    (void)state;
+    write_checker("check.ppm", 64, 64, 8, ORANGE, BLUE);
+    write_text("check.mtl", "newmtl m\nKa 1 1 1\nKd 0 0 0\nKs 0 0 0\nmap_Kd check.ppm\n");
+    write_text("plane.obj", PLANE_OBJ("check.mtl"));
+    load_scene(&s, "check.scene", PLANE_SCENE);
+    s.opts.filter = SL_FILTER_NEAREST;
+    n = (size_t)s.width * s.height;
+    assert_int_equal(sl_texture_load(tmp_path("check.ppm"), &tex, &err), SL_OK);
+    map = sl_texmap_of(tex);
+    truth = malloc(3 * n);
+    tmask = malloc(n);
+    plane_truth(&s, &map, truth, tmask);
+    for (k = 0; k < 2; k++) {
+        s.opts.interp = k ? SL_INTERP_AFFINE : SL_INTERP_PERSPECTIVE;
+        memset(&st, 0, sizeof st);
+        rgb[k] = render(&s, &mask[k], &st);
+        assert_true(st.triangles_clipped > 0); /* the plane crosses the near plane */
+        miss[k] = mismatch(rgb[k], mask[k], truth, tmask, n);
+    }
+    print_message("texels unlike the ray-cast plane's: perspective %.4f, affine %.4f of pixels\n",
+                  miss[0], miss[1]);
+    if (!(miss[0] < 0.01 && miss[1] > 0.25)) {
+        tu_write_failure("checker_perspective", s.width, s.height, rgb[0], truth, NULL);
+        tu_write_failure("checker_affine", s.width, s.height, rgb[1], truth, NULL);
+        fail_msg("perspective %.4f (want < 0.01), affine %.4f (want > 0.25)", miss[0], miss[1]);
+    }
+    for (k = 0; k < 2; k++) {
+        free(rgb[k]);
+        free(mask[k]);
+    }
+    free(truth);
+    free(tmask);
+    free(tex);
+    sl_scene_release(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_maps_read),
+        cmocka_unit_test(test_missing_map_is_a_warning),
+        cmocka_unit_test(test_bad_map_statements),
+        cmocka_unit_test(test_hostile_map_files),
+        cmocka_unit_test(test_white_texture_draws_as_none),
+        cmocka_unit_test(test_modulate_separate_specular),
+        cmocka_unit_test(test_perspective_and_affine),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
