@@ -7,7 +7,8 @@
  * The per-face path (textbook flat) instead draws unindexed triangles whose
  * three corners all carry the face normal N = normalize((P1-P0) x (P2-P0))
  * and the centroid (P0+P1+P2)/3, both computed here in eye space, so the
- * vertex shader lights each corner identically.  Inside glNewList the same
+ * vertex shader lights each corner identically.  A textured mesh's uv go
+ * along (gl_texture.c), and each run binds its material's maps.  Inside glNewList the same
  * calls are compiled, copying the arrays; nothing is kept after the call.
  */
 #ifdef SL_HAVE_OSMESA
@@ -39,6 +40,7 @@ static void draw_runs(const sl_scene *s, const sl_glref_plan *plan, const sl_obj
         int n = run_length(s, o, t);
         sl_glref_set_material(s, plan, sl_glref_front_material(s, o, t),
                               sl_glref_back_material(s, o, t));
+        sl_glref_bind_maps(s, plan, sl_glref_front_material(s, o, t));
         if (indexed)
             glDrawElements(GL_TRIANGLES, 3 * n, GL_UNSIGNED_INT, o->mesh.tri + 3 * (size_t)t);
         else
@@ -51,11 +53,13 @@ static void draw_indexed(const sl_scene *s, const sl_glref_plan *plan, const sl_
 {
     glVertexPointer(3, GL_FLOAT, (GLsizei)sizeof(sl_vec3), o->mesh.pos);
     glNormalPointer(GL_FLOAT, (GLsizei)sizeof(sl_vec3), o->mesh.nrm);
+    sl_glref_uv_array(plan, o->mesh.uv);
     draw_runs(s, plan, o, 1);
 }
 
 /* Fills pos, nrm, cen (3 entries a triangle) for the per-face path. */
-static void face_arrays(const sl_scene *s, const sl_object *o, sl_vec3 *pos, sl_vec3 *nrm, sl_vec3 *cen)
+static void face_arrays(const sl_scene *s, const sl_object *o, sl_vec3 *pos, sl_vec3 *nrm, sl_vec3 *cen,
+                        float *uv)
 {
     const sl_mesh *m = &o->mesh;
     sl_mat4 view = sl_camera_view(&s->camera);
@@ -74,6 +78,10 @@ static void face_arrays(const sl_scene *s, const sl_object *o, sl_vec3 *pos, sl_
             pos[3 * t + (size_t)k] = m->pos[v[k]];
             nrm[3 * t + (size_t)k] = N;
             cen[3 * t + (size_t)k] = C;
+            if (m->uv) {
+                uv[2 * (3 * t + (size_t)k)] = m->uv[2 * (size_t)v[k]];
+                uv[2 * (3 * t + (size_t)k) + 1] = m->uv[2 * (size_t)v[k] + 1];
+            }
         }
     }
 }
@@ -81,11 +89,13 @@ static void face_arrays(const sl_scene *s, const sl_object *o, sl_vec3 *pos, sl_
 static int draw_faces(const sl_scene *s, const sl_glref_plan *plan, const sl_object *o, sl_error *err)
 {
     size_t nv = 3 * (size_t)o->mesh.ntris;
-    sl_vec3 *buf = malloc(3 * nv * sizeof *buf);
+    sl_vec3 *buf = malloc(3 * nv * sizeof *buf + 2 * nv * sizeof(float));
+    float *uv = (float *)(void *)(buf + 3 * nv);
     if (!buf)
         return sl_error_set(err, s->path, o->line, "out of memory (%lu triangles, per-face arrays)",
                             (unsigned long)o->mesh.ntris);
-    face_arrays(s, o, buf, buf + nv, buf + 2 * nv);
+    face_arrays(s, o, buf, buf + nv, buf + 2 * nv, uv);
+    sl_glref_uv_array(plan, o->mesh.uv ? uv : NULL);
     glVertexPointer(3, GL_FLOAT, 0, buf);
     glNormalPointer(GL_FLOAT, 0, buf + nv);
     glEnableClientState(GL_TEXTURE_COORD_ARRAY);
@@ -113,6 +123,7 @@ int sl_glref_draw_scene(const sl_scene *s, const sl_glref_plan *plan, sl_error *
     }
     glDisableClientState(GL_NORMAL_ARRAY);
     glDisableClientState(GL_VERTEX_ARRAY);
+    sl_glref_textures_off();
     return rc;
 }
 

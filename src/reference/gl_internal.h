@@ -34,6 +34,7 @@ typedef struct sl_glref_plan {
     sl_glref_interp interp;
     int flat_model;        /* fixed function: glShadeModel(GL_FLAT) */
     int clamp_shininess;   /* 1: n clamped to [0,128] (GL); 0: n >= 0 as given */
+    int uv_affine;         /* textured, --interp affine: uv noperspective */
 } sl_glref_plan;
 
 /* gl_plan.c */
@@ -41,6 +42,8 @@ void sl_glref_make_plan(const sl_scene *s, sl_gl_pipeline pipeline, sl_glref_pla
 /* The material triangle t of object o is drawn with (front, then back). */
 const sl_material *sl_glref_front_material(const sl_scene *s, const sl_object *o, int t);
 const sl_material *sl_glref_back_material(const sl_scene *s, const sl_object *o, int t);
+/* 1 when an object's mesh has uv and a material of its own with a map. */
+int sl_glref_scene_textured(const sl_scene *s);
 /* Checks what GL cannot take: sizes, indices, light parameters. */
 int sl_glref_check_scene(const sl_scene *s, sl_error *err);
 
@@ -69,6 +72,20 @@ void sl_glref_load_object_matrix(const sl_scene *s, const sl_object *o);
 void sl_glref_set_material(const sl_scene *s, const sl_glref_plan *plan,
                            const sl_material *front, const sl_material *back);
 float sl_glref_shininess(const sl_glref_plan *plan, float n);
+
+/* gl_texture.c */
+/* Uploads the scene's textures with their mip levels (nothing without any). */
+int sl_glref_textures_begin(const sl_scene *s, sl_error *err);
+void sl_glref_textures_end(void);
+/* Binds material m's maps for the plan's path. */
+void sl_glref_bind_maps(const sl_scene *s, const sl_glref_plan *plan, const sl_material *m);
+/* The mesh's uv (NULL: none) as the texture coordinate array of the plan. */
+void sl_glref_uv_array(const sl_glref_plan *plan, const float *uv);
+/* Every unit unbound and disabled, the arrays off, the texture matrix reset. */
+void sl_glref_textures_off(void);
+/* gl_shader.c: which maps the bound program samples (on[k]: kd, ka, ks) and
+ * their -s/-o. */
+void sl_glref_set_maps(const int on[3], const sl_texmap *const maps[3]);
 
 /* gl_draw.c */
 /* Draws every object (also when compiling a display list). */

@@ -42,6 +42,20 @@ const sl_material *sl_glref_back_material(const sl_scene *s, const sl_object *o,
     return sl_glref_front_material(s, o, t);
 }
 
+int sl_glref_scene_textured(const sl_scene *s)
+{
+    int i, k;
+    for (i = 0; i < s->nobjects; i++) {
+        const sl_mesh *m = &s->objects[i].mesh;
+        if (!m->uv || s->objects[i].material >= 0)
+            continue;
+        for (k = 0; m->materials && k < m->nmaterials; k++)
+            if (m->materials[k].map_kd.tex || m->materials[k].map_ka.tex || m->materials[k].map_ks.tex)
+                return 1;
+    }
+    return 0;
+}
+
 /* Largest specular exponent any triangle can be drawn with. */
 static float max_shininess(const sl_scene *s)
 {
@@ -82,6 +96,13 @@ void sl_glref_make_plan(const sl_scene *s, sl_gl_pipeline pipeline, sl_glref_pla
         int affine = o->interp == SL_INTERP_AFFINE;
         out->path = fixed_ok && !affine ? SL_GLREF_FIXED : SL_GLREF_VERTEX;
         out->interp = affine ? SL_GLREF_AFFINE : SL_GLREF_SMOOTH;
+    }
+    /* textured: (u, v) screen-linear with --interp affine, which fixed
+     * function cannot do (its flat colour could, its texture coordinates not) */
+    out->uv_affine = sl_glref_scene_textured(s) && o->interp == SL_INTERP_AFFINE;
+    if (out->uv_affine && out->path == SL_GLREF_FIXED) {
+        out->path = SL_GLREF_VERTEX;
+        out->interp = out->flat_model ? SL_GLREF_FLAT : SL_GLREF_AFFINE;
     }
     out->clamp_shininess = !textbook || out->path == SL_GLREF_FIXED;
 }

@@ -120,6 +120,8 @@ static int prepare(const sl_scene *s, sl_gl_pipeline pipeline, sl_glref_plan *pl
     while (glGetError() != GL_NO_ERROR)
         ;
     sl_glref_setup_frame(s, plan);
+    if (sl_glref_textures_begin(s, err) != SL_OK)
+        return SL_FAIL;
     return sl_glref_use_program(s, plan, err);
 }
 
@@ -165,6 +167,7 @@ int sl_gl_render_pipeline(const sl_scene *s, sl_gl_pipeline pipeline, uint8_t *r
     rc = sl_glref_draw_scene(s, &plan, err);
     sl_glref_unuse_program();
     glFinish();
+    sl_glref_textures_end();
     if (rc != SL_OK || check_gl(err) != SL_OK)
         return SL_FAIL;
     copy_out(rgb, mask);
@@ -245,6 +248,7 @@ static int with_list(const sl_scene *s, int repeat, double *t, sl_error *err)
     }
     glDeleteLists(list, 1);
     sl_glref_unuse_program();
+    sl_glref_textures_end();
     return rc == SL_OK ? check_gl(err) : rc;
 }
 
