@@ -34,6 +34,9 @@ EMB_SIZE  ?= arm-none-eabi-size
 EMB_AR    ?= arm-none-eabi-ar
 EMB_NM    ?= arm-none-eabi-nm
 EMB_FAST  ?= 0
+# EMB_TEX=1 adds texturing (SL_TEXTURES: RGB565 or gray const texels in
+# flash, every filter); measured, not budgeted (docs/embedded.md).
+EMB_TEX   ?= 0
 EMB_TEXT_MAX  ?= 16384
 # 2 KiB, the firmware's own frames included: the deepest case today takes
 # 2 032 bytes (Phong; see docs/embedded.md); the faster variants
@@ -43,13 +46,13 @@ EMB_STACK_MAX ?= $(if $(filter 1,$(EMB_FAST)),4096,2048)
 FW_SIDE       ?= 64
 # The two builds keep their objects apart: switching EMB_FAST must not link
 # objects compiled for the other setting.
-EMB_DIR   := $(BUILD)/embedded$(if $(filter 1,$(EMB_FAST)),-fast)
+EMB_DIR   := $(BUILD)/embedded$(if $(filter 1,$(EMB_FAST)),-fast)$(if $(filter 1,$(EMB_TEX)),-tex)
 EMB_ARCH  := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # SL_NO_STDIO: error.c fills messages without printf (see docs/embedded.md).
 # EMB_FAST=1 adds phong-fast, bishop-weimer and adaptive (SL_FAST_METHODS):
 # about 10.6 KiB more; without them those modes shade as phong.
 EMB_CFLAGS := $(EMB_ARCH) -Os -ffunction-sections -fdata-sections -std=c99 -Wall -Wextra \
-              -Wpedantic -Werror -Wdouble-promotion -ffp-contract=off -DSL_NO_STDIO -DSL_JOBS=0 -DSL_FAST_METHODS=$(EMB_FAST) \
+              -Wpedantic -Werror -Wdouble-promotion -ffp-contract=off -DSL_NO_STDIO -DSL_JOBS=0 -DSL_FAST_METHODS=$(EMB_FAST) -DSL_TEXTURES=$(EMB_TEX) \
               -Iinclude -Isrc/core
 # The render path is src/core/, whole: every shading method's span loop
 # that is built (the method is chosen at run time), no parsers, loaders,

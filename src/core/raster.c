@@ -264,7 +264,7 @@ void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,
     }
     sl_tri_setup(&t, r, p, v, s->wx, s->wy, s->wz, s->iw, s->back && r->opts.two_sided);
     r->stats.triangles_drawn++;
-    if ((t.mode == SL_SHADE_FLAT || t.mode == SL_SHADE_GOURAUD) && !t.tex &&
+    if ((t.mode == SL_SHADE_FLAT || t.mode == SL_SHADE_GOURAUD) && !SL_TRI_TEXTURED(&t) &&
         sl_raster_rows_sse2(r, &t, s->X, s->Y, box))
         return;
     scan(r, &t, s->X, s->Y, box);

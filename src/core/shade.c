@@ -157,8 +157,8 @@ static void tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side
         t->mode = SL_SHADE_PHONG;
 #endif
     t->span = span_loops[t->mode];
-    t->tex = 0;
 #if SL_TEXTURES
+    t->tex = 0;
     if (p->tex) {
         t->tex = 1;
         t->span = sl_span_tex;

@@ -101,8 +101,8 @@ typedef struct sl_tri {
                                  and no attenuated or spot light) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
     const sl_material *mat;   /* phong: material of this side; textured: every method's */
-    int tex;                  /* 1: textured (shade_tex.c), 0 without SL_TEXTURES */
 #if SL_TEXTURES
+    int tex;                  /* 1: textured (shade_tex.c); SL_TRI_TEXTURED reads it */
     sl_plane uv[2];           /* u/w, v/w */
     sl_vec3 flat_spec;        /* flat, separate specular: the secondary colour */
     sl_tex_filter filter;
@@ -262,6 +262,13 @@ static inline void sl_phong_at(const float q[6], float inv, float sign, sl_vec3 
     *N = sl_v3(q[3] * inv * sign, q[4] * inv * sign, q[5] * inv * sign);
 }
 
+
+/* 1 when triangle t is textured (never without SL_TEXTURES). */
+#if SL_TEXTURES
+#define SL_TRI_TEXTURED(t) ((t)->tex)
+#else
+#define SL_TRI_TEXTURED(t) 0
+#endif
 
 #if SL_TEXTURES
 /* Textured triangles of every method (shade_tex.c): flat and Gouraud as

@@ -208,7 +208,7 @@ void sl_vertex_light_corners(const sl_draw *d, const sl_material *front, const s
 
 /* Flat colour of one side.  Textbook: the face lit once at its centroid with
  * its geometric normal.  GL: the colour lit at the last vertex. */
-static void flat_terms(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *m,
+static inline void flat_terms(const sl_draw *d, const sl_xvertex *const xv[3], const sl_material *m,
                        int side, sl_terms *t)
 {
     const sl_lighting *env = &d->r->env;
