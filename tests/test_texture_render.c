@@ -19,6 +19,8 @@
 #include <string.h>
 #include <sys/wait.h>
 #include "scanlit/scanlit.h"
+#include "scanlit/truth.h"
+#include "scanlit/metrics.h"
 #define OBJ_FIXTURE_DIR "texture_render"
 #include "obj_fixture.h"
 
@@ -426,6 +428,59 @@ static void test_perspective_and_affine(void **state)
     sl_scene_release(&s);
 }
 
+/* The mesh truth (src/reference/truth_texture.c: the same texture sampled
+ * in double, the level from the exact derivatives of the ray's
+ * barycentrics) against Phong on the lit, textured plane, each filter:
+ * perspective-correct agrees but for the last bit of a few channels,
+ * affine is far off.  Bilinear alone parts by more on a few pixels at the
+ * horizon, where (u/w)/(1/w) in single precision is off by some
+ * hundredths of a texel and a pixel spans tens of texels: there the
+ * bilinear weights of two checker cells move with it (nearest changes
+ * only where a cell boundary falls within that error, trilinear reads
+ * a level where the cells are blurred).  Measured: bilinear max 7,
+ * 99.96% within 1; the others max 1. */
+static void test_mesh_truth_samples_the_texture(void **state)
+{
+    sl_scene s;
+    sl_error err;
+    sl_metrics m[2];
+    size_t n;
+    uint8_t *truth, *tmask, *rgb, *mask;
+    int f, k;
+    (void)state;
+    write_checker("check.ppm", 64, 64, 8, ORANGE, BLUE);
+    write_text("lit.mtl", "newmtl m\nKa 0.3 0.3 0.3\nKd 0.9 0.9 0.9\nKs 0.5 0.5 0.5\nNs 30\n"
+               "map_Kd -s 1 1 -o 0.25 0 check.ppm\nmap_Ks -s 3 3 check.ppm\n");
+    write_text("plane.obj", PLANE_OBJ("lit.mtl"));
+    load_scene(&s, "lit.scene", PLANE_SCENE "light point 0 3 -2\n");
+    n = (size_t)s.width * s.height;
+    truth = malloc(3 * n);
+    tmask = malloc(n);
+    for (f = 0; f < 3; f++) {
+        s.opts.filter = f;
+        s.opts.interp = SL_INTERP_PERSPECTIVE;
+        assert_int_equal(sl_truth_render(&s, SL_TRUTH_MESH, truth, tmask, &err), SL_OK);
+        for (k = 0; k < 2; k++) {
+            s.opts.interp = k ? SL_INTERP_AFFINE : SL_INTERP_PERSPECTIVE;
+            rgb = render(&s, &mask, NULL);
+            assert_int_equal(sl_metrics_compute(s.width, s.height, rgb, mask, truth, tmask, NULL,
+                                                &m[k], &err), SL_OK);
+            free(rgb);
+            free(mask);
+        }
+        print_message("filter %d against the mesh truth: perspective exact %.3f%% max %d, "
+                      "affine exact %.3f%% max %d\n", f, m[0].exact_pct, m[0].max_abs,
+                      m[1].exact_pct, m[1].max_abs);
+        assert_int_equal(m[0].coverage_mismatch, 0);
+        assert_true(m[0].exact_pct > 99.5 && m[0].within1_pct > 99.9);
+        assert_true(m[0].max_abs <= (f == SL_FILTER_BILINEAR ? 8 : 1));
+        assert_true(m[1].exact_pct < 60.0 && m[1].rmse > 10.0 * (m[0].rmse + 0.1));
+    }
+    free(truth);
+    free(tmask);
+    sl_scene_release(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -436,6 +491,7 @@ int main(void)
         cmocka_unit_test(test_white_texture_draws_as_none),
         cmocka_unit_test(test_modulate_separate_specular),
         cmocka_unit_test(test_perspective_and_affine),
+        cmocka_unit_test(test_mesh_truth_samples_the_texture),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -39,6 +39,15 @@
  * Materials: the object's material, else (mesh mode) the mesh's own
  * per-triangle material, else the default (white, Ka 0.2 Kd 0.8 Ks 1 n 50).
  *
+ * Textures (mesh mode, a mesh with uv): the texture coordinates are the
+ * vertices' weighted by the hit's barycentrics, their derivatives across
+ * the pixel exact (the barycentrics' along the ray's one-pixel steps), and
+ * the material's maps are sampled there in double with the scene's
+ * filter (scanlit/texture.h's definitions, written again apart from the
+ * core): Kd and Ka times map_Kd's texel (Ka by map_Ka's when there is
+ * one), Ks times map_Ks's, as per-fragment shading takes them.  The
+ * analytic shapes carry no texture coordinates.
+ *
  * Memory: the caller owns rgb (3*width*height) and mask (width*height).
  * sl_truth_render allocates working memory and frees it before it returns;
  * sl_truth_pixel allocates nothing (in mesh mode it tests every triangle,

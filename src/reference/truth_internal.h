@@ -52,6 +52,9 @@ typedef struct sl_tr_hit {
     double N[3];        /* unit normal, the surface's own orientation (0 if degenerate) */
     double bary[3];
     int back;           /* the geometric normal points away from the eye */
+    int has_uv;         /* mesh mode, a mesh with uv: */
+    double uv[2];       /* the texture coordinates at the hit */
+    double duv[4];      /* du/dx, dv/dx, du/dy, dv/dy across the pixel (x right, y down) */
 } sl_tr_hit;
 
 /* truth.c */
@@ -72,6 +75,10 @@ int sl_tr_intersect_shape(const sl_tr_ctx *c, const sl_object *o, const sl_tr_xf
 /* truth_shade.c: fills out from the hit (or the background when hit is NULL). */
 void sl_tr_shade(const sl_tr_ctx *c, const sl_tr_hit *hit, const double ray[3],
                  sl_truth_sample *out);
+
+/* truth_texture.c: map m at uv with filter (sl_tex_filter), derivatives duv. */
+void sl_tr_texmap_sample(const sl_texmap *m, int filter, const double uv[2], const double duv[4],
+                         double out[3]);
 
 /* truth_mesh.c */
 int sl_tr_mesh_render(const sl_tr_ctx *c, uint8_t *rgb, uint8_t *mask, sl_error *err);

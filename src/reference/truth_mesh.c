@@ -7,6 +7,10 @@
  * that is 0 (edge-on); both are per triangle, so culling happens once.
  * The hit is Moller-Trumbore's: t, and barycentrics (1-u-v, u, v) that
  * weight the vertex normals; the sum is normalised (0 when it vanishes).
+ * They weight the texture coordinates too, and their derivatives across
+ * the pixel are exact: along the ray d, u = (e2 x s).d / (e2 x e1).d and
+ * v = (s x e1).d / (e2 x e1).d (s = -v0), quotients of linear functions
+ * of d, differentiated along d's steps of one pixel in x and in y.
  * Barycentric tests allow 1e-12 of slack so that a ray through a shared
  * edge cannot slip between its two triangles.
  *
@@ -94,9 +98,50 @@ static int tri_intersect(const mtri *t, const double d[3], double znear, double 
     return *tt >= znear && *tt <= zfar;
 }
 
+/* The derivatives of the barycentrics (u, v) of the ray d along dd. */
+static void bary_deriv(const mtri *t, const double d[3], const double dd[3], double *du, double *dv)
+{
+    double s[3], au[3], av[3], cv[3], D, dD;
+    tr_set(s, -t->v0[0], -t->v0[1], -t->v0[2]);
+    tr_cross(t->e2, s, au);
+    tr_cross(s, t->e1, av);
+    tr_cross(t->e2, t->e1, cv);
+    D = tr_dot(cv, d);
+    dD = tr_dot(cv, dd);
+    /* (a.dd D - a.d dD) / D^2 */
+    *du = (tr_dot(au, dd) * D - tr_dot(au, d) * dD) / (D * D);
+    *dv = (tr_dot(av, dd) * D - tr_dot(av, d) * dD) / (D * D);
+}
+
+/* The texture coordinates at the hit and their derivatives per pixel. */
+static void hit_uv(const sl_tr_ctx *c, const mtri *t, const sl_mesh *m, const double d[3],
+                   sl_tr_hit *h)
+{
+    const uint32_t *idx = m->tri + 3 * (size_t)t->local;
+    double uv[3][2], dd[2][3], du, dv;
+    int k, j;
+    h->has_uv = m->uv != NULL;
+    if (!h->has_uv)
+        return;
+    for (k = 0; k < 3; k++) {
+        uv[k][0] = m->uv[2 * (size_t)idx[k]];
+        uv[k][1] = m->uv[2 * (size_t)idx[k] + 1];
+    }
+    /* one pixel right, one pixel down: the eye-space ray's steps */
+    tr_set(dd[0], 2.0 / c->w * c->aspect * c->tan_half, 0.0, 0.0);
+    tr_set(dd[1], 0.0, -2.0 / c->h * c->tan_half, 0.0);
+    for (j = 0; j < 2; j++)
+        h->uv[j] = h->bary[0] * uv[0][j] + h->bary[1] * uv[1][j] + h->bary[2] * uv[2][j];
+    for (k = 0; k < 2; k++) {
+        bary_deriv(t, d, dd[k], &du, &dv);
+        for (j = 0; j < 2; j++) /* (1-u-v) uv0 + u uv1 + v uv2 */
+            h->duv[2 * k + j] = -(du + dv) * uv[0][j] + du * uv[1][j] + dv * uv[2][j];
+    }
+}
+
 /* The hit record: position on the flat triangle, normal interpolated. */
-static void make_hit(const mtri *t, const sl_mesh *m, double n[3][3], const double d[3],
-                     double tt, double u, double v, sl_tr_hit *h)
+static void make_hit(const sl_tr_ctx *c, const mtri *t, const sl_mesh *m, double n[3][3],
+                     const double d[3], double tt, double u, double v, sl_tr_hit *h)
 {
     const uint32_t *idx = m->tri + 3 * (size_t)t->local;
     double p[3][3];
@@ -114,6 +159,7 @@ static void make_hit(const mtri *t, const sl_mesh *m, double n[3][3], const doub
         h->P_object[k] = h->bary[0] * p[0][k] + h->bary[1] * p[1][k] + h->bary[2] * p[2][k];
     }
     tr_normalize(h->N);
+    hit_uv(c, t, m, d, h);
 }
 
 /* Pixel rows and columns whose centres the triangle can cover: 0 if none.
@@ -294,7 +340,7 @@ static void frame_pixel(const sl_tr_ctx *c, const mframe *f, int x, int y, sl_tr
     if (best) {
         const sl_mesh *m = &c->s->objects[best->object].mesh;
         frame_normals(f, m, best, n);
-        make_hit(best, m, n, d, bt, bu, bv, &h);
+        make_hit(c, best, m, n, d, bt, bu, bv, &h);
     }
     sl_tr_shade(c, best ? &h : NULL, d, out);
 }
@@ -360,7 +406,7 @@ int sl_tr_mesh_pixel(const sl_tr_ctx *c, int x, int y, sl_truth_sample *out)
         sl_tr_hit h;
         for (k = 0; k < 3; k++)
             eye_normal(&bx, m, m->tri[3 * (size_t)best.local + k], n[k]);
-        make_hit(&best, m, n, d, bt, bu, bv, &h);
+        make_hit(c, &best, m, n, d, bt, bu, bv, &h);
         sl_tr_shade(c, &h, d, out);
         return SL_OK;
     }

@@ -55,15 +55,12 @@ static void vec_of(sl_vec3 v, double o[3])
 }
 
 /* One light's share at P with unit normal N (or 0) and viewer V. */
-static void light_share(const sl_tr_ctx *c, const sl_tr_light *l, const sl_material *mat,
-                        double n, const double P[3], const double N[3], const double V[3],
-                        sl_truth_light *o)
+static void light_share(const sl_tr_ctx *c, const sl_tr_light *l, const double Ka[3],
+                        const double Kd[3], const double Ks[3], double n, const double P[3],
+                        const double N[3], const double V[3], sl_truth_light *o)
 {
-    double Ka[3], Kd[3], Ks[3], w, base = 0.0;
+    double w, base = 0.0;
     int k;
-    vec_of(mat->ka, Ka);
-    vec_of(mat->kd, Kd);
-    vec_of(mat->ks, Ks);
     o->att = 1.0;
     if (l->directional) {
         memcpy(o->L, l->pos, sizeof o->L);
@@ -126,12 +123,38 @@ static void shade_miss(const sl_tr_ctx *c, sl_truth_sample *out)
     }
 }
 
+/* A textured hit: Kd and Ka times map_Kd's texel (Ka by map_Ka's when
+ * there is one), Ks times map_Ks's, as scanlit's per-fragment shading
+ * takes them (light.h). */
+static void modulate(const sl_tr_ctx *c, const sl_tr_hit *hit, const sl_material *mat, double Ka[3],
+                     double Kd[3], double Ks[3])
+{
+    double Td[3] = {1.0, 1.0, 1.0}, T[3];
+    int k, f = c->s->opts.filter;
+    if (!hit->has_uv)
+        return;
+    if (mat->map_kd.tex) {
+        sl_tr_texmap_sample(&mat->map_kd, f, hit->uv, hit->duv, Td);
+        for (k = 0; k < 3; k++)
+            Kd[k] *= Td[k];
+    }
+    if (mat->map_ka.tex)
+        sl_tr_texmap_sample(&mat->map_ka, f, hit->uv, hit->duv, T);
+    for (k = 0; k < 3; k++)
+        Ka[k] *= mat->map_ka.tex ? T[k] : Td[k];
+    if (mat->map_ks.tex) {
+        sl_tr_texmap_sample(&mat->map_ks, f, hit->uv, hit->duv, T);
+        for (k = 0; k < 3; k++)
+            Ks[k] *= T[k];
+    }
+}
+
 void sl_tr_shade(const sl_tr_ctx *c, const sl_tr_hit *hit, const double ray[3],
                  sl_truth_sample *out)
 {
     const sl_material *mat;
     const sl_object *o;
-    double Ka[3];
+    double Ka[3], Kd[3], Ks[3];
     int i, k;
     memset(out, 0, sizeof *out);
     memcpy(out->ray, ray, sizeof out->ray);
@@ -168,12 +191,15 @@ void sl_tr_shade(const sl_tr_ctx *c, const sl_tr_hit *hit, const double ray[3],
     /* Ke + Ka*Ig, then the lights */
     vec_of(mat->ke, out->emission);
     vec_of(mat->ka, Ka);
+    vec_of(mat->kd, Kd);
+    vec_of(mat->ks, Ks);
+    modulate(c, hit, mat, Ka, Kd, Ks);
     for (k = 0; k < 3; k++)
         out->ambient[k] = Ka[k] * c->Ig[k];
     out->nlights = c->nlights;
     for (i = 0; i < c->nlights; i++) {
         sl_truth_light *l = &out->light[i];
-        light_share(c, &c->light[i], mat, out->n, out->P, out->N, out->V, l);
+        light_share(c, &c->light[i], Ka, Kd, Ks, out->n, out->P, out->N, out->V, l);
         for (k = 0; k < 3; k++) {
             out->ambient[k] += l->ambient[k];
             out->diffuse[k] += l->diffuse[k];

@@ -196,6 +196,7 @@ static void make_hit(const sl_object *o, const sl_tr_xform *x, const double oc[3
     shape_normal(o, hit->P_object, n);
     sl_tr_xform_normal(x->inv, n, hit->N);
     tr_set(hit->bary, 0.0, 0.0, 0.0);
+    hit->has_uv = 0; /* the procedural shapes carry no texture coordinates */
     hit->back = tr_dot(hit->N, d) > 0.0;
 }
 
