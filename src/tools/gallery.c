@@ -14,6 +14,16 @@
  * about 1600 pixels).  The sheet is written with sl_image_write (PNG or
  * PPM by the extension).  Exit status 0, or 1 with "file:line: message"
  * on stderr when a scene cannot be loaded, built or rendered.
+ *
+ *     gallery --textures [--thumb N] -o OUT.png
+ *
+ * draws the texturing figure instead: a checkerboard plane seen at a
+ * grazing angle, texture coordinates interpolated perspective-correctly
+ * and affinely side by side, then the same plane with a texture whose mip
+ * levels are each one colour (level 0 red, 1 orange, 2 yellow, 3 green,
+ * 4 cyan, 5 blue, 6 violet), drawn trilinear: the level each pixel reads.
+ * The texture and the plane are made here; the colour is the texel itself
+ * (Ka = 1, Kd = Ks = 0 under a white global ambient).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -200,8 +210,134 @@ static int sheet_init(sheet *sh, int n, int thumb, int per_row, const char *firs
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: gallery [--thumb N] [--per-row N] -o OUT.png SCENE...\n");
+    fprintf(stderr, "usage: gallery [--thumb N] [--per-row N] -o OUT.png SCENE...\n"
+                    "       gallery --textures [--thumb N] -o OUT.png\n");
     return 2;
+}
+
+#define TEX 64 /* the figure's textures: 64 x 64, seven levels */
+
+/* The checkerboard (8-texel cells) and its mip levels, in mem. */
+static void checker_texture(sl_texture *t, uint8_t *mem)
+{
+    int i, j;
+    for (j = 0; j < TEX; j++)
+        for (i = 0; i < TEX; i++) {
+            uint8_t *p = mem + 3 * (j * TEX + i);
+            int on = (i / 8 + j / 8) & 1;
+            p[0] = on ? 240 : 20;
+            p[1] = on ? 240 : 40;
+            p[2] = on ? 230 : 90;
+        }
+    sl_texture_init(t, SL_TEXEL_RGB888, TEX, TEX, mem);
+    sl_texture_build_mips(t, mem + 3 * TEX * TEX);
+}
+
+/* The same chain with each level one colour (mem: level 0 and the mips). */
+static void level_texture(sl_texture *t, uint8_t *mem)
+{
+    static const uint8_t colour[7][3] = {{230, 40, 40}, {240, 140, 30}, {235, 220, 40},
+        {60, 200, 70}, {40, 200, 220}, {50, 80, 230}, {170, 70, 220}};
+    uint8_t *p;
+    int k;
+    size_t i;
+    checker_texture(t, mem); /* the sizes and pointers of the chain */
+    for (k = 0; k < t->levels; k++)
+        for (i = 0, p = (uint8_t *)(void *)(uintptr_t)t->texels[k];
+             i < (size_t)t->width[k] * (size_t)t->height[k]; i++)
+            memcpy(p + 3 * i, colour[k < 7 ? k : 6], 3);
+}
+
+/* The plane y = 0 from z = 3.5 (behind the eye) to -40, uv 0..8 each way,
+ * seen from (0, 1, 3) towards (0, 0, -4): w x h pixels into rgb. */
+static int draw_plane(const sl_texture *t, sl_interp interp, int w, int h, uint8_t *rgb,
+                      float *depth, sl_error *err)
+{
+    static const sl_vec3 pos[4] = {{-4, 0, 3.5f}, {4, 0, 3.5f}, {4, 0, -40}, {-4, 0, -40}};
+    static const sl_vec3 nrm[4] = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+    static const float uv[8] = {0, 0, 8, 0, 8, 8, 0, 8};
+    static const uint32_t tri[6] = {0, 1, 2, 0, 2, 3};
+    sl_camera cam;
+    sl_framebuffer fb;
+    sl_render_opts o = sl_render_opts_default();
+    sl_material m = sl_material_default();
+    sl_renderer r;
+    sl_mesh mesh;
+    sl_mat4 id = sl_mat4_identity();
+    memset(&mesh, 0, sizeof mesh);
+    mesh.pos = pos;
+    mesh.nrm = nrm;
+    mesh.nverts = 4;
+    mesh.tri = tri;
+    mesh.ntris = 2;
+    mesh.uv = uv;
+    m.ka = sl_v3(1, 1, 1);
+    m.kd = m.ks = sl_v3(0, 0, 0);
+    m.map_kd = sl_texmap_of(t);
+    cam.eye = sl_v3(0, 1, 3);
+    cam.at = sl_v3(0, 0, -4);
+    cam.up = sl_v3(0, 1, 0);
+    cam.fovy_degrees = 60.0f;
+    cam.znear = 0.5f;
+    cam.zfar = 100.0f;
+    o.interp = interp;
+    o.filter = SL_FILTER_TRILINEAR;
+    sl_framebuffer_init(&fb, w, h, rgb, depth);
+    sl_framebuffer_clear(&fb, sl_v3(0.09f, 0.09f, 0.09f));
+    sl_renderer_init(&r, &fb, &cam, NULL, 0, sl_v3(1, 1, 1), &o);
+    return sl_draw_mesh(&r, &mesh, &id, &m, NULL, err);
+}
+
+static int textures_figure(const char *out, int thumb)
+{
+    static const char *const names[3] = {"perspective-correct", "affine",
+                                         "mip level read (trilinear)"};
+    static const char *const notes[3] = {"u/w, v/w and 1/w interpolated", "u, v screen-linear",
+                                         "level 0 red, 2 yellow, 4 cyan, 6 violet"};
+    uint8_t *mem = malloc(2 * 3 * (TEX * TEX + TEX * TEX / 2)), *img;
+    int w = thumb * 5 / 2, h = w * 3 / 4, k, rc = 0;
+    float *depth;
+    sheet sh;
+    sl_texture check, levels;
+    sl_error err;
+    memset(&sh, 0, sizeof sh);
+    sh.thumb_w = w;
+    sh.thumb_h = h;
+    sh.width = MARGIN + 3 * (w + MARGIN);
+    sh.height = MARGIN + TITLE * LABEL + LABEL + h + 3 * LABEL + MARGIN;
+    sh.rgb = malloc(3 * (size_t)sh.width * (size_t)sh.height);
+    img = malloc(3 * (size_t)w * (size_t)h);
+    depth = malloc(sizeof *depth * (size_t)w * (size_t)h);
+    if (!mem || !sh.rgb || !img || !depth) {
+        fprintf(stderr, "out of memory\n");
+        rc = 1;
+    } else {
+        memset(sh.rgb, 24, 3 * (size_t)sh.width * (size_t)sh.height);
+        checker_texture(&check, mem);
+        level_texture(&levels, mem + 3 * (TEX * TEX + TEX * TEX / 2));
+        font_draw(sh.rgb, sh.width, sh.height, MARGIN, MARGIN, "texture coordinates and mip levels",
+                  text_color, TITLE);
+    }
+    for (k = 0; k < 3 && !rc; k++) {
+        int x = MARGIN + k * (w + MARGIN), y = MARGIN + TITLE * LABEL + LABEL;
+        if (draw_plane(k == 2 ? &levels : &check, k == 1 ? SL_INTERP_AFFINE : SL_INTERP_PERSPECTIVE,
+                       w, h, img, depth, &err) != SL_OK) {
+            rc = fail(&err);
+            break;
+        }
+        blit(&sh, x, y, img);
+        label(&sh, x, y + h + 3, names[k], text_color, w);
+        label(&sh, x, y + h + 3 + LABEL, notes[k], dim_color, w);
+    }
+    if (!rc && sl_image_write(out, sh.width, sh.height, sh.rgb, &err) != SL_OK)
+        rc = fail(&err);
+    if (!rc)
+        printf("wrote %s: %dx%d\n", out, sh.width, sh.height);
+    free(mem);
+    free(img);
+    free(depth);
+    free(sh.rgb);
+    return rc;
 }
 
 static int run(const char *out, char **scenes, int n, int thumb, int per_row)
@@ -237,10 +373,12 @@ static int run(const char *out, char **scenes, int n, int thumb, int per_row)
 int main(int argc, char **argv)
 {
     const char *out = NULL;
-    int thumb = 96, per_row = 0, i = 1;
+    int thumb = 96, per_row = 0, i = 1, textures = 0;
     for (; i < argc && argv[i][0] == '-'; i++) {
         if (strcmp(argv[i], "-o") == 0 && i + 1 < argc)
             out = argv[++i];
+        else if (strcmp(argv[i], "--textures") == 0)
+            textures = 1;
         else if (strcmp(argv[i], "--thumb") == 0 && i + 1 < argc)
             thumb = atoi(argv[++i]);
         else if (strcmp(argv[i], "--per-row") == 0 && i + 1 < argc)
@@ -248,7 +386,9 @@ int main(int argc, char **argv)
         else
             return usage();
     }
-    if (!out || i >= argc || thumb < 8 || thumb > 1024 || per_row < 0)
+    if (textures && out && i == argc && thumb >= 8 && thumb <= 1024)
+        return textures_figure(out, thumb);
+    if (!out || i >= argc || thumb < 8 || thumb > 1024 || per_row < 0 || textures)
         return usage();
     return run(out, argv + i, argc - i, thumb, per_row);
 }
