@@ -481,6 +481,84 @@ static void test_mesh_truth_samples_the_texture(void **state)
     sl_scene_release(&s);
 }
 
+/* A firmware's texture: const texels (RGB565 or gray, no mip levels), a
+ * mesh and material filled in code, an RGB565 framebuffer with 16-bit
+ * depth drawn in bands of 7 rows.  The same bytes as the RGB888 texture of
+ * the same colours drawn whole, for each filter (without mip levels
+ * trilinear reads level 0 bilinearly). */
+static void draw_code_plane(const sl_texture *t, int filter, sl_pixel_format f, int band_rows,
+                            uint8_t *px)
+{
+    static const sl_vec3 pos[4] = {{-4, 0, 3.5f}, {4, 0, 3.5f}, {4, 0, -40}, {-4, 0, -40}};
+    static const sl_vec3 nrm[4] = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+    static const float uv[8] = {0, 0, 8, 0, 8, 8, 0, 8};
+    static const uint32_t tri[6] = {0, 1, 2, 0, 2, 3};
+    static uint16_t depth[64 * 48];
+    const sl_mesh mesh = {pos, nrm, 4, tri, 2, NULL, NULL, 0, 0, uv, NULL, 0};
+    sl_camera cam = {{0, 1, 3}, {0, 0, -4}, {0, 1, 0}, 60.0f, 0.5f, 100.0f};
+    sl_render_opts o = sl_render_opts_default();
+    sl_material m = sl_material_default();
+    sl_light l = sl_light_default();
+    sl_mat4 id = sl_mat4_identity();
+    sl_framebuffer fb, band;
+    sl_renderer r;
+    sl_error err;
+    int k, n = (48 + band_rows - 1) / band_rows;
+    l.position = sl_v3(0, 3, -2);
+    m.map_kd = sl_texmap_of(t);
+    o.filter = filter;
+    memset(&fb, 0, sizeof fb);
+    fb.full_width = 64;
+    fb.full_height = 48;
+    fb.height = 48;
+    fb.format = f;
+    fb.color = px;
+    fb.stride = sl_pixel_bytes(f) * 64;
+    for (k = 0; k < n; k++) {
+        sl_framebuffer_band(&fb, k, n, &band);
+        band.depth = NULL;
+        band.depth16 = depth;
+        for (int i = 0; i < 64 * band.height; i++)
+            depth[i] = 0xffff;
+        sl_framebuffer_clear(&band, sl_v3(0, 0, 0));
+        sl_renderer_init(&r, &band, &cam, &l, 1, sl_v3(0.1f, 0.1f, 0.1f), &o);
+        assert_int_equal(sl_draw_mesh(&r, &mesh, &id, &m, NULL, &err), SL_OK);
+    }
+}
+
+static void test_const_texels_for_a_firmware(void **state)
+{
+    static const uint16_t t565[16] = {0xF800, 0x001F, 0xF800, 0x001F, 0x001F, 0xF800, 0x001F,
+        0xF800, 0xF800, 0x001F, 0xF800, 0x001F, 0x001F, 0xF800, 0x001F, 0xF800};
+    static const uint8_t tgray[16] = {255, 0, 255, 0, 0, 255, 0, 255, 255, 0, 255, 0, 0, 255, 0, 255};
+    uint8_t rgb[48], grgb[48], a[64 * 48 * 2], b[64 * 48 * 2];
+    sl_texture t, u;
+    int i, f;
+    size_t lit = 0;
+    (void)state;
+    for (i = 0; i < 16; i++) { /* the same colours as RGB888 */
+        rgb[3 * i] = t565[i] == 0xF800 ? 255 : 0;
+        rgb[3 * i + 1] = 0;
+        rgb[3 * i + 2] = t565[i] == 0x001F ? 255 : 0;
+        memset(grgb + 3 * i, tgray[i], 3);
+    }
+    for (f = 0; f < 3; f++) {
+        sl_texture_init(&t, SL_TEXEL_RGB565, 4, 4, t565);
+        sl_texture_init(&u, SL_TEXEL_RGB888, 4, 4, rgb);
+        draw_code_plane(&t, f, SL_RGB565, 7, a);
+        draw_code_plane(&u, f, SL_RGB565, 48, b);
+        assert_memory_equal(a, b, sizeof a);
+        sl_texture_init(&t, SL_TEXEL_GRAY8, 4, 4, tgray);
+        sl_texture_init(&u, SL_TEXEL_RGB888, 4, 4, grgb);
+        draw_code_plane(&t, f, SL_GRAY8, 5, a);
+        draw_code_plane(&u, f, SL_GRAY8, 48, b);
+        assert_memory_equal(a, b, 64 * 48);
+        for (i = 0; i < 64 * 48; i++)
+            lit += a[i] > 0;
+    }
+    assert_true(lit > 64 * 48); /* the plane was drawn */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -492,6 +570,7 @@ int main(void)
         cmocka_unit_test(test_modulate_separate_specular),
         cmocka_unit_test(test_perspective_and_affine),
         cmocka_unit_test(test_mesh_truth_samples_the_texture),
+        cmocka_unit_test(test_const_texels_for_a_firmware),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
