@@ -219,12 +219,17 @@ static void test_hostile_map_files(void **state)
         {"zero.ppm", "P6\n0 5\n255\n", 11, "zero.ppm"},
         {"junk.png", "this is not an image", 20, "not a PNG or binary PPM"},
         {"huge.png", (const char *)png_huge, sizeof png_huge, "2147483647 x 2147483647"},
+        {".", NULL, 0, "is not a regular file"},     /* the folder itself */
+        {"fifo.ppm", NULL, 0, "is not a regular file"}, /* never opened: it would block */
     };
     size_t i;
     char mtl[200], args[600], *err_text;
     (void)state;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        write_bytes(cases[i].name, cases[i].data, cases[i].len);
+        if (cases[i].data)
+            write_bytes(cases[i].name, cases[i].data, cases[i].len);
+        else if (strcmp(cases[i].name, "fifo.ppm") == 0 && !tu_exists(tmp_path("fifo.ppm")))
+            assert_int_equal(mkfifo(tmp_path("fifo.ppm"), 0600), 0);
         snprintf(mtl, sizeof mtl, "newmtl m\nKd 1 1 1\nmap_Kd %s\n", cases[i].name);
         expect_mtl_error(mtl, 3, cases[i].want);
         /* the CLI: one line naming the MTL and its line, exit 1, no image */

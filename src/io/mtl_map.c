@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "mtl_map.h"
 #include "grow.h"
 
@@ -172,7 +173,7 @@ int sl_mtl_map(sl_objtext *t, sl_texmap *map, sl_tex_list *l, sl_warnings *warn,
     const char *slash = strrchr(t->path, '/');
     size_t dir = slash ? (size_t)(slash - t->path + 1) : 0, n;
     sl_texmap m = sl_texmap_of(NULL);
-    FILE *f;
+    struct stat st;
     int first = 1, i;
     if (t->ntok < 2)
         return sl_objtext_fail(t, err, "%s takes a file name", t->tok[0]);
@@ -192,13 +193,14 @@ int sl_mtl_map(sl_objtext *t, sl_texmap *map, sl_tex_list *l, sl_warnings *warn,
         n += len;
     }
     path[n] = 0;
-    if (!(f = fopen(path, "rb"))) { /* legal, and common: drawn untextured */
+    if (stat(path, &st) != 0) { /* legal, and common: drawn untextured */
         sl_warnings_add(warn, t->path, t->line, "%s: cannot open '%.200s': %s; the material is "
                         "drawn without it", t->tok[0], path, strerror(errno));
         *map = m;
         return SL_OK;
     }
-    fclose(f);
+    if (!S_ISREG(st.st_mode)) /* a folder, a FIFO, a device: read once or never */
+        return sl_objtext_fail(t, err, "%s: '%.200s' is not a regular file", t->tok[0], path);
     if (texture_for(t, path, l, &m.tex, err))
         return SL_FAIL;
     *map = m;
