@@ -193,14 +193,21 @@ static void test_bad_map_statements(void **state)
     expect_mtl_error("newmtl m\nmap_Kd -imfchan\n", 2, "takes a file name after its options");
 }
 
-static int run_cli(const char *args)
+/* The CLI with args, its standard output into out (NULL: dropped). */
+static int run_cli_to(const char *args, const char *out)
 {
     char cmd[1024];
     int st;
-    snprintf(cmd, sizeof cmd, "%s %s >/dev/null 2>%s", CLI, args, tmp_path("cli_err.txt"));
+    snprintf(cmd, sizeof cmd, "%s %s >%s 2>%s", CLI, args, out ? out : "/dev/null",
+             tmp_path("cli_err.txt"));
     st = system(cmd);
     assert_true(st != -1 && WIFEXITED(st));
     return WEXITSTATUS(st);
+}
+
+static int run_cli(const char *args)
+{
+    return run_cli_to(args, NULL);
 }
 
 static void test_hostile_map_files(void **state)
@@ -564,6 +571,40 @@ static void test_const_texels_for_a_firmware(void **state)
     assert_true(lit > 64 * 48); /* the plane was drawn */
 }
 
+/* scanlit probe retraces a textured pixel (the coordinates, the level,
+ * the texel and how it modulates) to the byte the render stores, in
+ * each method it retraces, with the options that change the path. */
+static void test_probe_retraces_textured_pixels(void **state)
+{
+    static const char *const opts[] = {"", "--separate-specular on", "--interp affine",
+                                       "--filter bilinear --two-sided on --cull none",
+                                       "--lighting gl --filter nearest"};
+    static const int px[][2] = {{80, 100}, {40, 70}, {120, 110}, {10, 64}, {150, 90}};
+    char args[700], *out;
+    size_t i, j;
+    int textured = 0;
+    (void)state;
+    write_checker("check.ppm", 64, 64, 8, ORANGE, BLUE);
+    write_text("lit.mtl", "newmtl m\nKa 0.3 0.3 0.3\nKd 0.9 0.9 0.9\nKs 0.5 0.5 0.5\nNs 30\n"
+               "map_Kd -s 1 1 -o 0.25 0 check.ppm\nmap_Ks -s 3 3 check.ppm\n");
+    write_text("plane.obj", PLANE_OBJ("lit.mtl"));
+    write_text("probe.scene", PLANE_SCENE "light point 0 3 -2\n");
+    for (i = 0; i < sizeof opts / sizeof opts[0]; i++)
+        for (j = 0; j < sizeof px / sizeof px[0]; j++) {
+            snprintf(args, sizeof args, "probe %s %d %d %s", tmp_path("probe.scene"), px[j][0],
+                     px[j][1], opts[i]);
+            assert_int_equal(run_cli_to(args, tmp_path("probe.txt")), 0);
+            out = tu_read_file(tmp_path("probe.txt"), NULL);
+            assert_non_null(out);
+            if (strstr(out, "DIFFERENT"))
+                fail_msg("probe %d %d %s: the retrace differs from the render:\n%s", px[j][0],
+                         px[j][1], opts[i], strstr(out, "== the pixel"));
+            textured += strstr(out, "== texture") != NULL;
+            free(out);
+        }
+    assert_true(textured >= 15); /* the pixels are on the plane */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -576,6 +617,7 @@ int main(void)
         cmocka_unit_test(test_perspective_and_affine),
         cmocka_unit_test(test_mesh_truth_samples_the_texture),
         cmocka_unit_test(test_const_texels_for_a_firmware),
+        cmocka_unit_test(test_probe_retraces_textured_pixels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

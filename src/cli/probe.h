@@ -46,6 +46,10 @@ typedef struct probe_shade {
     sl_vec3 P, N;            /* phong: interpolated position, normal before normalizing */
     sl_vec3 face_P, face_N;  /* flat: the point and normal the face is lit with */
     const sl_material *mat;  /* material of the side lit */
+    int tex;                 /* 1: textured (shade_tex.c): the texel modulates */
+    float uv[2], duv[4];     /* (u, v) at the pixel; du/dx dv/dx du/dy dv/dy */
+    float lambda;            /* trilinear: log2 of the texels a pixel spans (map_Kd's) */
+    sl_vec3 texel;           /* map_Kd's texel (1 1 1 without the map) */
     sl_vec3 color;           /* what the span loop hands the framebuffer */
     uint8_t rgb[3];          /* as stored in RGB888 */
 } probe_shade;

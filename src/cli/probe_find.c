@@ -63,6 +63,35 @@ static void put3(float *v, sl_vec3 a)
 /* The three corners of triangle t with the varyings of `mode` (the layout
  * of pipeline.h); returns the varying count, *side_offset where the back
  * side's start. */
+static int has_map(const sl_material *m)
+{
+    return m->map_kd.tex || m->map_ka.tex || m->map_ks.tex;
+}
+
+/* 1 when triangle t of object obj is drawn textured (draw.c, vertex.c's
+ * prim_textured): the mesh has uv and a side's material a map. */
+static int textured(const probe_ctx *c, int obj, int t)
+{
+    if (!SL_TEXTURES || !c->scene->objects[obj].mesh.uv)
+        return 0;
+    return has_map(probe_material(c, obj, t, 0)) ||
+           (c->r.opts.two_sided && has_map(probe_material(c, obj, t, 1)));
+}
+
+/* The corners' varyings as corners() makes them, then (textured) u v. */
+static int corners_uv(const probe_ctx *c, int n, int obj, int t, sl_cvert cv[3])
+{
+    const sl_mesh *m = &c->scene->objects[obj].mesh;
+    int k;
+    if (!textured(c, obj, t))
+        return n;
+    for (k = 0; k < 3; k++) {
+        cv[k].v[n] = m->uv[2 * (size_t)m->tri[3 * t + k]];
+        cv[k].v[n + 1] = m->uv[2 * (size_t)m->tri[3 * t + k] + 1];
+    }
+    return n + 2;
+}
+
 static int corners(const probe_ctx *c, sl_shading mode, int obj, int t, sl_cvert cv[3],
                    int *side_offset)
 {
@@ -96,11 +125,11 @@ static int corners(const probe_ctx *c, sl_shading mode, int obj, int t, sl_cvert
         }
     }
     if (mode == SL_SHADE_PHONG)
-        return 6;
+        return corners_uv(c, 6, obj, t, cv);
     if (mode != SL_SHADE_GOURAUD)
-        return 0;
+        return corners_uv(c, 0, obj, t, cv);
     *side_offset = two ? per_side : 0;
-    return per_side * (two ? 2 : 1);
+    return corners_uv(c, per_side * (two ? 2 : 1), obj, t, cv);
 }
 
 /* Makes the set-up triangle counter-clockwise as sl_raster_triangle does. */
@@ -301,7 +330,39 @@ static sl_vec3 flat_color(const probe_ctx *c, probe_shade *o)
     if (f->side)
         o->face_N = sl_v3_neg(o->face_N);
     sl_illuminate(&c->r.env, o->mat, o->face_P, o->face_N, &t);
+    if (o->tex && c->r.opts.separate_specular) /* GL_MODULATE: the primary times the texel */
+        return sl_v3_add(sl_v3_mul(sl_terms_primary(&t), o->texel), sl_terms_secondary(&t));
+    if (o->tex)
+        return sl_v3_mul(sl_terms_color(&t, 0), o->texel);
     return sl_terms_color(&t, c->r.opts.separate_specular);
+}
+
+/* Map m's texel at the pixel (shade_tex.c, texel_at); white without it. */
+static sl_vec3 probe_texel(const probe_ctx *c, const sl_texmap *m, const probe_shade *o, float *lambda)
+{
+    sl_tex_filter f = (sl_tex_filter)c->r.opts.filter;
+    float l = 0.0f;
+    if (!m->tex)
+        return sl_v3(1.0f, 1.0f, 1.0f);
+    if (f == SL_FILTER_TRILINEAR)
+        l = sl_texmap_lod(m, o->duv[0], o->duv[1], o->duv[2], o->duv[3]);
+    if (lambda)
+        *lambda = l;
+    return sl_texmap_sample(m, f, o->uv[0], o->uv[1], l);
+}
+
+/* The texture coordinates at the pixel and their derivatives (shade_tex.c):
+ * u = (u/w) / (1/w), du/dx = (d(u/w)/dx - u d(1/w)/dx) / (1/w). */
+static void probe_uv(const probe_ctx *c, probe_shade *o, const sl_plane *w, const sl_plane uvp[2])
+{
+    float y = (float)c->row + 0.5f, xc = (float)c->x + 0.5f, inv = 1.0f / o->w;
+    int k;
+    for (k = 0; k < 2; k++) {
+        o->uv[k] = ((uvp[k].a0 + uvp[k].dy * y) + uvp[k].dx * xc) * inv;
+        o->duv[k] = (uvp[k].dx - o->uv[k] * w->dx) * inv;
+        o->duv[2 + k] = (uvp[k].dy - o->uv[k] * w->dy) * inv;
+    }
+    o->texel = probe_texel(c, &o->mat->map_kd, o, &o->lambda);
 }
 
 /* The colour from the interpolants (raster_rows.c, gouraud_at, and
@@ -312,14 +373,27 @@ static sl_vec3 fragment_color(const probe_ctx *c, probe_shade *o)
     sl_vec3 a = sl_v3(o->q[0] * inv, o->q[1] * inv, o->q[2] * inv);
     sl_terms t;
     if (o->mode == SL_SHADE_GOURAUD) {
-        if (c->r.opts.separate_specular) /* clamp(primary) + clamp(secondary) */
-            return sl_v3_add(sl_v3_clamp01(a), sl_v3_clamp01(sl_v3(o->q[3] * inv, o->q[4] * inv,
-                                                                   o->q[5] * inv)));
-        return a;
+        sl_vec3 T = o->tex ? o->texel : sl_v3(1.0f, 1.0f, 1.0f);
+        if (c->r.opts.separate_specular) { /* clamp(primary) (x texel) + clamp(secondary) */
+            sl_vec3 p = sl_v3_clamp01(a);
+            return sl_v3_add(o->tex ? sl_v3_mul(p, T) : p,
+                             sl_v3_clamp01(sl_v3(o->q[3] * inv, o->q[4] * inv, o->q[5] * inv)));
+        }
+        return o->tex ? sl_v3_mul(a, T) : a;
     }
     o->P = a;
     o->N = sl_v3(o->q[3] * inv * sign, o->q[4] * inv * sign, o->q[5] * inv * sign);
-    sl_illuminate(&c->r.env, o->mat, o->P, o->N, &t);
+    if (o->tex) { /* Kd, Ka (map_Ka's, else map_Kd's texel) and Ks times the texels */
+        sl_material mm = *o->mat;
+        mm.kd = sl_v3_mul(o->mat->kd, o->texel);
+        mm.ka = sl_v3_mul(o->mat->ka, o->mat->map_ka.tex ? probe_texel(c, &o->mat->map_ka, o, NULL)
+                                                          : o->texel);
+        mm.ks = o->mat->map_ks.tex ? sl_v3_mul(o->mat->ks, probe_texel(c, &o->mat->map_ks, o, NULL))
+                                   : o->mat->ks;
+        sl_illuminate(&c->r.env, &mm, o->P, o->N, &t);
+    } else {
+        sl_illuminate(&c->r.env, o->mat, o->P, o->N, &t);
+    }
     return sl_terms_color(&t, c->r.opts.separate_specular);
 }
 
@@ -355,6 +429,16 @@ static void shade_method(probe_ctx *c, sl_shading mode, probe_shade *o)
         o->q[k] = sl_plane_at_centre(&q, (float)c->x + 0.5f, y);
     }
     o->w = sl_plane_at_centre(&w, (float)c->x + 0.5f, y);
+    o->tex = textured(c, f->object, f->triangle);
+    if (o->tex) { /* u v after the other varyings of both sides */
+        sl_plane uvp[2];
+        int at = mode == SL_SHADE_GOURAUD ? (sep ? 6 : 3) * (c->r.opts.two_sided ? 2 : 1)
+               : mode == SL_SHADE_PHONG ? 6 : 0;
+        for (k = 0; k < 2; k++)
+            sl_plane_setup(&uvp[k], &g, v[0].v[at + k] * iw[0], v[1].v[at + k] * iw[1],
+                           v[2].v[at + k] * iw[2]);
+        probe_uv(c, o, &w, uvp);
+    }
     o->color = mode == SL_SHADE_FLAT ? flat_color(c, o) : fragment_color(c, o);
     o->rgb[0] = sl_unorm8(o->color.x);
     o->rgb[1] = sl_unorm8(o->color.y);

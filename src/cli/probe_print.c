@@ -278,6 +278,35 @@ static void print_truth_sample(const char *what, const sl_truth_sample *t, const
     pd("  clamped  = ", t->color);
 }
 
+/* The texture at the pixel: coordinates, their derivatives, the level and
+ * the texel, and how it enters the colour (shade_tex.c). */
+static void print_texture(const probe_ctx *c, const probe_shade *o, sl_shading m)
+{
+    static const char *const filters[3] = {"trilinear", "bilinear", "nearest"};
+    const sl_texmap *kd = &o->mat->map_kd;
+    int f = c->r.opts.filter >= 0 && c->r.opts.filter <= 2 ? c->r.opts.filter : 0;
+    printf("\n== texture (%s, %s)\n", filters[f],
+           c->r.opts.interp == SL_INTERP_AFFINE ? "u, v screen-linear" : "u/w and v/w over 1/w");
+    printf("  (u, v) = (%.6f, %.6f)   du/dx %.6g dv/dx %.6g du/dy %.6g dv/dy %.6g\n", o->uv[0],
+           o->uv[1], o->duv[0], o->duv[1], o->duv[2], o->duv[3]);
+    if (kd->tex) {
+        printf("  map_Kd %dx%d, %d levels, -s %g %g -o %g %g, %s: (s, t) = (%.6f, %.6f)\n",
+               kd->tex->width[0], kd->tex->height[0], kd->tex->levels, kd->scale[0],
+               kd->scale[1], kd->offset[0], kd->offset[1], kd->clamp ? "clamped" : "repeated",
+               o->uv[0] * kd->scale[0] + kd->offset[0], o->uv[1] * kd->scale[1] + kd->offset[1]);
+        if (f == 0)
+            printf("  lambda = log2 rho = %.4f: %s\n", o->lambda, o->lambda > 0.0f
+                   ? "minified, levels floor(lambda) and the next blended" : "magnified, level 0");
+        pv("  texel = ", o->texel);
+    }
+    if (m == SL_SHADE_PHONG)
+        printf("  Kd and Ka multiplied by map_Kd's texel (Ka by map_Ka's%s), before lighting\n",
+               o->mat->map_ks.tex ? "; Ks by map_Ks's" : "");
+    else
+        printf("  the lit colour multiplied by the texel%s (GL_MODULATE)\n",
+               c->r.opts.separate_specular ? ", the separate specular added after" : "");
+}
+
 static void print_truth(const probe_ctx *c)
 {
     static const char *const names[2] = {"truth (analytic)", "truth (mesh, double)"};
@@ -335,6 +364,8 @@ void probe_print(const probe_ctx *c, const probe_row *rows, int nrows)
             print_gouraud(c, &c->shade);
         else
             print_flat(c, &c->shade);
+        if (c->shade.tex)
+            print_texture(c, &c->shade, (sl_shading)m);
     }
     print_table(c, rows, nrows);
 }
