@@ -73,7 +73,8 @@ int sl_tess_slices_for_radius(float radius_px);
  * slice every two pixels of a silhouette of radius_px.  At least 8, even. */
 int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px);
 
-/* Wavefront OBJ: v, vn, vt (ignored), f with any number of corners
+/* Wavefront OBJ: v, vn, vt (into uv: vertices split by vt, corners without
+ * one get 0 0; uv NULL when no corner has one), f with any number of corners
  * (convex: fanned; concave: ear-clipped in the best-fit plane), v, v/vt,
  * v//vn, v/vt/vn, negative indices, s, o, g,
  * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing
@@ -82,7 +83,10 @@ int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px)
  * flat, and faces before any `s` form one group.  materials[0] is
  * sl_material_default(); tri_material is NULL when the file has no usemtl
  * (the draw call's material then applies).  Problems are reported with the
- * OBJ's (or MTL's) name and line. */
+ * OBJ's (or MTL's) name and line.  The MTL files' map_Kd, map_Ka and map_Ks
+ * are loaded (PNG or PPM beside the MTL, with their mip levels) into
+ * textures the mesh owns (textures, ntextures; freed by sl_mesh_release),
+ * which the materials' maps point at. */
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err);
 
 /* What is legal but not drawable is skipped (sl_mesh_load_obj_warn in
