@@ -91,7 +91,8 @@ int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_er
 
 /* What is legal but not drawable is skipped (sl_mesh_load_obj_warn in
  * scanlit/obj.h tells what).  Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns
- * (others skipped).  Appends to a
+ * (others skipped; the texture maps too: only sl_mesh_load_obj loads
+ * them, for the mesh owns their textures).  Appends to a
  * heap array *mats of *nmats entries (realloc'd); free() it when done. */
 int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_error *err);
 
