@@ -177,9 +177,9 @@ static void put_scene_arrays(FILE *f, const char *name, const sl_scene *s)
 static void put_opts(FILE *f, const sl_render_opts *o)
 {
     fprintf(f, "     {(sl_shading)%d, (sl_specular_form)%d, (sl_viewer)%d, (sl_interp)%d, "
-               "(sl_lighting_model)%d, %d, %d, %d},\n",
+               "(sl_lighting_model)%d, %d, %d, %d, %d},\n",
             (int)o->shading, (int)o->specular, (int)o->viewer, (int)o->interp,
-            (int)o->lighting, o->cull_back, o->two_sided, o->separate_specular);
+            (int)o->lighting, o->cull_back, o->two_sided, o->separate_specular, o->filter);
 }
 
 /* The fw_scene initializer of scene s. */
