@@ -10,7 +10,11 @@
  *   byte 2-5    width, height (8..FZ_MAX_W), band start and rows
  *   byte 6      lights (0..SL_MAX_LIGHTS), vertices, triangles (bytes 7, 8)
  *   then        camera, model matrix, lights, material, vertices, normals,
- *               indices, each float as fz_float() reads it.
+ *               indices, each float as fz_float() reads it; the
+ *               material's byte: bit 0 its colours fuzzed, bit 1 textured
+ *               (a 4 x 4 RGB565 texture with its mip levels as map_Kd, and
+ *               map_Ks with bit 2; bit 3 clamped; bits 4-5 the filter),
+ *               then, last, the texture coordinates and -s/-o.
  * fz_float() reads a tag byte first so that special values are cheap to
  * reach: raw bits, NaN, +-Inf, +-1e30, +-1e-30, 0, a small integer or a
  * byte / 16 - 8.
@@ -74,8 +78,32 @@ typedef struct fz_render_input {
     sl_material mat;
     sl_vec3 pos[FZ_MAX_VERTS], nrm[FZ_MAX_VERTS];
     uint32_t tri[3 * FZ_MAX_TRIS];
+    float uv[2 * FZ_MAX_VERTS];
+    uint16_t texels[16 + 4 + 1];  /* 4 x 4, 2 x 2, 1 x 1 */
+    sl_texture tex;
     sl_mesh mesh;
 } fz_render_input;
+
+/* A textured material: the texels from bytes, the levels built, uv and the
+ * maps' -s/-o from floats (any, NaN and huge included). */
+static inline void fz_decode_texture(fz_reader *r, fz_render_input *in, unsigned bits, int nv)
+{
+    int i;
+    for (i = 0; i < 16; i++)
+        in->texels[i] = (uint16_t)(fz_byte(r) << 8 | fz_byte(r));
+    sl_texture_init(&in->tex, SL_TEXEL_RGB565, 4, 4, in->texels);
+    sl_texture_build_mips(&in->tex, in->texels + 16);
+    for (i = 0; i < 2 * nv; i++)
+        in->uv[i] = fz_float(r);
+    in->mat.map_kd = sl_texmap_of(&in->tex);
+    in->mat.map_kd.scale[0] = fz_float(r);
+    in->mat.map_kd.offset[1] = fz_float(r);
+    in->mat.map_kd.clamp = (bits >> 3) & 1;
+    if ((bits >> 2) & 1)
+        in->mat.map_ks = in->mat.map_kd;
+    in->opts.filter = (int)((bits >> 4) & 3) % 3;
+    in->mesh.uv = in->uv;
+}
 
 static inline void fz_decode_frame(fz_reader *r, fz_render_input *in)
 {
@@ -115,6 +143,7 @@ static inline void fz_decode_frame(fz_reader *r, fz_render_input *in)
 static inline void fz_decode_scene(fz_reader *r, fz_render_input *in)
 {
     int i, nv, nt;
+    unsigned tex_bits;
     in->nlights = (int)(fz_byte(r) % (SL_MAX_LIGHTS + 1));
     nv = 1 + (int)(fz_byte(r) % FZ_MAX_VERTS);
     nt = (int)(fz_byte(r) % (FZ_MAX_TRIS + 1));
@@ -141,7 +170,8 @@ static inline void fz_decode_scene(fz_reader *r, fz_render_input *in)
         }
     }
     in->mat = sl_material_default();
-    if (fz_byte(r) & 1) {
+    tex_bits = fz_byte(r);
+    if (tex_bits & 1) {
         in->mat.ka = fz_vec3(r);
         in->mat.kd = fz_vec3(r);
         in->mat.ks = fz_vec3(r);
@@ -160,6 +190,8 @@ static inline void fz_decode_scene(fz_reader *r, fz_render_input *in)
     in->mesh.nverts = nv;
     in->mesh.tri = in->tri;
     in->mesh.ntris = nt;
+    if (tex_bits & 2)
+        fz_decode_texture(r, in, tex_bits, nv);
 }
 
 static inline int fuzz_render_one(const uint8_t *data, size_t size, char *msg, size_t msize)
