@@ -102,6 +102,12 @@ static void write_plane(void)
     write_text("onscreen.scene", "size 200 150\n"
                "camera eye 0 1 3 at 0 0 -4 up 0 1 0 fovy 60 near 0.5 far 100\n"
                "ambient 0.1 0.1 0.1\nlight point 0 3 -2\nmesh onscreen.obj\n");
+    /* a procedural plane with the scene's own mtllib: the texture from
+     * the scene's list, the plane's texture coordinates from the scene */
+    write_text("procplane.scene", "size 200 150\n"
+               "camera eye 0 1 3 at 0 0 -4 up 0 1 0 fovy 60 near 0.5 far 100\n"
+               "ambient 0.1 0.1 0.1\nlight point 0 3 -2\nmtllib plane.mtl\n"
+               "plane size 40 tess 4 material m\n");
 }
 
 /* A cube of side 2, four texels of the ramp image a face, each face its own
@@ -306,6 +312,7 @@ static void test_grazing_checkerboard(void **state)
      * pixels with --interp affine, and agree to the last bit on screen. */
     run_scene("plane.scene", "plane.mtl", 1);
     run_scene("onscreen.scene", "plane.mtl", 2);
+    run_scene("procplane.scene", "plane.mtl", 1);
 }
 
 static void test_cube(void **state)

@@ -493,6 +493,56 @@ static void test_mesh_truth_samples_the_texture(void **state)
     sl_scene_release(&s);
 }
 
+/* A scene's own mtllib with a map on a procedural plane (texture
+ * coordinates u = x/size + 1/2, v = 1/2 - z/size): the analytic truth
+ * (exact ray differentials on the plane) and the mesh truth against
+ * Phong, each filter, perspective-correct and affine.  Measured: max 1
+ * against either truth, perspective-correct; affine wrong by whole cells. */
+static void test_analytic_truth_textured_plane(void **state)
+{
+    sl_scene s;
+    sl_error err;
+    sl_metrics m;
+    size_t n;
+    uint8_t *truth, *tmask, *rgb, *mask;
+    int f, k, t;
+    (void)state;
+    write_checker("check.ppm", 64, 64, 8, ORANGE, BLUE);
+    write_text("scn.mtl", "newmtl chk\nKa 0.3 0.3 0.3\nKd 0.9 0.9 0.9\nKs 0.5 0.5 0.5\nNs 30\n"
+               "map_Kd -s 8 8 check.ppm\n");
+    load_scene(&s, "scn.scene", "size 160 120\n"
+               "camera eye 0 1 3 at 0 0 -4 up 0 1 0 fovy 60 near 0.5 far 100\n"
+               "ambient 0.1 0.1 0.1\nlight point 0 3 -2\nmtllib scn.mtl\n"
+               "plane size 40 tess 4 material chk\n");
+    assert_int_equal(s.ntextures, 1);
+    assert_non_null(s.objects[0].mesh.uv);
+    n = (size_t)s.width * s.height;
+    truth = malloc(3 * n);
+    tmask = malloc(n);
+    for (t = 0; t < 2; t++)
+        for (f = 0; f < 3; f++)
+            for (k = 0; k < 2; k++) {
+                s.opts.filter = f;
+                s.opts.interp = k ? SL_INTERP_AFFINE : SL_INTERP_PERSPECTIVE;
+                assert_int_equal(sl_truth_render(&s, t ? SL_TRUTH_MESH : SL_TRUTH_ANALYTIC, truth,
+                                                 tmask, &err), SL_OK);
+                rgb = render(&s, &mask, NULL);
+                assert_int_equal(sl_metrics_compute(s.width, s.height, rgb, mask, truth, tmask,
+                                                    NULL, &m, &err), SL_OK);
+                free(rgb);
+                free(mask);
+                if (k == 0 && !(m.coverage_mismatch == 0 && m.max_abs <= 1 && m.exact_pct > 99.5))
+                    fail_msg("%s truth, filter %d: exact %.3f%%, max %d, %ld pixels' coverage",
+                             t ? "mesh" : "analytic", f, m.exact_pct, m.max_abs,
+                             m.coverage_mismatch);
+                if (k == 1)
+                    assert_true(m.exact_pct < 20.0 && m.rmse > 50.0);
+            }
+    free(truth);
+    free(tmask);
+    sl_scene_release(&s);
+}
+
 /* A firmware's texture: const texels (RGB565 or gray, no mip levels), a
  * mesh and material filled in code, an RGB565 framebuffer with 16-bit
  * depth drawn in bands of 7 rows.  The same bytes as the RGB888 texture of
@@ -618,6 +668,7 @@ int main(void)
         cmocka_unit_test(test_mesh_truth_samples_the_texture),
         cmocka_unit_test(test_const_texels_for_a_firmware),
         cmocka_unit_test(test_probe_retraces_textured_pixels),
+        cmocka_unit_test(test_analytic_truth_textured_plane),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

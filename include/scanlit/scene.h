@@ -87,6 +87,9 @@ typedef struct sl_scene {
                              thread, else by these jobs (the same bytes for any count) */
     int simd;             /* the vector loops: -1 (sl_scene_init) the best there is, else
                              SL_SIMD_* (sl_renderer_set_simd; the same bytes for each) */
+    sl_texture **textures; /* what the scene's own mtllib maps loaded (the materials point
+                             at them); freed by sl_scene_release */
+    int ntextures;
 } sl_scene;
 
 /* Everything at its default: 512x512, black, the canonical camera, no lights. */

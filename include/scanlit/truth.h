@@ -45,8 +45,10 @@
  * the material's maps are sampled there in double with the scene's
  * filter (scanlit/texture.h's definitions, written again apart from the
  * core): Kd and Ka times map_Kd's texel (Ka by map_Ka's when there is
- * one), Ks times map_Ks's, as per-fragment shading takes them.  The
- * analytic shapes carry no texture coordinates.
+ * one), Ks times map_Ks's, as per-fragment shading takes them.  Of the
+ * analytic shapes the plane carries texture coordinates (u = x/size + 1/2,
+ * v = 1/2 - z/size, as a scene gives a plane whose material has a map),
+ * their derivatives from the exact ray differentials; the others none.
  *
  * Memory: the caller owns rgb (3*width*height) and mask (width*height).
  * sl_truth_render allocates working memory and frees it before it returns;

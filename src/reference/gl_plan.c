@@ -42,15 +42,26 @@ const sl_material *sl_glref_back_material(const sl_scene *s, const sl_object *o,
     return sl_glref_front_material(s, o, t);
 }
 
+static int has_map(const sl_material *m)
+{
+    return m->map_kd.tex || m->map_ka.tex || m->map_ks.tex;
+}
+
 int sl_glref_scene_textured(const sl_scene *s)
 {
     int i, k;
     for (i = 0; i < s->nobjects; i++) {
-        const sl_mesh *m = &s->objects[i].mesh;
-        if (!m->uv || s->objects[i].material >= 0)
+        const sl_object *o = &s->objects[i];
+        const sl_mesh *m = &o->mesh;
+        if (!m->uv)
             continue;
+        if (o->material >= 0 && o->material < s->nmaterials) {
+            if (has_map(&s->materials[o->material]))
+                return 1;
+            continue;
+        }
         for (k = 0; m->materials && k < m->nmaterials; k++)
-            if (m->materials[k].map_kd.tex || m->materials[k].map_ka.tex || m->materials[k].map_ks.tex)
+            if (has_map(&m->materials[k]))
                 return 1;
     }
     return 0;

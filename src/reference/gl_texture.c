@@ -1,6 +1,6 @@
 /* gl_texture.c — the scene's textures as OpenGL texture objects.
  *
- * Every texture an object's mesh owns is uploaded once a frame, level by
+ * Every texture the scene or an object's mesh owns is uploaded once a frame, level by
  * level with glTexImage2D: scanlit's own mip levels, so that both sample
  * the same texels (GL_TEXTURE_MAX_LEVEL = its last level).  A material's
  * maps are bound when its run of triangles is drawn, with the map's wrap
@@ -43,6 +43,19 @@ static void upload(const sl_texture *t)
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, t->levels - 1);
 }
 
+/* Uploads t as the next texture object. */
+static int add_texture(const sl_scene *s, const sl_texture *t, sl_error *err)
+{
+    if (tx.n >= MAX_GL_TEXTURES)
+        return sl_error_set(err, s->path, 0, "more than %d textures", MAX_GL_TEXTURES);
+    tx.tex[tx.n] = t;
+    glGenTextures(1, &tx.id[tx.n]);
+    glBindTexture(GL_TEXTURE_2D, tx.id[tx.n]);
+    upload(t);
+    tx.n++;
+    return SL_OK;
+}
+
 int sl_glref_textures_begin(const sl_scene *s, sl_error *err)
 {
     int i, k;
@@ -53,19 +66,13 @@ int sl_glref_textures_begin(const sl_scene *s, sl_error *err)
     tx.ClientActiveTexture = (PFNGLCLIENTACTIVETEXTUREARBPROC)sl_glref_get_proc("glClientActiveTexture");
     if (!tx.ActiveTexture || !tx.ClientActiveTexture)
         return sl_error_set(err, "", 0, "OpenGL: glActiveTexture not available");
-    for (i = 0; i < s->nobjects; i++) {
-        const sl_mesh *m = &s->objects[i].mesh;
-        for (k = 0; k < m->ntextures; k++) {
-            if (tx.n >= MAX_GL_TEXTURES)
-                return sl_error_set(err, s->path, s->objects[i].line, "more than %d textures",
-                                    MAX_GL_TEXTURES);
-            tx.tex[tx.n] = m->textures[k];
-            glGenTextures(1, &tx.id[tx.n]);
-            glBindTexture(GL_TEXTURE_2D, tx.id[tx.n]);
-            upload(m->textures[k]);
-            tx.n++;
-        }
-    }
+    for (k = 0; k < s->ntextures; k++) /* the scene's own mtllib's */
+        if (add_texture(s, s->textures[k], err) != SL_OK)
+            return SL_FAIL;
+    for (i = 0; i < s->nobjects; i++) /* each OBJ's */
+        for (k = 0; k < s->objects[i].mesh.ntextures; k++)
+            if (add_texture(s, s->objects[i].mesh.textures[k], err) != SL_OK)
+                return SL_FAIL;
     glBindTexture(GL_TEXTURE_2D, 0);
     return SL_OK;
 }

@@ -184,9 +184,45 @@ static int shape_roots(const sl_object *o, const double oc[3], const double u[3]
     }
 }
 
+/* The plane's texture coordinates at the hit (u = x/size + 1/2, v = 1/2 -
+ * z/size, as the scene gives a textured plane's vertices) and their exact
+ * derivatives across the pixel: along the object-space ray E + t D with t
+ * = -E.y / D.y, a step dD of the direction (the eye-space ray's one-pixel
+ * steps in x and in y) moves the hit by dt D + t dD, dt = -t dD.y / D.y.
+ * The other shapes carry no texture coordinates. */
+static void plane_uv(const sl_tr_ctx *c, const sl_object *o, const sl_tr_xform *x,
+                     const double d[3], sl_tr_hit *hit)
+{
+    double E[3], D[3], dd[2][3], t;
+    int k, j;
+    hit->has_uv = 0;
+    if (o->kind != SL_OBJ_PLANE)
+        return;
+    tr_set(E, x->inv[12], x->inv[13], x->inv[14]);
+    sl_tr_xform_dir(x->inv, d, D);
+    if (D[1] == 0.0)
+        return;
+    t = -E[1] / D[1];
+    hit->has_uv = 1;
+    hit->uv[0] = hit->P_object[0] / o->size + 0.5;
+    hit->uv[1] = 0.5 - hit->P_object[2] / o->size;
+    tr_set(dd[0], 2.0 / c->w * c->aspect * c->tan_half, 0.0, 0.0);
+    tr_set(dd[1], 0.0, -2.0 / c->h * c->tan_half, 0.0);
+    for (k = 0; k < 2; k++) {
+        double dD[3], dP[3], dt;
+        sl_tr_xform_dir(x->inv, dd[k], dD);
+        dt = -t * dD[1] / D[1];
+        for (j = 0; j < 3; j++)
+            dP[j] = dt * D[j] + t * dD[j];
+        hit->duv[2 * k] = dP[0] / o->size;
+        hit->duv[2 * k + 1] = -dP[2] / o->size;
+    }
+}
+
 /* Fills hit from object-space parameter s (measured from oc along u). */
-static void make_hit(const sl_object *o, const sl_tr_xform *x, const double oc[3],
-                     const double u[3], double s, double t, const double d[3], sl_tr_hit *hit)
+static void make_hit(const sl_tr_ctx *c, const sl_object *o, const sl_tr_xform *x,
+                     const double oc[3], const double u[3], double s, double t, const double d[3],
+                     sl_tr_hit *hit)
 {
     double n[3];
     hit->triangle = -1;
@@ -196,7 +232,7 @@ static void make_hit(const sl_object *o, const sl_tr_xform *x, const double oc[3
     shape_normal(o, hit->P_object, n);
     sl_tr_xform_normal(x->inv, n, hit->N);
     tr_set(hit->bary, 0.0, 0.0, 0.0);
-    hit->has_uv = 0; /* the procedural shapes carry no texture coordinates */
+    plane_uv(c, o, x, d, hit);
     hit->back = tr_dot(hit->N, d) > 0.0;
 }
 
@@ -219,7 +255,7 @@ int sl_tr_intersect_shape(const sl_tr_ctx *c, const sl_object *o, const sl_tr_xf
             continue;
         if (t > c->zfar)
             break;
-        make_hit(o, x, oc, u, roots[i], t, d, hit);
+        make_hit(c, o, x, oc, u, roots[i], t, d, hit);
         if (cull && hit->back)
             continue;
         return 1;

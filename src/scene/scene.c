@@ -214,6 +214,29 @@ static double object_tess_error(const sl_scene *s, const sl_object *o)
     return s->tess_override == 0 ? s->tess_error : o->tess_error;
 }
 
+/* A plane whose material has a map gets texture coordinates: u = x/size +
+ * 1/2, v = 1/2 - z/size, the texture once across it (-s repeats it), +x
+ * to the right and -z up when seen from above (the analytic truth's
+ * mapping, truth_shapes.c).  Other shapes carry none. */
+static int plane_uv(const sl_scene *s, sl_object *o, sl_error *err)
+{
+    const sl_material *m = o->material >= 0 ? &s->materials[o->material] : NULL;
+    float *uv;
+    int i;
+    if (o->kind != SL_OBJ_PLANE || !m || !(m->map_kd.tex || m->map_ka.tex || m->map_ks.tex))
+        return SL_OK;
+    if (!(uv = malloc(2 * (size_t)o->mesh.nverts * sizeof *uv))) {
+        sl_mesh_release(&o->mesh);
+        return sl_error_set(err, s->path, o->line, "out of memory (plane texture coordinates)");
+    }
+    for (i = 0; i < o->mesh.nverts; i++) {
+        uv[2 * i] = o->mesh.pos[i].x / o->size + 0.5f;
+        uv[2 * i + 1] = 0.5f - o->mesh.pos[i].z / o->size;
+    }
+    o->mesh.uv = uv;
+    return SL_OK;
+}
+
 static int build_shape(const sl_scene *s, sl_object *o, int tess, sl_warnings *warn,
                        sl_error *err)
 {
@@ -279,7 +302,7 @@ static int build_object(const sl_scene *s, sl_object *o, sl_warnings *warn, sl_e
     sl_error_clear(&e);
     memset(&o->mesh, 0, sizeof o->mesh);
     if (build_shape(s, o, tess, warn, &e) == SL_OK)
-        return SL_OK;
+        return plane_uv(s, o, err);
     memset(&o->mesh, 0, sizeof o->mesh);
     if (o->kind == SL_OBJ_MESH && e.file[0] && e.line > 0) /* the OBJ's own file and line */
         return sl_error_set(err, e.file, e.line, "%s", e.msg);
@@ -414,6 +437,11 @@ void sl_scene_release(sl_scene *s)
         release_meshes(s);
     free(s->objects);
     free(s->materials);
+    for (int k = 0; k < s->ntextures; k++)
+        free(s->textures[k]);
+    free(s->textures);
+    s->textures = NULL;
+    s->ntextures = 0;
     s->objects = NULL;
     s->materials = NULL;
     s->nobjects = 0;

@@ -12,6 +12,7 @@
 #include <string.h>
 #include "scene_parse.h"
 #include "io/grow.h"
+#include "io/mtl_map.h"
 
 /* ---- options: `name value...` words in any order, each at most once ---- */
 
@@ -267,16 +268,32 @@ static int st_mtllib(sl_parser *p)
 {
     char path[512], buf[300];
     sl_material *mats = NULL;
+    sl_tex_list texs;
     int n = 0, i, rc = SL_OK;
     sl_error e;
     if (sl_parser_file(p, "material library", path, sizeof path) != SL_OK)
         return SL_FAIL;
     sl_error_clear(&e);
-    if (sl_material_load_mtl(&mats, &n, path, &e) != SL_OK)
+    memset(&texs, 0, sizeof texs);
+    if (sl_mtl_load(&mats, &n, path, &texs, NULL, &e) != SL_OK)
         rc = sl_parser_fail(p, "in material library: %s", sl_error_format(&e, buf, sizeof buf));
     for (i = 0; rc == SL_OK && i < n; i++)
         rc = sl_parser_add_material(p, &mats[i]);
     free(mats);
+    if (texs.n) { /* the scene keeps the textures its materials' maps point at */
+        sl_texture **t = realloc(p->s->textures, ((size_t)p->s->ntextures + (size_t)texs.n) *
+                                                     sizeof *t);
+        if (!t) {
+            sl_tex_list_free(&texs); /* the materials added point at them: drop them too */
+            return sl_parser_fail(p, "out of memory");
+        }
+        memcpy(t + p->s->ntextures, texs.tex, (size_t)texs.n * sizeof *t);
+        p->s->textures = t;
+        p->s->ntextures += texs.n;
+        free(texs.tex);
+        texs.tex = NULL;
+        sl_tex_list_keep(&texs);
+    }
     return rc;
 }
 
