@@ -142,7 +142,7 @@ static void test_hostile_map_files(void **state)
         {"huge.ppm", "P6\n100000 100000\n255\n", 21, "100000 x 100000|at most"},
         {"wide.ppm", "P6\n9000 1\n255\n", 14, "9000 x 1|at most 8192"},
         {"zero.ppm", "P6\n0 5\n255\n", 11, "zero.ppm"},
-        {"junk.png", "this is not an image", 20, "not a PNG or binary PPM"},
+        {"short.png", "\x89PNG\r\n\x1a\n\0\0", 10, "short.png"},
         {"huge.png", (const char *)png_huge, sizeof png_huge, "2147483647 x 2147483647"},
         {".", NULL, 0, "is not a regular file"},     /* the folder itself */
         {"fifo.ppm", NULL, 0, "is not a regular file"}, /* never opened: it would block */
@@ -169,6 +169,32 @@ static void test_hostile_map_files(void **state)
         assert_true(strchr(err_text, '\n')[1] == 0); /* one line */
         free(err_text);
     }
+}
+
+/* Legal maps scanlit cannot use, one warning each and drawn without them:
+ * a JPEG (or any file not PNG or binary PPM by its first bytes); and a
+ * Windows exporter's `\` between folders, read as `/`. */
+static void test_unsupported_format_and_windows_folders(void **state)
+{
+    sl_mesh m;
+    sl_warnings w;
+    sl_error err;
+    (void)state;
+    write_bytes("photo.jpg", "\xff\xd8\xff\xe0\0\x10JFIF", 10);
+    mkdir(tmp_path("maps"), 0777);
+    write_checker("maps/c.ppm", 4, 4, 2, ORANGE, BLUE);
+    write_text("odd.mtl", "newmtl m\nKd 1 1 1\nmap_Kd photo.jpg\nmap_Ks maps\\c.ppm\n");
+    sl_warnings_clear(&w);
+    if (sl_mesh_load_obj_warn(&m, write_text("odd.obj", PLANE_OBJ("odd.mtl")), 30.0f, &w, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(w.count, 1);
+    assert_int_equal(w.item[0].line, 3);
+    expect_words("jpeg", w.item[0].msg, "warning: map_Kd|photo.jpg|not a PNG or binary PPM|"
+                 "drawn without it");
+    assert_null(m.materials[m.tri_material[0]].map_kd.tex);
+    assert_non_null(m.materials[m.tri_material[0]].map_ks.tex); /* maps\c.ppm as maps/c.ppm */
+    assert_int_equal(m.ntextures, 1);
+    sl_mesh_release(&m);
 }
 
 /* The plane with material text mtl, drawn with method mode and separate
@@ -368,6 +394,7 @@ int main(void)
         cmocka_unit_test(test_missing_map_is_a_warning),
         cmocka_unit_test(test_bad_map_statements),
         cmocka_unit_test(test_hostile_map_files),
+        cmocka_unit_test(test_unsupported_format_and_windows_folders),
         cmocka_unit_test(test_white_texture_draws_as_none),
         cmocka_unit_test(test_modulate_separate_specular),
         cmocka_unit_test(test_const_texels_for_a_firmware),

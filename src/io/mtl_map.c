@@ -6,6 +6,12 @@
  * base gain, -t u [v [w]], -imfchan and -type WORD.  Any other word
  * starting with '-' before the file name is an error, as are an option
  * without its values and a statement without a file name.
+ * The file: one that cannot be found is a warning (exporters for Windows
+ * write `\` between folders: the name is tried with `/` as well), and so is
+ * one in a format scanlit does not read (JPEG, TGA, BMP...: not PNG or
+ * binary PPM by its first bytes); the material is drawn without the map.
+ * A folder, FIFO or device, and a PNG or PPM that cannot be read (cut
+ * short, too large), are errors.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -126,6 +132,23 @@ static int map_options(sl_objtext *t, sl_texmap *m, int opt_kind, int *first, sl
     return SL_OK;
 }
 
+/* 1 when the file starts as a PNG or a binary PPM does (an empty or
+ * unreadable file too: the loader then says what is wrong with it). */
+static int readable_format(const char *path)
+{
+    static const unsigned char png_sig[4] = {0x89, 'P', 'N', 'G'};
+    unsigned char head[4];
+    FILE *f = fopen(path, "rb");
+    size_t n;
+    if (!f)
+        return 1;
+    n = fread(head, 1, sizeof head, f);
+    fclose(f);
+    if (n < 2)
+        return 1;
+    return (head[0] == 'P' && head[1] == '6') || (n == 4 && memcmp(head, png_sig, 4) == 0);
+}
+
 /* The texture of the file at path, from the list or loaded into it. */
 static int texture_for(sl_objtext *t, const char *path, sl_tex_list *l, const sl_texture **out,
                        sl_error *err)
@@ -193,6 +216,11 @@ int sl_mtl_map(sl_objtext *t, sl_texmap *map, sl_tex_list *l, sl_warnings *warn,
         n += len;
     }
     path[n] = 0;
+    if (stat(path, &st) != 0 && strchr(path + (t->tok[first][0] == '/' ? 0 : dir), '\\')) {
+        char *c; /* a Windows exporter's folders */
+        for (c = path + (t->tok[first][0] == '/' ? 0 : dir); *c; c++)
+            *c = *c == '\\' ? '/' : *c;
+    }
     if (stat(path, &st) != 0) { /* legal, and common: drawn untextured */
         sl_warnings_add(warn, t->path, t->line, "%s: cannot open '%.200s': %s; the material is "
                         "drawn without it", t->tok[0], path, strerror(errno));
@@ -201,6 +229,13 @@ int sl_mtl_map(sl_objtext *t, sl_texmap *map, sl_tex_list *l, sl_warnings *warn,
     }
     if (!S_ISREG(st.st_mode)) /* a folder, a FIFO, a device: read once or never */
         return sl_objtext_fail(t, err, "%s: '%.200s' is not a regular file", t->tok[0], path);
+    if (!readable_format(path)) {
+        sl_warnings_add(warn, t->path, t->line, "%s: '%.200s' is not a PNG or binary PPM image "
+                        "(the formats scanlit reads); the material is drawn without it",
+                        t->tok[0], path);
+        *map = m;
+        return SL_OK;
+    }
     if (texture_for(t, path, l, &m.tex, err))
         return SL_FAIL;
     *map = m;
