@@ -183,7 +183,9 @@ static void test_unsupported_format_and_windows_folders(void **state)
     write_bytes("photo.jpg", "\xff\xd8\xff\xe0\0\x10JFIF", 10);
     mkdir(tmp_path("maps"), 0777);
     write_checker("maps/c.ppm", 4, 4, 2, ORANGE, BLUE);
-    write_text("odd.mtl", "newmtl m\nKd 1 1 1\nmap_Kd photo.jpg\nmap_Ks maps\\c.ppm\n");
+    write_checker("c.ppm", 4, 4, 1, ORANGE, BLUE);
+    write_text("odd.mtl", "newmtl m\nKd 1 1 1\nmap_Kd photo.jpg\nmap_Ks maps\\c.ppm\n"
+               "map_Ka C:\\Users\\artist\\textures\\c.ppm\n");
     sl_warnings_clear(&w);
     if (sl_mesh_load_obj_warn(&m, write_text("odd.obj", PLANE_OBJ("odd.mtl")), 30.0f, &w, &err))
         fail_msg("%s", err.msg);
@@ -193,7 +195,9 @@ static void test_unsupported_format_and_windows_folders(void **state)
                  "drawn without it");
     assert_null(m.materials[m.tri_material[0]].map_kd.tex);
     assert_non_null(m.materials[m.tri_material[0]].map_ks.tex); /* maps\c.ppm as maps/c.ppm */
-    assert_int_equal(m.ntextures, 1);
+    /* another machine's path: its last part beside the MTL (a c.ppm there) */
+    assert_non_null(m.materials[m.tri_material[0]].map_ka.tex);
+    assert_int_equal(m.ntextures, 2);
     sl_mesh_release(&m);
 }
 

@@ -7,7 +7,9 @@
  * starting with '-' before the file name is an error, as are an option
  * without its values and a statement without a file name.
  * The file: one that cannot be found is a warning (exporters for Windows
- * write `\` between folders: the name is tried with `/` as well), and so is
+ * write `\` between folders: the name is tried with `/` as well, then its
+ * last part alone beside the MTL, as for a path of the exporter's machine,
+ * `C:\models\tex.png`), and so is
  * one in a format scanlit does not read (JPEG, TGA, BMP...: not PNG or
  * binary PPM by its first bytes); the material is drawn without the map.
  * A folder, FIFO or device, and a PNG or PPM that cannot be read (cut
@@ -220,6 +222,16 @@ int sl_mtl_map(sl_objtext *t, sl_texmap *map, sl_tex_list *l, sl_warnings *warn,
         char *c; /* a Windows exporter's folders */
         for (c = path + (t->tok[first][0] == '/' ? 0 : dir); *c; c++)
             *c = *c == '\\' ? '/' : *c;
+    }
+    if (stat(path, &st) != 0 && strrchr(path, '/') && strrchr(path, '/') + 1 != path + dir) {
+        char tried[4096]; /* the last part of the name, beside the MTL */
+        const char *base = strrchr(path, '/') + 1;
+        if (dir + strlen(base) + 1 <= sizeof tried) {
+            memcpy(tried, t->path, dir);
+            strcpy(tried + dir, base);
+            if (stat(tried, &st) == 0)
+                strcpy(path, tried);
+        }
     }
     if (stat(path, &st) != 0) { /* legal, and common: drawn untextured */
         sl_warnings_add(warn, t->path, t->line, "%s: cannot open '%.200s': %s; the material is "
