@@ -58,11 +58,35 @@ static void test_corner_forms(void **state)
     assert_true(near3(tnrm(&m, 2, 2), sl_v3(0, 0, 1), 1e-7f));
     assert_true(near3(tpos(&m, 1, 2), sl_v3(0, 1, 0), 1e-7f));
     assert_true(near3(tpos(&m, 2, 2), sl_v3(0, 1, 0), 1e-7f));
-    /* face 1: p1 p2 p3 with +z; face 2: p1 p3 p4 with +x; face 3 has
-     * (p1,+z) and (p2,+z), the given vn equal to the generated normal, but
-     * with other vt than face 1's: vertices of their own */
+    /* face 1: p1 p2 p3 with +z; face 2: p1 p3 p4 with +x; face 3 reuses
+     * (p1,+z) and (p2,+z), the given vn equal to the generated normal: no
+     * material has a map, so vt splits no vertex and uv is not kept */
+    assert_int_equal(m.nverts, 7);
+    assert_null(m.uv);
+    sl_mesh_release(&m);
+}
+
+/* With a texture map the same file keeps its vt: face 3's corners have
+ * other vt than face 1's, so they are vertices of their own. */
+static void test_corner_uv_with_a_map(void **state)
+{
+    static const char px[] = "P6\n1 1\n255\n\x80\x80\x80";
+    sl_mesh m;
+    (void)state;
+    write_bytes("t.ppm", px, sizeof px - 1);
+    write_text("uv.mtl", "newmtl t\nmap_Kd t.ppm\n");
+    load_ok(&m, "uv.obj",
+            "mtllib uv.mtl\nusemtl t\n"
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+            "vt 0 0\nvt 1 0\nvt 1 1 0\nvt 0.5\n"
+            "vn 0 0 2\nvn 3 0 0\n"
+            "f 1/1 2/2 3/3\n"
+            "f 1//2 3//2 4//2\n"
+            "f 1/4/1 2/1/1 4/2/1\n",
+            30.0f);
     assert_int_equal(m.nverts, 9);
     assert_non_null(m.uv);
+    assert_int_equal(m.ntextures, 1);
     assert_true(m.uv[2 * m.tri[2]] == 1.0f && m.uv[2 * m.tri[2] + 1] == 1.0f); /* vt 1 1 0 */
     assert_true(m.uv[2 * m.tri[6]] == 0.5f && m.uv[2 * m.tri[6] + 1] == 0.0f); /* vt 0.5 */
     assert_true(m.uv[2 * m.tri[3]] == 0.0f && m.uv[2 * m.tri[3] + 1] == 0.0f); /* no vt */
@@ -507,6 +531,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_triangle),
         cmocka_unit_test(test_corner_forms),
+        cmocka_unit_test(test_corner_uv_with_a_map),
         cmocka_unit_test(test_negative_indices),
         cmocka_unit_test(test_pentagon_fan),
         cmocka_unit_test(test_cube_crease),

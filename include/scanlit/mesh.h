@@ -73,8 +73,9 @@ int sl_tess_slices_for_radius(float radius_px);
  * slice every two pixels of a silhouette of radius_px.  At least 8, even. */
 int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px);
 
-/* Wavefront OBJ: v, vn, vt (into uv: vertices split by vt, corners without
- * one get 0 0; uv NULL when no corner has one), f with any number of corners
+/* Wavefront OBJ: v, vn, vt (into uv when a material has a texture map:
+ * vertices split by vt, corners without one get 0 0; else uv is NULL and
+ * the vertices are as without vt), f with any number of corners
  * (convex: fanned; concave: ear-clipped in the best-fit plane), v, v/vt,
  * v//vn, v/vt/vn, negative indices, s, o, g,
  * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing

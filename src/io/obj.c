@@ -2,8 +2,8 @@
  *
  * Read:    v x y z [w] (w ignored; x y z r g b also, its colour skipped),
  *          vn x y z (normalized; vn 0 0 0 is read as no normal: the corners
- *          naming it get computed ones), vt u [v [w]] (u and v per corner;
- *          v defaults to 0, w is ignored), f with 3 or more corners v, v/vt,
+ *          naming it get computed ones), vt u [v [w]] (u and v per corner,
+ *          kept when a material has a map; v defaults to 0, w is ignored), f with 3 or more corners v, v/vt,
  *          v//vn, v/vt/vn, v/vt/ or v/ (all corners of a face written with
  *          a normal, or none), cut into triangles by obj_tri.c; s N, s off,
  *          s 0, s alone (s off); usemtl NAME (words joined by one space),
@@ -458,6 +458,21 @@ static int parse_file(sl_obj_data *d, const char *path, sl_error *err)
     return SL_OK;
 }
 
+/* Texture coordinates are kept when a material has a map: without one a
+ * mesh is welded as it was before they were read (a vertex a position and
+ * normal, not split along the texture's seams), so that it costs no more
+ * to draw. */
+static void drop_unused_vt(sl_obj_data *d)
+{
+    int i;
+    for (i = 0; i < d->nmats; i++)
+        if (d->mats[i].map_kd.tex || d->mats[i].map_ka.tex || d->mats[i].map_ks.tex)
+            return;
+    for (i = 0; i < d->nc; i++)
+        d->c[i].t = -1;
+    d->corners_vt = 0;
+}
+
 static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crease, sl_error *err)
 {
     sl_obj_verts o = {NULL, NULL, NULL, NULL, 0};
@@ -471,6 +486,7 @@ static int build_mesh(sl_obj_data *d, sl_mesh *out, const char *path, float crea
     o.nrm = malloc((size_t)d->nc * sizeof *o.nrm);
     o.vp = malloc((size_t)d->nc * sizeof *o.vp);
     o.vt = malloc((size_t)d->nc * sizeof *o.vt);
+    drop_unused_vt(d);
     if (!cn || !cv || !tri || (d->used_mtl && !tm) || !o.pos || !o.nrm || !o.vp || !o.vt ||
         sl_obj_corner_normals(d, cn, crease) || sl_obj_weld(d, cn, &o, cv))
         sl_error_set(err, path, 0, "out of memory (%d corners)", d->nc);
