@@ -1,6 +1,7 @@
 /* scanlit/mesh.h — indexed triangle meshes, procedural shapes, OBJ/MTL.
  *
- * A mesh is an array of vertices (position + unit normal, object space) and
+ * A mesh is an array of vertices (position + unit normal, object space,
+ * optionally texture coordinates) and
  * an array of triangles, three vertex indices each, counter-clockwise when
  * seen from the front.  The render path only reads a mesh, so a firmware can
  * point the arrays at const data.  Meshes made by the functions below own
@@ -41,6 +42,9 @@ typedef struct sl_mesh {
     const sl_material *materials;
     int nmaterials;
     int owned;                /* 1: the arrays are heap memory this mesh frees */
+    const float *uv;          /* 2 * nverts texture coordinates u v, or NULL */
+    sl_texture *const *textures; /* owned: the materials' textures, freed with it */
+    int ntextures;
 } sl_mesh;
 
 void sl_mesh_release(sl_mesh *m);
@@ -69,7 +73,9 @@ int sl_tess_slices_for_radius(float radius_px);
  * slice every two pixels of a silhouette of radius_px.  At least 8, even. */
 int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px);
 
-/* Wavefront OBJ: v, vn, vt (ignored), f with any number of corners
+/* Wavefront OBJ: v, vn, vt (into uv when a material has a texture map:
+ * vertices split by vt, corners without one get 0 0; else uv is NULL and
+ * the vertices are as without vt), f with any number of corners
  * (convex: fanned; concave: ear-clipped in the best-fit plane), v, v/vt,
  * v//vn, v/vt/vn, negative indices, s, o, g,
  * usemtl, mtllib (resolved beside the OBJ).  Where normals are missing
@@ -78,12 +84,16 @@ int sl_tess_slices_for_shading(float n, float ksis, float kdil, float radius_px)
  * flat, and faces before any `s` form one group.  materials[0] is
  * sl_material_default(); tri_material is NULL when the file has no usemtl
  * (the draw call's material then applies).  Problems are reported with the
- * OBJ's (or MTL's) name and line. */
+ * OBJ's (or MTL's) name and line.  The MTL files' map_Kd, map_Ka and map_Ks
+ * are loaded (PNG or PPM beside the MTL, with their mip levels) into
+ * textures the mesh owns (textures, ntextures; freed by sl_mesh_release),
+ * which the materials' maps point at. */
 int sl_mesh_load_obj(sl_mesh *out, const char *path, float crease_degrees, sl_error *err);
 
 /* What is legal but not drawable is skipped (sl_mesh_load_obj_warn in
  * scanlit/obj.h tells what).  Wavefront MTL: newmtl, Ka, Kd, Ks, Ke, Ns
- * (others skipped).  Appends to a
+ * (others skipped; the texture maps too: only sl_mesh_load_obj loads
+ * them, for the mesh owns their textures).  Appends to a
  * heap array *mats of *nmats entries (realloc'd); free() it when done. */
 int sl_material_load_mtl(sl_material **mats, int *nmats, const char *path, sl_error *err);
 

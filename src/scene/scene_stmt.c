@@ -12,6 +12,7 @@
 #include <string.h>
 #include "scene_parse.h"
 #include "io/grow.h"
+#include "io/mtl_map.h"
 
 /* ---- options: `name value...` words in any order, each at most once ---- */
 
@@ -267,16 +268,32 @@ static int st_mtllib(sl_parser *p)
 {
     char path[512], buf[300];
     sl_material *mats = NULL;
+    sl_tex_list texs;
     int n = 0, i, rc = SL_OK;
     sl_error e;
     if (sl_parser_file(p, "material library", path, sizeof path) != SL_OK)
         return SL_FAIL;
     sl_error_clear(&e);
-    if (sl_material_load_mtl(&mats, &n, path, &e) != SL_OK)
+    memset(&texs, 0, sizeof texs);
+    if (sl_mtl_load(&mats, &n, path, &texs, NULL, &e) != SL_OK)
         rc = sl_parser_fail(p, "in material library: %s", sl_error_format(&e, buf, sizeof buf));
     for (i = 0; rc == SL_OK && i < n; i++)
         rc = sl_parser_add_material(p, &mats[i]);
     free(mats);
+    if (texs.n) { /* the scene keeps the textures its materials' maps point at */
+        sl_texture **t = realloc(p->s->textures, ((size_t)p->s->ntextures + (size_t)texs.n) *
+                                                     sizeof *t);
+        if (!t) {
+            sl_tex_list_free(&texs); /* the materials added point at them: drop them too */
+            return sl_parser_fail(p, "out of memory");
+        }
+        memcpy(t + p->s->ntextures, texs.tex, (size_t)texs.n * sizeof *t);
+        p->s->textures = t;
+        p->s->ntextures += texs.n;
+        free(texs.tex);
+        texs.tex = NULL;
+        sl_tex_list_keep(&texs);
+    }
     return rc;
 }
 
@@ -403,6 +420,7 @@ static const struct setting {
     { "cull", { "none", "back", NULL } },
     { "two_sided", { "off", "on", NULL } },
     { "separate_specular", { "off", "on", NULL } },
+    { "filter", { "trilinear", "bilinear", "nearest" } },
 };
 
 /* `shading METHOD`: any method the renderer knows (sl_shading_parse). */
@@ -443,7 +461,8 @@ static int st_setting(sl_parser *p)
     case 4: o->lighting = (sl_lighting_model)v; break;
     case 5: o->cull_back = v; break;
     case 6: o->two_sided = v; break;
-    default: o->separate_specular = v; break;
+    case 7: o->separate_specular = v; break;
+    default: o->filter = v; break;
     }
     return SL_OK;
 }
@@ -469,6 +488,7 @@ static const struct statement {
     { "viewer", st_setting },      { "interp", st_setting },
     { "lighting", st_setting },    { "cull", st_setting },
     { "two_sided", st_setting },   { "separate_specular", st_setting },
+    { "filter", st_setting },
     { "tess", st_tess },
 };
 

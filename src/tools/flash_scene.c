@@ -105,9 +105,9 @@ static void put_object(FILE *f, const char *p, const char *sp, const sl_object *
     else
         fputs("NULL, ", f);
     if (m->nmaterials > 0)
-        fprintf(f, "%s_mat, %d, 0},\n     {{", p, m->nmaterials);
+        fprintf(f, "%s_mat, %d, 0, NULL, NULL, 0},\n     {{", p, m->nmaterials);
     else
-        fputs("NULL, 0, 0},\n     {{", f);
+        fputs("NULL, 0, 0, NULL, NULL, 0},\n     {{", f);
     for (i = 0; i < 16; i++) {
         put_f(f, o->model.m[i]);
         fputs(i < 15 ? ", " : "}},\n     ", f);
@@ -177,9 +177,9 @@ static void put_scene_arrays(FILE *f, const char *name, const sl_scene *s)
 static void put_opts(FILE *f, const sl_render_opts *o)
 {
     fprintf(f, "     {(sl_shading)%d, (sl_specular_form)%d, (sl_viewer)%d, (sl_interp)%d, "
-               "(sl_lighting_model)%d, %d, %d, %d},\n",
+               "(sl_lighting_model)%d, %d, %d, %d, %d},\n",
             (int)o->shading, (int)o->specular, (int)o->viewer, (int)o->interp,
-            (int)o->lighting, o->cull_back, o->two_sided, o->separate_specular);
+            (int)o->lighting, o->cull_back, o->two_sided, o->separate_specular, o->filter);
 }
 
 /* The fw_scene initializer of scene s. */
