@@ -116,6 +116,44 @@ static void light_job(void *arg, int k)
     (void)n;
 }
 
+/* A triangle inside the clip volume with pixels onto the list: its index,
+ * tiny and back-face bits and its box. */
+static listed *list_one(sl_render_stats *st, int t, int fate, unsigned tiny, const int64_t box[4],
+                        listed *out)
+{
+    int c;
+    st->triangles_drawn++;
+    out->e = (uint32_t)t << 3 | (tiny ? 4u : 0u) | (fate == SL_TRI_BACK ? 1u : 0u);
+    for (c = 0; c < 4; c++)
+        out->box[c] = (int32_t)box[c];
+    return out + 1;
+}
+
+/* Triangle t after sl_cull_triangle (fate): counted, listed or left. */
+static listed *cull_one(jobs_draw *j, sl_render_stats *st, int t, const uint32_t *ix, int fate,
+                        const int32_t band[3], listed *out)
+{
+    const cull_vert *cv = (const cull_vert *)(const void *)(j->d->cache + j->d->mesh->nverts);
+    int64_t box[4];
+    int boxed;
+    if (fate == SL_TRI_DROPPED)
+        return out;
+    if (fate == SL_TRI_CULLED) {
+        st->triangles_culled++;
+        return out;
+    }
+    if (fate == SL_TRI_CLIPPED) { /* counted and lit on the caller's thread, after */
+        out->e = (uint32_t)t << 3 | 2u;
+        return out + 1;
+    }
+    boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
+    if (!boxed) {
+        st->triangles_empty++;
+        return out;
+    }
+    return list_one(st, t, fate, boxed == 2, box, out);
+}
+
 /* Phase 2, job k: the cull of draw.c's draw_cached over triangle range k,
  * into list segment k (which starts at the range's first triangle, so it
  * has room for all of them), with its counts. */
@@ -127,57 +165,43 @@ static void cull_job(void *arg, int k)
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
     sl_render_stats *st = &j->stats[k];
     listed *out;
-    int t, first, end, c, cull = d->r->opts.cull_back;
-    unsigned fr = 0, bk = 0, coded = 0xffu;
-    int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2, boxed;
+    int t, first, end, cull = d->r->opts.cull_back;
+    int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2;
     int32_t band[3];
-#if SL_AVX2
-    sl_box8 boxes;
-#endif
     sl_cull_band(fb, band); /* the frame's (the jobs' bands narrow it) */
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     out = j->list + first;
     j->first[k] = first;
     for (t = first; t < end; t++) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
-        int fate, b = (t - first) & 7;
-        int64_t box[4];
 #if SL_AVX2
-        if (b == 0) { /* eight at a time (cull_avx2.c), the rest one by one */
-            coded = 0xffu;
-            if (avx2 && t + 8 <= end)
-                sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
+        if (avx2 && t + 8 <= end) { /* eight at a time (cull_avx2.c); only the lanes left on */
+            unsigned fr, bk, coded, todo;
+            sl_box8 boxes;
+            int64_t box[4];
+            sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
+            bk &= ~coded;
+            fr &= ~coded;
+            if (cull) {
+                st->triangles_culled += sl_bits8(bk);
+                bk = 0;
+            }
+            st->triangles_empty += sl_bits8((fr | bk) & boxes.empty);
+            for (todo = ((fr | bk) & ~boxes.empty) | coded; todo; todo &= todo - 1) {
+                int l = __builtin_ctz(todo);
+                if (coded >> l & 1) {
+                    out = cull_one(j, st, t + l, ix + 3 * l, sl_cull_triangle(cv, ix + 3 * l, cull), band, out);
+                    continue;
+                }
+                sl_box8_get(&boxes, l, box);
+                out = list_one(st, t + l, fr >> l & 1 ? SL_TRI_FRONT : SL_TRI_BACK, boxes.tiny >> l & 1, box, out);
+            }
+            t += 7;
+            continue;
         }
 #endif
         (void)avx2;
-        fate = coded >> b & 1 ? sl_cull_triangle(cv, ix, cull)
-             : fr >> b & 1 ? SL_TRI_FRONT
-             : !(bk >> b & 1) ? SL_TRI_DROPPED : cull ? SL_TRI_CULLED : SL_TRI_BACK;
-        if (fate == SL_TRI_DROPPED)
-            continue;
-        if (fate == SL_TRI_CULLED) {
-            st->triangles_culled++;
-            continue;
-        }
-        if (fate == SL_TRI_CLIPPED) { /* counted and lit on the caller's thread, after */
-            (out++)->e = (uint32_t)t << 3 | 2u;
-            continue;
-        }
-#if SL_AVX2
-        if (!(coded >> b & 1)) /* the cull's box */
-            boxed = sl_box8_get(&boxes, b, box);
-        else
-#endif
-        boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
-        if (!boxed) {
-            st->triangles_empty++;
-            continue;
-        }
-        st->triangles_drawn++;
-        out->e = (uint32_t)t << 3 | (boxed == 2 ? 4u : 0u) | (fate == SL_TRI_BACK ? 1u : 0u);
-        for (c = 0; c < 4; c++)
-            out->box[c] = (int32_t)box[c];
-        out++;
+        out = cull_one(j, st, t, ix, sl_cull_triangle(cv, ix, cull), band, out);
     }
     j->count[k] = (int)(out - (j->list + first));
 }
