@@ -30,6 +30,14 @@
 
 #if SL_SIMD
 
+/* 1 when the loops take the power in lanes: a scene shaded `phong`.  The
+ * Phong triangles of `adaptive` and the fast methods' fallbacks keep
+ * sl_spec_pow, so that those methods' bytes are the portable build's. */
+static inline int sl_pow_in_lanes(const sl_renderer *r)
+{
+    return r->opts.shading == SL_SHADE_PHONG;
+}
+
 #define SL_POW_LN2 0.69314718055994530942
 #define SL_POW_MAGIC 6755399441055744.0 /* 1.5 * 2^52: adding it rounds to an integer */
 
@@ -92,19 +100,11 @@ static inline __m128 sl_pow4(__m128 x, float n, __m128 live)
     return _mm_and_ps(_mm_and_ps(pos, live), p); /* negative, zero or NaN: 0 */
 }
 
-/* The lanes of a 4-bit mask as a vector mask. */
-static inline __m128 sl_mask4(int m)
-{
-    __m128i b = _mm_and_si128(_mm_set1_epi32(m), _mm_setr_epi32(1, 2, 4, 8));
-    return _mm_castsi128_ps(_mm_cmpeq_epi32(b, _mm_setr_epi32(1, 2, 4, 8)));
-}
-
 #if SL_AVX2
-#include <immintrin.h>
-#define SL_POW_FN static inline __attribute__((target("avx2,popcnt"), always_inline))
+#include "simd_avx2.h"
 
 /* sl_pow2_sse2 in four lanes: the same operations. */
-SL_POW_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
+SL_AVX2_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
 {
     const __m256i mant = _mm256_set1_epi64x(0x000fffffffffffffLL);
     __m256i bits = _mm256_castpd_si256(x);
@@ -148,7 +148,7 @@ SL_POW_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
 }
 
 /* sl_pow4 in eight lanes. */
-SL_POW_FN __m256 sl_pow8(__m256 x, float n, __m256 live)
+SL_AVX2_FN __m256 sl_pow8(__m256 x, float n, __m256i live)
 {
     __m256d nd = _mm256_set1_pd((double)n);
     __m128 lo = _mm256_cvtpd_ps(sl_pow2_avx2(_mm256_cvtps_pd(_mm256_castps256_ps128(x)), nd));
@@ -156,14 +156,9 @@ SL_POW_FN __m256 sl_pow8(__m256 x, float n, __m256 live)
     __m256 p = _mm256_set_m128(hi, lo);
     __m256 one = _mm256_cmp_ps(x, _mm256_set1_ps(1.0f), _CMP_GE_OQ), pos = _mm256_cmp_ps(x, _mm256_setzero_ps(), _CMP_GT_OQ);
     p = _mm256_blendv_ps(p, _mm256_set1_ps(1.0f), one);
-    return _mm256_and_ps(_mm256_and_ps(pos, live), p);
+    return _mm256_and_ps(_mm256_and_ps(pos, _mm256_castsi256_ps(live)), p);
 }
 
-SL_POW_FN __m256 sl_mask8(int m)
-{
-    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    return _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(m), bit), bit));
-}
 #endif
 
 #endif

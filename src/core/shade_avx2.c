@@ -175,7 +175,7 @@ AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int live)
     int k;
     P.x = _mm256_loadu_ps(fq->v[0]); P.y = _mm256_loadu_ps(fq->v[1]); P.z = _mm256_loadu_ps(fq->v[2]);
     N.x = _mm256_loadu_ps(fq->v[3]); N.y = _mm256_loadu_ps(fq->v[4]); N.z = _mm256_loadu_ps(fq->v[5]);
-    shade8(&r->env, fq->mat, r->opts.separate_specular != 0, P, N, live, r->opts.shading == SL_SHADE_PHONG, c);
+    shade8(&r->env, fq->mat, r->opts.separate_specular != 0, P, N, live, sl_pow_in_lanes(r), c);
     _mm256_storeu_si256((__m256i *)(void *)px, sl_rgb8_8(c[0], c[1], c[2]));
     if (live == 255) { /* the common case: all eight */
         for (k = 0; k < 8; k++)
@@ -383,7 +383,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         N.x = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[3], _mm256_mul_ps(dq[3], xc)), inv), sign);
         N.y = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[4], _mm256_mul_ps(dq[4], xc)), inv), sign);
         N.z = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[5], _mm256_mul_ps(dq[5], xc)), inv), sign);
-        shade8(&r->env, t->mat, t->sep_spec, P, N, m, r->opts.shading == SL_SHADE_PHONG, c);
+        shade8(&r->env, t->mat, t->sep_spec, P, N, m, sl_pow_in_lanes(r), c);
         sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
     }
     return x;

@@ -19,6 +19,13 @@ static inline __m128 sse_select(__m128 mask, __m128 a, __m128 b) /* mask ? a : b
     return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
 
+/* The lanes of a 4-bit mask m as a vector mask (lane k: bit k). */
+static inline __m128 sl_mask4(int m)
+{
+    const __m128i bit = _mm_setr_epi32(1, 2, 4, 8);
+    return _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(m), bit), bit));
+}
+
 static inline __m128 sse_clamp01(__m128 v)
 {
     /* max(v, 0) is v > 0 ? v : 0 (NaN -> 0), then min(., 1): sl_clampf */

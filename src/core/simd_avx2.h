@@ -52,14 +52,19 @@ SL_AVX2_FN __m256i sl_rgb12_8(__m256 r, __m256 g, __m256 b)
     return _mm256_shuffle_epi8(v, order); /* r0 r1 r2 r3 g0 .. b3 0 0 0 0 -> r0 g0 b0 r1 .. */
 }
 
+/* The lanes of an 8-bit mask m as a vector mask (lane k: bit k). */
+SL_AVX2_FN __m256i sl_mask8(int m)
+{
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(m), bit), bit);
+}
+
 /* The byte mask of sl_rgb12_8's layout for the lanes of mask m. */
 SL_AVX2_FN __m256i sl_mask12_8(int m)
 {
-    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
                                             0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
-    __m256i lanes = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(m), bit), bit);
-    return _mm256_shuffle_epi8(lanes, spread);
+    return _mm256_shuffle_epi8(sl_mask8(m), spread);
 }
 
 /* The bytes of v where mask is set into p[0..15] (a read-modify-write of

@@ -310,9 +310,8 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
     pairs4(x, _mm256_castsi256_si128(X), _mm256_castsi256_si128(Y));
     pairs4(x + 4, _mm256_extracti128_si256(X, 1), _mm256_extracti128_si256(Y, 1));
     /* the cull's copy: the outcode, or for a vertex inside, NOT_OK when unusable */
-    okv = _mm256_and_si256(_mm256_set1_epi32(okm), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128));
-    okv = _mm256_cmpeq_epi32(okv, _mm256_setzero_si256()); /* lanes not usable */
-    cvc = _mm256_or_si256(code, _mm256_and_si256(_mm256_and_si256(inside, okv), _mm256_set1_epi32((int)NOT_OK)));
+    okv = sl_mask8(okm); /* lanes usable */
+    cvc = _mm256_or_si256(code, _mm256_andnot_si256(okv, _mm256_and_si256(inside, _mm256_set1_epi32((int)NOT_OK))));
     _mm256_storeu_si256((__m256i *)(void *)cd, code);
     _mm256_storeu_si256((__m256i *)(void *)cc, cvc);
     _mm256_storeu_si256((__m256i *)(void *)cx, X);
