@@ -307,10 +307,36 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
     batch_boxed(d, t, xo, front, fate == SL_TRI_BACK, box, boxed == 2);
 }
 
+/* A culled triangle with its pixel box onto the batch, its Gouraud
+ * corners already lit or on the batch's list: corners ix in the order they
+ * came; a Phong one that is not tiny set up and drawn alone. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void batch_listed(sl_draw *d, int t, const uint32_t ix[3], const sl_material *front,
+                                int back_face, const int64_t box[4], int tiny)
+{
+    int side = back_face && d->two_sided;
+    if (!sl_batch_takes(d->r, box, tiny)) {
+        sl_xvertex *xo[3];
+        xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+        batch_boxed(d, t, xo, front, back_face, box, tiny);
+        return;
+    }
+    batch_put(d, ix, back_face, side, box, tiny, side && d->back ? d->back : front);
+}
+
+void sl_draw_listed_lit(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
+                        int tiny)
+{
+    batch_listed(d, t, ix, d->front ? d->front : sl_tri_material(d, t), back_face, box, tiny);
+}
+
 /* batched_one for a front face inside the clip volume with pixels (k:
  * its lane in boxes), when the mesh has one material, one side shown and
- * back faces culled: straight onto the batch's list, what batch_add and
- * batch_light do reduced to that case. */
+ * back faces culled: its Gouraud corners not yet lit onto the batch's
+ * list (what batch_light does in that case; a Gouraud triangle always
+ * goes into the batch), then onto the batch. */
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((always_inline))
 #endif
@@ -318,38 +344,16 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
 {
     sl_batch *b = d->batch;
     sl_xvertex *cache = d->cache;
-    const sl_material *front = d->front;
-    int tiny = (int)(boxes->tiny >> k & 1), c;
     int64_t box[4];
-    box[0] = boxes->b[0][k]; box[1] = boxes->b[1][k]; box[2] = boxes->b[2][k]; box[3] = boxes->b[3][k];
-    if (!sl_batch_takes(d->r, box, tiny)) { /* phong, not tiny: set up and drawn alone */
-        sl_xvertex *xo[3];
-        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        batch_boxed(d, t, xo, front, 0, box, tiny);
-        return;
-    }
+    int c;
+    sl_box8_get(boxes, k, box);
     if (d->gouraud)
         for (c = 0; c < 3; c++)
-            if (cache[ix[c]].lit != front) { /* its first triangle: lit at the flush */
-                cache[ix[c]].lit = front;
+            if (cache[ix[c]].lit != d->front) { /* its first triangle: lit at the flush */
+                cache[ix[c]].lit = d->front;
                 b->lit[b->nlit++] = cache + ix[c];
             }
-    batch_put(d, ix, 0, 0, box, tiny, front);
-}
-
-void sl_draw_listed_lit(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
-                        int tiny)
-{
-    const sl_material *front = d->front ? d->front : sl_tri_material(d, t);
-    const sl_material *back = d->back ? d->back : front;
-    int side = back_face && d->two_sided;
-    if (!sl_batch_takes(d->r, box, tiny)) { /* phong, not tiny: set up and drawn alone */
-        sl_xvertex *xo[3];
-        xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
-        batch_boxed(d, t, xo, front, back_face, box, tiny);
-        return;
-    }
-    batch_put(d, ix, back_face, side, box, tiny, side ? back : front);
+    batch_listed(d, t, ix, d->front, 0, box, (int)(boxes->tiny >> k & 1));
 }
 
 static void draw_batched(sl_draw *d)
