@@ -452,6 +452,9 @@ static void test_usage_errors(void **state)
     free(err);
     assert_int_equal(run("bench --tess 4,1", "bench_x.txt"), 2);
     assert_int_equal(run("bench --tess 4,,8", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --tess 4,auto:0", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --tess auto:x", "bench_x.txt"), 2);
+    assert_int_equal(run("bench --tess auto:", "bench_x.txt"), 2);
     assert_int_equal(run("bench --repeat 0", "bench_x.txt"), 2);
     assert_int_equal(run("bench --rounds 0", "bench_x.txt"), 2);
     assert_int_equal(run("bench --rounds 16", "bench_x.txt"), 2);

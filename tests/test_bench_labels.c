@@ -22,7 +22,7 @@
 
 typedef struct parsed {
     label_box box[MAXL];
-    char text[MAXL][16], colour[MAXL][16];
+    char text[MAXL][24], colour[MAXL][16];
     int n;
 } parsed;
 
@@ -30,7 +30,7 @@ static bench_point pts[MAXP];
 static int npts;
 static parsed got;
 
-static void add_point(const char *renderer, const char *method, int tess, double ms, double rmse)
+static void add_point(const char *renderer, const char *method, int stacks, double ms, double rmse)
 {
     bench_point *p = &pts[npts++];
     assert_true(npts <= MAXP);
@@ -38,7 +38,7 @@ static void add_point(const char *renderer, const char *method, int tess, double
     snprintf(p->scene_name, sizeof p->scene_name, "synthetic");
     snprintf(p->renderer, sizeof p->renderer, "%s", renderer);
     snprintf(p->method, sizeof p->method, "%s", method);
-    p->tess = tess;
+    p->tess.stacks = stacks;
     p->width = p->height = 256;
     p->ms = ms;
     p->rmse = rmse;
@@ -65,7 +65,7 @@ static void chart(void)
         assert_non_null(gt);
         sscanf(fill, "fill=\"%15[^\"]", got.colour[got.n]);
         len = strcspn(gt + 1, "<");
-        assert_true(len > 0 && len < 16);
+        assert_true(len > 0 && len < 24);
         memcpy(got.text[got.n], gt + 1, len);
         got.text[got.n][len] = '\0';
         got.n++;

@@ -415,6 +415,39 @@ static void test_count_grows(void **state)
     }
 }
 
+/* A coarse target: the mesh reaches it (RMSE at most E) and spends its
+ * triangles better than a uniform mesh, which with as many triangles or
+ * more is further from the truth; the outline, allowed to sag in
+ * proportion to E, no longer holds most of them. */
+static void test_coarse_target(void **state)
+{
+    static const float targets[] = {8.0f, 2.0f};
+    static const char *const *texts[] = {&canonical, &torus};
+    size_t i, k;
+    (void)state;
+    for (i = 0; i < 2; i++)
+        for (k = 0; k < sizeof targets / sizeof targets[0]; k++) {
+            sl_scene s;
+            sl_metrics m, u;
+            char name[64];
+            int n;
+            snprintf(name, sizeof name, "%s gouraud auto:%g", i ? "torus" : "sphere",
+                     (double)targets[k]);
+            load(&s, *texts[i], SL_SHADE_GOURAUD, 0, targets[k]);
+            m = against_truth(&s, name, targets[k]);
+            n = s.objects[0].mesh.ntris;
+            sl_scene_release(&s);
+            if (!(m.rmse <= targets[k]))
+                fail_msg("%s: rmse %.3f", name, m.rmse);
+            load(&s, *texts[i], SL_SHADE_GOURAUD, uniform_tess(*texts[i], n), 0.0f);
+            u = against_truth(&s, "gouraud, uniform", HUGE_VAL);
+            if (!(m.rmse < u.rmse))
+                fail_msg("%s: %d triangles rmse %.3f; uniform %d rmse %.3f", name, n, m.rmse,
+                         s.objects[0].mesh.ntris, u.rmse);
+            sl_scene_release(&s);
+        }
+}
+
 /* The same scene, the same mesh, bit for bit. */
 static void test_deterministic(void **state)
 {
@@ -483,13 +516,15 @@ static void test_parse(void **state)
     assert_false(sl_tess_error_parse("0.5x", &e));
 }
 
-/* The triangles of the CSV row of renderer/method at tess auto, -1 if none. */
-static long auto_triangles(const char *csv, const char *renderer, const char *method)
+/* The triangles of the CSV row of renderer/method at tess `tess` (auto or
+ * auto:E), -1 if none. */
+static long auto_triangles(const char *csv, const char *renderer, const char *method,
+                           const char *tess)
 {
     char want[128];
     const char *at;
     long n;
-    snprintf(want, sizeof want, "\nsphere,%s,%s,auto,", renderer, method);
+    snprintf(want, sizeof want, "\nsphere,%s,%s,%s,", renderer, method, tess);
     if (!(at = strstr(csv, want)) || sscanf(at + strlen(want), "%ld", &n) != 1)
         return -1;
     return n;
@@ -503,9 +538,11 @@ static int count(const char *s, const char *what)
     return n;
 }
 
-/* The bench: llvmpipe's auto point draws the triangles of scanlit's auto
- * point of its method, and a "lead:" line a method splits the lead; the
- * chart marks the auto points. */
+/* The bench: llvmpipe's auto and auto:E points draw the triangles of
+ * scanlit's point of its method and target, and a "lead:" line each
+ * splits the lead; the coarser target has fewer triangles; the front
+ * leaves out llvmpipe's points on scanlit's meshes; the chart marks the
+ * auto points and joins each method's. */
 static void test_bench_lead(void **state)
 {
     static const char *const methods[] = {"gouraud", "phong"};
@@ -516,7 +553,7 @@ static void test_bench_lead(void **state)
     snprintf(perr, sizeof perr, "%s", tu_tmp_path("tess_bench.err"));
     snprintf(psvg, sizeof psvg, "%s", tu_tmp_path("tess_bench.svg"));
     snprintf(cmd, sizeof cmd, "%s/scanlit bench models/sphere.scene --size 96x96 --repeat 1 "
-             "--tess 8,auto --methods gouraud,phong --csv %s --svg %s 2>%s", SL_BUILD_DIR, pcsv,
+             "--tess 8,auto:4,auto --methods gouraud,phong --csv %s --svg %s 2>%s", SL_BUILD_DIR, pcsv,
              psvg, perr);
     st = system(cmd);
     assert_true(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0);
@@ -525,17 +562,25 @@ static void test_bench_lead(void **state)
     svg = tu_read_file(psvg, NULL);
     assert_true(csv && err && svg);
     for (k = 0; k < 2; k++) {
-        long n = auto_triangles(csv, "scanlit", methods[k]);
+        static const char *const tess[] = {"auto:4", "auto"};
+        long n = auto_triangles(csv, "scanlit", methods[k], "auto"), j;
+        long coarse = auto_triangles(csv, "scanlit", methods[k], "auto:4");
         assert_true(n > 12);
-        if (!gl)
-            continue;
-        assert_int_equal(auto_triangles(csv, "osmesa-llvmpipe", methods[k]), n);
-        snprintf(want, sizeof want, "lead: sphere %s: auto mesh, %ld triangles: llvmpipe ",
-                 methods[k], n);
-        if (!strstr(err, want))
-            fail_msg("no '%s' in:\n%s", want, err);
+        if (!(coarse > 0 && coarse < n))
+            fail_msg("%s: auto:4 %ld triangles, auto %ld", methods[k], coarse, n);
+        for (j = 0; j < 2 && gl; j++) {
+            long t = auto_triangles(csv, "scanlit", methods[k], tess[j]);
+            assert_int_equal(auto_triangles(csv, "osmesa-llvmpipe", methods[k], tess[j]), t);
+            snprintf(want, sizeof want, "lead: sphere %s: %s mesh, %ld triangles: llvmpipe ",
+                     methods[k], tess[j], t);
+            if (!strstr(err, want))
+                fail_msg("no '%s' in:\n%s", want, err);
+        }
     }
-    assert_int_equal(count(svg, "<g class=\"auto\">"), gl ? 4 : 2);
+    assert_int_equal(count(err, "osmesa-llvmpipe gouraud tess auto"), 0);
+    assert_true(!gl || count(err, "osmesa-llvmpipe gouraud tess 8:") == 1);
+    assert_int_equal(count(svg, "<g class=\"auto\">"), gl ? 8 : 4);
+    assert_int_equal(count(svg, "<polyline class=\"auto-series\""), 2);
     free(csv);
     free(err);
     free(svg);
@@ -550,6 +595,7 @@ int main(void)
         cmocka_unit_test(test_closed_and_exact),
         cmocka_unit_test(test_fill_rule),
         cmocka_unit_test(test_count_grows),
+        cmocka_unit_test(test_coarse_target),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_capped),
         cmocka_unit_test(test_bench_lead),

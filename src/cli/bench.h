@@ -3,7 +3,7 @@
  *
  * A point is one configuration measured once: a scene, a renderer
  * ("scanlit", "osmesa-llvmpipe" or "osmesa-softpipe"), a shading method and
- * a tessellation (stacks; BENCH_TESS_AUTO for `--tess auto`), with its time
+ * a tessellation (stacks, or `auto` / `auto:E`: bench_tess), with its time
  * per frame (median, milliseconds) and its error against the analytic truth
  * of the same equation, or, for a scene that has none (an OBJ mesh), the
  * mesh truth: its very triangles shaded per pixel in double.  Points are plain data with fixed-size strings, so
@@ -23,12 +23,20 @@
 #define BENCH_MAX_REPEAT 1000
 #define BENCH_MAX_ROUNDS 15
 
+/* A tessellation of the sweep: `stacks` stacks, or stacks BENCH_TESS_AUTO
+ * (`auto`, error 0: the default target; `auto:E`, error E: refined to
+ * that target) or BENCH_TESS_OWN. */
+typedef struct bench_tess {
+    int stacks;
+    float error;
+} bench_tess;
+
 typedef struct bench_point {
     int scene;                /* index of the scene in the run */
     char scene_name[64];      /* file name without folder and extension */
     char renderer[24];
     char method[32];
-    int tess;                 /* stacks, or BENCH_TESS_AUTO */
+    bench_tess tess;
     long triangles;
     int width, height;
     double ms;                /* median time per frame */
@@ -52,9 +60,9 @@ typedef struct bench_config {
     int round;                /* the sweep being measured, from 0 */
     int methods[BENCH_MAX_METHODS];
     int nmethods;
-    int tess[BENCH_MAX_TESS];
+    bench_tess tess[BENCH_MAX_TESS];
     int ntess;
-    int soft_tess[BENCH_MAX_TESS]; /* the softpipe subset of tess[] */
+    bench_tess soft_tess[BENCH_MAX_TESS]; /* the softpipe subset of tess[] */
     int nsoft_tess;
     int gl;                   /* 1: add the OSMesa points */
     int threads;              /* scanlit's threads (--threads; 1: the caller's alone) */
@@ -77,7 +85,7 @@ void bench_points_free(bench_points *l);
 
 /* Shows "[done/total] what" on stderr when cfg->progress is set. */
 void bench_progress(bench_config *cfg, const char *scene, const char *what, const char *method,
-                    int tess);
+                    bench_tess tess);
 void bench_progress_end(const bench_config *cfg);
 
 /* The median of t[0..n-1] (sorts t). */
@@ -86,8 +94,13 @@ double bench_median(double *t, int n);
 /* Writes text through a temporary file renamed over path when complete. */
 FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err);
 int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
-/* "auto" or the number. */
-const char *bench_tess_name(int tess, char *buf, size_t size);
+/* "auto", "auto:E", "-" (the scene's own) or the number; and "N",
+ * "auto" or "auto:E" read back (0 on anything else). */
+const char *bench_tess_name(bench_tess tess, char *buf, size_t size);
+int bench_tess_parse(const char *s, bench_tess *out);
+int bench_tess_same(bench_tess a, bench_tess b);
+/* 1 for `auto` and `auto:E`. */
+int bench_tess_auto(bench_tess t);
 
 /* bench_run.c: measures every point of one scene (scanlit methods x
  * tessellations, then the llvmpipe points when cfg->gl; in odd rounds the
@@ -100,10 +113,10 @@ int bench_run_softpipe(bench_config *cfg, bench_points *out);
 /* The same for llvmpipe's other LP_NUM_THREADS setting and, when
  * cfg->cores > 1, its default threads: each in a child of its own. */
 int bench_run_llvmpipe_children(bench_config *cfg, bench_points *out);
-/* Renders one scene once with `method` at `tess` (-1: the scene's own),
+/* Renders one scene once with `method` at `tess` (BENCH_TESS_OWN: the scene's own),
  * with scanlit or (gl) through OpenGL, and prints the render statistics and
  * the RMSE against the analytic truth: the hidden --callgrind-probe mode. */
-int bench_probe(const char *scene, int method, int gl, int tess, int width, int height);
+int bench_probe(const char *scene, int method, int gl, bench_tess tess, int width, int height);
 
 /* bench_svg.c: the chart, one panel per scene.  0 on success, else fills err. */
 int bench_svg_write(const char *path, const bench_point *p, int n, sl_error *err);

@@ -1,5 +1,5 @@
 /* bench_cmd.c — `scanlit bench [SCENE...] [--csv OUT.csv] [--svg OUT.svg]
- * [--size WxH] [--repeat N] [--methods a,b,c] [--tess 4,8,...,auto]
+ * [--size WxH] [--repeat N] [--methods a,b,c] [--tess 4,8,...,auto:E,auto]
  * [--no-gl]`: speed against accuracy.
  *
  * Sweeps every shading method (as sl_shading_count / sl_shading_name list
@@ -24,8 +24,15 @@
 
 static const char *const default_scenes[] = {"models/sphere.scene", "models/torus.scene"};
 /* Steps of about 1.5x, so that between two meshes of one method the
- * front has a point near any error level. */
-static const int default_tess[] = {4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256, BENCH_TESS_AUTO};
+ * front has a point near any error level; and the error-driven meshes
+ * for a ladder of target errors, halving from 16 to 0.5 8-bit steps,
+ * then the default target (the 8-bit floor), so that the model's share
+ * of the lead is there at every error level, not only at the finest. */
+#define AUTO_AT(e) {BENCH_TESS_AUTO, e}
+static const bench_tess default_tess[] = {
+    {4, 0}, {6, 0}, {8, 0}, {12, 0}, {16, 0}, {24, 0}, {32, 0}, {48, 0}, {64, 0}, {96, 0},
+    {128, 0}, {192, 0}, {256, 0}, AUTO_AT(16.0f), AUTO_AT(8.0f), AUTO_AT(4.0f), AUTO_AT(2.0f),
+    AUTO_AT(1.0f), AUTO_AT(0.5f), AUTO_AT(0.0f)};
 static const int softpipe_tess[] = {8, 32, 128};
 
 static void bench_usage(FILE *f)
@@ -50,8 +57,10 @@ static void bench_usage(FILE *f)
         "                      which goes first; ms_median is the median of the rounds'\n"
         "                      medians (default 1; softpipe: measured once)\n"
         "  --methods a,b,...   shading methods (default: all)\n"
-        "  --tess 4,8,...,auto tessellations, stacks (default 4,6,8,12,...,192,256,auto:\n"
-        "                      4 to 256 in steps of about 1.5x, and auto)\n"
+        "  --tess 4,8,...,auto tessellations: stacks, auto:E (the error-driven mesh\n"
+        "                      for target E) or auto (the default target); default\n"
+        "                      4,6,8,12,...,192,256 (steps of about 1.5x), auto:16,\n"
+        "                      auto:8, auto:4, auto:2, auto:1, auto:0.5 and auto\n"
         "  --no-gl             leave out the OpenGL points\n"
         "  --threads N         time scanlit drawing with N threads (default 1); run\n"
         "                      once with 1 and once with N for the speed-up\n"
@@ -87,8 +96,9 @@ static int parse_size(const char *val, int *w, int *h)
 }
 
 /* Splits a comma list into items of at most 63 characters; calls `one` on
- * each.  0 on a bad item or too many. */
-static int parse_list(const char *val, int *out, int *n, int max, int (*one)(const char *, int *))
+ * each, item k into out + k * size.  0 on a bad item or too many. */
+static int parse_list(const char *val, void *out, size_t size, int *n, int max,
+                      int (*one)(const char *, void *))
 {
     char item[64];
     const char *p = val;
@@ -99,7 +109,7 @@ static int parse_list(const char *val, int *out, int *n, int max, int (*one)(con
             return 0;
         memcpy(item, p, len);
         item[len] = 0;
-        if (!one(item, &out[*n]))
+        if (!one(item, (char *)out + (size_t)*n * size))
             return 0;
         (*n)++;
         p += len + (p[len] == ',');
@@ -107,18 +117,14 @@ static int parse_list(const char *val, int *out, int *n, int max, int (*one)(con
     return *n > 0;
 }
 
-static int one_method(const char *s, int *out)
+static int one_method(const char *s, void *out)
 {
-    return (*out = sl_shading_parse(s)) >= 0;
+    return (*(int *)out = sl_shading_parse(s)) >= 0;
 }
 
-static int one_tess(const char *s, int *out)
+static int one_tess(const char *s, void *out)
 {
-    if (!strcmp(s, "auto")) {
-        *out = BENCH_TESS_AUTO;
-        return 1;
-    }
-    return parse_int(s, 2, SL_MAX_TESS, out);
+    return bench_tess_parse(s, out);
 }
 
 static void print_methods(FILE *f)
@@ -141,8 +147,9 @@ static int parse_valued(bench_config *c, const char **csv, const char **svg, con
     else if (!strcmp(opt, "--threads")) ok = parse_int(val, 1, 256, &c->threads);
     else if (!strcmp(opt, "--cores")) ok = parse_int(val, 1, 256, &c->cores);
     else if (!strcmp(opt, "--methods"))
-        ok = parse_list(val, c->methods, &c->nmethods, BENCH_MAX_METHODS, one_method);
-    else ok = parse_list(val, c->tess, &c->ntess, BENCH_MAX_TESS, one_tess);
+        ok = parse_list(val, c->methods, sizeof c->methods[0], &c->nmethods, BENCH_MAX_METHODS,
+                        one_method);
+    else ok = parse_list(val, c->tess, sizeof c->tess[0], &c->ntess, BENCH_MAX_TESS, one_tess);
     if (ok)
         return 1;
     fprintf(stderr, "scanlit bench: %s: bad value '%s'", opt, val);
@@ -162,7 +169,7 @@ static void pick_softpipe_tess(bench_config *c)
     c->nsoft_tess = 0;
     for (k = 0; k < c->ntess; k++)
         for (j = 0; j < (int)(sizeof softpipe_tess / sizeof softpipe_tess[0]); j++)
-            if (c->tess[k] == softpipe_tess[j])
+            if (c->tess[k].stacks == softpipe_tess[j])
                 c->soft_tess[c->nsoft_tess++] = c->tess[k];
     if (c->nsoft_tess == 0 && c->ntess > 0)
         c->soft_tess[c->nsoft_tess++] = c->tess[0];
@@ -194,7 +201,7 @@ static int renderer_rank(const char *r)
 static void write_rows(FILE *f, const bench_points *l, int nscenes)
 {
     int sc, rank, i;
-    char t[16];
+    char t[24];
     fprintf(f, "scene,renderer,method,tess,triangles,width,height,ms_median,rmse,max,psnr,"
                "within1,coverage_mismatch,truth\n");
     for (sc = 0; sc < nscenes; sc++)
@@ -237,7 +244,7 @@ fail:
 
 static int same_point(const bench_point *a, const bench_point *b)
 {
-    return a->scene == b->scene && a->tess == b->tess && !strcmp(a->renderer, b->renderer) &&
+    return a->scene == b->scene && bench_tess_same(a->tess, b->tess) && !strcmp(a->renderer, b->renderer) &&
            !strcmp(a->method, b->method);
 }
 
@@ -275,7 +282,7 @@ static int add_faster(bench_points *l)
         for (j = 0; j < n; j++) {
             bench_point p;
             if (strncmp(l->v[j].renderer, "osmesa-llvmpipe-lp", 18) || l->v[j].scene != l->v[i].scene ||
-                l->v[j].tess != l->v[i].tess || strcmp(l->v[j].method, l->v[i].method))
+                !bench_tess_same(l->v[j].tess, l->v[i].tess) || strcmp(l->v[j].method, l->v[i].method))
                 continue;
             p = l->v[j].ms < l->v[i].ms ? l->v[j] : l->v[i];
             snprintf(p.renderer, sizeof p.renderer, "osmesa-llvmpipe-faster");
@@ -297,7 +304,7 @@ static void print_mt_front(FILE *f, const bench_point *v, int n)
     int i, j, pairs = 0;
     for (i = 0; i < n; i++) {
         int best = -1;
-        if (strcmp(v[i].renderer, "osmesa-llvmpipe-mt"))
+        if (strcmp(v[i].renderer, "osmesa-llvmpipe-mt") || bench_tess_auto(v[i].tess))
             continue;
         for (j = 0; j < n; j++)
             if (!strcmp(v[j].renderer, "scanlit-mt") && v[j].scene == v[i].scene &&
@@ -361,12 +368,13 @@ static int run(bench_config *c, const char *csv, const char *svg)
     return rc;
 }
 
-/* --callgrind-probe METHOD|gl-gouraud|gl-phong [SCENE] [--size WxH] [--tess N|auto] */
+/* --callgrind-probe METHOD|gl-gouraud|gl-phong [SCENE] [--size WxH] [--tess N|auto|auto:E] */
 static int probe_main(int argc, char **argv)
 {
     const char *scene = default_scenes[0];
     int gl = !strncmp(argv[2], "gl-", 3);
-    int method = sl_shading_parse(argv[2] + 3 * gl), tess = -1, w = 0, h = 0, i;
+    int method = sl_shading_parse(argv[2] + 3 * gl), w = 0, h = 0, i;
+    bench_tess tess = {BENCH_TESS_OWN, 0.0f};
     if (method < 0 || (gl && method != SL_SHADE_GOURAUD && method != SL_SHADE_PHONG)) {
         fprintf(stderr, "scanlit bench: --callgrind-probe: unknown method '%s'\n", argv[2]);
         return EXIT_USAGE;

@@ -7,11 +7,15 @@
  * against each OpenGL renderer is the figure a speed target is read from:
  * per scene (a target names its scene) when the run has several, then
  * over the whole run.
+ * OpenGL's points on scanlit's own `auto` meshes are not on the front (an
+ * error level llvmpipe reaches is one it reaches on its uniform meshes);
+ * the "lead:" lines read them.
  * Printed on stderr after the sweep, so that the CSV on stdout stays
  * clean.
  *
- * Where the lead comes from ("lead: ..." lines): llvmpipe's `auto` point
- * draws the very triangles of scanlit's `auto` point of the same method,
+ * Where the lead comes from ("lead: ..." lines): llvmpipe's `auto` or
+ * `auto:E` point draws the very triangles of scanlit's point of the same
+ * method and target,
  * so their ratio is the renderers' alone; llvmpipe's fastest uniform mesh
  * as accurate as its own drawing of the auto mesh, against that drawing,
  * is the model's share; the product is the lead at that error.
@@ -44,7 +48,8 @@ static int least_ratio(const bench_point *v, int n, const char *name, int scene,
     *none = 0;
     for (i = 0; i < n; i++) {
         int m;
-        if (strcmp(v[i].renderer, name) != 0 || (scene >= 0 && v[i].scene != scene))
+        if (strcmp(v[i].renderer, name) != 0 || (scene >= 0 && v[i].scene != scene) ||
+            bench_tess_auto(v[i].tess))
             continue;
         m = bench_front_match(v, n, i);
         if (m < 0) {
@@ -62,20 +67,20 @@ static int least_ratio(const bench_point *v, int n, const char *name, int scene,
 static void print_least(FILE *f, const bench_point *v, const char *name, const char *scope,
                         int at, double ratio, int none)
 {
-    char t[16];
+    char t[24];
     fprintf(f, "front: %sagainst %s, the least speed-up at the same or lower RMSE is %.2fx (%s %s "
                "tess %s)%s\n", scope, name, ratio, v[at].scene_name, v[at].method,
             bench_tess_name(v[at].tess, t, sizeof t),
             none ? "; some of its points no scanlit point reaches" : "");
 }
 
-/* The point of renderer/method at `auto` of scene sc, or -1. */
-static int auto_point(const bench_point *v, int n, int sc, const char *renderer,
-                      const char *method)
+/* The point of renderer/method at tessellation `tess` of scene sc, or -1. */
+static int same_mesh_point(const bench_point *v, int n, int sc, const char *renderer,
+                           const char *method, bench_tess tess)
 {
     int i;
     for (i = 0; i < n; i++)
-        if (v[i].scene == sc && v[i].tess == BENCH_TESS_AUTO && !strcmp(v[i].renderer, renderer) &&
+        if (v[i].scene == sc && bench_tess_same(v[i].tess, tess) && !strcmp(v[i].renderer, renderer) &&
             !strcmp(v[i].method, method))
             return i;
     return -1;
@@ -88,7 +93,7 @@ static int uniform_match(const bench_point *v, int n, int sc, const char *render
 {
     int i, best = -1;
     for (i = 0; i < n; i++)
-        if (v[i].scene == sc && v[i].tess != BENCH_TESS_AUTO && !strcmp(v[i].renderer, renderer) &&
+        if (v[i].scene == sc && !bench_tess_auto(v[i].tess) && !strcmp(v[i].renderer, renderer) &&
             !strcmp(v[i].method, method) && v[i].rmse <= rmse && (best < 0 || v[i].ms < v[best].ms))
             best = i;
     return best;
@@ -100,14 +105,14 @@ void bench_lead_print(FILE *f, const bench_point *v, int n)
     int i;
     for (i = 0; i < n; i++) {
         int s, u;
-        char t[16];
-        if (strcmp(v[i].renderer, gl) || v[i].tess != BENCH_TESS_AUTO)
+        char t[24], a[24];
+        if (strcmp(v[i].renderer, gl) || !bench_tess_auto(v[i].tess))
             continue;
-        if ((s = auto_point(v, n, v[i].scene, "scanlit", v[i].method)) < 0)
+        if ((s = same_mesh_point(v, n, v[i].scene, "scanlit", v[i].method, v[i].tess)) < 0)
             continue;
-        fprintf(f, "lead: %s %s: auto mesh, %ld triangles: llvmpipe %.3f ms (rmse %.4f), scanlit "
+        fprintf(f, "lead: %s %s: %s mesh, %ld triangles: llvmpipe %.3f ms (rmse %.4f), scanlit "
                    "%.3f ms (rmse %.4f): renderer %.2fx", v[i].scene_name, v[i].method,
-                v[i].triangles, v[i].ms, v[i].rmse, v[s].ms, v[s].rmse, v[i].ms / v[s].ms);
+                bench_tess_name(v[i].tess, a, sizeof a), v[i].triangles, v[i].ms, v[i].rmse, v[s].ms, v[s].rmse, v[i].ms / v[s].ms);
         u = uniform_match(v, n, v[i].scene, gl, v[i].method, v[i].rmse);
         if (u < 0)
             fprintf(f, "; no uniform llvmpipe mesh is as accurate\n");
@@ -133,9 +138,9 @@ void bench_front_print(FILE *f, const bench_point *v, int n)
         double worst = 0.0;
         int worst_at, none = 0, points = 0, sc;
         for (i = 0; i < n; i++) {
-            char t1[16], t2[16];
+            char t1[24], t2[24];
             int m;
-            if (strcmp(v[i].renderer, name) != 0)
+            if (strcmp(v[i].renderer, name) != 0 || bench_tess_auto(v[i].tess))
                 continue;
             points++;
             m = bench_front_match(v, n, i);

@@ -25,7 +25,7 @@ typedef struct label_box {
 
 typedef struct label_req {
     double x, y;        /* the point */
-    char text[16];
+    char text[24];
     const char *colour;
     int priority, order;
 } label_req;

@@ -50,7 +50,7 @@ typedef struct scene_ctx {
     size_t scratch_bytes;
     double *t;                    /* per-frame times */
     sl_truth_mode truth_mode;     /* analytic, or mesh for a scene without that */
-    int own_tess;                 /* the scene's tess_override as loaded */
+    bench_tess own_tess;          /* the scene's tess_override and tess_error as loaded */
 } scene_ctx;
 
 static void ctx_free(scene_ctx *c)
@@ -89,7 +89,7 @@ static int make_truth(scene_ctx *c, int halfway, sl_error *err)
     return sl_truth_render(&t, c->truth_mode, c->truth[halfway], c->tmask[halfway], err);
 }
 
-static int build(scene_ctx *c, int tess, sl_error *err);
+static int build(scene_ctx *c, bench_tess tess, sl_error *err);
 
 /* The truth to measure against: the analytic one where the scene has it,
  * else the mesh truth of the scene built as its file tessellates it. */
@@ -118,7 +118,8 @@ static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c
     cli_base_name(path, c->name, sizeof c->name);
     if (cli_read_scene(&c->s, path, -1, NULL, &err) != SL_OK)
         goto fail;
-    c->own_tess = c->s.tess_override;
+    c->own_tess.stacks = c->s.tess_override;
+    c->own_tess.error = c->s.tess_error;
     c->s.jobs = cfg->jobs;
     if (cfg->width) {
         c->s.width = cfg->width;
@@ -153,10 +154,11 @@ static long triangles_of(const sl_scene *s)
 }
 
 /* Builds at `tess` and makes room for the scratch the build needs. */
-static int build(scene_ctx *c, int tess, sl_error *err)
+static int build(scene_ctx *c, bench_tess tess, sl_error *err)
 {
     size_t need;
-    c->s.tess_override = tess;
+    c->s.tess_override = tess.stacks;
+    c->s.tess_error = tess.error;
     if (sl_scene_build(&c->s, err) != SL_OK)
         return SL_FAIL;
     need = sl_scene_scratch_bytes(&c->s);
@@ -170,7 +172,7 @@ static int build(scene_ctx *c, int tess, sl_error *err)
     return SL_OK;
 }
 
-static void fill_point(const scene_ctx *c, const char *renderer, const char *method, int tess,
+static void fill_point(const scene_ctx *c, const char *renderer, const char *method, bench_tess tess,
                        double ms, const sl_metrics *m, bench_point *p)
 {
     memset(p, 0, sizeof *p);
@@ -200,7 +202,7 @@ static int sweep_count(const scene_ctx *c, int n)
     return c->truth_mode == SL_TRUTH_MESH ? (n > 0) : n;
 }
 
-static int sweep_tess(const scene_ctx *c, const int *tess, int k)
+static bench_tess sweep_tess(const scene_ctx *c, const bench_tess *tess, int k)
 {
     return c->truth_mode == SL_TRUTH_MESH ? c->own_tess : tess[k];
 }
@@ -222,7 +224,7 @@ static int time_frames(scene_ctx *c, sl_framebuffer *fb, int repeat, double *ms,
     return SL_OK;
 }
 
-static int scanlit_point(bench_config *cfg, scene_ctx *c, int method, int tess, const char *label,
+static int scanlit_point(bench_config *cfg, scene_ctx *c, int method, bench_tess tess, const char *label,
                          bench_point *p)
 {
     size_t n = (size_t)c->s.width * (size_t)c->s.height, i;
@@ -272,7 +274,7 @@ static int gl_fixed_function(const sl_scene *s)
  * the two times compare the renderers alone.
  * driver: "llvmpipe" or "softpipe", checked against GL_RENDERER.
  * Returns 0 with *got = 1 on a point, 0 with *got = 0 when skipped. */
-static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int repeat,
+static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, bench_tess tess, int repeat,
                     const char *driver, const char *name, bench_point *p, int *got)
 {
     sl_render_opts keep = c->s.opts;
@@ -284,7 +286,7 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
     *got = 0;
     snprintf(label, sizeof label, "%s", name);
     bench_progress(cfg, c->name, label, gouraud ? "gouraud" : "phong", tess);
-    if (tess == BENCH_TESS_AUTO) {
+    if (bench_tess_auto(tess)) {
         /* scanlit's own auto mesh of the method, the triangles scanlit's
          * auto point draws (refined for the scene's equation) */
         c->s.opts.shading = gouraud ? SL_SHADE_GOURAUD : SL_SHADE_PHONG;
@@ -296,7 +298,7 @@ static int gl_point(bench_config *cfg, scene_ctx *c, int gouraud, int tess, int 
     } else if (gouraud && !gl_fixed_function(&c->s)) {
         fprintf(stderr, "bench: %s: OpenGL would draw Gouraud with %s, not fixed function; "
                 "point skipped\n", c->name, sl_gl_method(&c->s, SL_GL_AUTO));
-    } else if ((tess == BENCH_TESS_AUTO || (rc = build(c, tess, &err)) == SL_OK) &&
+    } else if ((bench_tess_auto(tess) || (rc = build(c, tess, &err)) == SL_OK) &&
                (rc = sl_gl_render(&c->s, c->rgb, c->mask, renderer, sizeof renderer, &err)) == SL_OK) {
         if (!strstr(renderer, driver)) {
             fprintf(stderr, "bench: the GL renderer is '%s', not %s; %s points skipped\n", renderer,
@@ -542,7 +544,7 @@ static int probe_frame(scene_ctx *c, int gl, char *renderer, size_t size, sl_ren
     return SL_OK;
 }
 
-int bench_probe(const char *scene, int method, int gl, int tess, int width, int height)
+int bench_probe(const char *scene, int method, int gl, bench_tess tess, int width, int height)
 {
     bench_config cfg;
     scene_ctx c;
@@ -573,7 +575,7 @@ int bench_probe(const char *scene, int method, int gl, int tess, int width, int 
                      sl_gl_method(&c.s, SL_GL_AUTO));
         goto fail;
     }
-    if (build(&c, tess >= 0 ? tess : c.s.tess_override, &err) != SL_OK ||
+    if (build(&c, tess.stacks != BENCH_TESS_OWN ? tess : c.own_tess, &err) != SL_OK ||
         probe_frame(&c, gl, renderer, sizeof renderer, &st, &err) != SL_OK)
         goto fail;
     printf("renderer=%s\nmethod=%s\ntriangles=%ld\n", renderer, sl_shading_name(c.s.opts.shading),

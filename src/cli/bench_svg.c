@@ -6,14 +6,17 @@
  * Each scanlit method is one series: a <polyline data-method="NAME"> through
  * its fixed tessellations in increasing order, a marker a point (colour and
  * shape from the method's index, so a method looks the same in every run),
- * and its `auto` point as a hollow marker labelled "auto" (in a <g
- * class="auto">); each fixed point is labelled with its stacks.  The
+ * and its `auto` points (`auto:E` for a ladder of targets E, coarse to
+ * fine, then the default `auto`) as hollow markers (each in a <g
+ * class="auto">) on a dotted <polyline class="auto-series"> of their
+ * own, labelled "auto" or "auto:E"; each fixed point is labelled with its
+ * stacks.  The
  * Pareto front over all scanlit points of the scene (no other point is
  * both faster and more accurate) is a wide grey step line beneath.  The
  * OpenGL points are hollow black (llvmpipe) or grey (softpipe) squares
  * (Gouraud) and diamonds (Phong) on dashed lines, each labelled with its
- * stacks; their `auto` point, drawn on scanlit's own auto mesh, filled and
- * labelled "auto mesh".  Labels never
+ * stacks; their `auto` points, drawn on scanlit's own auto meshes, filled
+ * and labelled "auto mesh" (or "auto:E mesh").  Labels never
  * overlap one another or a marker (bench_labels.c places each beside its
  * point or drops it: the OpenGL points' first, then `auto`, then the
  * scanlit stacks, fewest stacks first).  Ticks at 1, 2, 5
@@ -209,27 +212,35 @@ static void draw_frame(FILE *f, const axis *ax, const axis *ay, const bench_poin
                "</text>\n", PLOT_L - 50, 0.5 * (PLOT_T + PLOT_B));
 }
 
+/* Fixed tessellations by stacks; `auto` ones coarse to fine: the larger
+ * target error first, the default (0) last. */
 static int by_tess(const void *a, const void *b)
 {
     const bench_point *x = *(const bench_point *const *)a, *y = *(const bench_point *const *)b;
-    return (x->tess > y->tess) - (x->tess < y->tess);
+    if (x->tess.stacks != y->tess.stacks)
+        return (x->tess.stacks > y->tess.stacks) - (x->tess.stacks < y->tess.stacks);
+    return (x->tess.error < y->tess.error) - (x->tess.error > y->tess.error);
 }
 
-/* The points of one series, fixed tessellations sorted; *autop: the `auto` one. */
+/* The points of one series: the fixed tessellations sorted into v (the
+ * count returned), the `auto` ones into a (*na of them), coarse to fine. */
 static int gather(const bench_point *p, int n, int scene, const char *renderer,
-                  const char *method, const bench_point **v, const bench_point **autop)
+                  const char *method, const bench_point **v, const bench_point **a, int *na)
 {
     int i, m = 0;
-    *autop = NULL;
+    *na = 0;
     for (i = 0; i < n; i++) {
         if (p[i].scene != scene || strcmp(p[i].renderer, renderer) || strcmp(p[i].method, method))
             continue;
-        if (p[i].tess == BENCH_TESS_AUTO)
-            *autop = &p[i];
-        else if (m < MAX_SERIES)
+        if (bench_tess_auto(p[i].tess)) {
+            if (*na < MAX_SERIES)
+                a[(*na)++] = &p[i];
+        } else if (m < MAX_SERIES) {
             v[m++] = &p[i];
+        }
     }
     qsort(v, (size_t)m, sizeof *v, by_tess);
+    qsort(a, (size_t)*na, sizeof *a, by_tess);
     return m;
 }
 
@@ -243,15 +254,15 @@ static void polyline(FILE *f, const axis *ax, const axis *ay, const bench_point 
 }
 
 /* Label priorities: lower is placed first. */
-enum { PRI_REF, PRI_AUTO, PRI_STACKS };
+enum { PRI_REF, PRI_AUTO, PRI_AUTO_E, PRI_STACKS };
 
 static void scanlit_series(FILE *f, const axis *ax, const axis *ay, const bench_point *p, int n,
                            int scene, const char *method, bench_labels *lab)
 {
-    const bench_point *v[MAX_SERIES], *autop;
-    int m = gather(p, n, scene, "scanlit", method, v, &autop), i, slot = method_slot(method);
+    const bench_point *v[MAX_SERIES], *a[MAX_SERIES];
+    int na, m = gather(p, n, scene, "scanlit", method, v, a, &na), i, slot = method_slot(method);
     const char *colour = palette[slot % 8];
-    char t[16];
+    char t[24];
     fprintf(f, "<polyline class=\"series\" data-method=\"");
     esc(f, method);
     fprintf(f, "\" fill=\"none\" stroke=\"%s\" stroke-width=\"1.8\"", colour);
@@ -263,38 +274,44 @@ static void scanlit_series(FILE *f, const axis *ax, const axis *ay, const bench_
         bench_labels_want(lab, x, y, bench_tess_name(v[i]->tess, t, sizeof t), colour,
                           PRI_STACKS + i);
     }
-    if (autop) {
-        double x = map(ax, xval(autop)), y = map(ay, yval(autop));
+    if (na > 1) {
+        fprintf(f, "<polyline class=\"auto-series\" fill=\"none\" stroke=\"%s\" "
+                   "stroke-width=\"1.2\" stroke-dasharray=\"1.5 2.5\"", colour);
+        polyline(f, ax, ay, a, na);
+    }
+    for (i = 0; i < na; i++) {
+        double x = map(ax, xval(a[i])), y = map(ay, yval(a[i]));
         fprintf(f, "<g class=\"auto\">");
         marker(f, slot, x, y, "white", colour);
         fprintf(f, "</g>\n");
         bench_labels_marker(lab, x, y, MARKER_R);
-        bench_labels_want(lab, x, y, "auto", colour, PRI_AUTO);
+        bench_labels_want(lab, x, y, bench_tess_name(a[i]->tess, t, sizeof t), colour,
+                          a[i]->tess.error > 0.0f ? PRI_AUTO_E : PRI_AUTO);
     }
 }
 
 static void ref_series(FILE *f, const axis *ax, const axis *ay, const bench_point *p, int n,
                        int scene, const ref_style *r, bench_labels *lab)
 {
-    const bench_point *v[MAX_SERIES + 1], *autop;
-    int m = gather(p, n, scene, r->renderer, r->method, v, &autop), i;
-    char t[16];
-    if (autop)
-        v[m++] = autop;
-    if (m == 0)
+    const bench_point *v[2 * MAX_SERIES];
+    int na, m = gather(p, n, scene, r->renderer, r->method, v, v + MAX_SERIES, &na), i;
+    char t[24], label[24];
+    if (m + na == 0)
         return;
+    memmove(v + m, v + MAX_SERIES, (size_t)na * sizeof *v);
     fprintf(f, "<polyline class=\"reference\" fill=\"none\" stroke=\"%s\" stroke-width=\"1\" "
                "stroke-dasharray=\"4 3\"", r->colour);
-    polyline(f, ax, ay, v, autop ? m - 1 : m);
-    for (i = 0; i < m; i++) {
+    polyline(f, ax, ay, v, m);
+    for (i = 0; i < m + na; i++) {
         double x = map(ax, xval(v[i])), y = map(ay, yval(v[i]));
-        int a = v[i]->tess == BENCH_TESS_AUTO; /* on scanlit's auto mesh: filled */
+        int a = i >= m; /* on scanlit's auto mesh: filled */
         fputs(a ? "<g class=\"auto\">" : "", f);
         marker(f, r->shape, x, y, a ? r->colour : "white", r->colour);
         fputs(a ? "</g>\n" : "", f);
         bench_labels_marker(lab, x, y, MARKER_R);
-        bench_labels_want(lab, x, y, a ? "auto mesh" : bench_tess_name(v[i]->tess, t, sizeof t),
-                          r->colour, PRI_REF);
+        snprintf(label, sizeof label, "%s%s", bench_tess_name(v[i]->tess, t, sizeof t),
+                 a ? " mesh" : "");
+        bench_labels_want(lab, x, y, label, r->colour, PRI_REF);
     }
 }
 
@@ -388,7 +405,7 @@ static void legend(FILE *f, const bench_point *p, int n, int scene, const char *
                "stroke-opacity=\"0.16\" stroke-width=\"7\"/>\n", LEGEND_X, PLOT_T + 14 + 19.0 * row,
             LEGEND_X + 26, PLOT_T + 14 + 19.0 * row);
     legend_row(f, row++, -1, "none", "none", "", "Pareto front (scanlit)");
-    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">hollow: tess auto;"
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">hollow, dotted: auto, auto:E;"
                "</text>\n", LEGEND_X, PLOT_T + 20 + 19.0 * row);
     fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"#555555\">numbers: stacks"
                "</text>\n", LEGEND_X, PLOT_T + 34 + 19.0 * row);

@@ -28,31 +28,60 @@ void bench_points_free(bench_points *l)
     memset(l, 0, sizeof *l);
 }
 
-const char *bench_tess_name(int tess, char *buf, size_t size)
+const char *bench_tess_name(bench_tess tess, char *buf, size_t size)
 {
-    if (tess == BENCH_TESS_AUTO)
+    if (tess.stacks == BENCH_TESS_AUTO && tess.error > 0.0f)
+        snprintf(buf, size, "auto:%g", (double)tess.error);
+    else if (tess.stacks == BENCH_TESS_AUTO)
         snprintf(buf, size, "auto");
-    else if (tess == BENCH_TESS_OWN)
+    else if (tess.stacks == BENCH_TESS_OWN)
         snprintf(buf, size, "-");
     else
-        snprintf(buf, size, "%d", tess);
+        snprintf(buf, size, "%d", tess.stacks);
     return buf;
 }
 
-void bench_progress(bench_config *cfg, const char *scene, const char *what, const char *method,
-                    int tess)
+int bench_tess_parse(const char *s, bench_tess *out)
 {
-    char t[16];
+    char *end;
+    long v;
+    out->stacks = BENCH_TESS_AUTO;
+    out->error = 0.0f;
+    if (!strcmp(s, "auto"))
+        return 1;
+    if (!strncmp(s, "auto:", 5))
+        return sl_tess_error_parse(s + 5, &out->error);
+    v = strtol(s, &end, 10);
+    if (end == s || *end || v < 2 || v > SL_MAX_TESS)
+        return 0;
+    out->stacks = (int)v;
+    return 1;
+}
+
+int bench_tess_same(bench_tess a, bench_tess b)
+{
+    return a.stacks == b.stacks && a.error == b.error;
+}
+
+int bench_tess_auto(bench_tess t)
+{
+    return t.stacks == BENCH_TESS_AUTO;
+}
+
+void bench_progress(bench_config *cfg, const char *scene, const char *what, const char *method,
+                    bench_tess tess)
+{
+    char t[24];
     cfg->done++;
     if (cfg->progress)
-        fprintf(stderr, "\rbench [%3d/%3d] %-8s %-16s %-14s tess %-5s", cfg->done, cfg->total,
+        fprintf(stderr, "\rbench [%3d/%3d] %-8s %-16s %-14s tess %-8s", cfg->done, cfg->total,
                 scene, what, method, bench_tess_name(tess, t, sizeof t));
 }
 
 void bench_progress_end(const bench_config *cfg)
 {
     if (cfg->progress)
-        fprintf(stderr, "\r%78s\r", "");
+        fprintf(stderr, "\r%81s\r", "");
 }
 
 FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err)

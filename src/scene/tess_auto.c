@@ -13,7 +13,11 @@
  * estimated squared error, while the sum is above target^2 x the pixels
  * shaded (the fewest whose share is at least half the sum, or 1.5 times the
  * excess when that is less), and every contour triangle whose outline sags
- * more than TESS_SAG_PX pixels.  Marking an edge creates its midpoint;
+ * more than the outline's tolerance: TESS_SAG_PX pixels at the default
+ * target and finer, TESS_SAG_PX x target / TESS_DEFAULT_ERROR for a
+ * coarser one (a mesh asked for an error of 8 steps may sag as a uniform
+ * mesh of that error does, about 3 pixels, instead of spending most of its
+ * triangles on a tenth of a pixel of outline).  Marking an edge creates its midpoint;
  * the closure then marks the refinement edge of every triangle with a
  * marked edge, until none is left, so that bisecting every triangle along
  * its marked refinement edge (again, until no triangle has a marked edge)
@@ -60,6 +64,7 @@ typedef struct tess {
     int failed;           /* out of memory */
     double min_area;      /* MIN_AREA or MIN_AREA_FLAT */
     double target2;       /* the target error, squared */
+    double sag;           /* the outline's tolerance, pixels */
 } tess;
 
 static uint64_t edge_key(uint32_t a, uint32_t b)
@@ -299,7 +304,7 @@ static int mark_pass(tess *ts, double target)
     for (i = 0; i < ts->nt; i++) {
         const ttri *t = &ts->t[i];
         int sh = splittable(ts, t) && t->sq >= thr;
-        int sil = t->level < MAX_LEVEL && t->sag > TESS_SAG_PX;
+        int sil = t->level < MAX_LEVEL && t->sag > ts->sag;
         if (!sh && !sil)
             continue;
         if (!mark_edge(ts, t->v[0], t->v[1]))
@@ -540,6 +545,7 @@ int sl_tess_auto_mesh(const sl_scene *s, const sl_object *o, double target, sl_m
     if (!(target > 0.0))
         target = TESS_DEFAULT_ERROR;
     ts.target2 = target * target;
+    ts.sag = TESS_SAG_PX * (target > TESS_DEFAULT_ERROR ? target / TESS_DEFAULT_ERROR : 1.0);
     ok = o->kind == SL_OBJ_SPHERE ? base_sphere(&ts)
        : o->kind == SL_OBJ_TORUS ? base_torus(&ts) : base_plane(&ts, o->size);
     ok = ok && refine(&ts, target) && finish(&ts, out);

@@ -43,7 +43,8 @@ void tess_estimate_tri(const tess_view *v, const sl_vec3 p[3], const sl_vec3 n[3
                        tess_estimate *out);
 
 /* The default target of `auto` (tessellation RMSE, 8-bit steps, over the
- * object's pixels) and the outline's allowed sag in pixels. */
+ * object's pixels) and the outline's allowed sag in pixels at that target
+ * (a coarser target allows proportionally more: tess_auto.c). */
 #define TESS_DEFAULT_ERROR 0.28
 #define TESS_SAG_PX 0.1
 
