@@ -288,54 +288,104 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 #if SL_AVX2
 #define AVX2_FN SL_AVX2_FN
 
-/* shade_row eight columns a step (AVX2): the same operations as shade4 in
- * each lane; the columns past the row's last eight, the scalar loop's. */
+/* The 24 bytes of eight pixels in sl_rgb12_8's layout (each half's 12
+ * bytes and 4 zeros) stored at p, no byte past them written. */
+AVX2_FN void store24_packed(uint8_t *p, __m256i rgb12)
+{
+    __m256i v = _mm256_permutevar8x32_epi32(rgb12, _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 7, 7));
+    _mm_storeu_si128((__m128i *)(void *)p, _mm256_castsi256_si128(v));
+    _mm_storel_epi64((__m128i *)(void *)(p + 16), _mm256_extracti128_si256(v, 1));
+}
+
+/* The pixels of the lanes of m of an eight-column step at column x of a
+ * row `width` wide: all eight as 24 bytes; others by 16-byte
+ * read-modify-writes where the row holds the 4 bytes past each half
+ * (x + 10 <= width), else lane by lane. */
+AVX2_FN void store_step(uint8_t *p, __m256i rgb12, int m, int x, int width)
+{
+    if (m == 0xff) {
+        store24_packed(p, rgb12);
+    } else if (x + 10 <= width) {
+        sl_store12x2_avx2(p, p + 12, rgb12, m);
+    } else {
+        uint8_t px[32];
+        int l;
+        _mm256_storeu_si256((__m256i *)(void *)px, rgb12);
+        for (l = 0; l < 8; l++)
+            if (m >> l & 1)
+                memcpy(p + 3 * l, px + 16 * (l >> 2) + 3 * (l & 3), 3);
+    }
+}
+
+/* The planes of one row of shade_row8, in all eight lanes. */
+typedef struct row8 {
+    __m256 bz, bw, bR, bG, bB, dz, dw, dr, dg, db;
+    __m256i px;                   /* flat: the pixel in sl_rgb12_8's layout */
+} row8;
+
+/* One eight-column step at column x (centres xc) of the row whose depth
+ * and colour rows are zb and crow, the lanes of `live` only: the same
+ * operations as shade4 in each lane (the colour packed by sl_rgb12_8,
+ * which gives sse_unorm8's bytes). */
+AVX2_FN void step8(const row8 *q, float *zb, uint8_t *crow, int x, int width, __m256 xc,
+                   __m256 live, int gouraud)
+{
+    __m256 z = sl_clamp01_8(_mm256_add_ps(q->bz, _mm256_mul_ps(q->dz, xc)));
+    __m256 old = _mm256_loadu_ps(zb + x), pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), live);
+    __m256i px = q->px;
+    int m = _mm256_movemask_ps(pass);
+    if (!m)
+        return;
+    _mm256_storeu_ps(zb + x, _mm256_blendv_ps(old, z, pass));
+    if (gouraud) {
+        __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(q->bw, _mm256_mul_ps(q->dw, xc)));
+        px = sl_rgb12_8(_mm256_mul_ps(_mm256_add_ps(q->bR, _mm256_mul_ps(q->dr, xc)), inv),
+                        _mm256_mul_ps(_mm256_add_ps(q->bG, _mm256_mul_ps(q->dg, xc)), inv),
+                        _mm256_mul_ps(_mm256_add_ps(q->bB, _mm256_mul_ps(q->db, xc)), inv));
+    }
+    store_step(crow + 3 * (size_t)x, px, m, x, width);
+}
+
+/* shade_row eight columns a step (AVX2): the steps inside the span with
+ * every lane live, then the last one masked; columns past the row's last
+ * eight, the scalar loop's. */
 AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
 {
     size_t br = (size_t)(k->gl_top - row);
     float *zb = k->depth + br * (size_t)k->width;
     uint8_t *crow = k->color + br * k->stride;
-    const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_ps(8.0f);
+    const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
     row_base b;
-    __m256 bz, bw, bR, bG, bB, dz = _mm256_set1_ps(_mm_cvtss_f32(k->dz));
-    __m256 dw = _mm256_setzero_ps(), dr = dw, dg = dw, db = dw;
-    __m256i px = _mm256_setzero_si256();
-    int x;
+    row8 q;
+    __m256 xc;
+    int x = lo;
     row_base_at(k, row, &b, gouraud);
-    bz = _mm256_set_m128(b.z, b.z);
-    bw = bR = bG = bB = bz;
+    q.bz = _mm256_set_m128(b.z, b.z);
+    q.dz = _mm256_set1_ps(_mm_cvtss_f32(k->dz));
+    q.bw = q.bR = q.bG = q.bB = q.dw = q.dr = q.dg = q.db = _mm256_setzero_ps();
+    q.px = _mm256_setzero_si256();
     if (gouraud) {
-        bw = _mm256_set_m128(b.w, b.w); bR = _mm256_set_m128(b.r, b.r);
-        bG = _mm256_set_m128(b.g, b.g); bB = _mm256_set_m128(b.b, b.b);
-        dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
-        dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
+        q.bw = _mm256_set_m128(b.w, b.w); q.bR = _mm256_set_m128(b.r, b.r);
+        q.bG = _mm256_set_m128(b.g, b.g); q.bB = _mm256_set_m128(b.b, b.b);
+        q.dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); q.dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
+        q.dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); q.db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
     } else {
-        px = _mm256_set1_epi32((int)k->px[0]);
+        __m128i p4 = _mm_shuffle_epi8(_mm_set1_epi32((int)k->px[0]), pack);
+        q.px = _mm256_set_m128i(p4, p4);
     }
     k->fragments += hi - lo + 1;
-    for (x = lo; x <= hi; x += 8) {
-        __m256 xc, z, old, live, pass;
-        int m;
-        if (x + 7 >= k->width) { /* a step would pass the row's end */
-            row_pixels(k->t, zb, NULL, crow, SL_RGB888, (float)row + 0.5f, x, hi);
-            return;
-        }
-        xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes);
-        live = _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ);
-        z = sl_clamp01_8(_mm256_add_ps(bz, _mm256_mul_ps(dz, xc)));
-        old = _mm256_loadu_ps(zb + x);
-        pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), live);
-        if (!(m = _mm256_movemask_ps(pass)))
-            continue;
-        _mm256_storeu_ps(zb + x, _mm256_blendv_ps(old, z, pass));
-        if (gouraud) {
-            __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(bw, _mm256_mul_ps(dw, xc)));
-            px = sl_rgb8_8(_mm256_mul_ps(_mm256_add_ps(bR, _mm256_mul_ps(dr, xc)), inv),
-                           _mm256_mul_ps(_mm256_add_ps(bG, _mm256_mul_ps(dg, xc)), inv),
-                           _mm256_mul_ps(_mm256_add_ps(bB, _mm256_mul_ps(db, xc)), inv));
-        }
-        sl_store24_avx2(crow + 3 * (size_t)x, crow + 3 * (size_t)x + 12, px, m);
-    }
+    xc = _mm256_add_ps(_mm256_set1_ps((float)lo + 0.5f), lanes); /* exact: centres < 2^23 */
+    for (; x + 7 <= hi; x += 8, xc = _mm256_add_ps(xc, eight)) /* hi < width: inside the row */
+        step8(&q, zb, crow, x, k->width, xc, all, gouraud);
+    if (x > hi)
+        return;
+    if (x + 7 >= k->width) /* a step would pass the row's end */
+        row_pixels(k->t, zb, NULL, crow, SL_RGB888, (float)row + 0.5f, x, hi);
+    else
+        step8(&q, zb, crow, x, k->width, xc,
+              _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ), gouraud);
 }
 
 /* rows_walk with eight-column steps. */
