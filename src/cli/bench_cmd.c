@@ -25,14 +25,17 @@
 static const char *const default_scenes[] = {"models/sphere.scene", "models/torus.scene"};
 /* Steps of about 1.5x, so that between two meshes of one method the
  * front has a point near any error level; and the error-driven meshes
- * for a ladder of target errors, halving from 16 to 0.5 8-bit steps,
- * then the default target (the 8-bit floor), so that the model's share
- * of the lead is there at every error level, not only at the finest. */
+ * for a ladder of target errors in steps of about the square root of 2,
+ * from 16 8-bit steps to 0.05 with the default target (the 8-bit floor,
+ * 0.28) among them, so that the model's share of the lead is there at
+ * every error level, not only at the default one. */
 #define AUTO_AT(e) {BENCH_TESS_AUTO, e}
 static const bench_tess default_tess[] = {
     {4, 0}, {6, 0}, {8, 0}, {12, 0}, {16, 0}, {24, 0}, {32, 0}, {48, 0}, {64, 0}, {96, 0},
-    {128, 0}, {192, 0}, {256, 0}, AUTO_AT(16.0f), AUTO_AT(8.0f), AUTO_AT(4.0f), AUTO_AT(2.0f),
-    AUTO_AT(1.0f), AUTO_AT(0.5f), AUTO_AT(0.0f)};
+    {128, 0}, {192, 0}, {256, 0},
+    AUTO_AT(16.0f), AUTO_AT(11.0f), AUTO_AT(8.0f), AUTO_AT(5.6f), AUTO_AT(4.0f), AUTO_AT(2.8f),
+    AUTO_AT(2.0f), AUTO_AT(1.4f), AUTO_AT(1.0f), AUTO_AT(0.7f), AUTO_AT(0.5f), AUTO_AT(0.35f),
+    AUTO_AT(0.0f), AUTO_AT(0.2f), AUTO_AT(0.14f), AUTO_AT(0.1f), AUTO_AT(0.07f), AUTO_AT(0.05f)};
 static const int softpipe_tess[] = {8, 32, 128};
 
 static void bench_usage(FILE *f)
@@ -60,7 +63,8 @@ static void bench_usage(FILE *f)
         "  --tess 4,8,...,auto tessellations: stacks, auto:E (the error-driven mesh\n"
         "                      for target E) or auto (the default target); default\n"
         "                      4,6,8,12,...,192,256 (steps of about 1.5x), auto:16,\n"
-        "                      auto:8, auto:4, auto:2, auto:1, auto:0.5 and auto\n"
+        "                      auto:11, auto:8, ... auto:0.05 (steps of about 1.4x)\n"
+        "                      and auto\n"
         "  --no-gl             leave out the OpenGL points\n"
         "  --threads N         time scanlit drawing with N threads (default 1); run\n"
         "                      once with 1 and once with N for the speed-up\n"
