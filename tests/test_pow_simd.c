@@ -1,12 +1,14 @@
 /* test_pow_simd.c — src/core/pow_simd.h, exact Phong's power in vector
  * lanes: within one ulp of the correctly rounded x^n everywhere tested and
  * correctly rounded almost everywhere, sl_spec_pow's special cases, the
- * SSE2 and AVX2 versions the same bits. */
+ * tables against the C library, the SSE2 and AVX2 versions the same
+ * bits. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -95,6 +97,26 @@ static void test_special_cases(void **state)
     }
 }
 
+/* The tables of pow_tables.c: r_j within 2^-9 of 1 / c_j with at most 9
+ * significant bits (so that m r_j is exact for a 24-bit mantissa), u =
+ * m r_j - 1 under 0.0046 over the whole interval of j, l_j = -log2 r_j
+ * and t_j = 2^(j / 64) to within an ulp of the C library's. */
+static void test_tables(void **state)
+{
+    int j;
+    (void)state;
+    for (j = 0; j < 128; j++) {
+        double c = 1.0 + (j + 0.5) / 128.0, r = sl_pow_r[j], lo = 1.0 + j / 128.0, hi = lo + 1.0 / 128.0;
+        double scaled = ldexp(r, 9 - ilogb(r) - 1);
+        assert_true(fabs(r * c - 1.0) <= ldexp(1.0, -9));
+        assert_true(scaled == floor(scaled)); /* 9 significant bits */
+        assert_true(fabs(lo * r - 1.0) < 0.0046 && fabs(hi * r - 1.0) < 0.0046);
+        assert_true(fabs(sl_pow_l[j] + log2(r)) <= 2.0 * DBL_EPSILON);
+    }
+    for (j = 0; j < 64; j++)
+        assert_true(fabs(sl_pow_t[j] - exp2(j / 64.0)) <= sl_pow_t[j] * DBL_EPSILON);
+}
+
 static void test_sse2_and_avx2_agree(void **state)
 {
 #if SL_AVX2
@@ -133,6 +155,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_within_one_ulp),
         cmocka_unit_test(test_special_cases),
+        cmocka_unit_test(test_tables),
         cmocka_unit_test(test_sse2_and_avx2_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
