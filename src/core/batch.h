@@ -36,14 +36,16 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
 #if SL_AVX2
 #include "simd_avx2.h"
 /* Exact Phong's fragments that passed the depth test, waiting to be shaded
- * eight at a time (shade_avx2.c): the tiny triangles' stamps hold a few
- * fragments each, the queue fills all eight lanes of the equation.  Their
- * colours are written in the order the fragments passed, so a pixel ends
- * with its last passing fragment's colour, as if shaded at once. */
+ * (shade_avx2.c): the tiny triangles' stamps hold a few fragments each,
+ * the queue fills all eight lanes of the equation, and SL_FRAGQ_GROUPS
+ * groups of eight are shaded together (their dependency chains overlap).
+ * Their colours are written in the order the fragments passed, so a pixel
+ * ends with its last passing fragment's colour, as if shaded at once. */
+#define SL_FRAGQ_GROUPS 8
 typedef struct sl_fragq {
-    float v[6][16];               /* P and N (not normalized) */
-    int32_t off[16];              /* the pixel's byte offset in the colour rows */
-    int n;                        /* waiting: fewer than eight between calls */
+    float v[6][8 * SL_FRAGQ_GROUPS + 8]; /* P and N (not normalized) */
+    int32_t off[8 * SL_FRAGQ_GROUPS + 8]; /* the pixel's byte offset in the colour rows */
+    int n;                        /* waiting: fewer than 8 SL_FRAGQ_GROUPS between calls */
     const sl_material *mat;       /* theirs */
 } sl_fragq;
 /* Eight triangles of the batch, set up (raster_avx2.c): lane l is triangle

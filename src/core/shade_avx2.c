@@ -4,10 +4,13 @@
  * raster_batch.c's phong_tiny draws a tiny triangle as four-column groups
  * and evaluates the equation in four lanes (sl_shade4).  Here a step is a
  * 4x2 stamp (boxes at most four columns wide) or 8x1 (up to eight), and
- * the equation is evaluated in eight lanes by shade8: sl_illuminate's
- * operations in the same order in each lane, IEEE single precision, no
- * fused multiply-add, the scalar power of each lane that needs one.  The
- * bytes are those of the scalar span loop.
+ * the passing fragments wait on a queue, whose groups of eight are
+ * shaded SL_FRAGQ_GROUPS at a time by shade_groups, stage by stage (a
+ * span's steps by shade8, one at a time): sl_illuminate's operations in
+ * the same order in each lane, IEEE single precision, no fused
+ * multiply-add, the power in lanes for exact Phong (pow_simd.h) and the
+ * scalar power of each lane otherwise.  The bytes are those of the scalar
+ * span loop.
  */
 #include <stddef.h>
 #include <string.h>
@@ -141,6 +144,143 @@ AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 
     }
 }
 
+/* ---- the equation over groups of eight, stage by stage -----------------
+ * shade8 is one long dependency chain a group (three normalizations, the
+ * power: a few hundred cycles), longer than the processor's window holds
+ * of the next group, so one group at a time runs at the chain's latency.
+ * shade_groups takes up to SL_FRAGQ_GROUPS groups and runs each stage over
+ * all of them before the next, so that their chains overlap.  Each lane
+ * goes through shade8's operations in the same order (the ambient sum,
+ * the same in every lane, once for all), so the bytes are shade8's. */
+
+AVX2_FN v3x8 load3_8(const float *const v[6], int k, int g)
+{
+    v3x8 o;
+    o.x = _mm256_loadu_ps(v[k] + 8 * g);
+    o.y = _mm256_loadu_ps(v[k + 1] + 8 * g);
+    o.z = _mm256_loadu_ps(v[k + 2] + 8 * g);
+    return o;
+}
+
+/* Stage two of one light: N.L and the diffuse sum of group g; its lanes
+ * in front, and there the specular base ((R.V) or (N.H)) into *base. */
+AVX2_FN int light_stage(const sl_lighting *env, const sl_eye_light *l, const sl_material *m,
+                        v3x8 P, v3x8 N, v3x8 V, int live, int spec, v3x8 *dif, __m256 *base)
+{
+    __m256 NdotL, lit;
+    v3x8 L;
+    int front;
+    if (l->directional) {
+        L = set3_8(l->pos);
+    } else {
+        v3x8 toL;
+        toL.x = _mm256_sub_ps(_mm256_set1_ps(l->pos.x), P.x);
+        toL.y = _mm256_sub_ps(_mm256_set1_ps(l->pos.y), P.y);
+        toL.z = _mm256_sub_ps(_mm256_set1_ps(l->pos.z), P.z);
+        L = normalize8(toL);
+    }
+    NdotL = dot8(N, L);
+    /* Kd*IL*max(N.L,0) */
+    lit = _mm256_mul_ps(_mm256_set1_ps(1.0f), _mm256_max_ps(NdotL, _mm256_setzero_ps()));
+    dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(_mm256_set1_ps(m->kd.x * l->IL.x), lit));
+    dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(_mm256_set1_ps(m->kd.y * l->IL.y), lit));
+    dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(_mm256_set1_ps(m->kd.z * l->IL.z), lit));
+    front = _mm256_movemask_ps(_mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ)) & live;
+    if (!front || !spec)
+        return 0; /* f_i = 0, or Ks*Is = 0: nothing added */
+    if (env->form == SL_SPECULAR_REFLECT) { /* R = 2(N.L)N - L, R.V */
+        __m256 two = _mm256_mul_ps(_mm256_set1_ps(2.0f), NdotL);
+        v3x8 R;
+        R.x = _mm256_sub_ps(_mm256_mul_ps(N.x, two), L.x);
+        R.y = _mm256_sub_ps(_mm256_mul_ps(N.y, two), L.y);
+        R.z = _mm256_sub_ps(_mm256_mul_ps(N.z, two), L.z);
+        *base = dot8(R, V);
+    } else { /* H = (L+V)/|L+V|, N.H */
+        v3x8 H;
+        H.x = _mm256_add_ps(L.x, V.x);
+        H.y = _mm256_add_ps(L.y, V.y);
+        H.z = _mm256_add_ps(L.z, V.z);
+        *base = dot8(N, normalize8(H));
+    }
+    return front;
+}
+
+/* The colours of groups 0..G-1 (P, N of group g at v[k] + 8 g; live[g]
+ * its lanes) as sl_rgb8_8 pixels in px[g]. */
+AVX2_FN void shade_groups(const sl_lighting *env, const sl_material *m, int sep, int vpow,
+                          const float *const v[6], const int *live, int G, __m256i *px)
+{
+    float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    v3x8 V[SL_FRAGQ_GROUPS], N[SL_FRAGQ_GROUPS], dif[SL_FRAGQ_GROUPS], spe[SL_FRAGQ_GROUPS], amb;
+    __m256 base[SL_FRAGQ_GROUPS];
+    int front[SL_FRAGQ_GROUPS], g, i, k;
+    for (g = 0; g < G; g++) { /* V, and N normalized */
+        if (env->viewer == SL_VIEWER_INFINITE) {
+            V[g] = set3_8(sl_v3(0.0f, 0.0f, 1.0f));
+        } else { /* V = normalize(-P) */
+            __m256 sign = _mm256_set1_ps(-0.0f);
+            v3x8 P = load3_8(v, 0, g);
+            P.x = _mm256_xor_ps(P.x, sign);
+            P.y = _mm256_xor_ps(P.y, sign);
+            P.z = _mm256_xor_ps(P.z, sign);
+            V[g] = normalize8(P);
+        }
+        N[g] = normalize8(load3_8(v, 3, g));
+        dif[g] = spe[g] = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
+    }
+    amb = set3_8(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
+    for (i = 0; i < env->nlights; i++) {
+        const sl_eye_light *l = &env->light[i];
+        __m256 ks[3];
+        int spec = (m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
+                   (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f);
+        /* Ka*Ia, the same in every lane */
+        amb.x = _mm256_add_ps(amb.x, _mm256_set1_ps((m->ka.x * l->Ia.x) * 1.0f));
+        amb.y = _mm256_add_ps(amb.y, _mm256_set1_ps((m->ka.y * l->Ia.y) * 1.0f));
+        amb.z = _mm256_add_ps(amb.z, _mm256_set1_ps((m->ka.z * l->Ia.z) * 1.0f));
+        for (g = 0; g < G; g++)
+            front[g] = light_stage(env, l, m, load3_8(v, 0, g), N[g], V[g], live[g], spec, &dif[g],
+                                   &base[g]);
+        ks[0] = _mm256_set1_ps(m->ks.x * l->Is.x);
+        ks[1] = _mm256_set1_ps(m->ks.y * l->Is.y);
+        ks[2] = _mm256_set1_ps(m->ks.z * l->Is.z);
+        for (g = 0; g < G; g++) { /* Ks*Is*max(R.V,0)^n */
+            __m256 pw;
+            if (!front[g])
+                continue;
+            if (vpow && n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
+                pw = sl_pow8(base[g], n, sl_mask8(front[g]));
+            } else { /* the scalar power of each lane: the bytes of the portable loops */
+                float b[8], p[8];
+                _mm256_storeu_ps(b, base[g]);
+                for (k = 0; k < 8; k++)
+                    p[k] = front[g] >> k & 1 ? 1.0f * sl_spec_pow(b[k], n) : 0.0f;
+                pw = _mm256_loadu_ps(p);
+            }
+            spe[g].x = _mm256_add_ps(spe[g].x, _mm256_mul_ps(ks[0], pw));
+            spe[g].y = _mm256_add_ps(spe[g].y, _mm256_mul_ps(ks[1], pw));
+            spe[g].z = _mm256_add_ps(spe[g].z, _mm256_mul_ps(ks[2], pw));
+        }
+    }
+    /* Ke + the sums, clamped together, or apart and then summed */
+    amb.x = _mm256_add_ps(_mm256_set1_ps(m->ke.x), amb.x);
+    amb.y = _mm256_add_ps(_mm256_set1_ps(m->ke.y), amb.y);
+    amb.z = _mm256_add_ps(_mm256_set1_ps(m->ke.z), amb.z);
+    for (g = 0; g < G; g++) {
+        __m256 c[3];
+        if (sep) {
+            c[0] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.x, dif[g].x)), sl_clamp01_8(spe[g].x));
+            c[1] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.y, dif[g].y)), sl_clamp01_8(spe[g].y));
+            c[2] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.z, dif[g].z)), sl_clamp01_8(spe[g].z));
+        } else {
+            c[0] = sl_clamp01_8(_mm256_add_ps(amb.x, _mm256_add_ps(dif[g].x, spe[g].x)));
+            c[1] = sl_clamp01_8(_mm256_add_ps(amb.y, _mm256_add_ps(dif[g].y, spe[g].y)));
+            c[2] = sl_clamp01_8(_mm256_add_ps(amb.z, _mm256_add_ps(dif[g].z, spe[g].z)));
+        }
+        px[g] = sl_rgb8_8(c[0], c[1], c[2]);
+    }
+}
+
 /* The lanes of an 8-bit mask, in order, as byte indices: those of the
  * low four bits, then those of the high four after them. */
 static const uint32_t compress_lo[16] = {
@@ -164,32 +304,28 @@ static inline void store_px(uint8_t *p, uint32_t v)
     p[2] = (uint8_t)(v >> 16);
 }
 
-/* Shades the queue's first eight fragments (live: the lanes in use) and
- * writes their pixels. */
-AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int live)
+/* Shades the queue's first `count` fragments (at most 8 SL_FRAGQ_GROUPS)
+ * and writes their pixels, in the queue's order. */
+AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int count)
 {
+    const float *const v[6] = {fq->v[0], fq->v[1], fq->v[2], fq->v[3], fq->v[4], fq->v[5]};
     uint8_t *color = r->fb->color;
-    uint32_t px[8];
-    __m256 c[3];
-    v3x8 P, N;
-    int k;
-    P.x = _mm256_loadu_ps(fq->v[0]); P.y = _mm256_loadu_ps(fq->v[1]); P.z = _mm256_loadu_ps(fq->v[2]);
-    N.x = _mm256_loadu_ps(fq->v[3]); N.y = _mm256_loadu_ps(fq->v[4]); N.z = _mm256_loadu_ps(fq->v[5]);
-    shade8(&r->env, fq->mat, r->opts.separate_specular != 0, P, N, live, sl_pow_in_lanes(r), c);
-    _mm256_storeu_si256((__m256i *)(void *)px, sl_rgb8_8(c[0], c[1], c[2]));
-    if (live == 255) { /* the common case: all eight */
-        for (k = 0; k < 8; k++)
-            store_px(color + fq->off[k], px[k]);
-        return;
-    }
-    for (k = 0; k < 8 && live >> k & 1; k++)
+    uint32_t px[8 * SL_FRAGQ_GROUPS];
+    __m256i pg[SL_FRAGQ_GROUPS];
+    int live[SL_FRAGQ_GROUPS], G = (count + 7) / 8, g, k;
+    for (g = 0; g < G; g++)
+        live[g] = count - 8 * g >= 8 ? 255 : (1 << (count - 8 * g)) - 1;
+    shade_groups(&r->env, fq->mat, r->opts.separate_specular != 0, sl_pow_in_lanes(r), v, live, G, pg);
+    for (g = 0; g < G; g++)
+        _mm256_storeu_si256((__m256i *)(void *)(px + 8 * g), pg[g]);
+    for (k = 0; k < count; k++)
         store_px(color + fq->off[k], px[k]);
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq)
 {
     if (fq->n)
-        shade_queued(r, fq, (1 << fq->n) - 1);
+        shade_queued(r, fq, fq->n);
     fq->n = 0;
 }
 
@@ -204,13 +340,15 @@ AVX2_FN void enqueue(const sl_renderer *r, sl_fragq *fq, int pm, const __m256 v[
 #undef SL_ENQ
     _mm256_storeu_si256((__m256i *)(void *)(fq->off + n), _mm256_permutevar8x32_epi32(off, perm));
     n += __builtin_popcount((unsigned)pm);
-    if (n >= 8) {
-        shade_queued(r, fq, 255);
-        n -= 8;
-#define SL_FRONT(k) _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + 8))
+    if (n >= 8 * SL_FRAGQ_GROUPS) {
+        const int full = 8 * SL_FRAGQ_GROUPS;
+        shade_queued(r, fq, full);
+        n -= full;
+#define SL_FRONT(k) _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + full))
         SL_FRONT(0); SL_FRONT(1); SL_FRONT(2); SL_FRONT(3); SL_FRONT(4); SL_FRONT(5); /* the rest to the front */
 #undef SL_FRONT
-        _mm256_storeu_si256((__m256i *)(void *)fq->off, _mm256_loadu_si256((const __m256i *)(const void *)(fq->off + 8)));
+        _mm256_storeu_si256((__m256i *)(void *)fq->off,
+                            _mm256_loadu_si256((const __m256i *)(const void *)(fq->off + full)));
     }
     fq->n = n;
 }
