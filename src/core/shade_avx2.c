@@ -50,98 +50,167 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
     return o;
 }
 
-/* One light added to the lanes' sums (light_simd.c's light4, w = 1). */
-AVX2_FN void light8(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x8 P,
-                    v3x8 N, v3x8 V, int live, int vpow, v3x8 *amb, v3x8 *dif, v3x8 *spe)
+/* What the equation takes of the lights and the material, in all lanes,
+ * made once a span, a queue's batch or eight vertices (the loops' stores
+ * through byte pointers would make the compiler read them again every
+ * step).  The ambient sum is the same in every lane, so it is added up
+ * here, in shade8's order. */
+typedef struct light_k {
+    __m256 pos[3];                /* point: eye-space position; directional: unit vector to it */
+    __m256 kdIL[3], ksIs[3];      /* Kd*IL, Ks*Is */
+    int directional, spec;        /* spec: Ks*Is is not 0 */
+} light_k;
+
+typedef struct phong_k {
+    __m256 amb[3];                /* Ke + (Ka*Ig + sum Ka*Ia) */
+    light_k l[SL_MAX_LIGHTS];
+    float n;                      /* the exponent */
+    int nlights, infinite, reflect, sep, vpow;
+} phong_k;
+
+AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep, int vpow, phong_k *k)
 {
-    float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
-    __m256 NdotL, lit, base, pw;
+    float a[3];
+    int i;
+    a[0] = m->ka.x * env->global_ambient.x; /* Ka*Ig */
+    a[1] = m->ka.y * env->global_ambient.y;
+    a[2] = m->ka.z * env->global_ambient.z;
+    k->n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    k->nlights = env->nlights;
+    k->infinite = env->viewer == SL_VIEWER_INFINITE;
+    k->reflect = env->form == SL_SPECULAR_REFLECT;
+    k->sep = sep;
+    k->vpow = vpow;
+    for (i = 0; i < env->nlights; i++) {
+        const sl_eye_light *l = &env->light[i];
+        light_k *o = &k->l[i];
+        a[0] = a[0] + (m->ka.x * l->Ia.x) * 1.0f; /* + Ka*Ia */
+        a[1] = a[1] + (m->ka.y * l->Ia.y) * 1.0f;
+        a[2] = a[2] + (m->ka.z * l->Ia.z) * 1.0f;
+        o->directional = l->directional;
+        o->pos[0] = _mm256_set1_ps(l->pos.x);
+        o->pos[1] = _mm256_set1_ps(l->pos.y);
+        o->pos[2] = _mm256_set1_ps(l->pos.z);
+        o->kdIL[0] = _mm256_set1_ps(m->kd.x * l->IL.x);
+        o->kdIL[1] = _mm256_set1_ps(m->kd.y * l->IL.y);
+        o->kdIL[2] = _mm256_set1_ps(m->kd.z * l->IL.z);
+        o->ksIs[0] = _mm256_set1_ps(m->ks.x * l->Is.x);
+        o->ksIs[1] = _mm256_set1_ps(m->ks.y * l->Is.y);
+        o->ksIs[2] = _mm256_set1_ps(m->ks.z * l->Is.z);
+        o->spec = (m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
+                  (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f);
+    }
+    k->amb[0] = _mm256_set1_ps(m->ke.x + a[0]); /* Ke + the ambient sum */
+    k->amb[1] = _mm256_set1_ps(m->ke.y + a[1]);
+    k->amb[2] = _mm256_set1_ps(m->ke.z + a[2]);
+}
+
+/* V = normalize(-P), or (0, 0, 1) for the infinite viewer. */
+AVX2_FN v3x8 view8(const phong_k *k, v3x8 P)
+{
+    __m256 sign = _mm256_set1_ps(-0.0f);
+    if (k->infinite)
+        return set3_8(sl_v3(0.0f, 0.0f, 1.0f));
+    P.x = _mm256_xor_ps(P.x, sign);
+    P.y = _mm256_xor_ps(P.y, sign);
+    P.z = _mm256_xor_ps(P.z, sign);
+    return normalize8(P);
+}
+
+/* One light (light_simd.c's light4, w = 1): N.L and the diffuse sum in the
+ * lanes; returns its lanes in front (of live), with the specular base
+ * ((R.V) or (N.H)) there in *base; 0 when no specular term is added (f_i
+ * = 0 in every lane, or Ks*Is = 0). */
+AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8 V, int live,
+                        v3x8 *dif, __m256 *base)
+{
+    __m256 NdotL, lit;
     v3x8 L;
-    int front, k;
+    int front;
     if (l->directional) {
-        L = set3_8(l->pos);
+        L.x = l->pos[0];
+        L.y = l->pos[1];
+        L.z = l->pos[2];
     } else {
         v3x8 toL;
-        toL.x = _mm256_sub_ps(_mm256_set1_ps(l->pos.x), P.x);
-        toL.y = _mm256_sub_ps(_mm256_set1_ps(l->pos.y), P.y);
-        toL.z = _mm256_sub_ps(_mm256_set1_ps(l->pos.z), P.z);
+        toL.x = _mm256_sub_ps(l->pos[0], P.x);
+        toL.y = _mm256_sub_ps(l->pos[1], P.y);
+        toL.z = _mm256_sub_ps(l->pos[2], P.z);
         L = normalize8(toL);
     }
     NdotL = dot8(N, L);
-    /* Ka*Ia + Kd*IL*max(N.L,0) */
-    amb->x = _mm256_add_ps(amb->x, _mm256_set1_ps((m->ka.x * l->Ia.x) * 1.0f));
-    amb->y = _mm256_add_ps(amb->y, _mm256_set1_ps((m->ka.y * l->Ia.y) * 1.0f));
-    amb->z = _mm256_add_ps(amb->z, _mm256_set1_ps((m->ka.z * l->Ia.z) * 1.0f));
+    /* Kd*IL*max(N.L,0) */
     lit = _mm256_mul_ps(_mm256_set1_ps(1.0f), _mm256_max_ps(NdotL, _mm256_setzero_ps()));
-    dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(_mm256_set1_ps(m->kd.x * l->IL.x), lit));
-    dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(_mm256_set1_ps(m->kd.y * l->IL.y), lit));
-    dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(_mm256_set1_ps(m->kd.z * l->IL.z), lit));
+    dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(l->kdIL[0], lit));
+    dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(l->kdIL[1], lit));
+    dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(l->kdIL[2], lit));
     front = _mm256_movemask_ps(_mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ)) & live;
-    if (!front || !((m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
-                    (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f)))
-        return; /* f_i = 0, or Ks*Is = 0: nothing added */
-    if (env->form == SL_SPECULAR_REFLECT) { /* R = 2(N.L)N - L, R.V */
+    if (!front || !l->spec)
+        return 0;
+    if (k->reflect) { /* R = 2(N.L)N - L, R.V */
         __m256 two = _mm256_mul_ps(_mm256_set1_ps(2.0f), NdotL);
         v3x8 R;
         R.x = _mm256_sub_ps(_mm256_mul_ps(N.x, two), L.x);
         R.y = _mm256_sub_ps(_mm256_mul_ps(N.y, two), L.y);
         R.z = _mm256_sub_ps(_mm256_mul_ps(N.z, two), L.z);
-        base = dot8(R, V);
+        *base = dot8(R, V);
     } else { /* H = (L+V)/|L+V|, N.H */
         v3x8 H;
         H.x = _mm256_add_ps(L.x, V.x);
         H.y = _mm256_add_ps(L.y, V.y);
         H.z = _mm256_add_ps(L.z, V.z);
-        base = dot8(N, normalize8(H));
+        *base = dot8(N, normalize8(H));
     }
-    if (vpow && n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
-        pw = sl_pow8(base, n, sl_mask8(front));
+    return front;
+}
+
+/* Ks*Is*max(base,0)^n of the lanes of front added to *spe. */
+AVX2_FN void spec_stage(const phong_k *k, const light_k *l, __m256 base, int front, v3x8 *spe)
+{
+    __m256 pw;
+    if (k->vpow && k->n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
+        pw = sl_pow8(base, k->n, sl_mask8(front));
     } else { /* the scalar power of each lane: the bytes of the portable loops */
         float b[8], p[8];
+        int i;
         _mm256_storeu_ps(b, base);
-        for (k = 0; k < 8; k++)
-            p[k] = front >> k & 1 ? 1.0f * sl_spec_pow(b[k], n) : 0.0f;
+        for (i = 0; i < 8; i++)
+            p[i] = front >> i & 1 ? 1.0f * sl_spec_pow(b[i], k->n) : 0.0f;
         pw = _mm256_loadu_ps(p);
     }
-    /* Ks*Is*max(R.V,0)^n */
-    spe->x = _mm256_add_ps(spe->x, _mm256_mul_ps(_mm256_set1_ps(m->ks.x * l->Is.x), pw));
-    spe->y = _mm256_add_ps(spe->y, _mm256_mul_ps(_mm256_set1_ps(m->ks.y * l->Is.y), pw));
-    spe->z = _mm256_add_ps(spe->z, _mm256_mul_ps(_mm256_set1_ps(m->ks.z * l->Is.z), pw));
+    spe->x = _mm256_add_ps(spe->x, _mm256_mul_ps(l->ksIs[0], pw));
+    spe->y = _mm256_add_ps(spe->y, _mm256_mul_ps(l->ksIs[1], pw));
+    spe->z = _mm256_add_ps(spe->z, _mm256_mul_ps(l->ksIs[2], pw));
+}
+
+/* Ke + the sums, clamped together, or apart and then summed. */
+AVX2_FN void colour8(const phong_k *k, v3x8 dif, v3x8 spe, __m256 c[3])
+{
+    if (k->sep) {
+        c[0] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(k->amb[0], dif.x)), sl_clamp01_8(spe.x));
+        c[1] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(k->amb[1], dif.y)), sl_clamp01_8(spe.y));
+        c[2] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(k->amb[2], dif.z)), sl_clamp01_8(spe.z));
+    } else {
+        c[0] = sl_clamp01_8(_mm256_add_ps(k->amb[0], _mm256_add_ps(dif.x, spe.x)));
+        c[1] = sl_clamp01_8(_mm256_add_ps(k->amb[1], _mm256_add_ps(dif.y, spe.y)));
+        c[2] = sl_clamp01_8(_mm256_add_ps(k->amb[2], _mm256_add_ps(dif.z, spe.z)));
+    }
 }
 
 /* sl_shade4 in eight lanes: the colour (sl_terms_color) at P, N. */
-AVX2_FN void shade8(const sl_lighting *env, const sl_material *m, int sep, v3x8 P, v3x8 N, int live,
-                    int vpow, __m256 c[3])
+AVX2_FN void shade8(const phong_k *k, v3x8 P, v3x8 N, int live, __m256 c[3])
 {
-    v3x8 V, amb, dif, spe;
+    v3x8 V = view8(k, P), dif, spe;
     int i;
-    if (env->viewer == SL_VIEWER_INFINITE) {
-        V = set3_8(sl_v3(0.0f, 0.0f, 1.0f));
-    } else { /* V = normalize(-P) */
-        __m256 sign = _mm256_set1_ps(-0.0f);
-        V.x = _mm256_xor_ps(P.x, sign);
-        V.y = _mm256_xor_ps(P.y, sign);
-        V.z = _mm256_xor_ps(P.z, sign);
-        V = normalize8(V);
-    }
     N = normalize8(N);
-    amb = set3_8(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
     dif = spe = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
-    for (i = 0; i < env->nlights; i++)
-        light8(env, &env->light[i], m, P, N, V, live, vpow, &amb, &dif, &spe);
-    /* Ke + the sums, clamped together, or apart and then summed */
-    amb.x = _mm256_add_ps(_mm256_set1_ps(m->ke.x), amb.x);
-    amb.y = _mm256_add_ps(_mm256_set1_ps(m->ke.y), amb.y);
-    amb.z = _mm256_add_ps(_mm256_set1_ps(m->ke.z), amb.z);
-    if (sep) {
-        c[0] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.x, dif.x)), sl_clamp01_8(spe.x));
-        c[1] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.y, dif.y)), sl_clamp01_8(spe.y));
-        c[2] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.z, dif.z)), sl_clamp01_8(spe.z));
-    } else {
-        c[0] = sl_clamp01_8(_mm256_add_ps(amb.x, _mm256_add_ps(dif.x, spe.x)));
-        c[1] = sl_clamp01_8(_mm256_add_ps(amb.y, _mm256_add_ps(dif.y, spe.y)));
-        c[2] = sl_clamp01_8(_mm256_add_ps(amb.z, _mm256_add_ps(dif.z, spe.z)));
+    for (i = 0; i < k->nlights; i++) {
+        __m256 base = _mm256_setzero_ps();
+        int front = light_stage(k, &k->l[i], P, N, V, live, &dif, &base);
+        if (front)
+            spec_stage(k, &k->l[i], base, front, &spe);
     }
+    colour8(k, dif, spe, c);
 }
 
 /* ---- the equation over groups of eight, stage by stage -----------------
@@ -162,121 +231,32 @@ AVX2_FN v3x8 load3_8(const float *const v[6], int k, int g)
     return o;
 }
 
-/* Stage two of one light: N.L and the diffuse sum of group g; its lanes
- * in front, and there the specular base ((R.V) or (N.H)) into *base. */
-AVX2_FN int light_stage(const sl_lighting *env, const sl_eye_light *l, const sl_material *m,
-                        v3x8 P, v3x8 N, v3x8 V, int live, int spec, v3x8 *dif, __m256 *base)
+/* The pixels (sl_rgb8_8) of groups 0..G-1 in px[g]: P, N of group g at
+ * v[k] + 8 g, live[g] its lanes. */
+AVX2_FN void shade_groups(const phong_k *k, const float *const v[6], const int *live, int G,
+                          __m256i *px)
 {
-    __m256 NdotL, lit;
-    v3x8 L;
-    int front;
-    if (l->directional) {
-        L = set3_8(l->pos);
-    } else {
-        v3x8 toL;
-        toL.x = _mm256_sub_ps(_mm256_set1_ps(l->pos.x), P.x);
-        toL.y = _mm256_sub_ps(_mm256_set1_ps(l->pos.y), P.y);
-        toL.z = _mm256_sub_ps(_mm256_set1_ps(l->pos.z), P.z);
-        L = normalize8(toL);
-    }
-    NdotL = dot8(N, L);
-    /* Kd*IL*max(N.L,0) */
-    lit = _mm256_mul_ps(_mm256_set1_ps(1.0f), _mm256_max_ps(NdotL, _mm256_setzero_ps()));
-    dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(_mm256_set1_ps(m->kd.x * l->IL.x), lit));
-    dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(_mm256_set1_ps(m->kd.y * l->IL.y), lit));
-    dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(_mm256_set1_ps(m->kd.z * l->IL.z), lit));
-    front = _mm256_movemask_ps(_mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ)) & live;
-    if (!front || !spec)
-        return 0; /* f_i = 0, or Ks*Is = 0: nothing added */
-    if (env->form == SL_SPECULAR_REFLECT) { /* R = 2(N.L)N - L, R.V */
-        __m256 two = _mm256_mul_ps(_mm256_set1_ps(2.0f), NdotL);
-        v3x8 R;
-        R.x = _mm256_sub_ps(_mm256_mul_ps(N.x, two), L.x);
-        R.y = _mm256_sub_ps(_mm256_mul_ps(N.y, two), L.y);
-        R.z = _mm256_sub_ps(_mm256_mul_ps(N.z, two), L.z);
-        *base = dot8(R, V);
-    } else { /* H = (L+V)/|L+V|, N.H */
-        v3x8 H;
-        H.x = _mm256_add_ps(L.x, V.x);
-        H.y = _mm256_add_ps(L.y, V.y);
-        H.z = _mm256_add_ps(L.z, V.z);
-        *base = dot8(N, normalize8(H));
-    }
-    return front;
-}
-
-/* The colours of groups 0..G-1 (P, N of group g at v[k] + 8 g; live[g]
- * its lanes) as sl_rgb8_8 pixels in px[g]. */
-AVX2_FN void shade_groups(const sl_lighting *env, const sl_material *m, int sep, int vpow,
-                          const float *const v[6], const int *live, int G, __m256i *px)
-{
-    float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
-    v3x8 V[SL_FRAGQ_GROUPS], N[SL_FRAGQ_GROUPS], dif[SL_FRAGQ_GROUPS], spe[SL_FRAGQ_GROUPS], amb;
+    v3x8 V[SL_FRAGQ_GROUPS], N[SL_FRAGQ_GROUPS], dif[SL_FRAGQ_GROUPS], spe[SL_FRAGQ_GROUPS];
     __m256 base[SL_FRAGQ_GROUPS];
-    int front[SL_FRAGQ_GROUPS], g, i, k;
+    int front[SL_FRAGQ_GROUPS], g, i;
     for (g = 0; g < G; g++) { /* V, and N normalized */
-        if (env->viewer == SL_VIEWER_INFINITE) {
-            V[g] = set3_8(sl_v3(0.0f, 0.0f, 1.0f));
-        } else { /* V = normalize(-P) */
-            __m256 sign = _mm256_set1_ps(-0.0f);
-            v3x8 P = load3_8(v, 0, g);
-            P.x = _mm256_xor_ps(P.x, sign);
-            P.y = _mm256_xor_ps(P.y, sign);
-            P.z = _mm256_xor_ps(P.z, sign);
-            V[g] = normalize8(P);
-        }
+        V[g] = view8(k, load3_8(v, 0, g));
         N[g] = normalize8(load3_8(v, 3, g));
         dif[g] = spe[g] = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
     }
-    amb = set3_8(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
-    for (i = 0; i < env->nlights; i++) {
-        const sl_eye_light *l = &env->light[i];
-        __m256 ks[3];
-        int spec = (m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
-                   (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f);
-        /* Ka*Ia, the same in every lane */
-        amb.x = _mm256_add_ps(amb.x, _mm256_set1_ps((m->ka.x * l->Ia.x) * 1.0f));
-        amb.y = _mm256_add_ps(amb.y, _mm256_set1_ps((m->ka.y * l->Ia.y) * 1.0f));
-        amb.z = _mm256_add_ps(amb.z, _mm256_set1_ps((m->ka.z * l->Ia.z) * 1.0f));
-        for (g = 0; g < G; g++)
-            front[g] = light_stage(env, l, m, load3_8(v, 0, g), N[g], V[g], live[g], spec, &dif[g],
+    for (i = 0; i < k->nlights; i++) {
+        for (g = 0; g < G; g++) {
+            base[g] = _mm256_setzero_ps();
+            front[g] = light_stage(k, &k->l[i], load3_8(v, 0, g), N[g], V[g], live[g], &dif[g],
                                    &base[g]);
-        ks[0] = _mm256_set1_ps(m->ks.x * l->Is.x);
-        ks[1] = _mm256_set1_ps(m->ks.y * l->Is.y);
-        ks[2] = _mm256_set1_ps(m->ks.z * l->Is.z);
-        for (g = 0; g < G; g++) { /* Ks*Is*max(R.V,0)^n */
-            __m256 pw;
-            if (!front[g])
-                continue;
-            if (vpow && n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
-                pw = sl_pow8(base[g], n, sl_mask8(front[g]));
-            } else { /* the scalar power of each lane: the bytes of the portable loops */
-                float b[8], p[8];
-                _mm256_storeu_ps(b, base[g]);
-                for (k = 0; k < 8; k++)
-                    p[k] = front[g] >> k & 1 ? 1.0f * sl_spec_pow(b[k], n) : 0.0f;
-                pw = _mm256_loadu_ps(p);
-            }
-            spe[g].x = _mm256_add_ps(spe[g].x, _mm256_mul_ps(ks[0], pw));
-            spe[g].y = _mm256_add_ps(spe[g].y, _mm256_mul_ps(ks[1], pw));
-            spe[g].z = _mm256_add_ps(spe[g].z, _mm256_mul_ps(ks[2], pw));
         }
+        for (g = 0; g < G; g++)
+            if (front[g])
+                spec_stage(k, &k->l[i], base[g], front[g], &spe[g]);
     }
-    /* Ke + the sums, clamped together, or apart and then summed */
-    amb.x = _mm256_add_ps(_mm256_set1_ps(m->ke.x), amb.x);
-    amb.y = _mm256_add_ps(_mm256_set1_ps(m->ke.y), amb.y);
-    amb.z = _mm256_add_ps(_mm256_set1_ps(m->ke.z), amb.z);
     for (g = 0; g < G; g++) {
         __m256 c[3];
-        if (sep) {
-            c[0] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.x, dif[g].x)), sl_clamp01_8(spe[g].x));
-            c[1] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.y, dif[g].y)), sl_clamp01_8(spe[g].y));
-            c[2] = _mm256_add_ps(sl_clamp01_8(_mm256_add_ps(amb.z, dif[g].z)), sl_clamp01_8(spe[g].z));
-        } else {
-            c[0] = sl_clamp01_8(_mm256_add_ps(amb.x, _mm256_add_ps(dif[g].x, spe[g].x)));
-            c[1] = sl_clamp01_8(_mm256_add_ps(amb.y, _mm256_add_ps(dif[g].y, spe[g].y)));
-            c[2] = sl_clamp01_8(_mm256_add_ps(amb.z, _mm256_add_ps(dif[g].z, spe[g].z)));
-        }
+        colour8(k, dif[g], spe[g], c);
         px[g] = sl_rgb8_8(c[0], c[1], c[2]);
     }
 }
@@ -313,9 +293,11 @@ AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int count)
     uint32_t px[8 * SL_FRAGQ_GROUPS];
     __m256i pg[SL_FRAGQ_GROUPS];
     int live[SL_FRAGQ_GROUPS], G = (count + 7) / 8, g, k;
+    phong_k pk;
+    phong_k_init(&r->env, fq->mat, r->opts.separate_specular != 0, sl_pow_in_lanes(r), &pk);
     for (g = 0; g < G; g++)
         live[g] = count - 8 * g >= 8 ? 255 : (1 << (count - 8 * g)) - 1;
-    shade_groups(&r->env, fq->mat, r->opts.separate_specular != 0, sl_pow_in_lanes(r), v, live, G, pg);
+    shade_groups(&pk, v, live, G, pg);
     for (g = 0; g < G; g++)
         _mm256_storeu_si256((__m256i *)(void *)(px + 8 * g), pg[g]);
     for (k = 0; k < count; k++)
@@ -467,7 +449,9 @@ AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *con
     N.x = _mm256_xor_ps(_mm256_i32gather_ps(base + pn, idx, 4), sign); /* the back: -N */
     N.y = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 1, idx, 4), sign);
     N.z = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 2, idx, 4), sign);
-    shade8(&d->r->env, m, 0, P, N, 255, 0, c);
+    phong_k pk;
+    phong_k_init(&d->r->env, m, 0, 0, &pk);
+    shade8(&pk, P, N, 255, c);
     _mm256_storeu_ps(out[0], c[0]);
     _mm256_storeu_ps(out[1], c[1]);
     _mm256_storeu_ps(out[2], c[2]);
@@ -495,6 +479,8 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
     __m256 qr[6], dq[6], wr = _mm256_set1_ps(t->w.a0 + t->w.dy * y), dw = _mm256_set1_ps(t->w.dx);
     __m256 sign = _mm256_set1_ps(t->side ? -1.0f : 1.0f), zr = _mm256_set1_ps(s->zr), dz = _mm256_set1_ps(s->dz);
     int k, x, width = r->fb->full_width;
+    phong_k pk;
+    phong_k_init(&r->env, t->mat, t->sep_spec, sl_pow_in_lanes(r), &pk);
     for (k = 0; k < 6; k++) {
         qr[k] = _mm256_set1_ps(t->vary[k].a0 + t->vary[k].dy * y);
         dq[k] = _mm256_set1_ps(t->vary[k].dx);
@@ -521,7 +507,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         N.x = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[3], _mm256_mul_ps(dq[3], xc)), inv), sign);
         N.y = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[4], _mm256_mul_ps(dq[4], xc)), inv), sign);
         N.z = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[5], _mm256_mul_ps(dq[5], xc)), inv), sign);
-        shade8(&r->env, t->mat, t->sep_spec, P, N, m, sl_pow_in_lanes(r), c);
+        shade8(&pk, P, N, m, c);
         sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
     }
     return x;
