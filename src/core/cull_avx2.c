@@ -24,9 +24,11 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, c
 {
     const int *base = (const int *)(const void *)cv;
     const __m256i step = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), three = _mm256_set1_epi32(3);
-    __m256i i0 = _mm256_mullo_epi32(_mm256_i32gather_epi32((const int *)(const void *)ix, step, 4), three);
-    __m256i i1 = _mm256_mullo_epi32(_mm256_i32gather_epi32((const int *)(const void *)(ix + 1), step, 4), three);
-    __m256i i2 = _mm256_mullo_epi32(_mm256_i32gather_epi32((const int *)(const void *)(ix + 2), step, 4), three);
+    __m256i v0 = _mm256_i32gather_epi32((const int *)(const void *)ix, step, 4);
+    __m256i v1 = _mm256_i32gather_epi32((const int *)(const void *)(ix + 1), step, 4);
+    __m256i v2 = _mm256_i32gather_epi32((const int *)(const void *)(ix + 2), step, 4);
+    __m256i i0 = _mm256_mullo_epi32(v0, three), i1 = _mm256_mullo_epi32(v1, three);
+    __m256i i2 = _mm256_mullo_epi32(v2, three);
     __m256i ax = _mm256_i32gather_epi32(base, i0, 4), ay = _mm256_i32gather_epi32(base + 1, i0, 4);
     __m256i bx = _mm256_i32gather_epi32(base, i1, 4), by = _mm256_i32gather_epi32(base + 1, i1, 4);
     __m256i cx = _mm256_i32gather_epi32(base, i2, 4), cy = _mm256_i32gather_epi32(base + 1, i2, 4);
@@ -67,10 +69,103 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, c
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[1], xh);
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[2], yl);
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[3], yh);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->v[0], v0);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->v[1], v1);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->v[2], v2);
         boxes->tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(tiny));
         boxes->empty = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
             _mm256_or_si256(_mm256_cmpgt_epi32(xl, xh), _mm256_cmpgt_epi32(yl, yh))));
     }
+}
+
+/* the batch's materials stored as 64-bit lanes */
+typedef char sl_pointers_are_64_bits[sizeof(const sl_material *) == 8 ? 1 : -1];
+
+/* Lane k of mask m: bits 4j..4j+3 of packed[m] are the lane the j-th
+ * set bit of m names (j < the bits set). */
+static const uint32_t packed[256] = {
+    0x00000000, 0x00000000, 0x00000001, 0x00000010, 0x00000002, 0x00000020, 0x00000021, 0x00000210,
+    0x00000003, 0x00000030, 0x00000031, 0x00000310, 0x00000032, 0x00000320, 0x00000321, 0x00003210,
+    0x00000004, 0x00000040, 0x00000041, 0x00000410, 0x00000042, 0x00000420, 0x00000421, 0x00004210,
+    0x00000043, 0x00000430, 0x00000431, 0x00004310, 0x00000432, 0x00004320, 0x00004321, 0x00043210,
+    0x00000005, 0x00000050, 0x00000051, 0x00000510, 0x00000052, 0x00000520, 0x00000521, 0x00005210,
+    0x00000053, 0x00000530, 0x00000531, 0x00005310, 0x00000532, 0x00005320, 0x00005321, 0x00053210,
+    0x00000054, 0x00000540, 0x00000541, 0x00005410, 0x00000542, 0x00005420, 0x00005421, 0x00054210,
+    0x00000543, 0x00005430, 0x00005431, 0x00054310, 0x00005432, 0x00054320, 0x00054321, 0x00543210,
+    0x00000006, 0x00000060, 0x00000061, 0x00000610, 0x00000062, 0x00000620, 0x00000621, 0x00006210,
+    0x00000063, 0x00000630, 0x00000631, 0x00006310, 0x00000632, 0x00006320, 0x00006321, 0x00063210,
+    0x00000064, 0x00000640, 0x00000641, 0x00006410, 0x00000642, 0x00006420, 0x00006421, 0x00064210,
+    0x00000643, 0x00006430, 0x00006431, 0x00064310, 0x00006432, 0x00064320, 0x00064321, 0x00643210,
+    0x00000065, 0x00000650, 0x00000651, 0x00006510, 0x00000652, 0x00006520, 0x00006521, 0x00065210,
+    0x00000653, 0x00006530, 0x00006531, 0x00065310, 0x00006532, 0x00065320, 0x00065321, 0x00653210,
+    0x00000654, 0x00006540, 0x00006541, 0x00065410, 0x00006542, 0x00065420, 0x00065421, 0x00654210,
+    0x00006543, 0x00065430, 0x00065431, 0x00654310, 0x00065432, 0x00654320, 0x00654321, 0x06543210,
+    0x00000007, 0x00000070, 0x00000071, 0x00000710, 0x00000072, 0x00000720, 0x00000721, 0x00007210,
+    0x00000073, 0x00000730, 0x00000731, 0x00007310, 0x00000732, 0x00007320, 0x00007321, 0x00073210,
+    0x00000074, 0x00000740, 0x00000741, 0x00007410, 0x00000742, 0x00007420, 0x00007421, 0x00074210,
+    0x00000743, 0x00007430, 0x00007431, 0x00074310, 0x00007432, 0x00074320, 0x00074321, 0x00743210,
+    0x00000075, 0x00000750, 0x00000751, 0x00007510, 0x00000752, 0x00007520, 0x00007521, 0x00075210,
+    0x00000753, 0x00007530, 0x00007531, 0x00075310, 0x00007532, 0x00075320, 0x00075321, 0x00753210,
+    0x00000754, 0x00007540, 0x00007541, 0x00075410, 0x00007542, 0x00075420, 0x00075421, 0x00754210,
+    0x00007543, 0x00075430, 0x00075431, 0x00754310, 0x00075432, 0x00754320, 0x00754321, 0x07543210,
+    0x00000076, 0x00000760, 0x00000761, 0x00007610, 0x00000762, 0x00007620, 0x00007621, 0x00076210,
+    0x00000763, 0x00007630, 0x00007631, 0x00076310, 0x00007632, 0x00076320, 0x00076321, 0x00763210,
+    0x00000764, 0x00007640, 0x00007641, 0x00076410, 0x00007642, 0x00076420, 0x00076421, 0x00764210,
+    0x00007643, 0x00076430, 0x00076431, 0x00764310, 0x00076432, 0x00764320, 0x00764321, 0x07643210,
+    0x00000765, 0x00007650, 0x00007651, 0x00076510, 0x00007652, 0x00076520, 0x00076521, 0x00765210,
+    0x00007653, 0x00076530, 0x00076531, 0x00765310, 0x00076532, 0x00765320, 0x00765321, 0x07653210,
+    0x00007654, 0x00076540, 0x00076541, 0x00765410, 0x00076542, 0x00765420, 0x00765421, 0x07654210,
+    0x00076543, 0x00765430, 0x00765431, 0x07654310, 0x00765432, 0x07654320, 0x07654321, 0x76543210,
+};
+
+/* v's lanes of mask m, packed to the front in lane order (the rest: any). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) __m256i compress8(__m256i v, __m256i idx)
+{
+    return _mm256_permutevar8x32_epi32(v, idx);
+}
+
+/* Gouraud: the corners of the lanes of live not yet lit with mat onto the
+ * batch's list, once each, in lane order (lit at the flush). */
+static void put_lit(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsigned live,
+                    const sl_material *mat)
+{
+    int c;
+    for (; live; live &= live - 1) {
+        int k = __builtin_ctz(live);
+        for (c = 0; c < 3; c++) {
+            sl_xvertex *x = cache + boxes->v[c][k];
+            if (x->lit != mat) {
+                x->lit = mat;
+                b->lit[b->nlit++] = x;
+            }
+        }
+    }
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes,
+                                                   unsigned live, const sl_material *mat, int gouraud)
+{
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
+                                                     _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28)),
+                                   _mm256_set1_epi32(15));
+    __m256i tiny = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)boxes->tiny), bit), bit);
+    __m256i m = _mm256_set1_epi64x((long long)(intptr_t)mat);
+    int n = b->n, c;
+    for (c = 0; c < 3; c++)
+        _mm256_storeu_si256((__m256i *)(void *)&b->vi[c][n],
+                            compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->v[c]), idx));
+    for (c = 0; c < 4; c++)
+        _mm256_storeu_si256((__m256i *)(void *)&b->box[c][n],
+                            compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->b[c]), idx));
+    _mm256_storeu_si256((__m256i *)(void *)&b->tiny[n], compress8(tiny, idx));
+    _mm256_storeu_si256((__m256i *)(void *)&b->side[n], _mm256_setzero_si256());
+    _mm256_storeu_si256((__m256i *)(void *)&b->back_face[n], _mm256_setzero_si256());
+    _mm256_storeu_si256((__m256i *)(void *)&b->mat[n], m);
+    _mm256_storeu_si256((__m256i *)(void *)&b->mat[n + 4], m);
+    b->n = n + _mm_popcnt_u32(live);
+    if (gouraud)
+        put_lit(b, cache, boxes, live, mat);
 }
 
 #endif

@@ -72,7 +72,7 @@ void sl_draw_flush(sl_draw *d)
     }
     b->nlit = 0;
     if (d->r->opts.shading == SL_SHADE_FLAT)
-        for (i = 0; i < b->n; i += 4) /* flat: the colours, four at a time */
+        for (i = 0; i < b->n && i < SL_BATCH; i += 4) /* flat: the colours, four at a time */
             flat_colours(d, b, i);
     sl_batch_flush(d->r, b);
 }
@@ -119,7 +119,8 @@ static inline void batch_put(sl_draw *d, const uint32_t ix[3], int back_face, in
     b->vi[2][k] = back_face ? ix[1] : ix[2];
     b->side[k] = side;
     b->back_face[k] = back_face;
-    b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
+    b->box[0][k] = (int32_t)box[0]; b->box[1][k] = (int32_t)box[1]; /* pixels: 32 bits */
+    b->box[2][k] = (int32_t)box[2]; b->box[3][k] = (int32_t)box[3];
     b->tiny[k] = tiny;
     b->mat[k] = mat; /* flat: lit at the flush (flat_colours); phong: shaded with it */
     if ((b->n = k + 1) == SL_BATCH)
@@ -356,6 +357,23 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
     batch_listed(d, t, ix, d->front, 0, box, (int)(boxes->tiny >> k & 1));
 }
 
+#if SL_AVX2
+/* 1 when the batch takes every lane of live (sl_batch_takes). */
+static int batch_takes8(const sl_draw *d, const sl_box8 *boxes, unsigned live)
+{
+    int64_t box[4];
+    if (d->r->opts.shading != SL_SHADE_PHONG)
+        return 1;
+    for (; live; live &= live - 1) {
+        int k = __builtin_ctz(live);
+        sl_box8_get(boxes, k, box);
+        if (!sl_batch_takes(d->r, box, (int)(boxes->tiny >> k & 1)))
+            return 0;
+    }
+    return 1;
+}
+#endif
+
 static void draw_batched(sl_draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
@@ -392,6 +410,12 @@ static void draw_batched(sl_draw *d)
             if (one) {
                 unsigned live = fr & ~coded & ~boxes.empty;
                 r->stats.triangles_empty += sl_bits8(fr & ~coded & boxes.empty);
+                if (!coded && batch_takes8(d, &boxes, live)) { /* the lanes onto the batch at once */
+                    sl_batch_put8(&batch, d->cache, &boxes, live, d->front, d->gouraud);
+                    if (batch.n >= SL_BATCH)
+                        sl_draw_flush(d);
+                    continue;
+                }
                 for (todo = live | coded; todo; todo &= todo - 1) {
                     int k = __builtin_ctz(todo);
                     if (coded >> k & 1)

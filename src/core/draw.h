@@ -78,6 +78,7 @@ static inline void sl_cull_band(const sl_framebuffer *fb, int32_t band[3])
 typedef struct sl_box8 {
     int32_t b[4][8];
     unsigned tiny, empty;
+    uint32_t v[3][8];       /* the corners' indices (AVX2 cull) */
 } sl_box8;
 /* Triangle k's box of boxes, returned as sl_cull_box32 returns it (0: no
  * pixel centre, 2: tiny, else 1). */
@@ -103,17 +104,21 @@ void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, uns
  * with one material pair.  They are drawn in the order they came, so the
  * bytes are those of one at a time. */
 #define SL_BATCH 16
+/* Room for eight more: sl_batch_put8 stores a cull's eight lanes at once
+ * while fewer than SL_BATCH wait; the flush takes SL_BATCH and carries the
+ * rest over (sl_batch_carry). */
+#define SL_BATCH_ROOM (SL_BATCH + 8)
 typedef struct sl_batch {
     int n, nlit;
     const sl_xvertex *cache; /* the cache the corners are in */
-    uint32_t vi[3][SL_BATCH]; /* their indices, corner by corner (AVX2: gathered) */
-    int side[SL_BATCH];
-    int64_t box[SL_BATCH][4];
-    int tiny[SL_BATCH];     /* under 64 px each way (raster_batch.c) */
-    sl_vec3 flat[SL_BATCH];
-    const sl_material *mat[SL_BATCH]; /* flat, lit at the flush: the side's material */
-    int back_face[SL_BATCH];
-    sl_xvertex *lit[3 * SL_BATCH];
+    uint32_t vi[3][SL_BATCH_ROOM]; /* their indices, corner by corner (AVX2: gathered) */
+    int side[SL_BATCH_ROOM];
+    int32_t box[4][SL_BATCH_ROOM]; /* pixel boxes (sl_cull_box32's), field by field */
+    int tiny[SL_BATCH_ROOM]; /* nonzero: under 64 px each way (raster_batch.c) */
+    sl_vec3 flat[SL_BATCH_ROOM];
+    const sl_material *mat[SL_BATCH_ROOM]; /* flat, lit at the flush: the side's material */
+    int back_face[SL_BATCH_ROOM];
+    sl_xvertex *lit[3 * SL_BATCH_ROOM];
     const sl_material *front, *back;
     int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */
 } sl_batch;
@@ -121,6 +126,11 @@ typedef struct sl_batch {
 static inline const sl_xvertex *sl_batch_corner(const sl_batch *b, int k, int c)
 {
     return b->cache + b->vi[c][k];
+}
+/* The box of the batch's triangle k. */
+static inline void sl_batch_box(const sl_batch *b, int k, int64_t box[4])
+{
+    box[0] = b->box[0][k]; box[1] = b->box[1][k]; box[2] = b->box[2][k]; box[3] = b->box[3][k];
 }
 /* 1 when the renderer's flat, Gouraud or Phong triangles inside the clip
  * volume can go through a batch. */
@@ -139,8 +149,17 @@ static inline int sl_batch_takes(const sl_renderer *r, const int64_t box[4], int
                box[0] + ((box[1] - box[0]) | 7) < r->fb->full_width;
     return tiny && box[1] - box[0] < 8 && box[0] + 7 < r->fb->full_width;
 }
-/* Sets up and draws the batch's triangles, their corners lit; empties it. */
+/* Sets up and draws the batch's first SL_BATCH triangles, their corners
+ * lit; the rest (sl_batch_put8's) are left, moved to the front. */
 void sl_batch_flush(sl_renderer *r, sl_batch *b);
+#if SL_AVX2
+/* The front faces of the lanes of live (a mask) of a cull's boxes onto
+ * the batch at once, in lane order, all of material mat (cull_avx2.c):
+ * their corners, boxes and tiny bits; gouraud: the corners in cache not
+ * yet lit with mat onto the batch's list.  Needs b->n < SL_BATCH. */
+void sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsigned live,
+                   const sl_material *mat, int gouraud);
+#endif
 /* Gouraud: lights four vertices (light_simd.c; the same colours as
  * sl_vertex_light). */
 struct sl_draw;

@@ -112,12 +112,8 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         }
     }
     /* the edges at the boxes' first centres (valid in the tiny lanes) */
-    {
-        const __m256i eight = _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28); /* box[k] in 32-bit units */
-        const int *bx = (const int *)(const void *)b->box[g];
-        X0 = _mm256_slli_epi32(_mm256_i32gather_epi32(bx, eight, 8), 8);
-        Y0 = _mm256_slli_epi32(_mm256_i32gather_epi32(bx + 4, eight, 8), 8);
-    }
+    X0 = _mm256_slli_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->box[0][g]), 8);
+    Y0 = _mm256_slli_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->box[2][g]), 8);
     for (c = 0; c < 3; c++) {
         int j = c == 2 ? 0 : c + 1;
         __m256i A = _mm256_sub_epi32(Y[c], Y[j]), dx = _mm256_sub_epi32(X[j], X[c]);
@@ -260,7 +256,8 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
     for (g = 0; g < b->n; g += 8) {
         setup8(r, b, g, &q);
         for (l = 0; l < q.n; l++) {
-            const int64_t *box = b->box[g + l];
+            int64_t box[4];
+            sl_batch_box(b, g + l, box);
             r->stats.triangles_drawn++;
             if (!phong && (!b->tiny[g + l] || !sl_stamps_fit(box, width))) {
                 rows8(r, &q, l, gouraud);

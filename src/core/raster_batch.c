@@ -190,12 +190,8 @@ static void group_setup(const sl_renderer *r, const sl_batch *b, int g, group *q
         }
     }
     {
-        const int64_t *bx[4];
-        __m128i X0, Y0;
-        for (k = 0; k < 4; k++)
-            bx[k] = b->box[g + k];
-        X0 = _mm_setr_epi32((int)bx[0][0], (int)bx[1][0], (int)bx[2][0], (int)bx[3][0]);
-        Y0 = _mm_setr_epi32((int)bx[0][2], (int)bx[1][2], (int)bx[2][2], (int)bx[3][2]);
+        __m128i X0 = _mm_loadu_si128((const __m128i *)(const void *)&b->box[0][g]);
+        __m128i Y0 = _mm_loadu_si128((const __m128i *)(const void *)&b->box[2][g]);
         X0 = _mm_slli_epi32(X0, 8);
         Y0 = _mm_slli_epi32(Y0, 8);
         for (c = 0; c < 3; c++)
@@ -407,7 +403,7 @@ static long phong_one(const sl_renderer *r, const group *q, int l, const int64_t
 void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], float pl[4][3],
                    int gouraud)
 {
-    int64_t X[3], Y[3];
+    int64_t X[3], Y[3], box[4];
     int c;
     sl_tri t;
     for (c = 0; c < 3; c++) {
@@ -434,7 +430,8 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
     } else {
         sl_row_store(t.flat_px, SL_RGB888, 0, b->flat[i]);
     }
-    sl_raster_rows_sse2(r, &t, X, Y, b->box[i]);
+    sl_batch_box(b, i, box);
+    sl_raster_rows_sse2(r, &t, X, Y, box);
 }
 
 /* Lane l of the group by raster_rows.c's loops, from its planes. */
@@ -456,16 +453,31 @@ static void draw_rows(sl_renderer *r, const group *q, int l, int gouraud)
     sl_batch_rows(r, q->b, q->g + l, z, pl, gouraud);
 }
 
-void sl_batch_flush(sl_renderer *r, sl_batch *b)
+/* The triangles after the batch's first SL_BATCH (rest, at most eight:
+ * sl_batch_put8's) to its front; eight entries each, whatever rest is. */
+static void carry(sl_batch *b, int rest)
 {
-    int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, width = r->fb->full_width;
+    int c;
+    for (c = 0; c < 3; c++)
+        memcpy(b->vi[c], b->vi[c] + SL_BATCH, 8 * sizeof b->vi[c][0]);
+    for (c = 0; c < 4; c++)
+        memcpy(b->box[c], b->box[c] + SL_BATCH, 8 * sizeof b->box[c][0]);
+    memcpy(b->side, b->side + SL_BATCH, 8 * sizeof b->side[0]);
+    memcpy(b->tiny, b->tiny + SL_BATCH, 8 * sizeof b->tiny[0]);
+    memcpy(b->mat, b->mat + SL_BATCH, 8 * sizeof b->mat[0]);
+    memcpy(b->back_face, b->back_face + SL_BATCH, 8 * sizeof b->back_face[0]);
+    b->n = rest;
+}
+
+static void flush_n(sl_renderer *r, sl_batch *b)
+{
+    int g, l, c, gouraud = r->opts.shading == SL_SHADE_GOURAUD, width = r->fb->full_width;
     long fragments = 0;
     group q;
-    if (!b->n)
-        return;
     for (l = b->n; l < SL_BATCH; l++) { /* the spare lanes: copies of the first */
         b->side[l] = b->side[0];
-        memcpy(b->box[l], b->box[0], sizeof b->box[0]);
+        for (c = 0; c < 4; c++)
+            b->box[c][l] = b->box[c][0];
         b->vi[0][l] = b->vi[0][0];
         b->vi[1][l] = b->vi[1][0];
         b->vi[2][l] = b->vi[2][0];
@@ -479,7 +491,8 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
     for (g = 0; g < b->n; g += 4) {
         group_setup(r, b, g, &q);
         for (l = 0; l < q.n; l++) {
-            const int64_t *box = b->box[g + l];
+            int64_t box[4];
+            sl_batch_box(b, g + l, box);
             r->stats.triangles_drawn++;
             if (r->opts.shading == SL_SHADE_PHONG) /* tiny ones only (sl_batch_takes) */
                 fragments += phong_one(r, &q, l, box);
@@ -493,6 +506,18 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b)
     }
     r->stats.fragments_tested += fragments;
     b->n = 0;
+}
+
+void sl_batch_flush(sl_renderer *r, sl_batch *b)
+{
+    int rest = b->n - SL_BATCH;
+    if (!b->n)
+        return;
+    if (rest > 0)
+        b->n = SL_BATCH;
+    flush_n(r, b);
+    if (rest > 0)
+        carry(b, rest);
 }
 
 #endif
