@@ -243,10 +243,12 @@ static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
     sl_batch_rows(r, q->b, q->g + l, z, pl, gouraud);
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)
+/* The batch's triangles, eight at a time, by method (gouraud: 1, phong:
+ * 2, flat: 0): their set-up, then each by its stamps or rows. */
+SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int method)
 {
-    int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, phong = r->opts.shading == SL_SHADE_PHONG;
-    int width = r->fb->full_width;
+    const int gouraud = method == 1, phong = method == 2, width = r->fb->full_width;
+    int g, l;
     long fragments = 0;
     sl_fragq fq;
     group8 q;
@@ -284,6 +286,30 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
         sl_phong_drain8(r, &fq);
     r->stats.fragments_tested += fragments;
     b->n = 0;
+}
+
+/* One function a method: each holds only its own kernels (fewer spills). */
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_flat(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 0);
+}
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_gouraud(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 1);
+}
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_phong(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 2);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)
+{
+    if (r->opts.shading == SL_SHADE_GOURAUD)
+        flush_gouraud(r, b);
+    else if (r->opts.shading == SL_SHADE_PHONG)
+        flush_phong(r, b);
+    else
+        flush_flat(r, b);
 }
 
 #endif
