@@ -410,6 +410,8 @@ static void draw_batched(sl_draw *d)
             if (one) {
                 unsigned live = fr & ~coded & ~boxes.empty;
                 r->stats.triangles_empty += sl_bits8(fr & ~coded & boxes.empty);
+                if (!coded && !live)
+                    continue;
                 if (!coded && batch_takes8(d, &boxes, live)) { /* the lanes onto the batch at once */
                     sl_batch_put8(&batch, d->cache, &boxes, live, d->front, d->gouraud);
                     if (batch.n >= SL_BATCH)
