@@ -75,6 +75,8 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, c
         boxes->tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(tiny));
         boxes->empty = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
             _mm256_or_si256(_mm256_cmpgt_epi32(xl, xh), _mm256_cmpgt_epi32(yl, yh))));
+        boxes->nback = _mm_popcnt_u32(*back & ~*coded);
+        boxes->nempty = _mm_popcnt_u32(*front & ~*coded & boxes->empty);
     }
 }
 

@@ -404,12 +404,12 @@ static void draw_batched(sl_draw *d)
             sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;
             if (cull) {
-                r->stats.triangles_culled += sl_bits8(bk);
+                r->stats.triangles_culled += boxes.nback;
                 bk = 0;
             }
             if (one) {
                 unsigned live = fr & ~coded & ~boxes.empty;
-                r->stats.triangles_empty += sl_bits8(fr & ~coded & boxes.empty);
+                r->stats.triangles_empty += boxes.nempty;
                 if (!coded && !live)
                     continue;
                 if (!coded && batch_takes8(d, &boxes, live)) { /* the lanes onto the batch at once */

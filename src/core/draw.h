@@ -79,6 +79,8 @@ typedef struct sl_box8 {
     int32_t b[4][8];
     unsigned tiny, empty;
     uint32_t v[3][8];       /* the corners' indices (AVX2 cull) */
+    int nback, nempty;      /* back faces, and front faces around no pixel centre,
+                               without an outcode (AVX2 cull) */
 } sl_box8;
 /* Triangle k's box of boxes, returned as sl_cull_box32 returns it (0: no
  * pixel centre, 2: tiny, else 1). */
