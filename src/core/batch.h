@@ -53,12 +53,17 @@ typedef struct group8 {
     int g, n;
     float za0[8], zdx[8], zdy[8];  /* depth */
     float pl[4][3][8];             /* gouraud: 1/w, r/w, g/w, b/w (phong: 1/w) */
+    float a4[32], dy4[32];         /* gouraud: the lanes' [1/w r/w g/w b/w] a0 and dy,
+                                      lane l's at sl_lane4(l) */
     float pv[6][3][8];             /* phong: P/w, N/w */
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */
     sl_fragq *fq;                  /* phong: the fragments waiting */
 } group8;
+/* Where lane l's four floats are in group8's a4 and dy4 (the transpose
+ * of four 8-lane vectors: lanes l and l + 4 share a 256-bit row). */
+static inline int sl_lane4(int l) { return (l & 3) * 8 + (l >> 2) * 4; }
 /* Lane l: edge i's functions at the first step's eight centres, xoff
  * columns on from the box's first, and its step a step (4x2: two rows;
  * 8x1: one). */

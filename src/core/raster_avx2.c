@@ -48,6 +48,20 @@ SL_AVX2_FN void plane8(const __m256 s[7], __m256 a0, __m256 a1, __m256 a2, float
     _mm256_storeu_ps(o[2], dy);
 }
 
+/* Part k (a0, dx, dy) of planes pl[0..3] lane by lane: lane l's four at
+ * o + sl_lane4(l). */
+SL_AVX2_FN void lanes4(float pl[4][3][8], int k, float *o)
+{
+    __m256 w = _mm256_loadu_ps(pl[0][k]), r = _mm256_loadu_ps(pl[1][k]);
+    __m256 g = _mm256_loadu_ps(pl[2][k]), b = _mm256_loadu_ps(pl[3][k]);
+    __m256 t0 = _mm256_unpacklo_ps(w, r), t1 = _mm256_unpackhi_ps(w, r); /* w0 r0 w1 r1 | w4 .., w2 r2 w3 r3 | .. */
+    __m256 t2 = _mm256_unpacklo_ps(g, b), t3 = _mm256_unpackhi_ps(g, b);
+    _mm256_storeu_ps(o, _mm256_shuffle_ps(t0, t2, 0x44));      /* w0 r0 g0 b0 | w4 r4 g4 b4 */
+    _mm256_storeu_ps(o + 8, _mm256_shuffle_ps(t0, t2, 0xee));  /* lanes 1 and 5 */
+    _mm256_storeu_ps(o + 16, _mm256_shuffle_ps(t1, t3, 0x44)); /* 2 and 6 */
+    _mm256_storeu_ps(o + 24, _mm256_shuffle_ps(t1, t3, 0xee)); /* 3 and 7 */
+}
+
 /* Triangles g .. g+7 of the batch (spare entries: copies of the first). */
 __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, const sl_batch *b,
                                                           int g, group8 *q)
@@ -103,6 +117,8 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         }
         for (c = 0; c < 3; c++)
             idx[c] = _mm256_sub_epi32(idx[c], side);
+        lanes4(q->pl, 0, q->a4);
+        lanes4(q->pl, 2, q->dy4);
     } else if (shading == SL_SHADE_PHONG) {
         for (k = 0; k < 6; k++) { /* P/w, N/w: what sl_corner_varyings puts, times 1/w */
             int off = k < 3 ? OFF(eye.x) + k : OFF(n.x) + k - 3;
@@ -128,7 +144,7 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
     }
 }
 
-SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box,
+SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
                       const int gouraud, const int wide, int xoff)
 {
     const sl_framebuffer *fb = r->fb;
@@ -149,7 +165,7 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
     __m256 za0 = _mm256_set1_ps(q->za0[l]), zdy = _mm256_set1_ps(q->zdy[l]);
     __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc);
     __m256 cw = _mm256_setzero_ps(), cr = cw, cg = cw, cb = cw;
-    __m256 aw = cw, ar = cw, ag = cw, ab = cw, yw = cw, yr = cw, yg = cw, yb = cw;
+    __m256 a4 = cw, y4 = cw; /* [1/w r/w g/w b/w]'s a0 and dy, in both halves */
     __m256i px = _mm256_setzero_si256();
     /* the pixels as 16-byte read-modify-writes where the 4 bytes past the
      * stamp's columns are still in the row */
@@ -162,10 +178,8 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
         cr = _mm256_mul_ps(_mm256_set1_ps(q->pl[1][1][l]), xc);
         cg = _mm256_mul_ps(_mm256_set1_ps(q->pl[2][1][l]), xc);
         cb = _mm256_mul_ps(_mm256_set1_ps(q->pl[3][1][l]), xc);
-        aw = _mm256_set1_ps(q->pl[0][0][l]); ar = _mm256_set1_ps(q->pl[1][0][l]);
-        ag = _mm256_set1_ps(q->pl[2][0][l]); ab = _mm256_set1_ps(q->pl[3][0][l]);
-        yw = _mm256_set1_ps(q->pl[0][2][l]); yr = _mm256_set1_ps(q->pl[1][2][l]);
-        yg = _mm256_set1_ps(q->pl[2][2][l]); yb = _mm256_set1_ps(q->pl[3][2][l]);
+        a4 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->a4 + sl_lane4(l)));
+        y4 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->dy4 + sl_lane4(l)));
     } else {
         uint8_t c[3];
         sl_row_store(c, SL_RGB888, 0, q->b->flat[q->g + l]);
@@ -202,11 +216,14 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
                 if (pm >> 4)
                     _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
                 if (gouraud) {
-                    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
-                                               _mm256_add_ps(_mm256_add_ps(aw, _mm256_mul_ps(yw, yc)), cw));
-                    __m256 cr8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ar, _mm256_mul_ps(yr, yc)), cr), inv);
-                    __m256 cg8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ag, _mm256_mul_ps(yg, yc)), cg), inv);
-                    __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ab, _mm256_mul_ps(yb, yc)), cb), inv);
+                    /* the rows' parts a0 + dy*yc of the four planes at once: 4x2,
+                     * row r's in the low half, r + 1's in the high; 8x1, row r's in
+                     * both; then each plane's spread over its half */
+                    __m256 rp = _mm256_add_ps(a4, _mm256_mul_ps(y4, yc));
+                    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_permute_ps(rp, 0x00), cw));
+                    __m256 cr8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0x55), cr), inv);
+                    __m256 cg8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xaa), cg), inv);
+                    __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xff), cb), inv);
                     rgb = wide16 ? sl_rgb12_8(cr8, cg8, cb8) : sl_rgb8_8(cr8, cg8, cb8);
                 }
                 if (wide16)
