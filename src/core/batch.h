@@ -59,6 +59,9 @@ typedef struct group8 {
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */
+    ptrdiff_t zo[8], co[8];        /* the boxes' first pixel's depth and colour offsets */
+    unsigned rows, narrow, one8;   /* lanes drawn by rows (not tiny, or too wide for the
+                                      stamps), at most four columns wide, at most eight */
     sl_fragq *fq;                  /* phong: the fragments waiting */
 } group8;
 /* Where lane l's four floats are in group8's a4 and dy4 (the transpose

@@ -62,6 +62,33 @@ SL_AVX2_FN void lanes4(float pl[4][3][8], int k, float *o)
     _mm256_storeu_ps(o + 24, _mm256_shuffle_ps(t1, t3, 0xee)); /* 3 and 7 */
 }
 
+/* The boxes' first pixels' offsets (64-bit products of 32-bit factors:
+ * rows, width and stride under 2^31) and how each lane is drawn
+ * (sl_stamps_fit). */
+SL_AVX2_FN void lane_kinds(const sl_framebuffer *fb, const sl_batch *b, int g, group8 *q)
+{
+    __m256i x0 = _mm256_loadu_si256((const __m256i *)(const void *)&b->box[0][g]);
+    __m256i x1 = _mm256_loadu_si256((const __m256i *)(const void *)&b->box[1][g]);
+    __m256i y0 = _mm256_loadu_si256((const __m256i *)(const void *)&b->box[2][g]);
+    __m256i tiny = _mm256_loadu_si256((const __m256i *)(const void *)&b->tiny[g]);
+    __m256i br0 = _mm256_sub_epi32(_mm256_set1_epi32(fb->full_height - 1 - fb->y0), y0), w = _mm256_sub_epi32(x1, x0);
+    __m256i width = _mm256_set1_epi32(fb->full_width), stride = _mm256_set1_epi32((int)fb->stride);
+    __m256i fit = _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(SL_STAMP_COLS), w),
+                                   _mm256_cmpgt_epi32(width, _mm256_add_epi32(x0, _mm256_or_si256(w, _mm256_set1_epi32(7)))));
+    int h;
+    for (h = 0; h < 2; h++) {
+        __m256i r64 = _mm256_cvtepi32_epi64(h ? _mm256_extracti128_si256(br0, 1) : _mm256_castsi256_si128(br0));
+        __m256i x64 = _mm256_cvtepi32_epi64(h ? _mm256_extracti128_si256(x0, 1) : _mm256_castsi256_si128(x0));
+        _mm256_storeu_si256((__m256i *)(void *)(q->zo + 4 * h), _mm256_add_epi64(_mm256_mul_epi32(r64, width), x64));
+        _mm256_storeu_si256((__m256i *)(void *)(q->co + 4 * h),
+                            _mm256_add_epi64(_mm256_mul_epi32(r64, stride), _mm256_add_epi64(x64, _mm256_add_epi64(x64, x64))));
+    }
+    fit = _mm256_andnot_si256(_mm256_cmpeq_epi32(tiny, _mm256_setzero_si256()), fit);
+    q->rows = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(fit)) ^ 0xffu;
+    q->narrow = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(4), w)));
+    q->one8 = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(8), w)));
+}
+
 /* Triangles g .. g+7 of the batch (spare entries: copies of the first). */
 __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, const sl_batch *b,
                                                           int g, group8 *q)
@@ -142,6 +169,7 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         _mm256_storeu_si256((__m256i *)(void *)q->ex[c], _mm256_slli_epi32(A, 8));
         _mm256_storeu_si256((__m256i *)(void *)q->ey[c], _mm256_slli_epi32(dx, 8));
     }
+    lane_kinds(r->fb, b, g, q);
 }
 
 SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
@@ -150,8 +178,7 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
     const sl_framebuffer *fb = r->fb;
     const int rows = wide ? 1 : 2, last = (int)box[3];
     int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), i;
-    ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - row, width = fb->full_width;
-    ptrdiff_t zo = br0 * width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
+    ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
     /* where the upper four lanes' depth and pixels are: the row above, or
      * four columns on */
     const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
@@ -243,7 +270,7 @@ SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64
 {
     if (phong)
         return sl_phong_tiny8(r, q, l, box, xoff);
-    if (box[1] - box[0] < 4)
+    if (box[1] - box[0] < 4) /* (the lane's q->narrow bit, in a piece of eight: its last) */
         return gouraud ? tiny8(r, q, l, box, 1, 0, xoff) : tiny8(r, q, l, box, 0, 0, xoff);
     return gouraud ? tiny8(r, q, l, box, 1, 1, xoff) : tiny8(r, q, l, box, 0, 1, xoff);
 }
@@ -264,7 +291,7 @@ static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
  * 2, flat: 0): their set-up, then each by its stamps or rows. */
 SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int method)
 {
-    const int gouraud = method == 1, phong = method == 2, width = r->fb->full_width;
+    const int gouraud = method == 1, phong = method == 2;
     int g, l;
     long fragments = 0;
     sl_fragq fq;
@@ -274,18 +301,20 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int method)
     q.fq = &fq;
     for (g = 0; g < b->n; g += 8) {
         setup8(r, b, g, &q);
+        r->stats.triangles_drawn += q.n;
         for (l = 0; l < q.n; l++) {
             int64_t box[4];
-            sl_batch_box(b, g + l, box);
-            r->stats.triangles_drawn++;
-            if (!phong && (!b->tiny[g + l] || !sl_stamps_fit(box, width))) {
+            if (!phong && q.rows >> l & 1) {
                 rows8(r, &q, l, gouraud);
                 continue;
             }
             /* stamps (phong: the tiny ones only, sl_batch_takes); a box wider
              * than eight columns in pieces of eight */
-            if (box[1] - box[0] < 8) {
-                fragments += stamps(r, &q, l, box, gouraud, phong, 0);
+            sl_batch_box(b, g + l, box);
+            if (q.one8 >> l & 1) {
+                fragments += !phong && q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0)
+                                                                    : tiny8(r, &q, l, box, 0, 0, 0))
+                                                         : stamps(r, &q, l, box, gouraud, phong, 0);
             } else {
                 int64_t piece[4];
                 int xoff;

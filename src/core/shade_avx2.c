@@ -225,8 +225,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     const sl_material *m = b->mat[q->g + l];
     const int rows = wide ? 1 : 2, last = (int)box[3];
     int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1);
-    ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - row, width = fb->full_width;
-    ptrdiff_t zo = br0 * width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
+    ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
     const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m128 xc4 = _mm_add_ps(_mm_set1_ps((float)x0 + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
