@@ -215,7 +215,10 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
             px = _mm256_shuffle_epi8(px, _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,
                                                           0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1));
     }
-    for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
+    float *zb = fb->depth + zo;
+    uint8_t *cp = fb->color + co;
+    const ptrdiff_t zstep = rows * width, cstep = rows * (ptrdiff_t)fb->stride;
+    for (; row <= last; row += rows, zb -= zstep, cp -= cstep) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int m = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last;
@@ -228,8 +231,6 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
             /* the lanes' rows' centres, (float)row + 0.5f each */
             __m256 yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
             __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
-            float *zb = fb->depth + zo;
-            uint8_t *cp = fb->color + co;
             __m128 olo = _mm_loadu_ps(zb);
             __m256 old = _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : olo, olo), pass;
             int pm;

@@ -255,12 +255,13 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
     sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
     sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
-    for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
+    float *zb = fb->depth + zo;
+    const ptrdiff_t zstep = rows * width, cstep = rows * (ptrdiff_t)fb->stride;
+    for (; row <= last; row += rows, zb -= zstep, co -= cstep) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
         __m256 yc, z, old, pass, inv, v[6];
-        float *zb = fb->depth + zo;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
