@@ -172,8 +172,8 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
     lane_kinds(r->fb, b, g, q);
 }
 
-SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
-                      const int gouraud, const int wide, int xoff)
+SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
+                        const int gouraud, const int wide, const int wide16, int xoff)
 {
     const sl_framebuffer *fb = r->fb;
     const int rows = wide ? 1 : 2, last = (int)box[3];
@@ -194,9 +194,6 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
     __m256 cw = _mm256_setzero_ps(), cr = cw, cg = cw, cb = cw;
     __m256 a4 = cw, y4 = cw; /* [1/w r/w g/w b/w]'s a0 and dy, in both halves */
     __m256i px = _mm256_setzero_si256();
-    /* the pixels as 16-byte read-modify-writes where the 4 bytes past the
-     * stamp's columns are still in the row */
-    const int wide16 = x0 + (wide ? 10 : 6) <= width;
     long fragments = 0;
     for (i = 0; i < 3; i++)
         sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
@@ -262,6 +259,16 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
         }
     }
     return fragments;
+}
+
+/* tiny8_k with wide16: the pixels as 16-byte read-modify-writes where the
+ * 4 bytes past the stamp's columns are still in the row. */
+SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
+                      const int gouraud, const int wide, int xoff)
+{
+    if (box[0] + (wide ? 10 : 6) <= r->fb->full_width)
+        return tiny8_k(r, q, l, box, gouraud, wide, 1, xoff);
+    return tiny8_k(r, q, l, box, gouraud, wide, 0, xoff);
 }
 
 /* Lane l's columns box[0..1] (at most eight), xoff on from its box, by
