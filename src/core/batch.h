@@ -59,6 +59,7 @@ typedef struct group8 {
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */
+    int32_t Fu[3][8], ey2[3][8];   /* ... at the centre above (F + ey), and two rows' step */
     ptrdiff_t zo[8], co[8];        /* the boxes' first pixel's depth and colour offsets */
     unsigned rows, narrow, one8;   /* lanes drawn by rows (not tiny, or too wide for the
                                       stamps), at most four columns wide, at most eight */
@@ -75,12 +76,11 @@ sl_edges8(const group8 *q, int l, int i, int wide, int xoff, __m256i *e, __m256i
 {
     const __m256i cols = _mm256_add_epi32(_mm256_set1_epi32(xoff), wide ? _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)
                                                                          : _mm256_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3));
-    __m256i f = _mm256_add_epi32(_mm256_set1_epi32(q->F[i][l]),
-                                 _mm256_mullo_epi32(_mm256_set1_epi32(q->ex[i][l]), cols));
+    __m256i f0 = _mm256_set1_epi32(q->F[i][l]);
     if (!wide) /* the upper four lanes: the row above */
-        f = _mm256_add_epi32(f, _mm256_setr_epi32(0, 0, 0, 0, q->ey[i][l], q->ey[i][l], q->ey[i][l], q->ey[i][l]));
-    *e = f;
-    *st = _mm256_set1_epi32((wide ? 1 : 2) * q->ey[i][l]);
+        f0 = _mm256_blend_epi32(f0, _mm256_set1_epi32(q->Fu[i][l]), 0xf0);
+    *e = _mm256_add_epi32(f0, _mm256_mullo_epi32(_mm256_set1_epi32(q->ex[i][l]), cols));
+    *st = _mm256_set1_epi32(wide ? q->ey[i][l] : q->ey2[i][l]);
 }
 
 /* The batch eight triangles at a time (sl_batch_flush with AVX2). */

@@ -168,6 +168,8 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         _mm256_storeu_si256((__m256i *)(void *)q->F[c], F);
         _mm256_storeu_si256((__m256i *)(void *)q->ex[c], _mm256_slli_epi32(A, 8));
         _mm256_storeu_si256((__m256i *)(void *)q->ey[c], _mm256_slli_epi32(dx, 8));
+        _mm256_storeu_si256((__m256i *)(void *)q->Fu[c], _mm256_add_epi32(F, _mm256_slli_epi32(dx, 8)));
+        _mm256_storeu_si256((__m256i *)(void *)q->ey2[c], _mm256_slli_epi32(dx, 9));
     }
     lane_kinds(r->fb, b, g, q);
 }
