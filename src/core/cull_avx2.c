@@ -18,9 +18,11 @@
 static const unsigned char spread4[16] = {0x00, 0x01, 0x04, 0x05, 0x10, 0x11, 0x14, 0x15,
                                           0x40, 0x41, 0x44, 0x45, 0x50, 0x51, 0x54, 0x55};
 
-__attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix,
-                                                   unsigned *front, unsigned *back, unsigned *coded,
-                                                   const int32_t band[3], sl_box8 *boxes)
+/* sl_cull8_avx2; fronts: the boxes only when a front face without an
+ * outcode needs them (else every lane empty). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, unsigned *coded,
+      const int32_t band[3], sl_box8 *boxes, const int fronts)
 {
     const int *base = (const int *)(const void *)cv;
     const __m256i step = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), three = _mm256_set1_epi32(3);
@@ -49,6 +51,13 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, c
     *front = (unsigned)(spread4[pe] | spread4[po] << 1);
     *back = (unsigned)(spread4[ne] | spread4[no] << 1);
     *coded = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(any, zero))) ^ 0xffu;
+    if (boxes && fronts && !(*front & ~*coded)) {
+        boxes->tiny = 0;
+        boxes->empty = 0xffu;
+        boxes->nback = _mm_popcnt_u32(*back & ~*coded);
+        boxes->nempty = 0;
+        return;
+    }
     if (boxes) { /* sl_cull_box32 in eight lanes (meaningful where no outcode) */
         const __m256i bias = _mm256_set1_epi32(1 << 30), lim = _mm256_set1_epi32(64 * SL_SUBPIXEL);
         __m256i xl = _mm256_min_epi32(_mm256_min_epi32(ax, bx), cx), xh = _mm256_max_epi32(_mm256_max_epi32(ax, bx), cx);
@@ -78,6 +87,20 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, c
         boxes->nback = _mm_popcnt_u32(*back & ~*coded);
         boxes->nempty = _mm_popcnt_u32(*front & ~*coded & boxes->empty);
     }
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix,
+                                                   unsigned *front, unsigned *back, unsigned *coded,
+                                                   const int32_t band[3], sl_box8 *boxes)
+{
+    cull8(cv, ix, front, back, coded, band, boxes, 0);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_cull8_front_avx2(const cull_vert *cv, const uint32_t *ix,
+                                                         unsigned *front, unsigned *back, unsigned *coded,
+                                                         const int32_t band[3], sl_box8 *boxes)
+{
+    cull8(cv, ix, front, back, coded, band, boxes, 1);
 }
 
 /* the batch's materials stored as 64-bit lanes */

@@ -401,7 +401,7 @@ static void draw_batched(sl_draw *d)
         for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
             unsigned fr, bk, coded, todo;
             sl_box8 boxes;
-            sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
+            (one ? sl_cull8_front_avx2 : sl_cull8_avx2)(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;
             if (cull) {
                 r->stats.triangles_culled += boxes.nback;

@@ -97,6 +97,10 @@ static inline int sl_box8_get(const sl_box8 *boxes, int k, int64_t box[4])
  * boxes, their pixel boxes in the band (band as for sl_cull_box32). */
 void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back,
                    unsigned *coded, const int32_t band[3], sl_box8 *boxes);
+/* ... with boxes (not NULL) that hold only the front faces': every lane
+ * empty when none of them is a front face without an outcode. */
+void sl_cull8_front_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back,
+                         unsigned *coded, const int32_t band[3], sl_box8 *boxes);
 #endif
 
 /* Flat, Gouraud and exact-Phong triangles inside the clip volume, culled
