@@ -103,6 +103,21 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_front_avx2(const cull_vert 
     cull8(cv, ix, front, back, coded, band, boxes, 1);
 }
 
+__attribute__((target("avx2,popcnt"))) int sl_first_bad_block_avx2(const uint32_t *idx, int n, int nverts)
+{
+    const __m256i last = _mm256_set1_epi32(nverts - 1);
+    int i;
+    for (i = 0; i + 32 <= n; i += 32) { /* unsigned max of 32 indices against nverts - 1 */
+        const __m256i *p = (const __m256i *)(const void *)(idx + i);
+        __m256i m = _mm256_max_epu32(_mm256_max_epu32(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
+                                     _mm256_max_epu32(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
+        __m256i over = _mm256_xor_si256(_mm256_max_epu32(m, last), last); /* nonzero: above last */
+        if (!_mm256_testz_si256(over, over))
+            break;
+    }
+    return i;
+}
+
 /* the batch's materials stored as 64-bit lanes */
 typedef char sl_pointers_are_64_bits[sizeof(const sl_material *) == 8 ? 1 : -1];
 

@@ -522,14 +522,19 @@ static int first_bad_block(const uint32_t *idx, int n, int nverts)
 #endif
 
 /* The first of the n indices at least nverts, or n when there is none. */
-static int first_bad_index(const uint32_t *idx, int n, int nverts)
+static int first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int nverts)
 {
     int i = 0;
     if (nverts <= 0)
         return 0;
 #if SL_SIMD
-    i = first_bad_block(idx, n, nverts);
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2)
+        i = sl_first_bad_block_avx2(idx, n, nverts);
 #endif
+    i += first_bad_block(idx + i, n - i, nverts);
+#endif
+    (void)r;
     for (; i < n; i++)
         if (idx[i] >= (uint32_t)nverts)
             return i;
@@ -540,7 +545,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
     sl_draw d;
-    int t = mesh->ntris > 0 ? first_bad_index(mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
+    int t = mesh->ntris > 0 ? first_bad_index(r, mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
     if (t < 3 * mesh->ntris)
         return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
                             (unsigned long)mesh->tri[t], mesh->nverts);

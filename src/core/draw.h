@@ -97,6 +97,9 @@ static inline int sl_box8_get(const sl_box8 *boxes, int k, int64_t box[4])
  * boxes, their pixel boxes in the band (band as for sl_cull_box32). */
 void sl_cull8_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back,
                    unsigned *coded, const int32_t band[3], sl_box8 *boxes);
+/* Where the first block of 32 of the n indices with one at least nverts
+ * (> 0) starts, or the end of the whole blocks. */
+int sl_first_bad_block_avx2(const uint32_t *idx, int n, int nverts);
 /* ... with boxes (not NULL) that hold only the front faces': every lane
  * empty when none of them is a front face without an outcode. */
 void sl_cull8_front_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back,
