@@ -112,7 +112,7 @@ void sl_cull8_front_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *fron
  * shown, its flat colour or material; the corners still to light, all
  * with one material pair.  They are drawn in the order they came, so the
  * bytes are those of one at a time. */
-#define SL_BATCH 16
+#define SL_BATCH 32
 /* Room for eight more: sl_batch_put8 stores a cull's eight lanes at once
  * while fewer than SL_BATCH wait; the flush takes SL_BATCH and carries the
  * rest over (sl_batch_carry). */
