@@ -228,10 +228,12 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
             m &= 15; /* the box's last row: the upper lanes are past it */
         if (m) {
             /* the lanes' rows' centres, (float)row + 0.5f each */
-            __m256 yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
+            __m256 yc = wide ? _mm256_set1_ps((float)row + 0.5f)
+                             : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
             __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
             __m128 olo = _mm_loadu_ps(zb);
-            __m256 old = _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : olo, olo), pass;
+            /* (8x1: the eight depths at once, all in the row: sl_stamps_fit) */
+            __m256 old = wide ? _mm256_loadu_ps(zb) : _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : olo, olo), pass;
             int pm;
             pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
             pm = _mm256_movemask_ps(pass) & m;
@@ -239,9 +241,13 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
             if (pm) {
                 __m256 nz = _mm256_blendv_ps(old, z, pass);
                 __m256i rgb = px;
-                _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
-                if (pm >> 4)
-                    _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+                if (wide) {
+                    _mm256_storeu_ps(zb, nz);
+                } else {
+                    _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
+                    if (pm >> 4)
+                        _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+                }
                 if (gouraud) {
                     /* the rows' parts a0 + dy*yc of the four planes at once: 4x2,
                      * row r's in the low half, r + 1's in the high; 8x1, row r's in
@@ -253,7 +259,9 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
                     __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xff), cb), inv);
                     rgb = wide16 ? sl_rgb12_8(cr8, cg8, cb8) : sl_rgb8_8(cr8, cg8, cb8);
                 }
-                if (wide16)
+                if (wide16 && wide)
+                    sl_store24x32_avx2(cp, rgb, pm);
+                else if (wide16)
                     sl_store12x2_avx2(cp, cp + hc, rgb, pm);
                 else
                     sl_store24_avx2(cp, cp + hc, rgb, pm);
@@ -263,12 +271,13 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
     return fragments;
 }
 
-/* tiny8_k with wide16: the pixels as 16-byte read-modify-writes where the
- * 4 bytes past the stamp's columns are still in the row. */
+/* tiny8_k with wide16: the pixels as 16-byte (4x2) or 32-byte (8x1)
+ * read-modify-writes where the 4 (8) bytes past the stamp's columns are
+ * still in the row. */
 SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
                       const int gouraud, const int wide, int xoff)
 {
-    if (box[0] + (wide ? 10 : 6) <= r->fb->full_width)
+    if (box[0] + (wide ? 11 : 6) <= r->fb->full_width)
         return tiny8_k(r, q, l, box, gouraud, wide, 1, xoff);
     return tiny8_k(r, q, l, box, gouraud, wide, 0, xoff);
 }
