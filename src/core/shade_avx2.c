@@ -271,18 +271,25 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
             continue;
         fragments += __builtin_popcount((unsigned)cm);
         /* each lane's row centre, (float)row + 0.5f; the planes' row parts, then the column's */
-        yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
+        yc = wide ? _mm256_set1_ps((float)row + 0.5f)
+                  : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
         z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
                                                   _mm256_mul_ps(_mm256_set1_ps(q->zdy[l]), yc)), cz));
-        old = _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : _mm_loadu_ps(zb), _mm_loadu_ps(zb));
+        /* (8x1: the eight depths at once, all in the row: sl_batch_takes) */
+        old = wide ? _mm256_loadu_ps(zb)
+                   : _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : _mm_loadu_ps(zb), _mm_loadu_ps(zb));
         pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         {
             __m256 nz = _mm256_blendv_ps(old, z, pass);
-            _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
-            if (pm >> 4)
-                _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+            if (wide) {
+                _mm256_storeu_ps(zb, nz);
+            } else {
+                _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
+                if (pm >> 4)
+                    _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+            }
         }
         inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
                             _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pl[0][0][l]),
