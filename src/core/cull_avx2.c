@@ -182,8 +182,9 @@ static void put_lit(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsign
     }
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes,
-                                                   unsigned live, const sl_material *mat, int gouraud)
+__attribute__((target("avx2,popcnt"))) int sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes,
+                                                  unsigned live, const sl_material *mat, int gouraud, int phong,
+                                                  int width)
 {
     const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
@@ -192,6 +193,15 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_put8(sl_batch *b, sl_xverte
     __m256i tiny = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)boxes->tiny), bit), bit);
     __m256i m = _mm256_set1_epi64x((long long)(intptr_t)mat);
     int n = b->n, c;
+    if (phong) { /* every lane tiny, under SL_STAMP_COLS columns, its pieces within the row */
+        __m256i x0 = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[0]);
+        __m256i w = _mm256_sub_epi32(_mm256_loadu_si256((const __m256i *)(const void *)boxes->b[1]), x0);
+        __m256i fit = _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(SL_STAMP_COLS), w),
+                                       _mm256_cmpgt_epi32(_mm256_set1_epi32(width),
+                                                          _mm256_add_epi32(x0, _mm256_or_si256(w, _mm256_set1_epi32(7)))));
+        if (live & ~(boxes->tiny & (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(fit))))
+            return 0;
+    }
     for (c = 0; c < 3; c++)
         _mm256_storeu_si256((__m256i *)(void *)&b->vi[c][n],
                             compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->v[c]), idx));
@@ -206,6 +216,7 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_put8(sl_batch *b, sl_xverte
     b->n = n + _mm_popcnt_u32(live);
     if (gouraud)
         put_lit(b, cache, boxes, live, mat);
+    return 1;
 }
 
 #endif

@@ -357,23 +357,6 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
     batch_listed(d, t, ix, d->front, 0, box, (int)(boxes->tiny >> k & 1));
 }
 
-#if SL_AVX2
-/* 1 when the batch takes every lane of live (sl_batch_takes). */
-static int batch_takes8(const sl_draw *d, const sl_box8 *boxes, unsigned live)
-{
-    int64_t box[4];
-    if (d->r->opts.shading != SL_SHADE_PHONG)
-        return 1;
-    for (; live; live &= live - 1) {
-        int k = __builtin_ctz(live);
-        sl_box8_get(boxes, k, box);
-        if (!sl_batch_takes(d->r, box, (int)(boxes->tiny >> k & 1)))
-            return 0;
-    }
-    return 1;
-}
-#endif
-
 static void draw_batched(sl_draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
@@ -412,8 +395,9 @@ static void draw_batched(sl_draw *d)
                 r->stats.triangles_empty += boxes.nempty;
                 if (!coded && !live)
                     continue;
-                if (!coded && batch_takes8(d, &boxes, live)) { /* the lanes onto the batch at once */
-                    sl_batch_put8(&batch, d->cache, &boxes, live, d->front, d->gouraud);
+                if (!coded && sl_batch_put8(&batch, d->cache, &boxes, live, d->front, d->gouraud,
+                                            r->opts.shading == SL_SHADE_PHONG, fb->full_width)) {
+                    /* the lanes onto the batch at once */
                     if (batch.n >= SL_BATCH)
                         sl_draw_flush(d);
                     continue;

@@ -165,9 +165,11 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b);
 /* The front faces of the lanes of live (a mask) of a cull's boxes onto
  * the batch at once, in lane order, all of material mat (cull_avx2.c):
  * their corners, boxes and tiny bits; gouraud: the corners in cache not
- * yet lit with mat onto the batch's list.  Needs b->n < SL_BATCH. */
-void sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsigned live,
-                   const sl_material *mat, int gouraud);
+ * yet lit with mat onto the batch's list.  Needs b->n < SL_BATCH.  Phong
+ * (framebuffer width): 0, and nothing put, unless the batch takes every
+ * lane (sl_batch_takes); else 1. */
+int sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsigned live,
+                  const sl_material *mat, int gouraud, int phong, int width);
 #endif
 /* Gouraud: lights four vertices (light_simd.c; the same colours as
  * sl_vertex_light). */
