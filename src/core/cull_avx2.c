@@ -182,10 +182,11 @@ static void put_lit(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsign
     }
 }
 
-__attribute__((target("avx2,popcnt"))) int sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes,
-                                                  unsigned live, const sl_material *mat, int gouraud, int phong,
-                                                  int width)
+__attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const sl_box8 *boxes, unsigned live)
 {
+    sl_batch *b = d->batch;
+    const sl_material *mat = d->front;
+    int width = d->r->fb->full_width, phong = d->r->opts.shading == SL_SHADE_PHONG;
     const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
                                                      _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28)),
@@ -214,8 +215,8 @@ __attribute__((target("avx2,popcnt"))) int sl_batch_put8(sl_batch *b, sl_xvertex
     _mm256_storeu_si256((__m256i *)(void *)&b->mat[n], m);
     _mm256_storeu_si256((__m256i *)(void *)&b->mat[n + 4], m);
     b->n = n + _mm_popcnt_u32(live);
-    if (gouraud)
-        put_lit(b, cache, boxes, live, mat);
+    if (d->gouraud)
+        put_lit(b, d->cache, boxes, live, mat);
     return 1;
 }
 

@@ -395,9 +395,7 @@ static void draw_batched(sl_draw *d)
                 r->stats.triangles_empty += boxes.nempty;
                 if (!coded && !live)
                     continue;
-                if (!coded && sl_batch_put8(&batch, d->cache, &boxes, live, d->front, d->gouraud,
-                                            r->opts.shading == SL_SHADE_PHONG, fb->full_width)) {
-                    /* the lanes onto the batch at once */
+                if (!coded && sl_batch_put8(d, &boxes, live)) { /* the lanes onto the batch at once */
                     if (batch.n >= SL_BATCH)
                         sl_draw_flush(d);
                     continue;

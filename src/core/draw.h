@@ -163,13 +163,13 @@ static inline int sl_batch_takes(const sl_renderer *r, const int64_t box[4], int
 void sl_batch_flush(sl_renderer *r, sl_batch *b);
 #if SL_AVX2
 /* The front faces of the lanes of live (a mask) of a cull's boxes onto
- * the batch at once, in lane order, all of material mat (cull_avx2.c):
- * their corners, boxes and tiny bits; gouraud: the corners in cache not
- * yet lit with mat onto the batch's list.  Needs b->n < SL_BATCH.  Phong
- * (framebuffer width): 0, and nothing put, unless the batch takes every
- * lane (sl_batch_takes); else 1. */
-int sl_batch_put8(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsigned live,
-                  const sl_material *mat, int gouraud, int phong, int width);
+ * d->batch at once, in lane order, all of material d->front (cull_avx2.c):
+ * their corners, boxes and tiny bits; Gouraud: the corners not yet lit
+ * with it onto the batch's list.  Needs d->batch->n < SL_BATCH.  Phong: 0,
+ * and nothing put, unless the batch takes every lane (sl_batch_takes);
+ * else 1. */
+struct sl_draw;
+int sl_batch_put8(const struct sl_draw *d, const sl_box8 *boxes, unsigned live);
 #endif
 /* Gouraud: lights four vertices (light_simd.c; the same colours as
  * sl_vertex_light). */
