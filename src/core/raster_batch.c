@@ -476,6 +476,7 @@ static void flush_n(sl_renderer *r, sl_batch *b)
     group q;
     for (l = b->n; l < SL_BATCH; l++) { /* the spare lanes: copies of the first */
         b->side[l] = b->side[0];
+        b->tiny[l] = b->tiny[0];
         for (c = 0; c < 4; c++)
             b->box[c][l] = b->box[c][0];
         b->vi[0][l] = b->vi[0][0];
