@@ -7,7 +7,9 @@
  * exactly, in 64-bit lanes (the differences are under 2^25: 32 bits hold
  * them, 64 their products).  The corners' indices and packed copies are
  * gathered eight at a time.  A triangle with an outcode (to clip, to drop,
- * or unusable) is left to the scalar sl_cull_triangle.
+ * or unusable) is left to the scalar sl_cull_triangle.  Also here: a
+ * group's front faces onto the batch in one go (sl_batch_put8), and the
+ * mesh's index check 32 indices a step.
  */
 #include "draw.h"
 
@@ -103,6 +105,8 @@ __attribute__((target("avx2,popcnt"))) void sl_cull8_front_avx2(const cull_vert 
     cull8(cv, ix, front, back, coded, band, boxes, 1);
 }
 
+/* draw.h; an index is at least nverts exactly when the unsigned max with
+ * nverts - 1 is not nverts - 1. */
 __attribute__((target("avx2,popcnt"))) int sl_first_bad_block_avx2(const uint32_t *idx, int n, int nverts)
 {
     const __m256i last = _mm256_set1_epi32(nverts - 1);
@@ -121,8 +125,9 @@ __attribute__((target("avx2,popcnt"))) int sl_first_bad_block_avx2(const uint32_
 /* the batch's materials stored as 64-bit lanes */
 typedef char sl_pointers_are_64_bits[sizeof(const sl_material *) == 8 ? 1 : -1];
 
-/* Lane k of mask m: bits 4j..4j+3 of packed[m] are the lane the j-th
- * set bit of m names (j < the bits set). */
+/* For an 8-bit mask m, bits 4j..4j+3 of packed[m]: the lane of m's j-th
+ * set bit (j under the bits set), the index vector of a permute that packs
+ * m's lanes to the front in lane order. */
 static const uint32_t packed[256] = {
     0x00000000, 0x00000000, 0x00000001, 0x00000010, 0x00000002, 0x00000020, 0x00000021, 0x00000210,
     0x00000003, 0x00000030, 0x00000031, 0x00000310, 0x00000032, 0x00000320, 0x00000321, 0x00003210,
