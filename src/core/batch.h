@@ -56,6 +56,8 @@ typedef struct group8 {
     float a4[32], dy4[32];         /* gouraud: the lanes' [1/w r/w g/w b/w] a0 and dy,
                                       lane l's at sl_lane4(l) */
     float pv[6][3][8];             /* phong: P/w, N/w */
+    float pv4[2][2][32];           /* phong: [P/w, N/w x] and [N/w y z, 1/w, 1/w],
+                                      a0 and dy, lane l's at sl_lane4(l) */
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */

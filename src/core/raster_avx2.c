@@ -48,12 +48,12 @@ SL_AVX2_FN void plane8(const __m256 s[7], __m256 a0, __m256 a1, __m256 a2, float
     _mm256_storeu_ps(o[2], dy);
 }
 
-/* Part k (a0, dx, dy) of planes pl[0..3] lane by lane: lane l's four at
- * o + sl_lane4(l). */
-SL_AVX2_FN void lanes4(float pl[4][3][8], int k, float *o)
+/* Four planes' parts (their a0, or dy, in eight lanes each) lane by lane:
+ * lane l's four at o + sl_lane4(l). */
+SL_AVX2_FN void lanes4(const float *p0, const float *p1, const float *p2, const float *p3, float *o)
 {
-    __m256 w = _mm256_loadu_ps(pl[0][k]), r = _mm256_loadu_ps(pl[1][k]);
-    __m256 g = _mm256_loadu_ps(pl[2][k]), b = _mm256_loadu_ps(pl[3][k]);
+    __m256 w = _mm256_loadu_ps(p0), r = _mm256_loadu_ps(p1);
+    __m256 g = _mm256_loadu_ps(p2), b = _mm256_loadu_ps(p3);
     __m256 t0 = _mm256_unpacklo_ps(w, r), t1 = _mm256_unpackhi_ps(w, r); /* w0 r0 w1 r1 | w4 .., w2 r2 w3 r3 | .. */
     __m256 t2 = _mm256_unpacklo_ps(g, b), t3 = _mm256_unpackhi_ps(g, b);
     _mm256_storeu_ps(o, _mm256_shuffle_ps(t0, t2, 0x44));      /* w0 r0 g0 b0 | w4 r4 g4 b4 */
@@ -144,14 +144,18 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         }
         for (c = 0; c < 3; c++)
             idx[c] = _mm256_sub_epi32(idx[c], side);
-        lanes4(q->pl, 0, q->a4);
-        lanes4(q->pl, 2, q->dy4);
+        for (k = 0; k < 3; k += 2) /* a0, dy */
+            lanes4(q->pl[0][k], q->pl[1][k], q->pl[2][k], q->pl[3][k], k ? q->dy4 : q->a4);
     } else if (shading == SL_SHADE_PHONG) {
         for (k = 0; k < 6; k++) { /* P/w, N/w: what sl_corner_varyings puts, times 1/w */
             int off = k < 3 ? OFF(eye.x) + k : OFF(n.x) + k - 3;
             for (c = 0; c < 3; c++)
                 zb[c] = _mm256_mul_ps(gather8(base, idx[c], off), w[c]);
             plane8(s, zb[0], zb[1], zb[2], q->pv[k]);
+        }
+        for (k = 0; k < 3; k += 2) { /* a0, dy: [P/w, N/w x] and [N/w y z, 1/w, 1/w] */
+            lanes4(q->pv[0][k], q->pv[1][k], q->pv[2][k], q->pv[3][k], q->pv4[0][k / 2]);
+            lanes4(q->pv[4][k], q->pv[5][k], q->pl[0][k], q->pl[0][k], q->pv4[1][k / 2]);
         }
     }
     /* the edges at the boxes' first centres (valid in the tiny lanes) */

@@ -240,7 +240,12 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
                                                             (int)hc - 12 * wide, (int)hc - 12 * wide));
     const __m256 sign = _mm256_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
     __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
-    __m256 pa[6], py[6], px[6];
+    /* the planes' a0 and dy as two vectors of four, in both halves (pv4) */
+    const __m256 a0 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[0][0] + sl_lane4(l)));
+    const __m256 y0 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[0][1] + sl_lane4(l)));
+    const __m256 a1 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[1][0] + sl_lane4(l)));
+    const __m256 y1 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[1][1] + sl_lane4(l)));
+    __m256 px[6];
     __m256i e[3], st[3];
     sl_fragq *fq = q->fq;
     long fragments = 0;
@@ -248,8 +253,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         sl_phong_drain8(r, fq);
         fq->mat = m;
     }
-#define SL_PLANE(i) (pa[i] = _mm256_set1_ps(q->pv[i][0][l]), py[i] = _mm256_set1_ps(q->pv[i][2][l]), \
-                     px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc))
+#define SL_PLANE(i) (px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc))
     SL_PLANE(0); SL_PLANE(1); SL_PLANE(2); SL_PLANE(3); SL_PLANE(4); SL_PLANE(5);
 #undef SL_PLANE
     sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
@@ -261,7 +265,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
-        __m256 yc, z, old, pass, inv, v[6];
+        __m256 yc, z, old, pass, inv, v[6], r0, r1;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
@@ -291,11 +295,13 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
                     _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
             }
         }
-        inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
-                            _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->pl[0][0][l]),
-                                                        _mm256_mul_ps(_mm256_set1_ps(q->pl[0][2][l]), yc)), cw));
+        /* the rows' parts a0 + dy*yc, four planes a vector (4x2: row r's in the
+         * low half, r + 1's in the high), each spread over its half */
+        r0 = _mm256_add_ps(a0, _mm256_mul_ps(y0, yc));
+        r1 = _mm256_add_ps(a1, _mm256_mul_ps(y1, yc));
+        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_permute_ps(r1, 0xaa), cw));
         /* P = (P/w) w, N = ((N/w) w) sign; each plane (a0 + dy*yc) + dx*xc */
-#define SL_PV(i) _mm256_add_ps(_mm256_add_ps(pa[i], _mm256_mul_ps(py[i], yc)), px[i])
+#define SL_PV(i) _mm256_add_ps(_mm256_permute_ps(i < 4 ? r0 : r1, (i & 3) * 0x55), px[i])
         v[0] = _mm256_mul_ps(SL_PV(0), inv); /* unrolled: -O2 keeps loops */
         v[1] = _mm256_mul_ps(SL_PV(1), inv);
         v[2] = _mm256_mul_ps(SL_PV(2), inv);
