@@ -72,7 +72,7 @@ void sl_draw_flush(sl_draw *d)
     }
     b->nlit = 0;
     if (d->r->opts.shading == SL_SHADE_FLAT)
-        for (i = 0; i < b->n; i += 4) /* flat: the colours, four at a time */
+        for (i = 0; i < b->n && i < SL_BATCH; i += 4) /* flat: the colours, four at a time */
             flat_colours(d, b, i);
     sl_batch_flush(d->r, b);
 }
@@ -119,7 +119,8 @@ static inline void batch_put(sl_draw *d, const uint32_t ix[3], int back_face, in
     b->vi[2][k] = back_face ? ix[1] : ix[2];
     b->side[k] = side;
     b->back_face[k] = back_face;
-    b->box[k][0] = box[0]; b->box[k][1] = box[1]; b->box[k][2] = box[2]; b->box[k][3] = box[3];
+    b->box[0][k] = (int32_t)box[0]; b->box[1][k] = (int32_t)box[1]; /* pixels: 32 bits */
+    b->box[2][k] = (int32_t)box[2]; b->box[3][k] = (int32_t)box[3];
     b->tiny[k] = tiny;
     b->mat[k] = mat; /* flat: lit at the flush (flat_colours); phong: shaded with it */
     if ((b->n = k + 1) == SL_BATCH)
@@ -383,15 +384,22 @@ static void draw_batched(sl_draw *d)
         for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
             unsigned fr, bk, coded, todo;
             sl_box8 boxes;
-            sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
+            (one ? sl_cull8_front_avx2 : sl_cull8_avx2)(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;
             if (cull) {
-                r->stats.triangles_culled += sl_bits8(bk);
+                r->stats.triangles_culled += boxes.nback;
                 bk = 0;
             }
             if (one) {
                 unsigned live = fr & ~coded & ~boxes.empty;
-                r->stats.triangles_empty += sl_bits8(fr & ~coded & boxes.empty);
+                r->stats.triangles_empty += boxes.nempty;
+                if (!coded && !live)
+                    continue;
+                if (!coded && sl_batch_put8(d, &boxes, live)) { /* the lanes onto the batch at once */
+                    if (batch.n >= SL_BATCH)
+                        sl_draw_flush(d);
+                    continue;
+                }
                 for (todo = live | coded; todo; todo &= todo - 1) {
                     int k = __builtin_ctz(todo);
                     if (coded >> k & 1)
@@ -496,14 +504,19 @@ static int first_bad_block(const uint32_t *idx, int n, int nverts)
 #endif
 
 /* The first of the n indices at least nverts, or n when there is none. */
-static int first_bad_index(const uint32_t *idx, int n, int nverts)
+static int first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int nverts)
 {
     int i = 0;
     if (nverts <= 0)
         return 0;
 #if SL_SIMD
-    i = first_bad_block(idx, n, nverts);
+#if SL_AVX2
+    if (r->simd >= SL_SIMD_AVX2)
+        i = sl_first_bad_block_avx2(idx, n, nverts);
 #endif
+    i += first_bad_block(idx + i, n - i, nverts);
+#endif
+    (void)r;
     for (; i < n; i++)
         if (idx[i] >= (uint32_t)nverts)
             return i;
@@ -514,7 +527,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
     sl_draw d;
-    int t = mesh->ntris > 0 ? first_bad_index(mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
+    int t = mesh->ntris > 0 ? first_bad_index(r, mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
     if (t < 3 * mesh->ntris)
         return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
                             (unsigned long)mesh->tri[t], mesh->nverts);

@@ -48,6 +48,47 @@ SL_AVX2_FN void plane8(const __m256 s[7], __m256 a0, __m256 a1, __m256 a2, float
     _mm256_storeu_ps(o[2], dy);
 }
 
+/* Four planes' parts (their a0, or dy, in eight lanes each) lane by lane:
+ * lane l's four at o + sl_lane4(l). */
+SL_AVX2_FN void lanes4(const float *p0, const float *p1, const float *p2, const float *p3, float *o)
+{
+    __m256 w = _mm256_loadu_ps(p0), r = _mm256_loadu_ps(p1);
+    __m256 g = _mm256_loadu_ps(p2), b = _mm256_loadu_ps(p3);
+    __m256 t0 = _mm256_unpacklo_ps(w, r), t1 = _mm256_unpackhi_ps(w, r); /* w0 r0 w1 r1 | w4 .., w2 r2 w3 r3 | .. */
+    __m256 t2 = _mm256_unpacklo_ps(g, b), t3 = _mm256_unpackhi_ps(g, b);
+    _mm256_storeu_ps(o, _mm256_shuffle_ps(t0, t2, 0x44));      /* w0 r0 g0 b0 | w4 r4 g4 b4 */
+    _mm256_storeu_ps(o + 8, _mm256_shuffle_ps(t0, t2, 0xee));  /* lanes 1 and 5 */
+    _mm256_storeu_ps(o + 16, _mm256_shuffle_ps(t1, t3, 0x44)); /* 2 and 6 */
+    _mm256_storeu_ps(o + 24, _mm256_shuffle_ps(t1, t3, 0xee)); /* 3 and 7 */
+}
+
+/* The boxes' first pixels' offsets (64-bit products of 32-bit factors:
+ * rows, width and stride under 2^31) and how each lane is drawn
+ * (sl_stamps_fit). */
+SL_AVX2_FN void lane_kinds(const sl_framebuffer *fb, const sl_batch *b, int g, group8 *q)
+{
+    __m256i x0 = _mm256_loadu_si256((const __m256i *)(const void *)&b->box[0][g]);
+    __m256i x1 = _mm256_loadu_si256((const __m256i *)(const void *)&b->box[1][g]);
+    __m256i y0 = _mm256_loadu_si256((const __m256i *)(const void *)&b->box[2][g]);
+    __m256i tiny = _mm256_loadu_si256((const __m256i *)(const void *)&b->tiny[g]);
+    __m256i br0 = _mm256_sub_epi32(_mm256_set1_epi32(fb->full_height - 1 - fb->y0), y0), w = _mm256_sub_epi32(x1, x0);
+    __m256i width = _mm256_set1_epi32(fb->full_width), stride = _mm256_set1_epi32((int)fb->stride);
+    __m256i fit = _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(SL_STAMP_COLS), w),
+                                   _mm256_cmpgt_epi32(width, _mm256_add_epi32(x0, _mm256_or_si256(w, _mm256_set1_epi32(7)))));
+    int h;
+    for (h = 0; h < 2; h++) {
+        __m256i r64 = _mm256_cvtepi32_epi64(h ? _mm256_extracti128_si256(br0, 1) : _mm256_castsi256_si128(br0));
+        __m256i x64 = _mm256_cvtepi32_epi64(h ? _mm256_extracti128_si256(x0, 1) : _mm256_castsi256_si128(x0));
+        _mm256_storeu_si256((__m256i *)(void *)(q->zo + 4 * h), _mm256_add_epi64(_mm256_mul_epi32(r64, width), x64));
+        _mm256_storeu_si256((__m256i *)(void *)(q->co + 4 * h),
+                            _mm256_add_epi64(_mm256_mul_epi32(r64, stride), _mm256_add_epi64(x64, _mm256_add_epi64(x64, x64))));
+    }
+    fit = _mm256_andnot_si256(_mm256_cmpeq_epi32(tiny, _mm256_setzero_si256()), fit);
+    q->rows = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(fit)) ^ 0xffu;
+    q->narrow = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(4), w)));
+    q->one8 = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(8), w)));
+}
+
 /* Triangles g .. g+7 of the batch (spare entries: copies of the first). */
 __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, const sl_batch *b,
                                                           int g, group8 *q)
@@ -103,6 +144,8 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         }
         for (c = 0; c < 3; c++)
             idx[c] = _mm256_sub_epi32(idx[c], side);
+        for (k = 0; k < 3; k += 2) /* a0, dy */
+            lanes4(q->pl[0][k], q->pl[1][k], q->pl[2][k], q->pl[3][k], k ? q->dy4 : q->a4);
     } else if (shading == SL_SHADE_PHONG) {
         for (k = 0; k < 6; k++) { /* P/w, N/w: what sl_corner_varyings puts, times 1/w */
             int off = k < 3 ? OFF(eye.x) + k : OFF(n.x) + k - 3;
@@ -110,14 +153,14 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
                 zb[c] = _mm256_mul_ps(gather8(base, idx[c], off), w[c]);
             plane8(s, zb[0], zb[1], zb[2], q->pv[k]);
         }
+        for (k = 0; k < 3; k += 2) { /* a0, dy: [P/w, N/w x] and [N/w y z, 1/w, 1/w] */
+            lanes4(q->pv[0][k], q->pv[1][k], q->pv[2][k], q->pv[3][k], q->pv4[0][k / 2]);
+            lanes4(q->pv[4][k], q->pv[5][k], q->pl[0][k], q->pl[0][k], q->pv4[1][k / 2]);
+        }
     }
     /* the edges at the boxes' first centres (valid in the tiny lanes) */
-    {
-        const __m256i eight = _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28); /* box[k] in 32-bit units */
-        const int *bx = (const int *)(const void *)b->box[g];
-        X0 = _mm256_slli_epi32(_mm256_i32gather_epi32(bx, eight, 8), 8);
-        Y0 = _mm256_slli_epi32(_mm256_i32gather_epi32(bx + 4, eight, 8), 8);
-    }
+    X0 = _mm256_slli_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->box[0][g]), 8);
+    Y0 = _mm256_slli_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->box[2][g]), 8);
     for (c = 0; c < 3; c++) {
         int j = c == 2 ? 0 : c + 1;
         __m256i A = _mm256_sub_epi32(Y[c], Y[j]), dx = _mm256_sub_epi32(X[j], X[c]);
@@ -129,17 +172,19 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
         _mm256_storeu_si256((__m256i *)(void *)q->F[c], F);
         _mm256_storeu_si256((__m256i *)(void *)q->ex[c], _mm256_slli_epi32(A, 8));
         _mm256_storeu_si256((__m256i *)(void *)q->ey[c], _mm256_slli_epi32(dx, 8));
+        _mm256_storeu_si256((__m256i *)(void *)q->Fu[c], _mm256_add_epi32(F, _mm256_slli_epi32(dx, 8)));
+        _mm256_storeu_si256((__m256i *)(void *)q->ey2[c], _mm256_slli_epi32(dx, 9));
     }
+    lane_kinds(r->fb, b, g, q);
 }
 
-SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box,
-                      const int gouraud, const int wide, int xoff)
+SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
+                        const int gouraud, const int wide, const int wide16, int xoff)
 {
     const sl_framebuffer *fb = r->fb;
     const int rows = wide ? 1 : 2, last = (int)box[3];
     int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), i;
-    ptrdiff_t br0 = fb->full_height - 1 - fb->y0 - row, width = fb->full_width;
-    ptrdiff_t zo = br0 * width + x0, co = br0 * (ptrdiff_t)fb->stride + 3 * x0;
+    ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
     /* where the upper four lanes' depth and pixels are: the row above, or
      * four columns on */
     const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
@@ -153,11 +198,8 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
     __m256 za0 = _mm256_set1_ps(q->za0[l]), zdy = _mm256_set1_ps(q->zdy[l]);
     __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc);
     __m256 cw = _mm256_setzero_ps(), cr = cw, cg = cw, cb = cw;
-    __m256 aw = cw, ar = cw, ag = cw, ab = cw, yw = cw, yr = cw, yg = cw, yb = cw;
+    __m256 a4 = cw, y4 = cw; /* [1/w r/w g/w b/w]'s a0 and dy, in both halves */
     __m256i px = _mm256_setzero_si256();
-    /* the pixels as 16-byte read-modify-writes where the 4 bytes past the
-     * stamp's columns are still in the row */
-    const int wide16 = x0 + (wide ? 10 : 6) <= width;
     long fragments = 0;
     for (i = 0; i < 3; i++)
         sl_edges8(q, l, i, wide, xoff, &e[i], &st[i]);
@@ -166,10 +208,8 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
         cr = _mm256_mul_ps(_mm256_set1_ps(q->pl[1][1][l]), xc);
         cg = _mm256_mul_ps(_mm256_set1_ps(q->pl[2][1][l]), xc);
         cb = _mm256_mul_ps(_mm256_set1_ps(q->pl[3][1][l]), xc);
-        aw = _mm256_set1_ps(q->pl[0][0][l]); ar = _mm256_set1_ps(q->pl[1][0][l]);
-        ag = _mm256_set1_ps(q->pl[2][0][l]); ab = _mm256_set1_ps(q->pl[3][0][l]);
-        yw = _mm256_set1_ps(q->pl[0][2][l]); yr = _mm256_set1_ps(q->pl[1][2][l]);
-        yg = _mm256_set1_ps(q->pl[2][2][l]); yb = _mm256_set1_ps(q->pl[3][2][l]);
+        a4 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->a4 + sl_lane4(l)));
+        y4 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->dy4 + sl_lane4(l)));
     } else {
         uint8_t c[3];
         sl_row_store(c, SL_RGB888, 0, q->b->flat[q->g + l]);
@@ -178,7 +218,10 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
             px = _mm256_shuffle_epi8(px, _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,
                                                           0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1));
     }
-    for (; row <= last; row += rows, zo -= rows * width, co -= rows * (ptrdiff_t)fb->stride) {
+    float *zb = fb->depth + zo;
+    uint8_t *cp = fb->color + co;
+    const ptrdiff_t zstep = rows * width, cstep = rows * (ptrdiff_t)fb->stride;
+    for (; row <= last; row += rows, zb -= zstep, cp -= cstep) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int m = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last;
@@ -189,12 +232,12 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
             m &= 15; /* the box's last row: the upper lanes are past it */
         if (m) {
             /* the lanes' rows' centres, (float)row + 0.5f each */
-            __m256 yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
+            __m256 yc = wide ? _mm256_set1_ps((float)row + 0.5f)
+                             : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
             __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
-            float *zb = fb->depth + zo;
-            uint8_t *cp = fb->color + co;
             __m128 olo = _mm_loadu_ps(zb);
-            __m256 old = _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : olo, olo), pass;
+            /* (8x1: the eight depths at once, all in the row: sl_stamps_fit) */
+            __m256 old = wide ? _mm256_loadu_ps(zb) : _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : olo, olo), pass;
             int pm;
             pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
             pm = _mm256_movemask_ps(pass) & m;
@@ -202,18 +245,27 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
             if (pm) {
                 __m256 nz = _mm256_blendv_ps(old, z, pass);
                 __m256i rgb = px;
-                _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
-                if (pm >> 4)
-                    _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+                if (wide) {
+                    _mm256_storeu_ps(zb, nz);
+                } else {
+                    _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
+                    if (pm >> 4)
+                        _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+                }
                 if (gouraud) {
-                    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f),
-                                               _mm256_add_ps(_mm256_add_ps(aw, _mm256_mul_ps(yw, yc)), cw));
-                    __m256 cr8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ar, _mm256_mul_ps(yr, yc)), cr), inv);
-                    __m256 cg8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ag, _mm256_mul_ps(yg, yc)), cg), inv);
-                    __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(ab, _mm256_mul_ps(yb, yc)), cb), inv);
+                    /* the rows' parts a0 + dy*yc of the four planes at once: 4x2,
+                     * row r's in the low half, r + 1's in the high; 8x1, row r's in
+                     * both; then each plane's spread over its half */
+                    __m256 rp = _mm256_add_ps(a4, _mm256_mul_ps(y4, yc));
+                    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_permute_ps(rp, 0x00), cw));
+                    __m256 cr8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0x55), cr), inv);
+                    __m256 cg8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xaa), cg), inv);
+                    __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xff), cb), inv);
                     rgb = wide16 ? sl_rgb12_8(cr8, cg8, cb8) : sl_rgb8_8(cr8, cg8, cb8);
                 }
-                if (wide16)
+                if (wide16 && wide)
+                    sl_store24x32_avx2(cp, rgb, pm);
+                else if (wide16)
                     sl_store12x2_avx2(cp, cp + hc, rgb, pm);
                 else
                     sl_store24_avx2(cp, cp + hc, rgb, pm);
@@ -223,6 +275,17 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *q, int l, const int64_
     return fragments;
 }
 
+/* tiny8_k with wide16: the pixels as 16-byte (4x2) or 32-byte (8x1)
+ * read-modify-writes where the 4 (8) bytes past the stamp's columns are
+ * still in the row. */
+SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
+                      const int gouraud, const int wide, int xoff)
+{
+    if (box[0] + (wide ? 11 : 6) <= r->fb->full_width)
+        return tiny8_k(r, q, l, box, gouraud, wide, 1, xoff);
+    return tiny8_k(r, q, l, box, gouraud, wide, 0, xoff);
+}
+
 /* Lane l's columns box[0..1] (at most eight), xoff on from its box, by
  * the kernel of its method. */
 SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud,
@@ -230,7 +293,7 @@ SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64
 {
     if (phong)
         return sl_phong_tiny8(r, q, l, box, xoff);
-    if (box[1] - box[0] < 4)
+    if (box[1] - box[0] < 4) /* (the lane's q->narrow bit, in a piece of eight: its last) */
         return gouraud ? tiny8(r, q, l, box, 1, 0, xoff) : tiny8(r, q, l, box, 0, 0, xoff);
     return gouraud ? tiny8(r, q, l, box, 1, 1, xoff) : tiny8(r, q, l, box, 0, 1, xoff);
 }
@@ -247,10 +310,12 @@ static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
     sl_batch_rows(r, q->b, q->g + l, z, pl, gouraud);
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)
+/* The batch's triangles, eight at a time, by method (gouraud: 1, phong:
+ * 2, flat: 0): their set-up, then each by its stamps or rows. */
+SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int method)
 {
-    int g, l, gouraud = r->opts.shading == SL_SHADE_GOURAUD, phong = r->opts.shading == SL_SHADE_PHONG;
-    int width = r->fb->full_width;
+    const int gouraud = method == 1, phong = method == 2;
+    int g, l;
     long fragments = 0;
     sl_fragq fq;
     group8 q;
@@ -259,17 +324,20 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
     q.fq = &fq;
     for (g = 0; g < b->n; g += 8) {
         setup8(r, b, g, &q);
+        r->stats.triangles_drawn += q.n;
         for (l = 0; l < q.n; l++) {
-            const int64_t *box = b->box[g + l];
-            r->stats.triangles_drawn++;
-            if (!phong && (!b->tiny[g + l] || !sl_stamps_fit(box, width))) {
+            int64_t box[4];
+            if (!phong && q.rows >> l & 1) {
                 rows8(r, &q, l, gouraud);
                 continue;
             }
             /* stamps (phong: the tiny ones only, sl_batch_takes); a box wider
              * than eight columns in pieces of eight */
-            if (box[1] - box[0] < 8) {
-                fragments += stamps(r, &q, l, box, gouraud, phong, 0);
+            sl_batch_box(b, g + l, box);
+            if (q.one8 >> l & 1) {
+                fragments += !phong && q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0)
+                                                                    : tiny8(r, &q, l, box, 0, 0, 0))
+                                                         : stamps(r, &q, l, box, gouraud, phong, 0);
             } else {
                 int64_t piece[4];
                 int xoff;
@@ -287,6 +355,30 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
         sl_phong_drain8(r, &fq);
     r->stats.fragments_tested += fragments;
     b->n = 0;
+}
+
+/* One function a method: each holds only its own kernels (fewer spills). */
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_flat(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 0);
+}
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_gouraud(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 1);
+}
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_phong(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 2);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)
+{
+    if (r->opts.shading == SL_SHADE_GOURAUD)
+        flush_gouraud(r, b);
+    else if (r->opts.shading == SL_SHADE_PHONG)
+        flush_phong(r, b);
+    else
+        flush_flat(r, b);
 }
 
 #endif
