@@ -326,10 +326,24 @@ static inline void batch_listed(sl_draw *d, int t, const uint32_t ix[3], const s
     batch_put(d, ix, back_face, side, box, tiny, side && d->back ? d->back : front);
 }
 
-void sl_draw_listed_lit(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
-                        int tiny)
+void sl_draw_listed(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
+                    int tiny)
 {
-    batch_listed(d, t, ix, d->front ? d->front : sl_tri_material(d, t), back_face, box, tiny);
+    sl_batch *b = d->batch;
+    sl_xvertex *cache = d->cache;
+    int c;
+    if (d->gouraud && !b->light4) {
+        sl_xvertex *xo[3];
+        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        sl_vertex_light_corners(d, d->front, d->back ? d->back : d->front, xo);
+    } else if (d->gouraud) {
+        for (c = 0; c < 3; c++)
+            if (cache[ix[c]].lit != d->front) { /* its first triangle: lit at the flush */
+                cache[ix[c]].lit = d->front;
+                b->lit[b->nlit++] = cache + ix[c];
+            }
+    }
+    batch_listed(d, t, ix, d->front, back_face, box, tiny);
 }
 
 /* batched_one for a front face inside the clip volume with pixels (k:

@@ -238,10 +238,11 @@ void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, co
 void sl_draw_flush(sl_draw *d);
 /* A culled triangle inside the clip volume with its pixel box (tiny: under
  * 64 px each way) through d->batch (SSE2 builds, sl_batch_usable), of a
- * mesh of one material whose Gouraud corners are all lit with it (the
- * jobs' lighting phase ran): its corners ix, in the order they came. */
-void sl_draw_listed_lit(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
-                        int tiny);
+ * mesh of one material (d->front; the batch's front and back set to it):
+ * its corners ix, in the order they came; Gouraud, those not yet lit onto
+ * the batch's list. */
+void sl_draw_listed(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
+                    int tiny);
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
  * (no jobs, too little scratch, ...): then the caller draws it. */
 int sl_draw_by_jobs(sl_draw *d);

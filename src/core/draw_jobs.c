@@ -1,18 +1,27 @@
 /* draw_jobs.c — one mesh drawn by the caller's jobs (sl_jobs), in phases.
  *
  *  1. the vertex stage, the vertices cut into one range a job;
- *  2. on the caller's thread: the cull, in draw order, into a list of the
- *     triangles left to draw, with the frame's counts (in, culled,
- *     clipped, drawn, empty: a triangle that crosses a plane is clipped
- *     here to count its pieces, and drawn nothing);
- *  3. Gouraud: the corners of those triangles lit, one vertex range a job;
- *  4. the frame cut into one band of rows a job, each job drawing the list
- *     into its band, in draw order.
+ *  2. the cull, the triangles cut into one range a job, each job writing
+ *     its segment of the list of the triangles left to draw, in draw
+ *     order, with its counts; the segment is chained by band: band b's
+ *     chain holds the triangles whose corners all lie in band b's rows
+ *     (extended past the frame: the top band upwards, the bottom one
+ *     downwards), a chain across holds the others (and those that cross a
+ *     clip plane), so that a band walks only what it may draw;
+ *  3. on the caller's thread: the counts summed; Gouraud, the corners of
+ *     the triangles across bands lit, and a triangle that crosses a plane
+ *     clipped to count its pieces (and light its corners; drawing nothing);
+ *  4. the frame cut into one band of rows a job, each job drawing its
+ *     chain and the chain across, merged in draw order, and lighting the
+ *     corners of its own chain as the one thread does (at the batch's
+ *     flush).  A vertex not lit in phase 3 is used only by the triangles
+ *     of the one band its row is in, so it is lit by that band alone.
  * Every pixel is computed as on one thread (the row loops and the depth
- * test are functions of the pixel, the list keeps the order), so the
- * image is the same bytes for any number of jobs.  A mesh with more than
- * one material, or drawn adaptively (both decide lighting per triangle as
- * they go), is drawn on the caller's thread.
+ * test are functions of the pixel, the chains keep the order, a vertex's
+ * colour does not depend on when it is lit), so the image is the same
+ * bytes for any number of jobs.  A mesh with more than one material, or
+ * drawn adaptively (both decide lighting per triangle as they go), is
+ * drawn on the caller's thread.
  */
 #include <string.h>
 #include "draw.h"
@@ -30,24 +39,45 @@
 #endif
 
 /* A triangle left to draw: t << 3 | tiny << 2 | crosses a plane << 1 |
- * back face, and (inside the clip volume) its pixel box in the frame, so
- * that a band passes over what it does not hold without touching the
- * vertices; tiny: under 64 px each way (the batch's). */
+ * back face, the next of its chain (an index into the list, -1 at the
+ * end) and (inside the clip volume) its pixel box in the frame; tiny:
+ * under 64 px each way (the batch's). */
 typedef struct listed {
     uint32_t e;
+    int32_t next;
     int32_t box[4];
 } listed;
 
 typedef struct jobs_draw {
     sl_draw *d;
     const sl_material *front, *back;
-    listed *list;                 /* segment k from first[k], count[k] long */
-    uint8_t *need;                /* 1: a corner of a listed Gouraud triangle */
-    int njobs;
-    int first[SL_MAX_JOBS], count[SL_MAX_JOBS];
+    listed *list;                 /* segment k from first[k] */
+    int njobs;                    /* and as many bands */
+    int listed[SL_MAX_JOBS];      /* entries in segment k */
+    int32_t lo[SL_MAX_JOBS];      /* band b's lowest GL row (band 0: the top) */
+    int32_t head[SL_MAX_JOBS][SL_MAX_JOBS + 1]; /* job k's chains: each band's, then across */
     sl_render_stats stats[SL_MAX_JOBS];
     long fragments[SL_MAX_JOBS];
 } jobs_draw;
+
+/* Vertices waiting to be lit together (the vector lighting), or lit one
+ * by one. */
+typedef struct light_queue {
+    const sl_draw *d;
+    const sl_material *front, *back;
+    sl_xvertex *v[8];
+    int n, width, vec;
+} light_queue;
+
+/* Job k's cull: where its next entry goes, where each chain's next link
+ * goes (the head, then the last entry's next), its counts. */
+typedef struct cull_state {
+    const jobs_draw *j;
+    listed *out;                  /* entry at */
+    int32_t at;
+    int32_t *link[SL_MAX_JOBS + 1];
+    long culled, empty;
+} cull_state;
 
 /* [first, end) of n items cut into njobs ranges, each a multiple of 4 long. */
 static void job_range(int n, int njobs, int k, int *first, int *end)
@@ -65,94 +95,145 @@ static void transform_job(void *arg, int k)
     sl_transform_range(j->d, first, end);
 }
 
-#if SL_SIMD
-/* Lights the n (at most 8) vertices of v, the rest of the group repeating
- * the first: eight at a time with AVX2, else four. */
-static void light_group(const sl_draw *d, const sl_material *front, const sl_material *back,
-                        sl_xvertex **v, int n, int width)
+static void queue_init(light_queue *q, const jobs_draw *j)
 {
+    const sl_draw *d = j->d;
+    q->d = d;
+    q->front = j->front;
+    q->back = j->back;
+    q->n = 0;
+#if SL_SIMD
+    q->vec = d->r->simd && sl_light4_usable(&d->r->env);
+#else
+    q->vec = 0;
+#endif
+    q->width = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2 && !d->sep_spec ? 8 : 4;
+}
+
+/* Lights what waits, the rest of the group repeating the first: eight at
+ * a time with AVX2, else four (sl_light4, sl_light8: the same colours). */
+static void queue_flush(light_queue *q)
+{
+#if SL_SIMD
     int i;
-    for (i = n; i < width; i++)
-        v[i] = v[0];
+    if (!q->n)
+        return;
+    for (i = q->n; i < q->width; i++)
+        q->v[i] = q->v[0];
+    q->n = 0;
 #if SL_AVX2
-    if (width == 8) {
-        sl_light8(d, front, back, v);
+    if (q->width == 8) {
+        sl_light8(q->d, q->front, q->back, q->v);
         return;
     }
 #endif
-    sl_light4(d, front, back, v);
-}
+    sl_light4(q->d, q->front, q->back, q->v);
+#else
+    (void)q;
 #endif
-
-static void light_job(void *arg, int k)
-{
-    const jobs_draw *j = arg;
-    int first, end, i, n = 0;
-#if SL_SIMD
-    sl_xvertex *group[8];
-    int vec = j->d->r->simd && sl_light4_usable(&j->d->r->env);
-    int width = SL_AVX2 && j->d->r->simd >= SL_SIMD_AVX2 && !j->d->sep_spec ? 8 : 4;
-#endif
-    job_range(j->d->mesh->nverts, j->njobs, k, &first, &end);
-    for (i = first; i < end; i++)
-        if (j->need[i] && j->d->cache[i].lit != j->front) {
-#if SL_SIMD
-            if (vec) { /* a group at a time (sl_light4, sl_light8: the same colours) */
-                group[n++] = &j->d->cache[i];
-                j->d->cache[i].lit = j->front;
-                if (n == width) {
-                    light_group(j->d, j->front, j->back, group, n, width);
-                    n = 0;
-                }
-                continue;
-            }
-#endif
-            sl_vertex_light(j->d, j->front, j->back, &j->d->cache[i]);
-        }
-#if SL_SIMD
-    if (n)
-        light_group(j->d, j->front, j->back, group, n, width);
-#endif
-    (void)n;
 }
 
-/* A triangle inside the clip volume with pixels onto the list: its index,
- * tiny and back-face bits and its box. */
-static listed *list_one(sl_render_stats *st, int t, int fate, unsigned tiny, const int64_t box[4],
-                        listed *out)
+/* Vertex x lit with the front material, now or with its group. */
+static void queue_light(light_queue *q, sl_xvertex *x)
 {
-    int c;
-    st->triangles_drawn++;
-    out->e = (uint32_t)t << 3 | (tiny ? 4u : 0u) | (fate == SL_TRI_BACK ? 1u : 0u);
-    for (c = 0; c < 4; c++)
-        out->box[c] = (int32_t)box[c];
-    return out + 1;
+    if (x->lit == q->front)
+        return;
+    if (!q->vec) {
+        sl_vertex_light(q->d, q->front, q->back, x);
+        return;
+    }
+    x->lit = q->front;
+    q->v[q->n++] = x;
+    if (q->n == q->width)
+        queue_flush(q);
+}
+
+/* The band whose rows (extended past the frame) hold GL row y: lo[] ends
+ * in INT32_MIN. */
+static inline int band_of(const jobs_draw *j, int32_t y)
+{
+    int b = 0;
+    while (y < j->lo[b])
+        b++;
+    return b;
+}
+
+/* A triangle inside the clip volume with pixels onto the list: e (its
+ * index and bits) and its box (columns x0..x1, GL rows y0..y1), in the
+ * chain of the band that holds its corners' rows, else across.  The box's
+ * rows are those of the pixel centres between the corners: the lowest is
+ * the lowest corner's row or the one above it, the highest the highest
+ * corner's (or the frame's). */
+static inline void put(cull_state *cs, uint32_t e, int32_t x0, int32_t x1, int32_t y0, int32_t y1)
+{
+    listed *l = cs->out++;
+    int top = band_of(cs->j, y1), c = top == band_of(cs->j, y0 - 1) ? top : cs->j->njobs;
+    l->e = e;
+    l->box[0] = x0; l->box[1] = x1; l->box[2] = y0; l->box[3] = y1;
+    *cs->link[c] = cs->at++;
+    cs->link[c] = &l->next;
 }
 
 /* Triangle t after sl_cull_triangle (fate): counted, listed or left. */
-static listed *cull_one(jobs_draw *j, sl_render_stats *st, int t, const uint32_t *ix, int fate,
-                        const int32_t band[3], listed *out)
+static void cull_one(cull_state *cs, int t, const uint32_t *ix, int fate, const int32_t band[3])
 {
-    const cull_vert *cv = (const cull_vert *)(const void *)(j->d->cache + j->d->mesh->nverts);
+    const sl_draw *d = cs->j->d;
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
     int64_t box[4];
     int boxed;
     if (fate == SL_TRI_DROPPED)
-        return out;
+        return;
     if (fate == SL_TRI_CULLED) {
-        st->triangles_culled++;
-        return out;
+        cs->culled++;
+        return;
     }
-    if (fate == SL_TRI_CLIPPED) { /* counted and lit on the caller's thread, after */
-        out->e = (uint32_t)t << 3 | 2u;
-        return out + 1;
+    if (fate == SL_TRI_CLIPPED) { /* across every band; counted and lit by the caller, after */
+        listed *l = cs->out++;
+        l->e = (uint32_t)t << 3 | 2u;
+        l->box[0] = l->box[1] = 0;
+        l->box[2] = INT32_MIN;
+        l->box[3] = INT32_MAX;
+        *cs->link[cs->j->njobs] = cs->at++;
+        cs->link[cs->j->njobs] = &l->next;
+        return;
     }
     boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
     if (!boxed) {
-        st->triangles_empty++;
-        return out;
+        cs->empty++;
+        return;
     }
-    return list_one(st, t, fate, boxed == 2, box, out);
+    put(cs, (uint32_t)t << 3 | (boxed == 2 ? 4u : 0u) | (fate == SL_TRI_BACK ? 1u : 0u),
+        (int32_t)box[0], (int32_t)box[1], (int32_t)box[2], (int32_t)box[3]);
 }
+
+#if SL_AVX2
+/* Triangles t .. t+7 (ix) culled eight at a time (cull_avx2.c); only the
+ * lanes left on go on. */
+static void cull8(cull_state *cs, int t, const uint32_t *ix, const int32_t band[3], int cull)
+{
+    const sl_draw *d = cs->j->d;
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    unsigned fr, bk, coded, todo;
+    sl_box8 boxes;
+    sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
+    bk &= ~coded;
+    fr &= ~coded;
+    if (cull) {
+        cs->culled += sl_bits8(bk);
+        bk = 0;
+    }
+    cs->empty += sl_bits8((fr | bk) & boxes.empty);
+    for (todo = ((fr | bk) & ~boxes.empty) | coded; todo; todo &= todo - 1) {
+        int l = __builtin_ctz(todo);
+        if (coded >> l & 1) {
+            cull_one(cs, t + l, ix + 3 * l, sl_cull_triangle(cv, ix + 3 * l, cull), band);
+            continue;
+        }
+        put(cs, (uint32_t)(t + l) << 3 | (boxes.tiny >> l & 1) << 2 | (bk >> l & 1), boxes.b[0][l],
+            boxes.b[1][l], boxes.b[2][l], boxes.b[3][l]);
+    }
+}
+#endif
 
 /* Phase 2, job k: the cull of draw.c's draw_cached over triangle range k,
  * into list segment k (which starts at the range's first triangle, so it
@@ -161,90 +242,119 @@ static void cull_job(void *arg, int k)
 {
     jobs_draw *j = arg;
     const sl_draw *d = j->d;
-    const sl_framebuffer *fb = d->r->fb;
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
-    sl_render_stats *st = &j->stats[k];
-    listed *out;
-    int t, first, end, cull = d->r->opts.cull_back;
+    cull_state cs;
+    int t, c, first, end, cull = d->r->opts.cull_back;
     int avx2 = SL_AVX2 && d->r->simd >= SL_SIMD_AVX2;
     int32_t band[3];
-    sl_cull_band(fb, band); /* the frame's (the jobs' bands narrow it) */
+    sl_cull_band(d->r->fb, band); /* the frame's (the jobs' bands narrow it) */
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
-    out = j->list + first;
-    j->first[k] = first;
+    cs.j = j;
+    cs.out = j->list + first;
+    cs.at = first;
+    cs.culled = cs.empty = 0;
+    for (c = 0; c <= j->njobs; c++)
+        cs.link[c] = &j->head[k][c];
     for (t = first; t < end; t++) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
 #if SL_AVX2
-        if (avx2 && t + 8 <= end) { /* eight at a time (cull_avx2.c); only the lanes left on */
-            unsigned fr, bk, coded, todo;
-            sl_box8 boxes;
-            int64_t box[4];
-            sl_cull8_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
-            bk &= ~coded;
-            fr &= ~coded;
-            if (cull) {
-                st->triangles_culled += sl_bits8(bk);
-                bk = 0;
-            }
-            st->triangles_empty += sl_bits8((fr | bk) & boxes.empty);
-            for (todo = ((fr | bk) & ~boxes.empty) | coded; todo; todo &= todo - 1) {
-                int l = __builtin_ctz(todo);
-                if (coded >> l & 1) {
-                    out = cull_one(j, st, t + l, ix + 3 * l, sl_cull_triangle(cv, ix + 3 * l, cull), band, out);
-                    continue;
-                }
-                sl_box8_get(&boxes, l, box);
-                out = list_one(st, t + l, fr >> l & 1 ? SL_TRI_FRONT : SL_TRI_BACK, boxes.tiny >> l & 1, box, out);
-            }
+        if (avx2 && t + 8 <= end) {
+            cull8(&cs, t, ix, band, cull);
             t += 7;
             continue;
         }
 #endif
         (void)avx2;
-        out = cull_one(j, st, t, ix, sl_cull_triangle(cv, ix, cull), band, out);
+        cull_one(&cs, t, ix, sl_cull_triangle(cv, ix, cull), band);
     }
-    j->count[k] = (int)(out - (j->list + first));
+    for (c = 0; c <= j->njobs; c++)
+        *cs.link[c] = -1;
+    j->stats[k].triangles_culled = cs.culled;
+    j->stats[k].triangles_empty = cs.empty;
+    j->listed[k] = (int)(cs.out - (j->list + first)); /* (the clipped ones counted after) */
 }
 
-/* On the caller's thread, in draw order: the counts summed, a clipped
- * triangle's pieces counted (and its corners lit), the corners of the
- * others marked for lighting. */
+/* Phase 3, on the caller's thread: the counts summed; the corners of the
+ * triangles across bands lit (Gouraud), a clipped triangle's pieces
+ * counted (and its corners lit). */
 static void after_cull(jobs_draw *j)
 {
     sl_draw *d = j->d;
     sl_renderer *r = d->r;
     sl_xvertex *xo[3];
-    int k, i;
+    light_queue q;
+    int k, c;
+    queue_init(&q, j);
     for (k = 0; k < j->njobs; k++) {
+        int32_t at;
         r->stats.triangles_culled += j->stats[k].triangles_culled;
         r->stats.triangles_empty += j->stats[k].triangles_empty;
-        r->stats.triangles_drawn += j->stats[k].triangles_drawn;
-        for (i = 0; i < j->count[k]; i++) {
-            const listed *l = &j->list[j->first[k] + i];
+        r->stats.triangles_drawn += j->listed[k];
+        for (at = j->head[k][j->njobs]; at >= 0; at = j->list[at].next) {
+            const listed *l = &j->list[at];
             const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
-            if (l->e & 2) {
-                xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+            for (c = 0; c < 3; c++)
+                xo[c] = d->cache + ix[c];
+            if (l->e & 2) { /* (listed, not drawn) */
+                r->stats.triangles_drawn--;
                 r->count_only = 1;
                 sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
                 r->count_only = 0;
             } else if (d->gouraud) {
-                j->need[ix[0]] = j->need[ix[1]] = j->need[ix[2]] = 1;
+                for (c = 0; c < 3; c++)
+                    queue_light(&q, xo[c]);
             }
         }
     }
+    queue_flush(&q);
 }
 
-/* Phase 4: the list drawn into band k, by a renderer of its own. */
+/* One listed triangle drawn into the band of rows [rlo, rhi]. */
+static void band_one(sl_draw *d, const listed *l, int64_t rlo, int64_t rhi)
+{
+    const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
+    sl_xvertex *xo[3];
+    sl_setup s;
+    int c;
+#if SL_SIMD
+    if (d->batch && !(l->e & 2)) { /* (phong too) */
+        for (c = 0; c < 4; c++)
+            s.box[c] = l->box[c];
+        s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
+        s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
+        sl_draw_listed(d, (int)(l->e >> 3), ix, (int)(l->e & 1), s.box, (int)(l->e >> 2 & 1));
+        return;
+    }
+#endif
+    xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+    if (l->e & 2) {
+#if SL_SIMD
+        if (d->batch) /* what waits is drawn first: the order stays */
+            sl_draw_flush(d);
+#endif
+        sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
+    } else if (d->plain) {
+        for (c = 0; c < 4; c++)
+            s.box[c] = l->box[c];
+        s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
+        s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
+        sl_draw_plain(d, (int)(l->e >> 3), xo, (int)(l->e & 1), s.box);
+    } else {
+        sl_setup_inside(d->r, &xo[0]->win, &xo[1]->win, &xo[2]->win, (int)(l->e & 1), &s);
+        sl_draw_culled(d, (int)(l->e >> 3), xo, &s);
+    }
+}
+
+/* Phase 4: band k's chain and the chain across bands of every segment,
+ * merged in draw order, drawn into band k by a renderer of its own. */
 static void band_job(void *arg, int k)
 {
     jobs_draw *j = arg;
-    const uint32_t *tri = j->d->mesh->tri;
-    sl_xvertex *cache = j->d->cache, *xo[3];
     sl_framebuffer fb;
     sl_renderer r = *j->d->r;
     sl_draw d = *j->d;
     int64_t rlo, rhi;
-    int i, c, seg;
+    int seg;
     sl_framebuffer_band(j->d->r->fb, k, j->njobs, &fb);
     rlo = fb.full_height - fb.y0 - fb.height; /* its GL rows */
     rhi = fb.full_height - fb.y0 - 1;
@@ -257,36 +367,24 @@ static void band_job(void *arg, int k)
     batch.n = batch.nlit = 0;
     batch.light4 = sl_light4_usable(&r.env);
     batch.cache = d.cache;
+    batch.front = j->front;
+    batch.back = j->back;
     d.batch = (d.plain || r.opts.shading == SL_SHADE_PHONG) && sl_batch_usable(&r) ? &batch : NULL;
 #endif
-    for (seg = 0; seg < j->njobs; seg++)
-    for (i = 0; i < j->count[seg]; i++) {
-        const listed *l = &j->list[j->first[seg] + i];
-        const uint32_t *ix = tri + 3 * (size_t)(l->e >> 3);
-        sl_setup s;
-        if (!(l->e & 2) && (l->box[3] < rlo || l->box[2] > rhi))
-            continue; /* not in this band */
-        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
-        if (l->e & 2) {
-#if SL_SIMD
-            if (d.batch) /* what waits is drawn first: the order stays */
-                sl_draw_flush(&d);
-#endif
-            sl_draw_culled(&d, (int)(l->e >> 3), xo, NULL);
-        } else if (d.plain || d.batch) { /* (phong: through the batch) */
-            for (c = 0; c < 4; c++)
-                s.box[c] = l->box[c];
-            s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
-            s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
-#if SL_SIMD
-            if (d.batch) /* the corners lit in phase 3 */
-                sl_draw_listed_lit(&d, (int)(l->e >> 3), ix, (int)(l->e & 1), s.box, (int)(l->e >> 2 & 1));
-            else
-#endif
-            sl_draw_plain(&d, (int)(l->e >> 3), xo, (int)(l->e & 1), s.box);
-        } else {
-            sl_setup_inside(&r, &xo[0]->win, &xo[1]->win, &xo[2]->win, (int)(l->e & 1), &s);
-            sl_draw_culled(&d, (int)(l->e >> 3), xo, &s);
+    for (seg = 0; seg < j->njobs; seg++) {
+        int32_t p = j->head[seg][k], q = j->head[seg][j->njobs];
+        while (p >= 0 || q >= 0) {
+            const listed *l;
+            if (q < 0 || (p >= 0 && p < q)) {
+                l = &j->list[p];
+                p = l->next;
+            } else {
+                l = &j->list[q];
+                q = l->next;
+                if (l->box[3] < rlo || l->box[2] > rhi)
+                    continue; /* not in this band */
+            }
+            band_one(&d, l, rlo, rhi);
         }
     }
 #if SL_SIMD
@@ -294,6 +392,27 @@ static void band_job(void *arg, int k)
         sl_draw_flush(&d);
 #endif
     j->fragments[k] = r.stats.fragments_tested;
+}
+
+static int jobs_setup(jobs_draw *j, sl_draw *d)
+{
+    sl_renderer *r = d->r;
+    const sl_mesh *m = d->mesh;
+    sl_framebuffer fb;
+    int b;
+    j->d = d;
+    j->njobs = r->jobs->threads < SL_MAX_JOBS ? r->jobs->threads : SL_MAX_JOBS;
+    if (j->njobs > r->fb->height)
+        j->njobs = r->fb->height > 0 ? r->fb->height : 1;
+    for (b = 0; b < j->njobs; b++) {
+        sl_framebuffer_band(r->fb, b, j->njobs, &fb);
+        j->lo[b] = b + 1 < j->njobs ? fb.full_height - fb.y0 - fb.height : INT32_MIN;
+    }
+    j->front = sl_tri_material(d, 0);
+    j->back = d->back ? d->back : j->front;
+    j->list = (listed *)(void *)(((uintptr_t)((cull_vert *)(void *)(d->cache + m->nverts) + m->nverts) + 3) &
+                                 ~(uintptr_t)3);
+    return j->njobs;
 }
 
 int sl_draw_by_jobs(sl_draw *d)
@@ -309,21 +428,10 @@ int sl_draw_by_jobs(sl_draw *d)
         r->scratch_bytes < sl_scratch_bytes_for_mesh(m->nverts, m->ntris) ||
         (!d->front && m->materials && m->nmaterials > 1 && m->tri_material))
         return 0;
-    memset(&j, 0, sizeof j);
-    j.d = d;
-    j.njobs = jobs->threads < SL_MAX_JOBS ? jobs->threads : SL_MAX_JOBS;
-    if (j.njobs > r->fb->height)
-        j.njobs = r->fb->height > 0 ? r->fb->height : 1;
-    j.front = sl_tri_material(d, 0);
-    j.back = d->back ? d->back : j.front;
-    j.need = (uint8_t *)(void *)((cull_vert *)(void *)(d->cache + m->nverts) + m->nverts);
-    j.list = (listed *)(void *)(((uintptr_t)(j.need + m->nverts) + 3) & ~(uintptr_t)3);
-    memset(j.need, 0, (size_t)m->nverts);
+    jobs_setup(&j, d);
     jobs->run(jobs->ctx, j.njobs, transform_job, &j);
     jobs->run(jobs->ctx, j.njobs, cull_job, &j);
     after_cull(&j);
-    if (d->gouraud)
-        jobs->run(jobs->ctx, j.njobs, light_job, &j);
     jobs->run(jobs->ctx, j.njobs, band_job, &j);
     for (k = 0; k < j.njobs; k++)
         r->stats.fragments_tested += j.fragments[k];

@@ -106,10 +106,10 @@ size_t sl_scratch_bytes_for(int nverts)
 
 size_t sl_scratch_bytes_for_mesh(int nverts, int ntris)
 {
-    /* the cache, one mark a vertex (lit by the jobs), the list of the
-     * triangles left to draw with their boxes (draw_jobs.c) */
+    /* the cache, the list of the triangles left to draw with their boxes
+     * and chains (draw_jobs.c) */
     size_t n = sl_scratch_bytes_for(nverts);
-    return n ? n + (size_t)nverts + 5 * sizeof(int32_t) * (size_t)(ntris > 0 ? ntris : 0) + 8 : 0;
+    return n ? n + 6 * sizeof(int32_t) * (size_t)(ntris > 0 ? ntris : 0) + 8 : 0;
 }
 
 void sl_renderer_set_jobs(sl_renderer *r, const sl_jobs *jobs)
