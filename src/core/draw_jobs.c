@@ -167,7 +167,7 @@ static inline int band_of(const jobs_draw *j, int32_t y)
 static inline void put(cull_state *cs, uint32_t e, int32_t x0, int32_t x1, int32_t y0, int32_t y1)
 {
     listed *l = cs->out++;
-    int top = band_of(cs->j, y1), c = top == band_of(cs->j, y0 - 1) ? top : cs->j->njobs;
+    int top = band_of(cs->j, y1), c = y0 - 1 >= cs->j->lo[top] ? top : cs->j->njobs;
     l->e = e;
     l->box[0] = x0; l->box[1] = x1; l->box[2] = y0; l->box[3] = y1;
     *cs->link[c] = cs->at++;
