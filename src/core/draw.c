@@ -326,8 +326,14 @@ static inline void batch_listed(sl_draw *d, int t, const uint32_t ix[3], const s
     batch_put(d, ix, back_face, side, box, tiny, side && d->back ? d->back : front);
 }
 
-void sl_draw_listed(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
-                    int tiny)
+/* One listed triangle onto the batch (sl_draw_chains): its Gouraud
+ * corners not yet lit onto the batch's list (batched_front's), or lit now
+ * without the vector lighting. */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((always_inline))
+#endif
+static inline void listed_one(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
+                              int tiny)
 {
     sl_batch *b = d->batch;
     sl_xvertex *cache = d->cache;
@@ -338,12 +344,43 @@ void sl_draw_listed(sl_draw *d, int t, const uint32_t ix[3], int back_face, cons
         sl_vertex_light_corners(d, d->front, d->back ? d->back : d->front, xo);
     } else if (d->gouraud) {
         for (c = 0; c < 3; c++)
-            if (cache[ix[c]].lit != d->front) { /* its first triangle: lit at the flush */
+            if (cache[ix[c]].lit != d->front) {
                 cache[ix[c]].lit = d->front;
                 b->lit[b->nlit++] = cache + ix[c];
             }
     }
     batch_listed(d, t, ix, d->front, back_face, box, tiny);
+}
+
+void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int64_t rlo, int64_t rhi)
+{
+    while (p >= 0 || q >= 0) {
+        const sl_listed *l;
+        const uint32_t *ix;
+        int64_t box[4];
+        if (q < 0 || (p >= 0 && p < q)) {
+            l = list + p;
+            p = l->next;
+        } else {
+            l = list + q;
+            q = l->next;
+            if (l->box[3] < rlo || l->box[2] > rhi)
+                continue; /* not in these rows */
+        }
+        ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
+        if (l->e & 2) { /* what waits drawn first: the order stays */
+            sl_xvertex *xo[3];
+            xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+            sl_draw_flush(d);
+            sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
+            continue;
+        }
+        box[0] = l->box[0];
+        box[1] = l->box[1];
+        box[2] = l->box[2] < rlo ? rlo : l->box[2];
+        box[3] = l->box[3] > rhi ? rhi : l->box[3];
+        listed_one(d, (int)(l->e >> 3), ix, (int)(l->e & 1), box, (int)(l->e >> 2 & 1));
+    }
 }
 
 /* batched_one for a front face inside the clip volume with pixels (k:

@@ -236,13 +236,21 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s);
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4]);
 /* Lights and draws what waits in d->batch (SSE2 builds). */
 void sl_draw_flush(sl_draw *d);
-/* A culled triangle inside the clip volume with its pixel box (tiny: under
- * 64 px each way) through d->batch (SSE2 builds, sl_batch_usable), of a
- * mesh of one material (d->front; the batch's front and back set to it):
- * its corners ix, in the order they came; Gouraud, those not yet lit onto
- * the batch's list. */
-void sl_draw_listed(sl_draw *d, int t, const uint32_t ix[3], int back_face, const int64_t box[4],
-                    int tiny);
+/* A triangle the jobs left to draw (draw_jobs.c): t << 3 | tiny << 2 |
+ * crosses a clip plane << 1 | back face (tiny: under 64 px each way), the
+ * next of its chain (an index into the list, -1 at the end) and (inside
+ * the clip volume) its pixel box: columns, GL rows. */
+typedef struct sl_listed {
+    uint32_t e;
+    int32_t next;
+    int32_t box[4];
+} sl_listed;
+/* The triangles of chains p and q of list, merged in draw order, drawn
+ * through d->batch (SSE2 builds, sl_batch_usable) into GL rows [rlo, rhi],
+ * for a mesh of one material (d->front; the batch's front and back set to
+ * it): chain p's boxes lie in those rows, chain q's are cut to them (and
+ * skipped outside); Gouraud, the corners not yet lit onto the batch's list. */
+void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int64_t rlo, int64_t rhi);
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
  * (no jobs, too little scratch, ...): then the caller draws it. */
 int sl_draw_by_jobs(sl_draw *d);

@@ -38,15 +38,7 @@
 #define SL_JOBS_MIN_TRIANGLES 4096
 #endif
 
-/* A triangle left to draw: t << 3 | tiny << 2 | crosses a plane << 1 |
- * back face, the next of its chain (an index into the list, -1 at the
- * end) and (inside the clip volume) its pixel box in the frame; tiny:
- * under 64 px each way (the batch's). */
-typedef struct listed {
-    uint32_t e;
-    int32_t next;
-    int32_t box[4];
-} listed;
+typedef sl_listed listed; /* (draw.h) */
 
 typedef struct jobs_draw {
     sl_draw *d;
@@ -309,29 +301,16 @@ static void after_cull(jobs_draw *j)
     queue_flush(&q);
 }
 
-/* One listed triangle drawn into the band of rows [rlo, rhi]. */
+/* One listed triangle drawn into the band of rows [rlo, rhi], without a
+ * batch. */
 static void band_one(sl_draw *d, const listed *l, int64_t rlo, int64_t rhi)
 {
     const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
     sl_xvertex *xo[3];
     sl_setup s;
     int c;
-#if SL_SIMD
-    if (d->batch && !(l->e & 2)) { /* (phong too) */
-        for (c = 0; c < 4; c++)
-            s.box[c] = l->box[c];
-        s.box[2] = s.box[2] < rlo ? rlo : s.box[2];
-        s.box[3] = s.box[3] > rhi ? rhi : s.box[3];
-        sl_draw_listed(d, (int)(l->e >> 3), ix, (int)(l->e & 1), s.box, (int)(l->e >> 2 & 1));
-        return;
-    }
-#endif
     xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
     if (l->e & 2) {
-#if SL_SIMD
-        if (d->batch) /* what waits is drawn first: the order stays */
-            sl_draw_flush(d);
-#endif
         sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
     } else if (d->plain) {
         for (c = 0; c < 4; c++)
@@ -373,6 +352,12 @@ static void band_job(void *arg, int k)
 #endif
     for (seg = 0; seg < j->njobs; seg++) {
         int32_t p = j->head[seg][k], q = j->head[seg][j->njobs];
+#if SL_SIMD
+        if (d.batch) { /* (draw.c, the batch's calls inline) */
+            sl_draw_chains(&d, j->list, p, q, rlo, rhi);
+            continue;
+        }
+#endif
         while (p >= 0 || q >= 0) {
             const listed *l;
             if (q < 0 || (p >= 0 && p < q)) {
