@@ -22,6 +22,20 @@
  * bytes for any number of jobs.  A mesh with more than one material, or
  * drawn adaptively (both decide lighting per triangle as they go), is
  * drawn on the caller's thread.
+ *
+ * Cost (canonical scene: models/sphere.scene with specular halfway and
+ * viewer infinite; callgrind, all threads: valgrind --tool=callgrind
+ * --separate-threads=yes --fair-sched=yes --toggle-collect=sl_scene_render
+ * --toggle-collect=worker scanlit render SCENE --tess 128 --threads 2):
+ * Gouraud 15.9 M instructions a frame at 128 stacks where one thread does
+ * 14.4 M (6.6 M and 6.2 M at 64), exact Phong 24.2 M and 22.8 M (14.7 M
+ * and 14.3 M at 64).  Gouraud at 128 stacks: each band's job 5.45 M,
+ * each cull's 1.32 M (of it 0.57 M the cull itself), each transform's
+ * 0.91 M, and 0.3 M on the caller's thread alone.  What the list costs over the one thread's path
+ * is the entries written and read back (about 100 instructions a drawn
+ * triangle).  Time: scanlit bench SCENE --methods gouraud,phong --tess
+ * 64,128 --no-gl --cores 1 --repeat 31 --threads 2 against --threads 1
+ * (README.md, "Two threads on this 2-core machine").
  */
 #include <string.h>
 #include "draw.h"
