@@ -72,6 +72,20 @@ typedef struct group8 {
 /* Where lane l's four floats are in group8's a4 and dy4 (the transpose
  * of four 8-lane vectors: lanes l and l + 4 share a 256-bit row). */
 static inline int sl_lane4(int l) { return (l & 3) * 8 + (l >> 2) * 4; }
+/* A stamp's new depths nz where pm passed: 8x1 (wide) as one 32-byte
+ * store; 4x2 as the row's four and, when an upper lane passed, the row
+ * above's (hz floats on). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+sl_stamp_depths(float *zb, ptrdiff_t hz, __m256 nz, int pm, int wide)
+{
+    if (wide) {
+        _mm256_storeu_ps(zb, nz);
+    } else {
+        _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
+        if (pm >> 4)
+            _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
+    }
+}
 /* Lane l: edge i's functions at the first step's eight centres, xoff
  * columns on from the box's first, and its step a step (4x2: two rows;
  * 8x1: one). */

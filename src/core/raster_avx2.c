@@ -245,13 +245,7 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
             if (pm) {
                 __m256 nz = _mm256_blendv_ps(old, z, pass);
                 __m256i rgb = px;
-                if (wide) {
-                    _mm256_storeu_ps(zb, nz);
-                } else {
-                    _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
-                    if (pm >> 4)
-                        _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
-                }
+                sl_stamp_depths(zb, hz, nz, pm, wide);
                 if (gouraud) {
                     /* the rows' parts a0 + dy*yc of the four planes at once: 4x2,
                      * row r's in the low half, r + 1's in the high; 8x1, row r's in

@@ -405,16 +405,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
-        {
-            __m256 nz = _mm256_blendv_ps(old, z, pass);
-            if (wide) {
-                _mm256_storeu_ps(zb, nz);
-            } else {
-                _mm_storeu_ps(zb, _mm256_castps256_ps128(nz));
-                if (pm >> 4)
-                    _mm_storeu_ps(zb + hz, _mm256_extractf128_ps(nz, 1));
-            }
-        }
+        sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
         /* the rows' parts a0 + dy*yc, four planes a vector (4x2: row r's in the
          * low half, r + 1's in the high), each spread over its half */
         r0 = _mm256_add_ps(a0, _mm256_mul_ps(y0, yc));
