@@ -215,8 +215,7 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
         sl_row_store(c, SL_RGB888, 0, q->b->flat[q->g + l]);
         px = _mm256_set1_epi32((int)((uint32_t)c[0] | (uint32_t)c[1] << 8 | (uint32_t)c[2] << 16));
         if (wide16) /* the same pixels in sl_rgb12_8's layout */
-            px = _mm256_shuffle_epi8(px, _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,
-                                                          0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1));
+            px = sl_rgb12_of_rgb8(px);
     }
     float *zb = fb->depth + zo;
     uint8_t *cp = fb->color + co;

@@ -297,10 +297,16 @@ AVX2_FN void store24_packed(uint8_t *p, __m256i rgb12)
     _mm_storel_epi64((__m128i *)(void *)(p + 16), _mm256_extracti128_si256(v, 1));
 }
 
+/* The row's last columns, rare: kept out of the step's loop. */
+__attribute__((target("avx2,popcnt"), noinline)) static void store_exact(uint8_t *p, __m256i rgb12, int m)
+{
+    sl_store12x2_exact_avx2(p, p + 12, rgb12, m);
+}
+
 /* The pixels of the lanes of m of an eight-column step at column x of a
  * row `width` wide: all eight as 24 bytes; others by 16-byte
  * read-modify-writes where the row holds the 4 bytes past each half
- * (x + 10 <= width), else lane by lane. */
+ * (x + 10 <= width), else exactly theirs. */
 AVX2_FN void store_step(uint8_t *p, __m256i rgb12, int m, int x, int width)
 {
     if (m == 0xff) {
@@ -308,12 +314,7 @@ AVX2_FN void store_step(uint8_t *p, __m256i rgb12, int m, int x, int width)
     } else if (x + 10 <= width) {
         sl_store12x2_avx2(p, p + 12, rgb12, m);
     } else {
-        uint8_t px[32];
-        int l;
-        _mm256_storeu_si256((__m256i *)(void *)px, rgb12);
-        for (l = 0; l < 8; l++)
-            if (m >> l & 1)
-                memcpy(p + 3 * l, px + 16 * (l >> 2) + 3 * (l & 3), 3);
+        store_exact(p, rgb12, m);
     }
 }
 
@@ -356,7 +357,6 @@ AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
     uint8_t *crow = k->color + br * k->stride;
     const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_ps(8.0f);
     const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
-    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
     row_base b;
     row8 q;
     __m256 xc;
@@ -372,8 +372,7 @@ AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
         q.dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); q.dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
         q.dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); q.db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
     } else {
-        __m128i p4 = _mm_shuffle_epi8(_mm_set1_epi32((int)k->px[0]), pack);
-        q.px = _mm256_set_m128i(p4, p4);
+        q.px = sl_rgb12_of_rgb8(_mm256_set1_epi32((int)k->px[0]));
     }
     k->fragments += hi - lo + 1;
     xc = _mm256_add_ps(_mm256_set1_ps((float)lo + 0.5f), lanes); /* exact: centres < 2^23 */

@@ -97,22 +97,30 @@ SL_AVX2_FN void sl_store24x32_avx2(uint8_t *p, __m256i rgb12, int m)
                                            _mm256_permutevar8x32_epi32(sl_mask12_8(m), perm6)));
 }
 
-/* sl_store12 with the four pixels packed by one byte shuffle. */
-SL_AVX2_FN void sl_store12_avx2(uint8_t *p, __m128i rgb, int m)
+/* Pixels r | g << 8 | b << 16 in eight lanes (sl_rgb8_8's) in sl_rgb12_8's
+ * layout, by one byte shuffle. */
+SL_AVX2_FN __m256i sl_rgb12_of_rgb8(__m256i rgb)
 {
-    const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-    __m128i v = _mm_shuffle_epi8(rgb, pack);
-    sl_store12_packed(p, (uint64_t)_mm_cvtsi128_si64(v), (uint32_t)_mm_extract_epi32(v, 2), m);
+    return _mm256_shuffle_epi8(rgb, _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,
+                                                     0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1));
+}
+
+/* sl_rgb12_8's pixels where m is set: lanes 0-3 at p, 4-7 at p4, no byte
+ * but theirs written (sl_store12_packed). */
+SL_AVX2_FN void sl_store12x2_exact_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, int m)
+{
+    __m128i lo = _mm256_castsi256_si128(rgb12), hi = _mm256_extracti128_si256(rgb12, 1);
+    if (m & 15)
+        sl_store12_packed(p, (uint64_t)_mm_cvtsi128_si64(lo), (uint32_t)_mm_extract_epi32(lo, 2), m & 15);
+    if (m >> 4)
+        sl_store12_packed(p4, (uint64_t)_mm_cvtsi128_si64(hi), (uint32_t)_mm_extract_epi32(hi, 2), m >> 4);
 }
 
 /* The pixels of rgb's eight lanes (r | g << 8 | b << 16) where m is set:
  * lanes 0-3 at p, lanes 4-7 at p4. */
 SL_AVX2_FN void sl_store24_avx2(uint8_t *p, uint8_t *p4, __m256i rgb, int m)
 {
-    if (m & 15)
-        sl_store12_avx2(p, _mm256_castsi256_si128(rgb), m & 15);
-    if (m >> 4)
-        sl_store12_avx2(p4, _mm256_extracti128_si256(rgb, 1), m >> 4);
+    sl_store12x2_exact_avx2(p, p4, sl_rgb12_of_rgb8(rgb), m);
 }
 
 #endif
