@@ -177,13 +177,8 @@ static void put_lit(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsign
     int c;
     for (; live; live &= live - 1) {
         int k = __builtin_ctz(live);
-        for (c = 0; c < 3; c++) {
-            sl_xvertex *x = cache + boxes->v[c][k];
-            if (x->lit != mat) {
-                x->lit = mat;
-                b->lit[b->nlit++] = x;
-            }
-        }
+        for (c = 0; c < 3; c++)
+            sl_batch_list_corner(b, cache + boxes->v[c][k], mat);
     }
 }
 

@@ -292,7 +292,7 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
         d->r->stats.triangles_culled++;
         return;
     }
-    xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+    sl_draw_corners(d, ix, xo);
     if (fate == SL_TRI_CLIPPED) {
         sl_draw_flush(d);
         sl_draw_culled(d, t, xo, NULL);
@@ -320,7 +320,7 @@ static inline void batch_listed(sl_draw *d, int t, const uint32_t ix[3], const s
     int side = back_face && d->two_sided;
     if (!sl_batch_takes(d->r, box, tiny)) {
         sl_xvertex *xo[3];
-        xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+        sl_draw_corners(d, ix, xo);
         batch_boxed(d, t, xo, front, back_face, box, tiny);
         return;
     }
@@ -341,14 +341,11 @@ static inline void listed_one(sl_draw *d, int t, const uint32_t ix[3], int back_
     int c;
     if (d->gouraud && !b->light4) {
         sl_xvertex *xo[3];
-        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        sl_draw_corners(d, ix, xo);
         sl_vertex_light_corners(d, d->front, d->back ? d->back : d->front, xo);
     } else if (d->gouraud) {
         for (c = 0; c < 3; c++)
-            if (cache[ix[c]].lit != d->front) {
-                cache[ix[c]].lit = d->front;
-                b->lit[b->nlit++] = cache + ix[c];
-            }
+            sl_batch_list_corner(b, cache + ix[c], d->front);
     }
     batch_listed(d, t, ix, d->front, back_face, box, tiny);
 }
@@ -371,7 +368,7 @@ void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int
         ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
         if (l->e & 2) { /* what waits drawn first: the order stays */
             sl_xvertex *xo[3];
-            xo[0] = d->cache + ix[0]; xo[1] = d->cache + ix[1]; xo[2] = d->cache + ix[2];
+            sl_draw_corners(d, ix, xo);
             sl_draw_flush(d);
             sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
             continue;
@@ -399,12 +396,9 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
     int64_t box[4];
     int c;
     sl_box8_get(boxes, k, box);
-    if (d->gouraud)
+    if (d->gouraud) /* its first triangle's corners: lit at the flush */
         for (c = 0; c < 3; c++)
-            if (cache[ix[c]].lit != d->front) { /* its first triangle: lit at the flush */
-                cache[ix[c]].lit = d->front;
-                b->lit[b->nlit++] = cache + ix[c];
-            }
+            sl_batch_list_corner(b, cache + ix[c], d->front);
     batch_listed(d, t, ix, d->front, 0, box, (int)(boxes->tiny >> k & 1));
 }
 
@@ -503,7 +497,7 @@ static void draw_cached(sl_draw *d)
             r->stats.triangles_culled++;
             continue;
         }
-        xo[0] = cache + ix[0]; xo[1] = cache + ix[1]; xo[2] = cache + ix[2];
+        sl_draw_corners(d, ix, xo);
         if (fate == SL_TRI_CLIPPED) {
             sl_draw_culled(d, t, xo, NULL);
         } else if (d->plain) {

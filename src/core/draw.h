@@ -141,6 +141,15 @@ static inline void sl_batch_box(const sl_batch *b, int k, int64_t box[4])
 {
     box[0] = b->box[0][k]; box[1] = b->box[1][k]; box[2] = b->box[2][k]; box[3] = b->box[3][k];
 }
+/* Gouraud: corner x, when not yet lit with mat, onto the batch's list of
+ * corners to light (lit at the flush), once. */
+static inline void sl_batch_list_corner(sl_batch *b, sl_xvertex *x, const sl_material *mat)
+{
+    if (x->lit != mat) {
+        x->lit = mat;
+        b->lit[b->nlit++] = x;
+    }
+}
 /* 1 when the renderer's flat, Gouraud or Phong triangles inside the clip
  * volume can go through a batch. */
 int sl_batch_usable(const sl_renderer *r);
@@ -225,6 +234,14 @@ typedef struct sl_draw {
                                triangle through sl_draw_culled, one at a time */
     sl_batch *batch;        /* NULL, or where plain triangles wait (sl_batch_usable) */
 } sl_draw;
+
+/* The cached corners of the triangle of indices ix. */
+static inline void sl_draw_corners(const sl_draw *d, const uint32_t ix[3], sl_xvertex *xo[3])
+{
+    xo[0] = d->cache + ix[0];
+    xo[1] = d->cache + ix[1];
+    xo[2] = d->cache + ix[2];
+}
 
 /* The vertex stage (vertex.c). */
 void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o);
