@@ -94,10 +94,8 @@ double bench_median(double *t, int n);
 /* Writes text through a temporary file renamed over path when complete. */
 FILE *bench_open_tmp(const char *path, char *tmp, size_t size, sl_error *err);
 int bench_close_tmp(FILE *f, const char *tmp, const char *path, sl_error *err);
-/* "auto", "auto:E", "-" (the scene's own) or the number; and "N",
- * "auto" or "auto:E" read back (0 on anything else). */
+/* "auto", "auto:E", "-" (the scene's own) or the number. */
 const char *bench_tess_name(bench_tess tess, char *buf, size_t size);
-int bench_tess_parse(const char *s, bench_tess *out);
 int bench_tess_same(bench_tess a, bench_tess b);
 /* 1 for `auto` and `auto:E`. */
 int bench_tess_auto(bench_tess t);

@@ -126,9 +126,17 @@ static int one_method(const char *s, void *out)
     return (*(int *)out = sl_shading_parse(s)) >= 0;
 }
 
+/* "N" (2..SL_MAX_TESS), "auto" or "auto:E". */
 static int one_tess(const char *s, void *out)
 {
-    return bench_tess_parse(s, out);
+    bench_tess *t = out;
+    t->stacks = BENCH_TESS_AUTO;
+    t->error = 0.0f;
+    if (!strcmp(s, "auto"))
+        return 1;
+    if (!strncmp(s, "auto:", 5))
+        return sl_tess_error_parse(s + 5, &t->error);
+    return parse_int(s, 2, SL_MAX_TESS, &t->stacks);
 }
 
 static void print_methods(FILE *f)

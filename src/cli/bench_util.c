@@ -41,23 +41,6 @@ const char *bench_tess_name(bench_tess tess, char *buf, size_t size)
     return buf;
 }
 
-int bench_tess_parse(const char *s, bench_tess *out)
-{
-    char *end;
-    long v;
-    out->stacks = BENCH_TESS_AUTO;
-    out->error = 0.0f;
-    if (!strcmp(s, "auto"))
-        return 1;
-    if (!strncmp(s, "auto:", 5))
-        return sl_tess_error_parse(s + 5, &out->error);
-    v = strtol(s, &end, 10);
-    if (end == s || *end || v < 2 || v > SL_MAX_TESS)
-        return 0;
-    out->stacks = (int)v;
-    return 1;
-}
-
 int bench_tess_same(bench_tess a, bench_tess b)
 {
     return a.stacks == b.stacks && a.error == b.error;
