@@ -292,7 +292,7 @@ static inline void batched_one(sl_draw *d, int t, const uint32_t *ix, int fate, 
         d->r->stats.triangles_culled++;
         return;
     }
-    sl_draw_corners(d, ix, xo);
+    sl_cache_corners(d->cache, ix, xo);
     if (fate == SL_TRI_CLIPPED) {
         sl_draw_flush(d);
         sl_draw_culled(d, t, xo, NULL);
@@ -320,7 +320,7 @@ static inline void batch_listed(sl_draw *d, int t, const uint32_t ix[3], const s
     int side = back_face && d->two_sided;
     if (!sl_batch_takes(d->r, box, tiny)) {
         sl_xvertex *xo[3];
-        sl_draw_corners(d, ix, xo);
+        sl_cache_corners(d->cache, ix, xo);
         batch_boxed(d, t, xo, front, back_face, box, tiny);
         return;
     }
@@ -341,7 +341,7 @@ static inline void listed_one(sl_draw *d, int t, const uint32_t ix[3], int back_
     int c;
     if (d->gouraud && !b->light4) {
         sl_xvertex *xo[3];
-        sl_draw_corners(d, ix, xo);
+        sl_cache_corners(cache, ix, xo);
         sl_vertex_light_corners(d, d->front, d->back ? d->back : d->front, xo);
     } else if (d->gouraud) {
         for (c = 0; c < 3; c++)
@@ -368,7 +368,7 @@ void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int
         ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
         if (l->e & 2) { /* what waits drawn first: the order stays */
             sl_xvertex *xo[3];
-            sl_draw_corners(d, ix, xo);
+            sl_cache_corners(d->cache, ix, xo);
             sl_draw_flush(d);
             sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
             continue;
@@ -497,7 +497,7 @@ static void draw_cached(sl_draw *d)
             r->stats.triangles_culled++;
             continue;
         }
-        sl_draw_corners(d, ix, xo);
+        sl_cache_corners(cache, ix, xo);
         if (fate == SL_TRI_CLIPPED) {
             sl_draw_culled(d, t, xo, NULL);
         } else if (d->plain) {

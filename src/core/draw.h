@@ -235,12 +235,12 @@ typedef struct sl_draw {
     sl_batch *batch;        /* NULL, or where plain triangles wait (sl_batch_usable) */
 } sl_draw;
 
-/* The cached corners of the triangle of indices ix. */
-static inline void sl_draw_corners(const sl_draw *d, const uint32_t ix[3], sl_xvertex *xo[3])
+/* The corners in cache of the triangle of indices ix. */
+static inline void sl_cache_corners(sl_xvertex *cache, const uint32_t ix[3], sl_xvertex *xo[3])
 {
-    xo[0] = d->cache + ix[0];
-    xo[1] = d->cache + ix[1];
-    xo[2] = d->cache + ix[2];
+    xo[0] = cache + ix[0];
+    xo[1] = cache + ix[1];
+    xo[2] = cache + ix[2];
 }
 
 /* The vertex stage (vertex.c). */

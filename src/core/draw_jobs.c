@@ -323,7 +323,7 @@ static void band_one(sl_draw *d, const listed *l, int64_t rlo, int64_t rhi)
     sl_xvertex *xo[3];
     sl_setup s;
     int c;
-    sl_draw_corners(d, ix, xo);
+    sl_cache_corners(d->cache, ix, xo);
     if (l->e & 2) {
         sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
     } else if (d->plain) {
