@@ -78,6 +78,56 @@ static void test_every_level_draws_the_same_bytes(void **state)
 }
 
 /* A level above what there is falls back to the best there is. */
+/* The clear at every level: the same bytes as the portable loops, for
+ * each pixel format, rows with padding after them or none, float or
+ * 16-bit depth, sizes around the wide loops' 96-byte step; what lies
+ * past a row's pixels is left alone. */
+static void test_clear_same_bytes_at_every_level(void **state)
+{
+    static const int sizes[][2] = {{1, 1}, {31, 3}, {32, 2}, {97, 61}, {512, 7}};
+    const sl_vec3 bg = {0.1f, 0.6f, 0.9f};
+    size_t k;
+    int f, pad, d16, lv, compared = 0;
+    (void)state;
+    for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++)
+        for (f = 0; f < 3; f++)
+            for (pad = 0; pad < 2; pad++)
+                for (d16 = 0; d16 < 2; d16++) {
+                    int w = sizes[k][0], h = sizes[k][1];
+                    size_t px = sl_pixel_bytes((sl_pixel_format)f), stride = px * (size_t)w + (size_t)pad * 5;
+                    size_t cbytes = stride * (size_t)h, n = (size_t)w * (size_t)h;
+                    uint8_t *c0 = malloc(cbytes), *c1 = malloc(cbytes);
+                    float *z0 = malloc(n * sizeof *z0), *z1 = malloc(n * sizeof *z1);
+                    uint16_t *q0 = malloc(n * sizeof *q0), *q1 = malloc(n * sizeof *q1);
+                    assert_true(c0 && c1 && z0 && z1 && q0 && q1);
+                    for (lv = SL_SIMD_SSE2; lv <= SL_SIMD_AVX2; lv++) {
+                        sl_framebuffer a, b;
+                        memset(c0, 0x5a, cbytes);
+                        memset(c1, 0x5a, cbytes);
+                        memset(z0, 0x33, n * sizeof *z0);
+                        memset(z1, 0x33, n * sizeof *z1);
+                        memset(q0, 0x33, n * sizeof *q0);
+                        memset(q1, 0x33, n * sizeof *q1);
+                        sl_framebuffer_init(&a, w, h, c0, d16 ? NULL : z0);
+                        sl_framebuffer_init(&b, w, h, c1, d16 ? NULL : z1);
+                        a.format = b.format = (sl_pixel_format)f;
+                        a.stride = b.stride = stride;
+                        a.depth16 = d16 ? q0 : NULL;
+                        b.depth16 = d16 ? q1 : NULL;
+                        sl_framebuffer_clear_at(&a, bg, SL_SIMD_SCALAR);
+                        sl_framebuffer_clear_at(&b, bg, lv);
+                        assert_memory_equal(c0, c1, cbytes);
+                        assert_memory_equal(z0, z1, n * sizeof *z0);
+                        assert_memory_equal(q0, q1, n * sizeof *q0);
+                        assert_int_equal(c0[stride - 1], pad ? 0x5a : c0[px - 1]); /* the padding kept */
+                        assert_true(d16 ? q0[n - 1] == 0xffff : z0[n - 1] == 1.0f);
+                        compared++;
+                    }
+                    free(c0); free(c1); free(z0); free(z1); free(q0); free(q1);
+                }
+    assert_int_equal(compared, 5 * 3 * 2 * 2 * 2);
+}
+
 static void test_set_simd_clamps(void **state)
 {
     sl_renderer r;
@@ -105,6 +155,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_level_draws_the_same_bytes),
         cmocka_unit_test(test_set_simd_clamps),
+        cmocka_unit_test(test_clear_same_bytes_at_every_level),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

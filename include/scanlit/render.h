@@ -120,6 +120,10 @@ typedef struct sl_framebuffer {
 /* Points fb at caller memory for a whole RGB888 frame with float depth. */
 void sl_framebuffer_init(sl_framebuffer *fb, int width, int height, uint8_t *rgb, float *depth);
 void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background);
+/* ... with the loops of SIMD level simd (SL_SIMD_*, below; the best there
+ * is at or under it): the same bytes at every level.  sl_framebuffer_clear
+ * uses the best. */
+void sl_framebuffer_clear_at(sl_framebuffer *fb, sl_vec3 background, int simd);
 /* Band k of n equal bands of fb's rows (the last ones one row taller when
  * the height does not divide), as a framebuffer of its own in *out. */
 void sl_framebuffer_band(const sl_framebuffer *fb, int k, int n, sl_framebuffer *out);

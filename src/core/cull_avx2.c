@@ -220,4 +220,105 @@ __attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const
     return 1;
 }
 
+/* The lanes of live of v (eight 32-bit codes) as bytes at out. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void store_codes(uint8_t *out, __m256i v)
+{
+    __m128i w = _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+    _mm_storel_epi64((__m128i *)(void *)out, _mm_packus_epi16(w, w));
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_seg_put8(sl_seg *s, const sl_box8 *boxes, unsigned live, int t,
+                                                    const int32_t *lo, int njobs)
+{
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), one = _mm256_set1_epi32(1);
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
+                                                     _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28)),
+                                   _mm256_set1_epi32(15));
+    __m256i y0 = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[2]);
+    __m256i y1 = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[3]);
+    __m256i below = _mm256_sub_epi32(y0, one), top = _mm256_setzero_si256(), bot = top, code;
+    int n = s->n, c, b;
+    /* the bands above a row: those whose lowest row is over it (band_of) */
+    for (b = 0; b + 1 < njobs; b++) {
+        __m256i l = _mm256_set1_epi32(lo[b]);
+        top = _mm256_sub_epi32(top, _mm256_cmpgt_epi32(l, y1));
+        bot = _mm256_sub_epi32(bot, _mm256_cmpgt_epi32(l, below));
+    }
+    code = _mm256_blendv_epi8(_mm256_set1_epi32(njobs), top, _mm256_cmpeq_epi32(top, bot));
+    code = _mm256_or_si256(code, _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)boxes->tiny), bit), bit),
+                                                  _mm256_set1_epi32(SL_SEG_TINY)));
+    _mm256_storeu_si256((__m256i *)(void *)(s->t + n), compress8(_mm256_add_epi32(_mm256_set1_epi32(t), lanes), idx));
+    for (c = 0; c < 4; c++)
+        _mm256_storeu_si256((__m256i *)(void *)(s->box[c] + n),
+                            compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->b[c]), idx));
+    store_codes(s->code + n, compress8(code, idx));
+    s->n = n + _mm_popcnt_u32(live);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs,
+                                                    int32_t rlo, int32_t rhi)
+{
+    const int *tri = (const int *)(const void *)d->mesh->tri;
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), low = _mm256_set1_epi32(0x7f);
+    const __m256i own = _mm256_set1_epi32(band), across = _mm256_set1_epi32(njobs), clip = _mm256_set1_epi32(SL_SEG_CLIP);
+    const __m256i lo = _mm256_set1_epi32(rlo), hi = _mm256_set1_epi32(rhi), three = _mm256_set1_epi32(3);
+    int i;
+    for (i = 0; i < s->n; i += 8) {
+        __m256i code = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(const void *)(s->code + i)));
+        __m256i c7 = _mm256_and_si256(code, low), in = _mm256_cmpgt_epi32(_mm256_set1_epi32(s->n - i), lanes);
+        __m256i y0 = _mm256_loadu_si256((const __m256i *)(const void *)(s->box[2] + i));
+        __m256i y1 = _mm256_loadu_si256((const __m256i *)(const void *)(s->box[3] + i));
+        __m256i meet = _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(lo, y1), _mm256_cmpgt_epi32(y0, hi)),
+                                           _mm256_cmpeq_epi32(c7, across));
+        unsigned live = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+            _mm256_and_si256(in, _mm256_or_si256(_mm256_cmpeq_epi32(c7, own), meet))));
+        unsigned clipped = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(in, _mm256_cmpeq_epi32(c7, clip))));
+        unsigned todo;
+        __m256i t3;
+        sl_box8 boxes;
+        if (!(live | clipped))
+            continue;
+        t3 = _mm256_and_si256(_mm256_mullo_epi32(_mm256_loadu_si256((const __m256i *)(const void *)(s->t + i)), three),
+                              in); /* (past the end: triangle 0's corners, unused) */
+        _mm256_storeu_si256((__m256i *)(void *)boxes.v[0], _mm256_i32gather_epi32(tri, t3, 4));
+        _mm256_storeu_si256((__m256i *)(void *)boxes.v[1], _mm256_i32gather_epi32(tri + 1, t3, 4));
+        _mm256_storeu_si256((__m256i *)(void *)boxes.v[2], _mm256_i32gather_epi32(tri + 2, t3, 4));
+        _mm256_storeu_si256((__m256i *)(void *)boxes.b[0], _mm256_loadu_si256((const __m256i *)(const void *)(s->box[0] + i)));
+        _mm256_storeu_si256((__m256i *)(void *)boxes.b[1], _mm256_loadu_si256((const __m256i *)(const void *)(s->box[1] + i)));
+        _mm256_storeu_si256((__m256i *)(void *)boxes.b[2], _mm256_max_epi32(y0, lo));
+        _mm256_storeu_si256((__m256i *)(void *)boxes.b[3], _mm256_min_epi32(y1, hi));
+        boxes.tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_slli_epi32(code, 24)));
+        if (!clipped && sl_batch_put8(d, &boxes, live)) {
+            if (d->batch->n >= SL_BATCH)
+                sl_draw_flush(d);
+            continue;
+        }
+        for (todo = live | clipped; todo; todo &= todo - 1) {
+            int k = __builtin_ctz(todo);
+            int64_t box[4];
+            if (clipped >> k & 1) {
+                sl_draw_clipped(d, (int)s->t[i + k]);
+                continue;
+            }
+            sl_box8_get(&boxes, k, box);
+            sl_draw_listed(d, (int)s->t[i + k], box, (int)(boxes.tiny >> k & 1));
+        }
+    }
+}
+
+__attribute__((target("avx2,popcnt"))) int sl_seg_next_across(const sl_seg *s, int i, int njobs)
+{
+    const __m256i low = _mm256_set1_epi8(0x7f), nj = _mm256_set1_epi8((char)njobs);
+    for (; i + 32 <= s->n; i += 32) { /* 32 codes a step: (code & 0x7f) >= njobs */
+        __m256i c = _mm256_and_si256(_mm256_loadu_si256((const __m256i *)(const void *)(s->code + i)), low);
+        unsigned m = (unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(c, nj), c));
+        if (m)
+            return i + __builtin_ctz(m);
+    }
+    for (; i < s->n && (s->code[i] & 0x7f) < njobs; i++)
+        ;
+    return i;
+}
+
 #endif

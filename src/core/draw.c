@@ -350,6 +350,19 @@ static inline void listed_one(sl_draw *d, int t, const uint32_t ix[3], int back_
     batch_listed(d, t, ix, d->front, back_face, box, tiny);
 }
 
+void sl_draw_listed(sl_draw *d, int t, const int64_t box[4], int tiny)
+{
+    listed_one(d, t, d->mesh->tri + 3 * (size_t)t, 0, box, tiny);
+}
+
+void sl_draw_clipped(sl_draw *d, int t)
+{
+    sl_xvertex *xo[3];
+    sl_cache_corners(d->cache, d->mesh->tri + 3 * (size_t)t, xo);
+    sl_draw_flush(d); /* what waits drawn first: the order stays */
+    sl_draw_culled(d, t, xo, NULL);
+}
+
 void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int64_t rlo, int64_t rhi)
 {
     while (p >= 0 || q >= 0) {
@@ -366,11 +379,8 @@ void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int
                 continue; /* not in these rows */
         }
         ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
-        if (l->e & 2) { /* what waits drawn first: the order stays */
-            sl_xvertex *xo[3];
-            sl_cache_corners(d->cache, ix, xo);
-            sl_draw_flush(d);
-            sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
+        if (l->e & 2) {
+            sl_draw_clipped(d, (int)(l->e >> 3));
             continue;
         }
         box[0] = l->box[0];

@@ -298,6 +298,38 @@ typedef struct sl_listed {
  * it): chain p's boxes lie in those rows, chain q's are cut to them (and
  * skipped outside); Gouraud, the corners not yet lit onto the batch's list. */
 void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int64_t rlo, int64_t rhi);
+/* One triangle the jobs left to draw through d->batch (as sl_draw_chains
+ * draws it): a front face inside the clip volume with its box (cut to the
+ * band's rows) and tiny bit; or one that crosses a clip plane, what waits
+ * drawn first. */
+void sl_draw_listed(sl_draw *d, int t, const int64_t box[4], int tiny);
+void sl_draw_clipped(sl_draw *d, int t);
+#if SL_AVX2
+/* The jobs' list when the mesh is drawn as by batched_front (one material,
+ * one side, back faces culled; AVX2): job k's segment, field by field, in
+ * draw order.  code: the band whose rows hold all of the box's (as
+ * draw_jobs.c's put decides), SL_SEG_ACROSS for across (the band count
+ * njobs), SL_SEG_CLIP for a triangle that crosses a clip plane; bit 7 the
+ * tiny bit. */
+#define SL_SEG_CLIP 0x7f
+#define SL_SEG_TINY 0x80
+typedef struct sl_seg {
+    uint32_t *t;
+    int32_t *box[4];
+    uint8_t *code;
+    int n;
+} sl_seg;
+/* The front faces of live (a cull's boxes for triangles t .. t+7, cut to
+ * the frame) onto s in lane order, coded by the bands lo[0 .. njobs-1]
+ * (band b's lowest GL row; band 0 the top, lo[njobs - 1] INT32_MIN);
+ * cull_avx2.c. */
+void sl_seg_put8(sl_seg *s, const sl_box8 *boxes, unsigned live, int t, const int32_t *lo, int njobs);
+/* Segment s's triangles of band `band` and those across that meet its GL
+ * rows [rlo, rhi], cut to them, drawn through d->batch in draw order. */
+void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs, int32_t rlo, int32_t rhi);
+/* The first of s's entries from i on that is across or clipped, or s->n. */
+int sl_seg_next_across(const sl_seg *s, int i, int njobs);
+#endif
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
  * (no jobs, too little scratch, ...): then the caller draws it. */
 int sl_draw_by_jobs(sl_draw *d);

@@ -23,19 +23,23 @@
  * drawn adaptively (both decide lighting per triangle as they go), is
  * drawn on the caller's thread.
  *
+ * With AVX2, a mesh of one material and side with back faces culled (the
+ * case of draw.c's batched_front) keeps the list as segments of fields
+ * (sl_seg), written and read eight triangles at a time, band codes in
+ * place of chains; the other meshes keep the chains.
+ *
  * Cost (canonical scene: models/sphere.scene with specular halfway and
  * viewer infinite; callgrind, all threads: valgrind --tool=callgrind
  * --separate-threads=yes --fair-sched=yes --toggle-collect=sl_scene_render
  * --toggle-collect=worker scanlit render SCENE --tess 128 --threads 2):
- * Gouraud 15.9 M instructions a frame at 128 stacks where one thread does
- * 14.4 M (6.6 M and 6.2 M at 64), exact Phong 24.2 M and 22.8 M (14.7 M
- * and 14.3 M at 64).  Gouraud at 128 stacks: each band's job 5.45 M,
- * each cull's 1.32 M (of it 0.57 M the cull itself), each transform's
- * 0.91 M, and 0.3 M on the caller's thread alone.  What the list costs over the one thread's path
- * is the entries written and read back (about 100 instructions a drawn
- * triangle).  Time: scanlit bench SCENE --methods gouraud,phong --tess
- * 64,128 --no-gl --cores 1 --repeat 31 --threads 2 against --threads 1
- * (README.md, "Two threads on this 2-core machine").
+ * Gouraud 12.16 M instructions a frame over both threads at 128 stacks
+ * (7.80 M the caller's, 4.36 M the worker's, its waits included) where one
+ * thread does 11.65 M.  The chains cost about 100 instructions a drawn
+ * triangle over the one thread's path (entries written and read back one
+ * by one: 14.6 M then against 11.9 M); the segments about 25.  Time:
+ * scanlit bench SCENE --methods gouraud,phong --tess 64,128 --no-gl
+ * --cores 1 --repeat 31 --threads 2 against --threads 1 (README.md, "Two
+ * threads on this 2-core machine").
  */
 #include <string.h>
 #include "draw.h"
@@ -64,6 +68,10 @@ typedef struct jobs_draw {
     int32_t head[SL_MAX_JOBS][SL_MAX_JOBS + 1]; /* job k's chains: each band's, then across */
     sl_render_stats stats[SL_MAX_JOBS];
     long fragments[SL_MAX_JOBS];
+#if SL_AVX2
+    int by_seg;                   /* 1: the list as segments (sl_seg), not chains */
+    sl_seg seg[SL_MAX_JOBS];
+#endif
 } jobs_draw;
 
 /* Vertices waiting to be lit together (the vector lighting), or lit one
@@ -241,6 +249,159 @@ static void cull8(cull_state *cs, int t, const uint32_t *ix, const int32_t band[
 }
 #endif
 
+#if SL_AVX2
+/* The segments' list (j->by_seg): a mesh drawn as by draw.c's
+ * batched_front, one material and side, back faces culled.  A segment
+ * holds fields, not entries with links, so that the cull writes a group's
+ * front faces and a band reads its own eight at a time (sl_seg_put8,
+ * sl_seg_draw): the chains' entries cost about 100 instructions a drawn
+ * triangle written and read back one by one. */
+
+/* One front face onto segment s (its box cut to the frame). */
+static void seg_put1(const jobs_draw *j, sl_seg *s, int t, const int64_t box[4], int tiny)
+{
+    int top = band_of(j, (int32_t)box[3]), n = s->n++, c;
+    s->t[n] = (uint32_t)t;
+    for (c = 0; c < 4; c++)
+        s->box[c][n] = (int32_t)box[c];
+    s->code[n] = (uint8_t)((band_of(j, (int32_t)box[2] - 1) == top ? top : j->njobs) | (tiny ? SL_SEG_TINY : 0));
+}
+
+/* Triangle t one at a time (it has an outcode, or is of the range's last
+ * few): counted, onto s, or left. */
+static void seg_one(const jobs_draw *j, sl_seg *s, int t, const uint32_t *ix, const int32_t band[3], long *culled,
+                    long *empty)
+{
+    const sl_draw *d = j->d;
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    int fate = sl_cull_triangle(cv, ix, 1), boxed, c;
+    int64_t box[4];
+    if (fate == SL_TRI_DROPPED)
+        return;
+    if (fate == SL_TRI_CULLED) {
+        ++*culled;
+        return;
+    }
+    if (fate == SL_TRI_CLIPPED) { /* drawn by every band; counted by the caller, after */
+        int n = s->n++;
+        s->t[n] = (uint32_t)t;
+        for (c = 0; c < 4; c++)
+            s->box[c][n] = 0;
+        s->code[n] = SL_SEG_CLIP;
+        return;
+    }
+    boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
+    if (!boxed) {
+        ++*empty;
+        return;
+    }
+    seg_put1(j, s, t, box, boxed == 2);
+}
+
+/* Phase 2 with segments, job k: draw_batched's cull of one material's
+ * front faces over triangle range k, into segment k. */
+static void cull_job_seg(void *arg, int k)
+{
+    jobs_draw *j = arg;
+    const sl_draw *d = j->d;
+    const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
+    sl_seg *s = &j->seg[k];
+    long culled = 0, empty = 0;
+    int t, first, end;
+    int32_t band[3];
+    sl_cull_band(d->r->fb, band);
+    job_range(d->mesh->ntris, j->njobs, k, &first, &end);
+    s->n = 0;
+    for (t = first; t + 8 <= end; t += 8) {
+        const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
+        unsigned fr, bk, coded, live, todo;
+        sl_box8 boxes;
+        sl_cull8_front_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
+        culled += boxes.nback;
+        empty += boxes.nempty;
+        live = fr & ~coded & ~boxes.empty;
+        if (!coded) {
+            if (live)
+                sl_seg_put8(s, &boxes, live, t, j->lo, j->njobs);
+            continue;
+        }
+        for (todo = live | coded; todo; todo &= todo - 1) { /* in draw order */
+            int l = __builtin_ctz(todo);
+            int64_t box[4];
+            if (coded >> l & 1) {
+                seg_one(j, s, t + l, ix + 3 * l, band, &culled, &empty);
+                continue;
+            }
+            sl_box8_get(&boxes, l, box);
+            seg_put1(j, s, t + l, box, (int)(boxes.tiny >> l & 1));
+        }
+    }
+    for (; t < end; t++)
+        seg_one(j, s, t, d->mesh->tri + 3 * (size_t)t, band, &culled, &empty);
+    j->stats[k].triangles_culled = culled;
+    j->stats[k].triangles_empty = empty;
+    j->listed[k] = s->n;
+}
+
+/* Phase 3 with segments: after_cull's work, the entries across bands and
+ * the clipped ones found 32 codes a step. */
+static void after_cull_seg(jobs_draw *j)
+{
+    sl_draw *d = j->d;
+    sl_renderer *r = d->r;
+    sl_xvertex *xo[3];
+    light_queue q;
+    int k, c, i;
+    queue_init(&q, j);
+    for (k = 0; k < j->njobs; k++) {
+        const sl_seg *s = &j->seg[k];
+        r->stats.triangles_culled += j->stats[k].triangles_culled;
+        r->stats.triangles_empty += j->stats[k].triangles_empty;
+        r->stats.triangles_drawn += j->listed[k];
+        for (i = sl_seg_next_across(s, 0, j->njobs); i < s->n; i = sl_seg_next_across(s, i + 1, j->njobs)) {
+            const uint32_t *ix = d->mesh->tri + 3 * (size_t)s->t[i];
+            for (c = 0; c < 3; c++)
+                xo[c] = d->cache + ix[c];
+            if (s->code[i] == SL_SEG_CLIP) { /* (listed, not drawn) */
+                r->stats.triangles_drawn--;
+                r->count_only = 1;
+                sl_draw_culled(d, (int)s->t[i], xo, NULL);
+                r->count_only = 0;
+            } else if (d->gouraud) {
+                for (c = 0; c < 3; c++)
+                    queue_light(&q, xo[c]);
+            }
+        }
+    }
+    queue_flush(&q);
+}
+
+/* Segments in the scratch from list on (avail bytes): 1 when they fit.
+ * Segment k has room for its range and eight more (sl_seg_put8 stores
+ * eight lanes). */
+static int seg_layout(jobs_draw *j, size_t avail)
+{
+    char *p = (char *)(void *)j->list;
+    size_t used = 0;
+    int k, c;
+    for (k = 0; k < j->njobs; k++) {
+        int first, end;
+        size_t room, bytes;
+        job_range(j->d->mesh->ntris, j->njobs, k, &first, &end);
+        room = (size_t)(end - first) + 8;
+        bytes = 5 * 4 * room + ((room + 3) & ~(size_t)3);
+        if (bytes > avail - used)
+            return 0;
+        j->seg[k].t = (uint32_t *)(void *)(p + used);
+        for (c = 0; c < 4; c++)
+            j->seg[k].box[c] = (int32_t *)(void *)(p + used + 4 * room * (size_t)(c + 1));
+        j->seg[k].code = (uint8_t *)(p + used + 20 * room);
+        used += bytes;
+    }
+    return 1;
+}
+#endif
+
 /* Phase 2, job k: the cull of draw.c's draw_cached over triangle range k,
  * into list segment k (which starts at the range's first triangle, so it
  * has room for all of them), with its counts. */
@@ -364,6 +525,15 @@ static void band_job(void *arg, int k)
     batch.back = j->back;
     d.batch = (d.plain || r.opts.shading == SL_SHADE_PHONG) && sl_batch_usable(&r) ? &batch : NULL;
 #endif
+#if SL_AVX2
+    if (j->by_seg && d.batch) {
+        for (seg = 0; seg < j->njobs; seg++)
+            sl_seg_draw(&d, &j->seg[seg], k, j->njobs, (int32_t)rlo, (int32_t)rhi);
+        sl_draw_flush(&d);
+        j->fragments[k] = r.stats.fragments_tested;
+        return;
+    }
+#endif
     for (seg = 0; seg < j->njobs; seg++) {
         int32_t p = j->head[seg][k], q = j->head[seg][j->njobs];
 #if SL_SIMD
@@ -411,6 +581,14 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
     j->back = d->back ? d->back : j->front;
     j->list = (listed *)(void *)(((uintptr_t)((cull_vert *)(void *)(d->cache + m->nverts) + m->nverts) + 3) &
                                  ~(uintptr_t)3);
+#if SL_AVX2
+    /* draw_batched's batched_front case, the bands drawing through batches */
+    j->by_seg = r->simd >= SL_SIMD_AVX2 && d->front && !d->two_sided && r->opts.cull_back &&
+                sl_light4_usable(&r->env) &&
+                (d->gouraud || r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_PHONG) &&
+                (d->plain || r->opts.shading == SL_SHADE_PHONG) && sl_batch_usable(r) &&
+                seg_layout(j, r->scratch_bytes - (size_t)((char *)(void *)j->list - (char *)r->scratch));
+#endif
     return j->njobs;
 }
 
@@ -429,8 +607,16 @@ int sl_draw_by_jobs(sl_draw *d)
         return 0;
     jobs_setup(&j, d);
     jobs->run(jobs->ctx, j.njobs, transform_job, &j);
-    jobs->run(jobs->ctx, j.njobs, cull_job, &j);
-    after_cull(&j);
+#if SL_AVX2
+    if (j.by_seg) {
+        jobs->run(jobs->ctx, j.njobs, cull_job_seg, &j);
+        after_cull_seg(&j);
+    } else
+#endif
+    {
+        jobs->run(jobs->ctx, j.njobs, cull_job, &j);
+        after_cull(&j);
+    }
     jobs->run(jobs->ctx, j.njobs, band_job, &j);
     for (k = 0; k < j.njobs; k++)
         r->stats.fragments_tested += j.fragments[k];

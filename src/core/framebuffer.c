@@ -1,6 +1,6 @@
 /* framebuffer.c — caller-owned colour and depth memory. */
 #include <string.h>
-#include "pipeline.h"
+#include "shade.h" /* SL_AVX2 */
 
 size_t sl_pixel_bytes(sl_pixel_format f)
 {
@@ -24,12 +24,24 @@ void sl_framebuffer_init(sl_framebuffer *fb, int width, int height, uint8_t *rgb
  * row and the first row down the others; depth the same way. */
 void sl_framebuffer_clear(sl_framebuffer *fb, sl_vec3 background)
 {
+    sl_framebuffer_clear_at(fb, background, sl_simd_best());
+}
+
+void sl_framebuffer_clear_at(sl_framebuffer *fb, sl_vec3 background, int simd)
+{
     size_t n = (size_t)fb->full_width * (size_t)fb->height, i;
     size_t px = sl_pixel_bytes(fb->format), row = px * (size_t)fb->full_width;
     int y;
     if (fb->height <= 0 || fb->full_width <= 0)
         return;
     sl_fb_store(fb, 0, 0, background);
+#if SL_AVX2
+    if (simd >= SL_SIMD_AVX2 && sl_simd_best() >= SL_SIMD_AVX2) {
+        sl_clear_avx2(fb, px);
+        return;
+    }
+#endif
+    (void)simd;
     for (i = px; i < row; i++)
         fb->color[i] = fb->color[i - px];
     for (y = 1; y < fb->height; y++)

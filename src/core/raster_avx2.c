@@ -374,4 +374,44 @@ __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, 
         flush_flat(r, b);
 }
 
+/* The bytes pat[0 .. 95] repeated over n bytes at dst (96: a whole number
+ * of 1, 2, 3 and 4-byte items): three 32-byte stores a step. */
+__attribute__((target("avx2,popcnt"))) static void fill96(uint8_t *dst, size_t n, const uint8_t *pat)
+{
+    const __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)pat);
+    const __m256i b = _mm256_loadu_si256((const __m256i *)(const void *)(pat + 32));
+    const __m256i c = _mm256_loadu_si256((const __m256i *)(const void *)(pat + 64));
+    size_t i;
+    for (i = 0; i + 96 <= n; i += 96) {
+        _mm256_storeu_si256((__m256i *)(void *)(dst + i), a);
+        _mm256_storeu_si256((__m256i *)(void *)(dst + i + 32), b);
+        _mm256_storeu_si256((__m256i *)(void *)(dst + i + 64), c);
+    }
+    memcpy(dst + i, pat, n - i);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_clear_avx2(sl_framebuffer *fb, size_t px)
+{
+    size_t row = px * (size_t)fb->full_width, n = (size_t)fb->full_width * (size_t)fb->height, i;
+    uint8_t pat[96];
+    int y;
+    for (i = 0; i < sizeof pat; i++)
+        pat[i] = fb->color[i % px];
+    if (fb->stride == row) { /* the rows one run */
+        fill96(fb->color, row * (size_t)fb->height, pat);
+    } else {
+        for (y = 0; y < fb->height; y++)
+            fill96(fb->color + (size_t)y * fb->stride, row, pat);
+    }
+    if (fb->depth) {
+        const float one = 1.0f;
+        for (i = 0; i < sizeof pat; i += sizeof one)
+            memcpy(pat + i, &one, sizeof one);
+        fill96((uint8_t *)(void *)fb->depth, n * sizeof *fb->depth, pat);
+    } else if (fb->depth16) {
+        memset(fb->depth16, 0xff, n * sizeof *fb->depth16);
+    }
+}
+
 #endif
+

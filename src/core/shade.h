@@ -198,6 +198,12 @@ static inline void sl_span_store(const sl_span *s, int x, sl_vec3 c)
 #else
 #define SL_AVX2 0
 #endif
+#if SL_AVX2
+/* sl_framebuffer_clear_at's AVX2 stores (raster_avx2.c): pixel (0, 0) of
+ * fb already stored, px bytes; the rest of the colour rows and the depth
+ * filled with 32-byte stores, no loads. */
+void sl_clear_avx2(sl_framebuffer *fb, size_t px);
+#endif
 
 static inline int sl_depth_pass_k(sl_span *s, int x, int rgb888_zf32)
 {

@@ -8,6 +8,7 @@
  * no fused multiply-add, correctly rounded square root and division), so
  * the cache it fills is bit for bit the scalar one.
  */
+#include <stddef.h>
 #include "draw.h" /* SL_SIMD, cull_vert */
 #include "simd_avx2.h"
 
@@ -285,6 +286,12 @@ AVX2_FN void pairs4(sl_xvertex *x, __m128i X, __m128i Y)
     _mm_storeu_si128((__m128i *)(void *)&x[3].win.X, _mm256_extracti128_si256(hi, 1));
 }
 
+/* store8's wide stores: code and the padding before win; win.ok, the
+ * padding after it and lit (x86-64: a null pointer is zero bits) */
+typedef char sl_code_pad_before_win[offsetof(sl_xvertex, code) + 8 == offsetof(sl_xvertex, win) ? 1 : -1];
+typedef char sl_ok_pad_then_lit[offsetof(sl_xvertex, win) + offsetof(sl_wvert, ok) + 8 == offsetof(sl_xvertex, lit) &&
+                                        sizeof(const sl_material *) == 8 ? 1 : -1];
+
 /* store4 in eight lanes: the records x[0..7] and the cull's copies
  * cv[0..7] (okm: the usable lanes; slow: lanes beyond the fast snap). */
 AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n, __m256 wx, __m256 wy,
@@ -292,7 +299,6 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
                     sl_xvertex *x, cull_vert *cv)
 {
     const size_t step = sizeof(sl_xvertex) / sizeof(float);
-    int32_t cd[8], cx[8], cy[8], cc[8];
     __m256i inside = _mm256_cmpeq_epi32(code, _mm256_setzero_si256()), okv, cvc;
     __m256 ny = _mm256_unpacklo_ps(n->y, n->z), nz = _mm256_unpackhi_ps(n->y, n->z); /* y0 z0 y1 z1 | y4 ..; y2 z2 .. */
     int k, coded;
@@ -312,18 +318,50 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
     /* the cull's copy: the outcode, or for a vertex inside, NOT_OK when unusable */
     okv = sl_mask8(okm); /* lanes usable */
     cvc = _mm256_or_si256(code, _mm256_andnot_si256(okv, _mm256_and_si256(inside, _mm256_set1_epi32((int)NOT_OK))));
-    _mm256_storeu_si256((__m256i *)(void *)cd, code);
-    _mm256_storeu_si256((__m256i *)(void *)cc, cvc);
-    _mm256_storeu_si256((__m256i *)(void *)cx, X);
-    _mm256_storeu_si256((__m256i *)(void *)cy, Y);
     coded = ~_mm256_movemask_ps(_mm256_castsi256_ps(inside)) & 255;
-    for (k = 0; k < 8; k++) {
-        x[k].code = (unsigned)cd[k];
-        x[k].lit = NULL;
-        x[k].win.ok = okm >> k & 1;
-        cv[k].X = cx[k];
-        cv[k].Y = cy[k];
-        cv[k].code = (uint32_t)cc[k];
+    {
+        /* each record's code with the 4 bytes after it, and its win.ok
+         * with the 4 bytes after it and lit (NULL): lane k's 8 and 16 bytes */
+        const __m256i zero = _mm256_setzero_si256();
+        __m256i c01 = _mm256_unpacklo_epi32(code, zero), c23 = _mm256_unpackhi_epi32(code, zero); /* 0 1 | 4 5; 2 3 | 6 7 */
+        __m256i ov = _mm256_and_si256(okv, _mm256_set1_epi32(1));
+        __m256i o01 = _mm256_unpacklo_epi32(ov, zero), o23 = _mm256_unpackhi_epi32(ov, zero);
+        __m256i o[4];
+        __m256i p, xs, ys, cs;
+        o[0] = _mm256_unpacklo_epi64(o01, zero); /* 0 | 4 */
+        o[1] = _mm256_unpackhi_epi64(o01, zero); /* 1 | 5 */
+        o[2] = _mm256_unpacklo_epi64(o23, zero); /* 2 | 6 */
+        o[3] = _mm256_unpackhi_epi64(o23, zero); /* 3 | 7 */
+        for (k = 0; k < 4; k++) {
+            __m128i cl = _mm256_castsi256_si128(k < 2 ? c01 : c23), ch = _mm256_extracti128_si256(k < 2 ? c01 : c23, 1);
+            if (k & 1) {
+                _mm_storeh_pd((double *)(void *)&x[k].code, _mm_castsi128_pd(cl));
+                _mm_storeh_pd((double *)(void *)&x[k + 4].code, _mm_castsi128_pd(ch));
+            } else {
+                _mm_storel_epi64((__m128i *)(void *)&x[k].code, cl);
+                _mm_storel_epi64((__m128i *)(void *)&x[k + 4].code, ch);
+            }
+            _mm_storeu_si128((__m128i *)(void *)&x[k].win.ok, _mm256_castsi256_si128(o[k]));
+            _mm_storeu_si128((__m128i *)(void *)&x[k + 4].win.ok, _mm256_extracti128_si256(o[k], 1));
+        }
+        /* the cull's copies X Y code of eight vertices: three 8-lane rows */
+        p = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2);
+        xs = _mm256_permutevar8x32_epi32(X, p);
+        ys = _mm256_permutevar8x32_epi32(Y, p);
+        cs = _mm256_permutevar8x32_epi32(cvc, p);
+        _mm256_storeu_si256((__m256i *)(void *)&cv[0], _mm256_blend_epi32(_mm256_blend_epi32(xs, ys, 0x92), cs, 0x24));
+        p = _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5);
+        xs = _mm256_permutevar8x32_epi32(X, p);
+        ys = _mm256_permutevar8x32_epi32(Y, p);
+        cs = _mm256_permutevar8x32_epi32(cvc, p);
+        _mm256_storeu_si256((__m256i *)(void *)((int32_t *)(void *)cv + 8),
+                            _mm256_blend_epi32(_mm256_blend_epi32(cs, xs, 0x92), ys, 0x24));
+        p = _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7);
+        xs = _mm256_permutevar8x32_epi32(X, p);
+        ys = _mm256_permutevar8x32_epi32(Y, p);
+        cs = _mm256_permutevar8x32_epi32(cvc, p);
+        _mm256_storeu_si256((__m256i *)(void *)((int32_t *)(void *)cv + 16),
+                            _mm256_blend_epi32(_mm256_blend_epi32(ys, xs, 0x24), cs, 0x92));
     }
     for (slow &= ~coded; slow; slow &= slow - 1) { /* inside, beyond the fast snap's range */
         float cl[4];

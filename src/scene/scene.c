@@ -373,7 +373,7 @@ size_t sl_scene_scratch_bytes(const sl_scene *s)
 typedef struct clear_job_arg {
     sl_framebuffer *fb;
     sl_vec3 background;
-    int n;
+    int n, simd;
 } clear_job_arg;
 
 static void clear_job(void *arg, int k)
@@ -381,15 +381,16 @@ static void clear_job(void *arg, int k)
     const clear_job_arg *c = arg;
     sl_framebuffer band;
     sl_framebuffer_band(c->fb, k, c->n, &band);
-    sl_framebuffer_clear(&band, c->background);
+    sl_framebuffer_clear_at(&band, c->background, c->simd);
 }
 
 /* The clear, by the jobs' bands when there are jobs. */
 static void clear(const sl_scene *s, sl_framebuffer *fb)
 {
     clear_job_arg c;
+    c.simd = s->simd >= 0 ? s->simd : sl_simd_best(); /* (the renderer's loops) */
     if (!s->jobs || !s->jobs->run || s->jobs->threads <= 1 || fb->height < s->jobs->threads) {
-        sl_framebuffer_clear(fb, s->background);
+        sl_framebuffer_clear_at(fb, s->background, c.simd);
         return;
     }
     c.fb = fb;
