@@ -5,8 +5,10 @@
  * the clip volume: the sign of the snapped determinant
  *     (bx - ax)(cy - ay) - (cx - ax)(by - ay)
  * exactly, in 64-bit lanes (the differences are under 2^25: 32 bits hold
- * them, 64 their products).  The corners' indices and packed copies are
- * gathered eight at a time.  A triangle with an outcode (to clip, to drop,
+ * them, 64 their products).  The corners' indices come from three loads,
+ * their snapped X | Y pairs from 64-bit gathers, four triangles a vector;
+ * a corner with an outcode is known by its X (SL_CV_CODED), so no code is
+ * loaded (gathers cost time by the element).  A triangle with an outcode (to clip, to drop,
  * or unusable) is left to the scalar sl_cull_triangle.  Also here: a
  * group's front faces onto the batch in one go (sl_batch_put8), and the
  * mesh's index check 32 indices a step.
@@ -16,43 +18,97 @@
 #if SL_AVX2
 #include <immintrin.h>
 
-/* bits 0..3 of m spread to bits 0, 2, 4, 6 */
-static const unsigned char spread4[16] = {0x00, 0x01, 0x04, 0x05, 0x10, 0x11, 0x14, 0x15,
-                                          0x40, 0x41, 0x44, 0x45, 0x50, 0x51, 0x54, 0x55};
+/* The corners' indices of triangles ix[0 .. 23] as three 8-lane vectors
+ * (corner 0, 1, 2 of each), from three loads: each lane's corner sits in
+ * one of them, the blends gather it and a permute puts it in order. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+corners8(const uint32_t *ix, __m256i *v0, __m256i *v1, __m256i *v2)
+{
+    __m256i l0 = _mm256_loadu_si256((const __m256i *)(const void *)ix);
+    __m256i l1 = _mm256_loadu_si256((const __m256i *)(const void *)(ix + 8));
+    __m256i l2 = _mm256_loadu_si256((const __m256i *)(const void *)(ix + 16));
+    *v0 = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(l0, l1, 0x92), l2, 0x24),
+                                      _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
+    *v1 = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(l2, l0, 0x92), l1, 0x24),
+                                      _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
+    *v2 = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(l1, l2, 0x92), l0, 0x24),
+                                      _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
+}
+
+/* Eight lanes of [lo, hi) (four triangles each, one 64-bit lane a
+ * triangle, its x in the low half, y in the high) as the x's (odd 0) or
+ * y's (odd 1) of the eight triangles in order. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) __m256i halves8(__m256i lo, __m256i hi, const int odd)
+{
+    __m256 t = odd ? _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(3, 1, 3, 1))
+                   : _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(2, 0, 2, 0));
+    return _mm256_permute4x64_epi64(_mm256_castps_si256(t), _MM_SHUFFLE(3, 1, 2, 0));
+}
+
+/* Four triangles (a, b, c: their corners' X | Y, 64 bits a lane): the
+ * signs of the snapped determinant (bits 0..3 of *pos, *neg), the corners
+ * with SL_CV_CODED (*coded), and the minimum and maximum corner. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+quad4(__m256i a, __m256i b, __m256i c, int *pos, int *neg, int *coded, __m256i *mn, __m256i *mx)
+{
+    const __m256i zero = _mm256_setzero_si256();
+    __m256i e1 = _mm256_sub_epi32(b, a), e2 = _mm256_sub_epi32(c, a); /* x and y at once (32 bits hold them) */
+    /* e1x e2y - e2x e1y: signed 32 x 32 -> 64 */
+    __m256i de = _mm256_sub_epi64(_mm256_mul_epi32(e1, _mm256_srli_epi64(e2, 32)),
+                                  _mm256_mul_epi32(e2, _mm256_srli_epi64(e1, 32)));
+    *pos = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(de, zero)));
+    *neg = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(zero, de)));
+    *mn = _mm256_min_epi32(_mm256_min_epi32(a, b), c);
+    *mx = _mm256_max_epi32(_mm256_max_epi32(a, b), c);
+    /* the x of the minimum is SL_CV_CODED exactly when a corner's is
+     * (shifted up to the lane's sign bit) */
+    *coded = _mm256_movemask_pd(_mm256_castsi256_pd(
+        _mm256_slli_epi64(_mm256_cmpeq_epi32(*mn, _mm256_set1_epi32(SL_CV_CODED)), 32)));
+}
+
+/* Four triangles' boxes from the minimum and maximum corners (sl_cull_box32
+ * on x | y pairs; lo, hi: the band's limits as pairs): the first and last
+ * pixel centres, bits 0..3 of *tiny and *empty. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+box4(__m256i *mn, __m256i *mx, __m256i lo, __m256i hi, int *tiny, int *empty)
+{
+    const __m256i bias = _mm256_set1_epi32(1 << 30), lim = _mm256_set1_epi32(64 * SL_SUBPIXEL);
+    const __m256i off = _mm256_set1_epi32(1 << 22), up = _mm256_set1_epi32(SL_SUBPIXEL - 1);
+    const __m256i ones = _mm256_set1_epi32(-1);
+    __m256i small = _mm256_cmpgt_epi32(lim, _mm256_sub_epi32(*mx, *mn));
+    *tiny = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(small, ones))); /* both ways */
+    /* floor(a / 256) = ((a + 2^30) >> 8) - 2^22; ceil: of a + 255 */
+    *mn = _mm256_max_epi32(_mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(*mn, up), bias), 8), off), lo);
+    *mx = _mm256_min_epi32(_mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(*mx, bias), 8), off), hi);
+    *empty = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_cmpgt_epi32(*mn, *mx), _mm256_setzero_si256()))) ^ 15;
+}
 
 /* sl_cull8_avx2; fronts: the boxes only when a front face without an
- * outcode needs them (else every lane empty). */
+ * outcode needs them (else every lane empty).  The corners' X | Y are
+ * loaded as 64-bit pairs, four triangles a vector; no code is loaded
+ * (SL_CV_CODED). */
 static inline __attribute__((target("avx2,popcnt"), always_inline)) void
 cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, unsigned *coded,
       const int32_t band[3], sl_box8 *boxes, const int fronts)
 {
-    const int *base = (const int *)(const void *)cv;
-    const __m256i step = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), three = _mm256_set1_epi32(3);
-    __m256i v0 = _mm256_i32gather_epi32((const int *)(const void *)ix, step, 4);
-    __m256i v1 = _mm256_i32gather_epi32((const int *)(const void *)(ix + 1), step, 4);
-    __m256i v2 = _mm256_i32gather_epi32((const int *)(const void *)(ix + 2), step, 4);
-    __m256i i0 = _mm256_mullo_epi32(v0, three), i1 = _mm256_mullo_epi32(v1, three);
-    __m256i i2 = _mm256_mullo_epi32(v2, three);
-    __m256i ax = _mm256_i32gather_epi32(base, i0, 4), ay = _mm256_i32gather_epi32(base + 1, i0, 4);
-    __m256i bx = _mm256_i32gather_epi32(base, i1, 4), by = _mm256_i32gather_epi32(base + 1, i1, 4);
-    __m256i cx = _mm256_i32gather_epi32(base, i2, 4), cy = _mm256_i32gather_epi32(base + 1, i2, 4);
-    __m256i any = _mm256_or_si256(_mm256_or_si256(_mm256_i32gather_epi32(base + 2, i0, 4),
-                                                  _mm256_i32gather_epi32(base + 2, i1, 4)),
-                                  _mm256_i32gather_epi32(base + 2, i2, 4));
-    __m256i e1x = _mm256_sub_epi32(bx, ax), e1y = _mm256_sub_epi32(by, ay);
-    __m256i e2x = _mm256_sub_epi32(cx, ax), e2y = _mm256_sub_epi32(cy, ay);
-    /* even lanes, then odd ones shifted down: signed 32 x 32 -> 64 */
-    __m256i de = _mm256_sub_epi64(_mm256_mul_epi32(e1x, e2y), _mm256_mul_epi32(e2x, e1y));
-    __m256i dodd = _mm256_sub_epi64(_mm256_mul_epi32(_mm256_srli_epi64(e1x, 32), _mm256_srli_epi64(e2y, 32)),
-                                    _mm256_mul_epi32(_mm256_srli_epi64(e2x, 32), _mm256_srli_epi64(e1y, 32)));
-    __m256i zero = _mm256_setzero_si256();
-    int pe = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(de, zero)));
-    int po = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(dodd, zero)));
-    int ne = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(zero, de)));
-    int no = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(zero, dodd)));
-    *front = (unsigned)(spread4[pe] | spread4[po] << 1);
-    *back = (unsigned)(spread4[ne] | spread4[no] << 1);
-    *coded = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(any, zero))) ^ 0xffu;
+    const long long *base = (const long long *)(const void *)cv;
+    const __m256i three = _mm256_set1_epi32(3);
+    __m256i v0, v1, v2, i0, i1, i2, mn[2], mx[2];
+    int pos[2], neg[2], cd[2], h;
+    corners8(ix, &v0, &v1, &v2);
+    i0 = _mm256_mullo_epi32(v0, three);
+    i1 = _mm256_mullo_epi32(v1, three);
+    i2 = _mm256_mullo_epi32(v2, three);
+    for (h = 0; h < 2; h++) { /* triangles 0..3, then 4..7 */
+        __m128i j0 = h ? _mm256_extracti128_si256(i0, 1) : _mm256_castsi256_si128(i0);
+        __m128i j1 = h ? _mm256_extracti128_si256(i1, 1) : _mm256_castsi256_si128(i1);
+        __m128i j2 = h ? _mm256_extracti128_si256(i2, 1) : _mm256_castsi256_si128(i2);
+        quad4(_mm256_i32gather_epi64(base, j0, 4), _mm256_i32gather_epi64(base, j1, 4),
+              _mm256_i32gather_epi64(base, j2, 4), &pos[h], &neg[h], &cd[h], &mn[h], &mx[h]);
+    }
+    *front = (unsigned)(pos[0] | pos[1] << 4);
+    *back = (unsigned)(neg[0] | neg[1] << 4);
+    *coded = (unsigned)(cd[0] | cd[1] << 4);
     if (boxes && fronts && !(*front & ~*coded)) {
         boxes->tiny = 0;
         boxes->empty = 0xffu;
@@ -61,31 +117,20 @@ cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, 
         return;
     }
     if (boxes) { /* sl_cull_box32 in eight lanes (meaningful where no outcode) */
-        const __m256i bias = _mm256_set1_epi32(1 << 30), lim = _mm256_set1_epi32(64 * SL_SUBPIXEL);
-        __m256i xl = _mm256_min_epi32(_mm256_min_epi32(ax, bx), cx), xh = _mm256_max_epi32(_mm256_max_epi32(ax, bx), cx);
-        __m256i yl = _mm256_min_epi32(_mm256_min_epi32(ay, by), cy), yh = _mm256_max_epi32(_mm256_max_epi32(ay, by), cy);
-        __m256i tiny = _mm256_and_si256(_mm256_cmpgt_epi32(lim, _mm256_sub_epi32(xh, xl)),
-                                        _mm256_cmpgt_epi32(lim, _mm256_sub_epi32(yh, yl)));
-        __m256i off = _mm256_set1_epi32(1 << 22), up = _mm256_set1_epi32(SL_SUBPIXEL - 1);
-        /* floor(a / 256) = ((a + 2^30) >> 8) - 2^22; ceil: of a + 255 */
-        xl = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(xl, up), bias), 8), off);
-        yl = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(yl, up), bias), 8), off);
-        xh = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(xh, bias), 8), off);
-        yh = _mm256_sub_epi32(_mm256_srai_epi32(_mm256_add_epi32(yh, bias), 8), off);
-        xl = _mm256_max_epi32(xl, zero);
-        xh = _mm256_min_epi32(xh, _mm256_set1_epi32(band[0]));
-        yl = _mm256_max_epi32(yl, _mm256_set1_epi32(band[1]));
-        yh = _mm256_min_epi32(yh, _mm256_set1_epi32(band[2]));
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[0], xl);
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[1], xh);
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[2], yl);
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[3], yh);
+        const __m256i lo = _mm256_setr_epi32(0, band[1], 0, band[1], 0, band[1], 0, band[1]);
+        const __m256i hi = _mm256_setr_epi32(band[0], band[2], band[0], band[2], band[0], band[2], band[0], band[2]);
+        int tiny[2], empty[2];
+        box4(&mn[0], &mx[0], lo, hi, &tiny[0], &empty[0]);
+        box4(&mn[1], &mx[1], lo, hi, &tiny[1], &empty[1]);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[0], halves8(mn[0], mn[1], 0));
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[1], halves8(mx[0], mx[1], 0));
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[2], halves8(mn[0], mn[1], 1));
+        _mm256_storeu_si256((__m256i *)(void *)boxes->b[3], halves8(mx[0], mx[1], 1));
         _mm256_storeu_si256((__m256i *)(void *)boxes->v[0], v0);
         _mm256_storeu_si256((__m256i *)(void *)boxes->v[1], v1);
         _mm256_storeu_si256((__m256i *)(void *)boxes->v[2], v2);
-        boxes->tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(tiny));
-        boxes->empty = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
-            _mm256_or_si256(_mm256_cmpgt_epi32(xl, xh), _mm256_cmpgt_epi32(yl, yh))));
+        boxes->tiny = (unsigned)(tiny[0] | tiny[1] << 4);
+        boxes->empty = (unsigned)(empty[0] | empty[1] << 4);
         boxes->nback = _mm_popcnt_u32(*back & ~*coded);
         boxes->nempty = _mm_popcnt_u32(*front & ~*coded & boxes->empty);
     }

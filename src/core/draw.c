@@ -228,15 +228,8 @@ static void cull_verts(const sl_draw *d, int first, int end)
     const sl_xvertex *cache = d->cache;
     cull_vert *cv = (cull_vert *)(void *)(cache + d->mesh->nverts);
     int i;
-    for (i = first; i < end; i++) {
-        const sl_xvertex *x = &cache[i];
-        cv[i].code = x->code;
-        if (!x->code) {
-            cv[i].X = (int32_t)x->win.X;
-            cv[i].Y = (int32_t)x->win.Y;
-            cv[i].code = x->win.ok ? 0u : NOT_OK;
-        }
-    }
+    for (i = first; i < end; i++)
+        sl_cull_vert_of(&cv[i], &cache[i]);
 }
 
 /* A plain triangle from the cull: its pixel box, then sl_draw_plain (out

@@ -19,8 +19,19 @@ typedef struct cull_vert {
     uint32_t code;
 } cull_vert;
 #define NOT_OK 0x100u
+/* X of a vertex whose code is not 0 (no snapped position is this low): the
+ * AVX2 cull finds such corners in the minimum it takes for the box, and
+ * loads no code. */
+#define SL_CV_CODED INT32_MIN
 /* SL_SCRATCH_VERTEX_BYTES (render.h) counts it as 12 bytes */
 typedef char sl_cull_vert_is_12_bytes[sizeof(cull_vert) == 3 * sizeof(int32_t) ? 1 : -1];
+/* The cull's copy of cached vertex x. */
+static inline void sl_cull_vert_of(cull_vert *cv, const sl_xvertex *x)
+{
+    cv->code = x->code ? x->code : x->win.ok ? 0u : NOT_OK;
+    cv->X = cv->code ? SL_CV_CODED : (int32_t)x->win.X;
+    cv->Y = cv->code ? 0 : (int32_t)x->win.Y;
+}
 
 /* The bits set in an 8-bit mask (no popcount instruction in the baseline
  * x86-64: __builtin_popcount would be a call). */

@@ -173,12 +173,7 @@ static void store4(const sl_renderer *r, const out4 *o, sl_xvertex *x, cull_vert
             cl[0] = x[k].clip.x; cl[1] = x[k].clip.y; cl[2] = x[k].clip.z; cl[3] = x[k].clip.w;
             sl_project_vertex(r, cl, &x[k].win);
         }
-        cv[k].code = x[k].code;
-        if (!x[k].code) {
-            cv[k].X = (int32_t)x[k].win.X;
-            cv[k].Y = (int32_t)x[k].win.Y;
-            cv[k].code = x[k].win.ok ? 0u : NOT_OK;
-        }
+        sl_cull_vert_of(&cv[k], &x[k]);
     }
 }
 
@@ -344,7 +339,10 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
             _mm_storeu_si128((__m128i *)(void *)&x[k].win.ok, _mm256_castsi256_si128(o[k]));
             _mm_storeu_si128((__m128i *)(void *)&x[k + 4].win.ok, _mm256_extracti128_si256(o[k], 1));
         }
-        /* the cull's copies X Y code of eight vertices: three 8-lane rows */
+        /* the cull's copies X Y code of eight vertices: three 8-lane rows;
+         * X is SL_CV_CODED where the code is not 0 */
+        __m256i plain = _mm256_cmpeq_epi32(cvc, zero);
+        X = _mm256_or_si256(_mm256_and_si256(plain, X), _mm256_andnot_si256(plain, _mm256_set1_epi32(SL_CV_CODED)));
         p = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2);
         xs = _mm256_permutevar8x32_epi32(X, p);
         ys = _mm256_permutevar8x32_epi32(Y, p);
@@ -368,9 +366,7 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
         k = __builtin_ctz((unsigned)slow);
         cl[0] = x[k].clip.x; cl[1] = x[k].clip.y; cl[2] = x[k].clip.z; cl[3] = x[k].clip.w;
         sl_project_vertex(r, cl, &x[k].win);
-        cv[k].X = (int32_t)x[k].win.X;
-        cv[k].Y = (int32_t)x[k].win.Y;
-        cv[k].code = x[k].win.ok ? 0u : NOT_OK;
+        sl_cull_vert_of(&cv[k], &x[k]);
     }
 }
 
