@@ -285,8 +285,9 @@ static inline void store_px(uint8_t *p, uint32_t v)
 }
 
 /* Shades the queue's first `count` fragments (at most 8 SL_FRAGQ_GROUPS)
- * and writes their pixels, in the queue's order. */
-AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int count)
+ * and writes their pixels, in the queue's order.  Not inlined: in the
+ * stamps' loop its registers would be theirs (their counters spilled). */
+__attribute__((target("avx2,popcnt"), noinline)) static void shade_queued(const sl_renderer *r, sl_fragq *fq, int count)
 {
     const float *const v[6] = {fq->v[0], fq->v[1], fq->v[2], fq->v[3], fq->v[4], fq->v[5]};
     uint8_t *color = r->fb->color;
