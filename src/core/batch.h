@@ -40,11 +40,16 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
  * the queue fills all eight lanes of the equation, and SL_FRAGQ_GROUPS
  * groups of eight are shaded together (their dependency chains overlap).
  * Their colours are written in the order the fragments passed, so a pixel
- * ends with its last passing fragment's colour, as if shaded at once. */
+ * ends with its last passing fragment's colour, as if shaded at once.  A
+ * stamp puts each fragment's centre there, and its triangle's fragments'
+ * P and N are interpolated from them eight at a time (the triangle's
+ * planes the same in every lane) when it is done or the queue full. */
 #define SL_FRAGQ_GROUPS 8
+#define SL_FRAGQ_ROOM (8 * SL_FRAGQ_GROUPS + 16) /* up to 8 past the last group, 8 more read */
 typedef struct sl_fragq {
-    float v[6][8 * SL_FRAGQ_GROUPS + 8]; /* P and N (not normalized) */
-    int32_t off[8 * SL_FRAGQ_GROUPS + 8]; /* the pixel's byte offset in the colour rows */
+    float v[6][SL_FRAGQ_ROOM];    /* P and N (not normalized) */
+    float xc[SL_FRAGQ_ROOM], yc[SL_FRAGQ_ROOM]; /* the pixels' centres */
+    int32_t off[SL_FRAGQ_ROOM];   /* the pixel's byte offset in the colour rows */
     int n;                        /* waiting: fewer than 8 SL_FRAGQ_GROUPS between calls */
     const sl_material *mat;       /* theirs */
 } sl_fragq;
@@ -58,8 +63,6 @@ typedef struct group8 {
     float a4[32], dy4[32];         /* gouraud: the lanes' [1/w r/w g/w b/w] a0 and dy,
                                       lane l's at sl_lane4(l) */
     float pv[6][3][8];             /* phong: P/w, N/w */
-    float pv4[2][2][32];           /* phong: [P/w, N/w x] and [N/w y z, 1/w, 1/w],
-                                      a0 and dy, lane l's at sl_lane4(l) */
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */

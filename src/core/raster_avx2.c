@@ -153,10 +153,6 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
                 zb[c] = _mm256_mul_ps(gather8(base, idx[c], off), w[c]);
             plane8(s, zb[0], zb[1], zb[2], q->pv[k]);
         }
-        for (k = 0; k < 3; k += 2) { /* a0, dy: [P/w, N/w x] and [N/w y z, 1/w, 1/w] */
-            lanes4(q->pv[0][k], q->pv[1][k], q->pv[2][k], q->pv[3][k], q->pv4[0][k / 2]);
-            lanes4(q->pv[4][k], q->pv[5][k], q->pl[0][k], q->pl[0][k], q->pv4[1][k / 2]);
-        }
     }
     /* the edges at the boxes' first centres (valid in the tiny lanes) */
     X0 = _mm256_slli_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->box[0][g]), 8);

@@ -372,21 +372,49 @@ __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r
     fq->n = 0;
 }
 
-/* The fragments of lanes pm (P, N at them; off: their pixels) onto the
- * queue, eight shaded once there are eight. */
-AVX2_FN void enqueue(const sl_renderer *r, sl_fragq *fq, int pm, const __m256 v[6], __m256i off)
+/* P and N of the queue's fragments from..n-1, lane l's (the lanes past
+ * n too: numbers, overwritten before they count), from their centres as
+ * the stamps had them: each plane (a0 + dy*yc) + dx*xc; P = (P/w) w, N =
+ * ((N/w) w) sign. */
+AVX2_FN void interp8(const group8 *q, int l, sl_fragq *fq, int from, int n)
 {
+    const __m256 sign = _mm256_set1_ps(q->b->side[q->g + l] ? -1.0f : 1.0f);
+    int i;
+    for (i = from; i < n; i += 8) {
+        __m256 xc = _mm256_loadu_ps(fq->xc + i), yc = _mm256_loadu_ps(fq->yc + i), inv;
+#define SL_PL(p) _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((p)[0][l]), _mm256_mul_ps(_mm256_set1_ps((p)[2][l]), yc)), \
+                               _mm256_mul_ps(_mm256_set1_ps((p)[1][l]), xc))
+        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), SL_PL(q->pl[0]));
+        _mm256_storeu_ps(fq->v[0] + i, _mm256_mul_ps(SL_PL(q->pv[0]), inv)); /* unrolled: -O2 keeps loops */
+        _mm256_storeu_ps(fq->v[1] + i, _mm256_mul_ps(SL_PL(q->pv[1]), inv));
+        _mm256_storeu_ps(fq->v[2] + i, _mm256_mul_ps(SL_PL(q->pv[2]), inv));
+        _mm256_storeu_ps(fq->v[3] + i, _mm256_mul_ps(_mm256_mul_ps(SL_PL(q->pv[3]), inv), sign));
+        _mm256_storeu_ps(fq->v[4] + i, _mm256_mul_ps(_mm256_mul_ps(SL_PL(q->pv[4]), inv), sign));
+        _mm256_storeu_ps(fq->v[5] + i, _mm256_mul_ps(_mm256_mul_ps(SL_PL(q->pv[5]), inv), sign));
+#undef SL_PL
+    }
+}
+
+/* The fragments of lanes pm (xc, yc: their centres, the same yc in every
+ * lane when wide; off: their pixels) onto lane l's queue, eight groups
+ * shaded once there are that many; *from: its first fragment not yet
+ * interpolated. */
+AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, int pm, __m256 xc, __m256 yc, __m256i off,
+                     int wide, int *from)
+{
+    sl_fragq *fq = q->fq;
     __m256i perm = compress_perm(pm);
     int n = fq->n;
-#define SL_ENQ(k) _mm256_storeu_ps(fq->v[k] + n, _mm256_permutevar8x32_ps(v[k], perm))
-    SL_ENQ(0); SL_ENQ(1); SL_ENQ(2); SL_ENQ(3); SL_ENQ(4); SL_ENQ(5); /* unrolled: -O2 keeps loops */
-#undef SL_ENQ
+    _mm256_storeu_ps(fq->xc + n, _mm256_permutevar8x32_ps(xc, perm));
+    _mm256_storeu_ps(fq->yc + n, wide ? yc : _mm256_permutevar8x32_ps(yc, perm));
     _mm256_storeu_si256((__m256i *)(void *)(fq->off + n), _mm256_permutevar8x32_epi32(off, perm));
     n += __builtin_popcount((unsigned)pm);
     if (n >= 8 * SL_FRAGQ_GROUPS) {
         const int full = 8 * SL_FRAGQ_GROUPS;
+        interp8(q, l, fq, *from, n);
         shade_queued(r, fq, full);
         n -= full;
+        *from = n;
 #define SL_FRONT(k) _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + full))
         SL_FRONT(0); SL_FRONT(1); SL_FRONT(2); SL_FRONT(3); SL_FRONT(4); SL_FRONT(5); /* the rest to the front */
 #undef SL_FRONT
@@ -397,7 +425,7 @@ AVX2_FN void enqueue(const sl_renderer *r, sl_fragq *fq, int pm, const __m256 v[
 }
 
 /* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1); the passing
- * fragments' P and N onto the queue. */
+ * fragments onto the queue. */
 AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide,
                     int xoff)
 {
@@ -405,7 +433,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     const sl_batch *b = q->b;
     const sl_material *m = b->mat[q->g + l];
     const int rows = wide ? 1 : 2, last = (int)box[3];
-    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1);
+    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), from;
     ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
     const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -419,14 +447,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
                                                              _mm256_set1_epi32(3)),
                                           _mm256_setr_epi32(0, 0, 0, 0, (int)hc - 12 * wide, (int)hc - 12 * wide,
                                                             (int)hc - 12 * wide, (int)hc - 12 * wide));
-    const __m256 sign = _mm256_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
-    __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
-    /* the planes' a0 and dy as two vectors of four, in both halves (pv4) */
-    const __m256 a0 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[0][0] + sl_lane4(l)));
-    const __m256 y0 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[0][1] + sl_lane4(l)));
-    const __m256 a1 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[1][0] + sl_lane4(l)));
-    const __m256 y1 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[1][1] + sl_lane4(l)));
-    __m256 px[6];
+    const __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc);
     __m256i e[3], st[3];
     sl_fragq *fq = q->fq;
     long fragments = 0;
@@ -434,9 +455,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         sl_phong_drain8(r, fq);
         fq->mat = m;
     }
-#define SL_PLANE(i) (px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc))
-    SL_PLANE(0); SL_PLANE(1); SL_PLANE(2); SL_PLANE(3); SL_PLANE(4); SL_PLANE(5);
-#undef SL_PLANE
+    from = fq->n;
     sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
     sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
     sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
@@ -446,7 +465,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
-        __m256 yc, z, old, pass, inv, v[6], r0, r1;
+        __m256 yc, z, old, pass;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
@@ -455,7 +474,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         if (!cm)
             continue;
         fragments += __builtin_popcount((unsigned)cm);
-        /* each lane's row centre, (float)row + 0.5f; the planes' row parts, then the column's */
+        /* each lane's row centre, (float)row + 0.5f */
         yc = wide ? _mm256_set1_ps((float)row + 0.5f)
                   : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
         z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
@@ -467,22 +486,9 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
-        /* the rows' parts a0 + dy*yc, four planes a vector (4x2: row r's in the
-         * low half, r + 1's in the high), each spread over its half */
-        r0 = _mm256_add_ps(a0, _mm256_mul_ps(y0, yc));
-        r1 = _mm256_add_ps(a1, _mm256_mul_ps(y1, yc));
-        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_permute_ps(r1, 0xaa), cw));
-        /* P = (P/w) w, N = ((N/w) w) sign; each plane (a0 + dy*yc) + dx*xc */
-#define SL_PV(i) _mm256_add_ps(_mm256_permute_ps(i < 4 ? r0 : r1, (i & 3) * 0x55), px[i])
-        v[0] = _mm256_mul_ps(SL_PV(0), inv); /* unrolled: -O2 keeps loops */
-        v[1] = _mm256_mul_ps(SL_PV(1), inv);
-        v[2] = _mm256_mul_ps(SL_PV(2), inv);
-        v[3] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(3), inv), sign);
-        v[4] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(4), inv), sign);
-        v[5] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(5), inv), sign);
-#undef SL_PV
-        enqueue(r, fq, pm, v, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff));
+        enqueue(r, q, l, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff), wide, &from);
     }
+    interp8(q, l, fq, from, fq->n);
     return fragments;
 }
 
