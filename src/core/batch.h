@@ -106,9 +106,10 @@ sl_edges8(const group8 *q, int l, int i, int wide, int xoff, __m256i *e, __m256i
 
 /* The batch eight triangles at a time (sl_batch_flush with AVX2). */
 void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b);
-/* Exact Phong's tiny triangle, lane l (shade_avx2.c): columns box[0..1]
- * (at most eight), xoff columns on from the triangle's box. */
-long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int xoff);
+/* Exact Phong's tiny triangles, the group's lanes (shade_avx2.c), a box
+ * wider than eight columns in pieces of eight; returns the fragments
+ * tested. */
+long sl_phong_group8(const sl_renderer *r, const group8 *q);
 /* Shades and writes the fragments waiting in fq (the batch's end). */
 void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq);
 /* 1 when a tiny triangle's box is drawn by stamps: at most SL_STAMP_COLS

@@ -277,11 +277,8 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
 
 /* Lane l's columns box[0..1] (at most eight), xoff on from its box, by
  * the kernel of its method. */
-SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud,
-                       int phong, int xoff)
+SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud, int xoff)
 {
-    if (phong)
-        return sl_phong_tiny8(r, q, l, box, xoff);
     if (box[1] - box[0] < 4) /* (the lane's q->narrow bit, in a piece of eight: its last) */
         return gouraud ? tiny8(r, q, l, box, 1, 0, xoff) : tiny8(r, q, l, box, 0, 0, xoff);
     return gouraud ? tiny8(r, q, l, box, 1, 1, xoff) : tiny8(r, q, l, box, 0, 1, xoff);
@@ -299,34 +296,28 @@ static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
     sl_batch_rows(r, q->b, q->g + l, z, pl, gouraud);
 }
 
-/* The batch's triangles, eight at a time, by method (gouraud: 1, phong:
- * 2, flat: 0): their set-up, then each by its stamps or rows. */
-SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int method)
+/* The batch's triangles, eight at a time, Gouraud (1) or flat (0): their
+ * set-up, then each by its stamps or rows. */
+SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
 {
-    const int gouraud = method == 1, phong = method == 2;
     int g, l;
     long fragments = 0;
-    sl_fragq fq;
     group8 q;
-    fq.n = 0;
-    fq.mat = NULL;
-    q.fq = &fq;
     for (g = 0; g < b->n; g += 8) {
         setup8(r, b, g, &q);
         r->stats.triangles_drawn += q.n;
         for (l = 0; l < q.n; l++) {
             int64_t box[4];
-            if (!phong && q.rows >> l & 1) {
+            if (q.rows >> l & 1) {
                 rows8(r, &q, l, gouraud);
                 continue;
             }
-            /* stamps (phong: the tiny ones only, sl_batch_takes); a box wider
-             * than eight columns in pieces of eight */
+            /* stamps; a box wider than eight columns in pieces of eight */
             sl_batch_box(b, g + l, box);
             if (q.one8 >> l & 1) {
-                fragments += !phong && q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0)
-                                                                    : tiny8(r, &q, l, box, 0, 0, 0))
-                                                         : stamps(r, &q, l, box, gouraud, phong, 0);
+                fragments += q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0)
+                                                          : tiny8(r, &q, l, box, 0, 0, 0))
+                                               : stamps(r, &q, l, box, gouraud, 0);
             } else {
                 int64_t piece[4];
                 int xoff;
@@ -335,13 +326,11 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int method)
                 for (xoff = 0; box[0] + xoff <= box[1]; xoff += 8) {
                     piece[0] = box[0] + xoff;
                     piece[1] = piece[0] + 7 < box[1] ? piece[0] + 7 : box[1];
-                    fragments += stamps(r, &q, l, piece, gouraud, phong, xoff);
+                    fragments += stamps(r, &q, l, piece, gouraud, xoff);
                 }
             }
         }
     }
-    if (phong)
-        sl_phong_drain8(r, &fq);
     r->stats.fragments_tested += fragments;
     b->n = 0;
 }
@@ -355,9 +344,25 @@ __attribute__((target("avx2,popcnt"), noinline)) static void flush_gouraud(sl_re
 {
     flush8(r, b, 1);
 }
+/* Exact Phong: the tiny triangles only (sl_batch_takes), by stamps, their
+ * fragments through the queue. */
 __attribute__((target("avx2,popcnt"), noinline)) static void flush_phong(sl_renderer *r, sl_batch *b)
 {
-    flush8(r, b, 2);
+    int g;
+    long fragments = 0;
+    sl_fragq fq;
+    group8 q;
+    fq.n = 0;
+    fq.mat = NULL;
+    q.fq = &fq;
+    for (g = 0; g < b->n; g += 8) {
+        setup8(r, b, g, &q);
+        r->stats.triangles_drawn += q.n;
+        fragments += sl_phong_group8(r, &q);
+    }
+    sl_phong_drain8(r, &fq);
+    r->stats.fragments_tested += fragments;
+    b->n = 0;
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)

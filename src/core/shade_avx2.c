@@ -492,10 +492,23 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     return fragments;
 }
 
-__attribute__((target("avx2,popcnt"))) long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l,
-                                                          const int64_t *box, int xoff)
+__attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r, const group8 *q)
 {
-    return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0, xoff) : phong8(r, q, l, box, 1, xoff);
+    long fragments = 0;
+    int l;
+    for (l = 0; l < q->n; l++) {
+        int64_t box[4], piece[4];
+        int xoff;
+        sl_batch_box(q->b, q->g + l, box);
+        piece[2] = box[2];
+        piece[3] = box[3];
+        for (xoff = 0; box[0] + xoff <= box[1]; xoff += 8) {
+            piece[0] = box[0] + xoff;
+            piece[1] = piece[0] + 7 < box[1] ? piece[0] + 7 : box[1];
+            fragments += piece[1] - piece[0] < 4 ? phong8(r, q, l, piece, 0, xoff) : phong8(r, q, l, piece, 1, xoff);
+        }
+    }
+    return fragments;
 }
 
 /* Gouraud: the colour of one side of eight vertices lit with m (the
