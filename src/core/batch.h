@@ -44,6 +44,17 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
  * stamp puts each fragment's centre there, and its triangle's fragments'
  * P and N are interpolated from them eight at a time (the triangle's
  * planes the same in every lane) when it is done or the queue full. */
+typedef struct sl_light_k {
+    __m256 pos[3];                /* point: eye-space position; directional: unit vector to it */
+    __m256 kdIL[3], ksIs[3];      /* Kd*IL, Ks*Is */
+    int directional, spec;        /* spec: Ks*Is is not 0 */
+} sl_light_k;
+typedef struct sl_phong_k {
+    __m256 amb[3];                /* Ke + (Ka*Ig + sum Ka*Ia) */
+    sl_light_k l[SL_MAX_LIGHTS];
+    float n;                      /* the exponent */
+    int nlights, infinite, reflect, sep, vpow;
+} sl_phong_k;
 #define SL_FRAGQ_GROUPS 8
 #define SL_FRAGQ_ROOM (8 * SL_FRAGQ_GROUPS + 16) /* up to 8 past the last group, 8 more read */
 typedef struct sl_fragq {
@@ -52,6 +63,7 @@ typedef struct sl_fragq {
     int32_t off[SL_FRAGQ_ROOM];   /* the pixel's byte offset in the colour rows */
     int n;                        /* waiting: fewer than 8 SL_FRAGQ_GROUPS between calls */
     const sl_material *mat;       /* theirs */
+    sl_phong_k k;                 /* the equation's constants with mat */
 } sl_fragq;
 /* Eight triangles of the batch, set up (raster_avx2.c): lane l is triangle
  * g + l; each plane a0, dx, dy as arrays over the lanes. */

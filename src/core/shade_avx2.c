@@ -50,23 +50,13 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
     return o;
 }
 
-/* What the equation takes of the lights and the material, in all lanes,
- * made once a span, a queue's batch or eight vertices (the loops' stores
- * through byte pointers would make the compiler read them again every
- * step).  The ambient sum is the same in every lane, so it is added up
- * here, in shade8's order. */
-typedef struct light_k {
-    __m256 pos[3];                /* point: eye-space position; directional: unit vector to it */
-    __m256 kdIL[3], ksIs[3];      /* Kd*IL, Ks*Is */
-    int directional, spec;        /* spec: Ks*Is is not 0 */
-} light_k;
-
-typedef struct phong_k {
-    __m256 amb[3];                /* Ke + (Ka*Ig + sum Ka*Ia) */
-    light_k l[SL_MAX_LIGHTS];
-    float n;                      /* the exponent */
-    int nlights, infinite, reflect, sep, vpow;
-} phong_k;
+/* What the equation takes of the lights and the material, in all lanes
+ * (batch.h's sl_phong_k), made once a span, a material's fragments on the
+ * queue or eight vertices (the loops' stores through byte pointers would
+ * make the compiler read them again every step).  The ambient sum is the
+ * same in every lane, so it is added up here, in shade8's order. */
+typedef sl_light_k light_k;
+typedef sl_phong_k phong_k;
 
 AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep, int vpow, phong_k *k)
 {
@@ -354,11 +344,9 @@ __attribute__((target("avx2,popcnt"), noinline)) static void shade_queued(const 
     uint32_t px[8 * SL_FRAGQ_GROUPS];
     __m256i pg[SL_FRAGQ_GROUPS];
     int live[SL_FRAGQ_GROUPS], G = (count + 7) / 8, g, k;
-    phong_k pk;
-    phong_k_init(&r->env, fq->mat, r->opts.separate_specular != 0, sl_pow_in_lanes(r), &pk);
     for (g = 0; g < G; g++)
         live[g] = count - 8 * g >= 8 ? 255 : (1 << (count - 8 * g)) - 1;
-    shade_groups(&pk, v, live, G, pg);
+    shade_groups(&fq->k, v, live, G, pg);
     for (g = 0; g < G; g++)
         _mm256_storeu_si256((__m256i *)(void *)(px + 8 * g), pg[g]);
     for (k = 0; k < count; k++)
@@ -395,16 +383,25 @@ AVX2_FN void interp8(const group8 *q, int l, sl_fragq *fq, int from, int n)
     }
 }
 
-/* The fragments of lanes pm (xc, yc: their centres, the same yc in every
- * lane when wide; off: their pixels) onto lane l's queue, eight groups
- * shaded once there are that many; *from: its first fragment not yet
- * interpolated. */
-AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, int pm, __m256 xc, __m256 yc, __m256i off,
-                     int wide, int *from)
+/* The queue's fragments shaded, then its material m. */
+__attribute__((target("avx2,popcnt"), noinline)) static void queue_material(const sl_renderer *r, sl_fragq *fq,
+                                                                           const sl_material *m)
 {
-    sl_fragq *fq = q->fq;
+    sl_phong_drain8(r, fq);
+    fq->mat = m;
+    phong_k_init(&r->env, m, r->opts.separate_specular != 0, sl_pow_in_lanes(r), &fq->k);
+}
+
+/* The fragments of lanes pm (xc, yc: their centres, the same yc in every
+ * lane when wide; off: their pixels) onto lane l's queue, fq, *np of them
+ * there (fq->n is the caller's to set: kept in a register, not read again
+ * after each store), eight groups shaded once there are that many; *from:
+ * its first fragment not yet interpolated. */
+AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, sl_fragq *fq, int *np, int pm, __m256 xc,
+                     __m256 yc, __m256i off, int wide, int *from)
+{
     __m256i perm = compress_perm(pm);
-    int n = fq->n;
+    int n = *np;
     _mm256_storeu_ps(fq->xc + n, _mm256_permutevar8x32_ps(xc, perm));
     _mm256_storeu_ps(fq->yc + n, wide ? yc : _mm256_permutevar8x32_ps(yc, perm));
     _mm256_storeu_si256((__m256i *)(void *)(fq->off + n), _mm256_permutevar8x32_epi32(off, perm));
@@ -421,7 +418,7 @@ AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, int pm, __m25
         _mm256_storeu_si256((__m256i *)(void *)fq->off,
                             _mm256_loadu_si256((const __m256i *)(const void *)(fq->off + full)));
     }
-    fq->n = n;
+    *np = n;
 }
 
 /* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1); the passing
@@ -433,7 +430,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     const sl_batch *b = q->b;
     const sl_material *m = b->mat[q->g + l];
     const int rows = wide ? 1 : 2, last = (int)box[3];
-    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), from;
+    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), from, n;
     ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
     const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -451,11 +448,9 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     __m256i e[3], st[3];
     sl_fragq *fq = q->fq;
     long fragments = 0;
-    if (fq->mat != m) { /* the queue holds one material's fragments */
-        sl_phong_drain8(r, fq);
-        fq->mat = m;
-    }
-    from = fq->n;
+    if (fq->mat != m) /* the queue holds one material's fragments */
+        queue_material(r, fq, m);
+    from = n = fq->n;
     sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
     sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
     sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
@@ -486,9 +481,10 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
-        enqueue(r, q, l, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff), wide, &from);
+        enqueue(r, q, l, fq, &n, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff), wide, &from);
     }
-    interp8(q, l, fq, from, fq->n);
+    interp8(q, l, fq, from, n);
+    fq->n = n;
     return fragments;
 }
 
