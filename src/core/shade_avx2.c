@@ -334,6 +334,22 @@ static inline void store_px(uint8_t *p, uint32_t v)
     p[2] = (uint8_t)(v >> 16);
 }
 
+/* The pixels of the eight lanes of rgb (r | g << 8 | b << 16) at color +
+ * off[0..7], in order: two bytes and one of each lane. */
+AVX2_FN void store8_px(uint8_t *color, const int32_t *off, __m256i rgb)
+{
+    const __m128i lo = _mm256_castsi256_si128(rgb), hi = _mm256_extracti128_si256(rgb, 1);
+#define SL_PX(k, h, j) do { \
+        uint8_t *p = color + off[k]; \
+        uint16_t w = (uint16_t)_mm_extract_epi16(h, 2 * (j)); \
+        memcpy(p, &w, 2); \
+        p[2] = (uint8_t)_mm_extract_epi8(h, 4 * (j) + 2); \
+    } while (0)
+    SL_PX(0, lo, 0); SL_PX(1, lo, 1); SL_PX(2, lo, 2); SL_PX(3, lo, 3);
+    SL_PX(4, hi, 0); SL_PX(5, hi, 1); SL_PX(6, hi, 2); SL_PX(7, hi, 3);
+#undef SL_PX
+}
+
 /* Shades the queue's first `count` fragments (at most 8 SL_FRAGQ_GROUPS)
  * and writes their pixels, in the queue's order.  Not inlined: in the
  * stamps' loop its registers would be theirs (their counters spilled). */
@@ -341,16 +357,19 @@ __attribute__((target("avx2,popcnt"), noinline)) static void shade_queued(const 
 {
     const float *const v[6] = {fq->v[0], fq->v[1], fq->v[2], fq->v[3], fq->v[4], fq->v[5]};
     uint8_t *color = r->fb->color;
-    uint32_t px[8 * SL_FRAGQ_GROUPS];
+    uint32_t px[8];
     __m256i pg[SL_FRAGQ_GROUPS];
     int live[SL_FRAGQ_GROUPS], G = (count + 7) / 8, g, k;
     for (g = 0; g < G; g++)
         live[g] = count - 8 * g >= 8 ? 255 : (1 << (count - 8 * g)) - 1;
     shade_groups(&fq->k, v, live, G, pg);
-    for (g = 0; g < G; g++)
-        _mm256_storeu_si256((__m256i *)(void *)(px + 8 * g), pg[g]);
-    for (k = 0; k < count; k++)
-        store_px(color + fq->off[k], px[k]);
+    for (g = 0; g < count / 8; g++) /* a whole group's straight from the lanes */
+        store8_px(color, fq->off + 8 * g, pg[g]);
+    if (count & 7) {
+        _mm256_storeu_si256((__m256i *)(void *)px, pg[g]);
+        for (k = 0; k < (count & 7); k++)
+            store_px(color + fq->off[8 * g + k], px[k]);
+    }
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq)
