@@ -440,32 +440,36 @@ AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, sl_fragq *fq,
     *np = n;
 }
 
-/* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1); the passing
- * fragments onto the queue. */
-AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide,
-                    int xoff)
+/* What the stamps take of the frame, the same for all of a group's lanes
+ * (made once a group: the loops' stores through vector pointers would
+ * make the compiler read the frame's fields again each lane). */
+typedef struct stamp_env {
+    __m256i loff[2];              /* each lane's pixel from the step's first, 3 bytes a column: 4x2
+                                     (the upper four the row above), 8x1 */
+    float *depth;
+    ptrdiff_t width, stride;
+} stamp_env;
+
+/* Lane l of the group, columns x0..x1 (at most eight, xoff on from its
+ * box's first) and rows row..last: 4x2 stamps (wide 0) or 8x1 (wide 1);
+ * the passing fragments onto the queue fq. */
+AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const stamp_env *env, int l, int x0,
+                    int x1, int row, const int last, const int wide, int xoff)
 {
-    const sl_framebuffer *fb = r->fb;
-    const sl_batch *b = q->b;
-    const sl_material *m = b->mat[q->g + l];
-    const int rows = wide ? 1 : 2, last = (int)box[3];
-    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1), from, n;
-    ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
-    const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
+    const sl_material *m = q->b->mat[q->g + l];
+    const int rows = wide ? 1 : 2;
+    int from, n;
+    ptrdiff_t co = q->co[l] + 3 * xoff;
+    const ptrdiff_t hz = wide ? 4 : -env->width;
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m128 xc4 = _mm_add_ps(_mm_set1_ps((float)x0 + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
     const __m256 xc = wide ? _mm256_set_m128(_mm_add_ps(xc4, _mm_set1_ps(4.0f)), xc4) : _mm256_set_m128(xc4, xc4);
     const __m256 up = wide ? _mm256_setzero_ps() : _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
-    const __m256i cols = _mm256_cmpgt_epi32(_mm256_set1_epi32(ncols),
-                                            wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)));
-    /* each lane's pixel, from the step's first: 3 bytes a column; 4x2, the row above for the upper four */
-    const __m256i loff = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(lanes, _mm256_set1_epi32(wide ? 7 : 3)),
-                                                             _mm256_set1_epi32(3)),
-                                          _mm256_setr_epi32(0, 0, 0, 0, (int)hc - 12 * wide, (int)hc - 12 * wide,
-                                                            (int)hc - 12 * wide, (int)hc - 12 * wide));
+    /* the lanes past the columns: the sign bit, as if outside an edge */
+    const __m256i past = _mm256_cmpgt_epi32(wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)),
+                                            _mm256_set1_epi32(x1 - x0));
     const __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc);
     __m256i e[3], st[3];
-    sl_fragq *fq = q->fq;
     long fragments = 0;
     if (fq->mat != m) /* the queue holds one material's fragments */
         queue_material(r, fq, m);
@@ -473,12 +477,12 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
     sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
     sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
     sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
-    float *zb = fb->depth + zo;
-    const ptrdiff_t zstep = rows * width, cstep = rows * (ptrdiff_t)fb->stride;
+    float *zb = env->depth + q->zo[l] + xoff;
+    const ptrdiff_t zstep = rows * env->width, cstep = rows * env->stride;
     for (; row <= last; row += rows, zb -= zstep, co -= cstep) {
-        __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
-            _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
-        int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
+        /* a lane is in when no edge function (nor past) has its sign bit */
+        const __m256i out = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), _mm256_or_si256(e[2], past));
+        int cm = _mm256_movemask_ps(_mm256_castsi256_ps(out)) ^ 255, upper = wide || row < last, pm;
         __m256 yc, z, old, pass;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
@@ -496,32 +500,57 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         /* (8x1: the eight depths at once, all in the row: sl_batch_takes) */
         old = wide ? _mm256_loadu_ps(zb)
                    : _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : _mm_loadu_ps(zb), _mm_loadu_ps(zb));
-        pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
+        /* (blendv takes the sign bit: nearer, and in) */
+        pass = _mm256_andnot_ps(_mm256_castsi256_ps(out), _mm256_cmp_ps(z, old, _CMP_LT_OQ));
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
-        enqueue(r, q, l, fq, &n, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff), wide, &from);
+        enqueue(r, q, l, fq, &n, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), env->loff[wide]), wide,
+                &from);
     }
     interp8(q, l, fq, from, n);
     fq->n = n;
     return fragments;
 }
 
-__attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r, const group8 *q)
+/* Lane l's box wider than eight columns, in pieces of eight. */
+__attribute__((target("avx2,popcnt"), noinline)) static long phong8_pieces(const sl_renderer *r, const group8 *q,
+                                                                          sl_fragq *fq, const stamp_env *env,
+                                                                          int l, int x0, int x1, int y0, int y1)
 {
     long fragments = 0;
+    int xoff;
+    for (xoff = 0; x0 + xoff <= x1; xoff += 8) {
+        int p0 = x0 + xoff, p1 = p0 + 7 < x1 ? p0 + 7 : x1;
+        fragments += p1 - p0 < 4 ? phong8(r, q, fq, env, l, p0, p1, y0, y1, 0, xoff)
+                                 : phong8(r, q, fq, env, l, p0, p1, y0, y1, 1, xoff);
+    }
+    return fragments;
+}
+
+__attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r, const group8 *q)
+{
+    const sl_framebuffer *fb = r->fb;
+    const sl_batch *b = q->b;
+    const __m256i col3 = _mm256_setr_epi32(0, 3, 6, 9, 0, 3, 6, 9);
+    sl_fragq *fq = q->fq;
+    stamp_env env;
+    long fragments = 0;
     int l;
+    env.depth = fb->depth;
+    env.width = fb->full_width;
+    env.stride = (ptrdiff_t)fb->stride;
+    env.loff[0] = _mm256_add_epi32(col3, _mm256_setr_epi32(0, 0, 0, 0, (int)-env.stride, (int)-env.stride,
+                                                          (int)-env.stride, (int)-env.stride));
+    env.loff[1] = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
     for (l = 0; l < q->n; l++) {
-        int64_t box[4], piece[4];
-        int xoff;
-        sl_batch_box(q->b, q->g + l, box);
-        piece[2] = box[2];
-        piece[3] = box[3];
-        for (xoff = 0; box[0] + xoff <= box[1]; xoff += 8) {
-            piece[0] = box[0] + xoff;
-            piece[1] = piece[0] + 7 < box[1] ? piece[0] + 7 : box[1];
-            fragments += piece[1] - piece[0] < 4 ? phong8(r, q, l, piece, 0, xoff) : phong8(r, q, l, piece, 1, xoff);
-        }
+        const int k = q->g + l, x0 = b->box[0][k], x1 = b->box[1][k], y0 = b->box[2][k], y1 = b->box[3][k];
+        if (x1 - x0 >= 8)
+            fragments += phong8_pieces(r, q, fq, &env, l, x0, x1, y0, y1);
+        else if (x1 - x0 < 4)
+            fragments += phong8(r, q, fq, &env, l, x0, x1, y0, y1, 0, 0);
+        else
+            fragments += phong8(r, q, fq, &env, l, x0, x1, y0, y1, 1, 0);
     }
     return fragments;
 }
