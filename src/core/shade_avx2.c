@@ -226,19 +226,28 @@ AVX2_FN v3x8 load3_8(const float *const v[6], int k, int g)
 AVX2_FN void shade_groups(const phong_k *k, const float *const v[6], const int *live, int G,
                           __m256i *px)
 {
+    const __m256 zero = _mm256_setzero_ps();
+    const v3x8 V0 = set3_8(sl_v3(0.0f, 0.0f, 1.0f)); /* the infinite viewer's, every group's */
     v3x8 V[SL_FRAGQ_GROUPS], N[SL_FRAGQ_GROUPS], dif[SL_FRAGQ_GROUPS], spe[SL_FRAGQ_GROUPS];
     __m256 base[SL_FRAGQ_GROUPS];
     int front[SL_FRAGQ_GROUPS], g, i;
-    for (g = 0; g < G; g++) { /* V, and N normalized */
-        V[g] = view8(k, load3_8(v, 0, g));
+    for (g = 0; g < G; g++) { /* V, and N normalized; the sums 0 (member by member: gcc makes a
+                                 struct's copy of 16-byte halves) */
+        if (!k->infinite)
+            V[g] = view8(k, load3_8(v, 0, g));
         N[g] = normalize8(load3_8(v, 3, g));
-        dif[g] = spe[g] = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
+        dif[g].x = zero;
+        dif[g].y = zero;
+        dif[g].z = zero;
+        spe[g].x = zero;
+        spe[g].y = zero;
+        spe[g].z = zero;
     }
     for (i = 0; i < k->nlights; i++) {
         for (g = 0; g < G; g++) {
             base[g] = _mm256_setzero_ps();
-            front[g] = light_stage(k, &k->l[i], load3_8(v, 0, g), N[g], V[g], live[g], &dif[g],
-                                   &base[g]);
+            front[g] = light_stage(k, &k->l[i], load3_8(v, 0, g), N[g], k->infinite ? V0 : V[g], live[g],
+                                   &dif[g], &base[g]);
         }
         for (g = 0; g < G; g++)
             if (front[g])
