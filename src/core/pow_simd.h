@@ -141,15 +141,17 @@ SL_AVX2_FN __m256d sl_exp2s_avx2(__m256d f)
     return _mm256_add_pd(a, _mm256_mul_pd(g2, _mm256_add_pd(b, _mm256_mul_pd(g2, c))));
 }
 
-/* sl_pow2_sse2 in four lanes: the same operations, the tables gathered. */
+/* sl_pow2_sse2 in four lanes: the same operations, the tables gathered.
+ * (The bit masks as doubles, and/or in the double domain: gcc makes an
+ * integer constant in a general register and broadcasts it each time.) */
 SL_AVX2_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
 {
-    const __m256i mant = _mm256_set1_epi64x(0x000fffffffffffffLL);
+    const __m256d mant = _mm256_castsi256_pd(_mm256_set1_epi64x(0x000fffffffffffffLL));
     const __m256d two52 = _mm256_set1_pd(4503599627370496.0);
     __m256i bits = _mm256_castpd_si256(x), idx, kb, j;
-    __m256d e = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(bits, 52), _mm256_castpd_si256(two52))),
+    __m256d e = _mm256_sub_pd(_mm256_or_pd(_mm256_castsi256_pd(_mm256_srli_epi64(bits, 52)), two52),
                               _mm256_set1_pd(4503599627370496.0 + 1023.0));
-    __m256d m = _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(bits, mant), _mm256_castpd_si256(_mm256_set1_pd(1.0))));
+    __m256d m = _mm256_or_pd(_mm256_and_pd(x, mant), _mm256_set1_pd(1.0));
     __m256d r, l, t, y, f, p;
     idx = _mm256_and_si256(_mm256_srli_epi64(bits, 45), _mm256_set1_epi64x(127));
     r = _mm256_i64gather_pd(sl_pow_r, idx, 8);
