@@ -169,16 +169,22 @@ SL_AVX2_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
                                                 _mm256_slli_epi64(_mm256_srli_epi64(_mm256_sub_epi64(kb, j), 6), 52)));
 }
 
-/* sl_pow4 in eight lanes. */
-SL_AVX2_FN __m256 sl_pow8(__m256 x, float n, __m256i live)
+/* sl_pow4 in eight lanes but for the lane mask: 0 where x is not > 0; nd:
+ * n in every lane, as doubles. */
+SL_AVX2_FN __m256 sl_pow8_pos(__m256 x, __m256d nd)
 {
-    __m256d nd = _mm256_set1_pd((double)n);
     __m128 lo = _mm256_cvtpd_ps(sl_pow2_avx2(_mm256_cvtps_pd(_mm256_castps256_ps128(x)), nd));
     __m128 hi = _mm256_cvtpd_ps(sl_pow2_avx2(_mm256_cvtps_pd(_mm256_extractf128_ps(x, 1)), nd));
     __m256 p = _mm256_set_m128(hi, lo);
     __m256 one = _mm256_cmp_ps(x, _mm256_set1_ps(1.0f), _CMP_GE_OQ), pos = _mm256_cmp_ps(x, _mm256_setzero_ps(), _CMP_GT_OQ);
     p = _mm256_blendv_ps(p, _mm256_set1_ps(1.0f), one);
-    return _mm256_and_ps(_mm256_and_ps(pos, _mm256_castsi256_ps(live)), p);
+    return _mm256_and_ps(pos, p);
+}
+
+/* sl_pow4 in eight lanes. */
+SL_AVX2_FN __m256 sl_pow8(__m256 x, float n, __m256i live)
+{
+    return _mm256_and_ps(_mm256_castsi256_ps(live), sl_pow8_pos(x, _mm256_set1_pd((double)n)));
 }
 
 #endif

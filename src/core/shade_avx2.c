@@ -66,6 +66,8 @@ AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep,
     a[1] = m->ka.y * env->global_ambient.y;
     a[2] = m->ka.z * env->global_ambient.z;
     k->n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    k->nd = _mm256_set1_pd((double)k->n);
+    k->lanes = vpow && k->n > 0.0f;
     k->nlights = env->nlights;
     k->infinite = env->viewer == SL_VIEWER_INFINITE;
     k->reflect = env->form == SL_SPECULAR_REFLECT;
@@ -109,12 +111,13 @@ AVX2_FN v3x8 view8(const phong_k *k, v3x8 P)
 
 /* One light (light_simd.c's light4, w = 1): N.L and the diffuse sum in the
  * lanes; returns its lanes in front (of live), with the specular base
- * ((R.V) or (N.H)) there in *base; 0 when no specular term is added (f_i
- * = 0 in every lane, or Ks*Is = 0). */
+ * ((R.V) or (N.H)) there in *base (+0 in the lanes not in front, of live
+ * or not: their power 0); 0 when no specular term is added (f_i = 0 in
+ * every lane, or Ks*Is = 0). */
 AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8 V, int live,
                         v3x8 *dif, __m256 *base)
 {
-    __m256 NdotL, lit;
+    __m256 NdotL, lit, fv;
     v3x8 L;
     int front;
     if (l->directional) {
@@ -134,7 +137,8 @@ AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8
     dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(l->kdIL[0], lit));
     dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(l->kdIL[1], lit));
     dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(l->kdIL[2], lit));
-    front = _mm256_movemask_ps(_mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ)) & live;
+    fv = _mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ);
+    front = _mm256_movemask_ps(fv) & live;
     if (!front || !l->spec)
         return 0;
     if (k->reflect) { /* R = 2(N.L)N - L, R.V */
@@ -143,23 +147,24 @@ AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8
         R.x = _mm256_sub_ps(_mm256_mul_ps(N.x, two), L.x);
         R.y = _mm256_sub_ps(_mm256_mul_ps(N.y, two), L.y);
         R.z = _mm256_sub_ps(_mm256_mul_ps(N.z, two), L.z);
-        *base = dot8(R, V);
+        *base = _mm256_and_ps(fv, dot8(R, V));
     } else { /* H = (L+V)/|L+V|, N.H */
         v3x8 H;
         H.x = _mm256_add_ps(L.x, V.x);
         H.y = _mm256_add_ps(L.y, V.y);
         H.z = _mm256_add_ps(L.z, V.z);
-        *base = dot8(N, normalize8(H));
+        *base = _mm256_and_ps(fv, dot8(N, normalize8(H)));
     }
     return front;
 }
 
-/* Ks*Is*max(base,0)^n of the lanes of front added to *spe. */
+/* Ks*Is*max(base,0)^n of the lanes of front added to *spe (the lanes past
+ * live are not written: what they add does not count). */
 AVX2_FN void spec_stage(const phong_k *k, const light_k *l, __m256 base, int front, v3x8 *spe)
 {
     __m256 pw;
-    if (k->vpow && k->n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
-        pw = sl_pow8(base, k->n, sl_mask8(front));
+    if (k->lanes) { /* exact Phong: the power in lanes (pow_simd.h); base is 0 out of front */
+        pw = sl_pow8_pos(base, k->nd);
     } else { /* the scalar power of each lane: the bytes of the portable loops */
         float b[8], p[8];
         int i;
