@@ -396,10 +396,10 @@ __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r
 /* P and N of the queue's fragments from..n-1, lane l's (the lanes past
  * n too: numbers, overwritten before they count), from their centres as
  * the stamps had them: each plane (a0 + dy*yc) + dx*xc; P = (P/w) w, N =
- * ((N/w) w) sign. */
-AVX2_FN void interp8(const group8 *q, int l, sl_fragq *fq, int from, int n)
+ * ((N/w) w) side (1, or -1 for the back). */
+AVX2_FN void interp8(const group8 *q, int l, sl_fragq *fq, int from, int n, float side)
 {
-    const __m256 sign = _mm256_set1_ps(q->b->side[q->g + l] ? -1.0f : 1.0f);
+    const __m256 sign = _mm256_set1_ps(side);
     int i;
     for (i = from; i < n; i += 8) {
         __m256 xc = _mm256_loadu_ps(fq->xc + i), yc = _mm256_loadu_ps(fq->yc + i), inv;
@@ -430,8 +430,8 @@ __attribute__((target("avx2,popcnt"), noinline)) static void queue_material(cons
  * there (fq->n is the caller's to set: kept in a register, not read again
  * after each store), eight groups shaded once there are that many; *from:
  * its first fragment not yet interpolated. */
-AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, sl_fragq *fq, int *np, int pm, __m256 xc,
-                     __m256 yc, __m256i off, int wide, int *from)
+AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, float side, sl_fragq *fq, int *np, int pm,
+                     __m256 xc, __m256 yc, __m256i off, int wide, int *from)
 {
     __m256i perm = compress_perm(pm);
     int n = *np;
@@ -441,7 +441,7 @@ AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, sl_fragq *fq,
     n += __builtin_popcount((unsigned)pm);
     if (n >= 8 * SL_FRAGQ_GROUPS) {
         const int full = 8 * SL_FRAGQ_GROUPS;
-        interp8(q, l, fq, *from, n);
+        interp8(q, l, fq, *from, n, side);
         shade_queued(r, fq, full);
         n -= full;
         *from = n;
@@ -460,6 +460,7 @@ AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, sl_fragq *fq,
 typedef struct stamp_env {
     __m256i loff[2];              /* each lane's pixel from the step's first, 3 bytes a column: 4x2
                                      (the upper four the row above), 8x1 */
+    float side[8];                /* the lanes' N sign: 1, or -1 for the back */
     float *depth;
     ptrdiff_t width, stride;
 } stamp_env;
@@ -519,10 +520,10 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const s
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
-        enqueue(r, q, l, fq, &n, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), env->loff[wide]), wide,
-                &from);
+        enqueue(r, q, l, env->side[l], fq, &n, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), env->loff[wide]),
+                wide, &from);
     }
-    interp8(q, l, fq, from, n);
+    interp8(q, l, fq, from, n, env->side[l]);
     fq->n = n;
     return fragments;
 }
@@ -557,6 +558,10 @@ __attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r
     env.loff[0] = _mm256_add_epi32(col3, _mm256_setr_epi32(0, 0, 0, 0, (int)-env.stride, (int)-env.stride,
                                                           (int)-env.stride, (int)-env.stride));
     env.loff[1] = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+    _mm256_storeu_ps(env.side, _mm256_blendv_ps(_mm256_set1_ps(-1.0f), _mm256_set1_ps(1.0f),
+                                                _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+                                                    _mm256_loadu_si256((const __m256i *)(const void *)&b->side[q->g]),
+                                                    _mm256_setzero_si256()))));
     for (l = 0; l < q->n; l++) {
         const int k = q->g + l, x0 = b->box[0][k], x1 = b->box[1][k], y0 = b->box[2][k], y1 = b->box[3][k];
         if (x1 - x0 >= 8)
