@@ -474,7 +474,8 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const s
     const sl_material *m = q->b->mat[q->g + l];
     const int rows = wide ? 1 : 2;
     int from, n;
-    ptrdiff_t co = q->co[l] + 3 * xoff;
+    /* each lane's pixel's offset in the colour rows (32 bits, as the queue has it), stepped a row */
+    __m256i co = _mm256_add_epi32(_mm256_set1_epi32((int)(q->co[l] + 3 * xoff)), env->loff[wide]);
     const ptrdiff_t hz = wide ? 4 : -env->width;
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m128 xc4 = _mm_add_ps(_mm_set1_ps((float)x0 + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
@@ -493,8 +494,9 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const s
     sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
     sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
     float *zb = env->depth + q->zo[l] + xoff;
-    const ptrdiff_t zstep = rows * env->width, cstep = rows * env->stride;
-    for (; row <= last; row += rows, zb -= zstep, co -= cstep) {
+    const ptrdiff_t zstep = rows * env->width;
+    const __m256i cstep = _mm256_set1_epi32((int)(rows * env->stride));
+    for (; row <= last; row += rows, zb -= zstep, co = _mm256_sub_epi32(co, cstep)) {
         /* a lane is in when no edge function (nor past) has its sign bit */
         const __m256i out = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), _mm256_or_si256(e[2], past));
         int cm = _mm256_movemask_ps(_mm256_castsi256_ps(out)) ^ 255, upper = wide || row < last, pm;
@@ -520,8 +522,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const s
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
-        enqueue(r, q, l, env->side[l], fq, &n, pm, xc, yc, _mm256_add_epi32(_mm256_set1_epi32((int)co), env->loff[wide]),
-                wide, &from);
+        enqueue(r, q, l, env->side[l], fq, &n, pm, xc, yc, co, wide, &from);
     }
     interp8(q, l, fq, from, n, env->side[l]);
     fq->n = n;
