@@ -40,13 +40,32 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
  * the queue fills all eight lanes of the equation, and SL_FRAGQ_GROUPS
  * groups of eight are shaded together (their dependency chains overlap).
  * Their colours are written in the order the fragments passed, so a pixel
- * ends with its last passing fragment's colour, as if shaded at once. */
+ * ends with its last passing fragment's colour, as if shaded at once.  A
+ * stamp puts each fragment's centre there, and its triangle's fragments'
+ * P and N are interpolated from them eight at a time (the triangle's
+ * planes the same in every lane) when it is done or the queue full. */
+typedef struct sl_light_k {
+    __m256 pos[3];                /* point: eye-space position; directional: unit vector to it */
+    __m256 kdIL[3], ksIs[3];      /* Kd*IL, Ks*Is */
+    int directional, spec;        /* spec: Ks*Is is not 0 */
+} sl_light_k;
+typedef struct sl_phong_k {
+    __m256 amb[3];                /* Ke + (Ka*Ig + sum Ka*Ia) */
+    sl_light_k l[SL_MAX_LIGHTS];
+    __m256d nd;                   /* the exponent, as doubles */
+    float n;
+    int nlights, infinite, reflect, sep, vpow;
+    int lanes;                    /* the power in lanes: vpow, and n > 0 */
+} sl_phong_k;
 #define SL_FRAGQ_GROUPS 8
+#define SL_FRAGQ_ROOM (8 * SL_FRAGQ_GROUPS + 16) /* up to 8 past the last group, 8 more read */
 typedef struct sl_fragq {
-    float v[6][8 * SL_FRAGQ_GROUPS + 8]; /* P and N (not normalized) */
-    int32_t off[8 * SL_FRAGQ_GROUPS + 8]; /* the pixel's byte offset in the colour rows */
+    float v[6][SL_FRAGQ_ROOM];    /* P and N (not normalized) */
+    float xc[SL_FRAGQ_ROOM], yc[SL_FRAGQ_ROOM]; /* the pixels' centres */
+    int32_t off[SL_FRAGQ_ROOM];   /* the pixel's byte offset in the colour rows */
     int n;                        /* waiting: fewer than 8 SL_FRAGQ_GROUPS between calls */
     const sl_material *mat;       /* theirs */
+    sl_phong_k k;                 /* the equation's constants with mat */
 } sl_fragq;
 /* Eight triangles of the batch, set up (raster_avx2.c): lane l is triangle
  * g + l; each plane a0, dx, dy as arrays over the lanes. */
@@ -58,8 +77,6 @@ typedef struct group8 {
     float a4[32], dy4[32];         /* gouraud: the lanes' [1/w r/w g/w b/w] a0 and dy,
                                       lane l's at sl_lane4(l) */
     float pv[6][3][8];             /* phong: P/w, N/w */
-    float pv4[2][2][32];           /* phong: [P/w, N/w x] and [N/w y z, 1/w, 1/w],
-                                      a0 and dy, lane l's at sl_lane4(l) */
     int32_t F[3][8], ex[3][8], ey[3][8]; /* tiny lanes: each edge at the box's first
                                             centre (minus its bias), its steps a column
                                             and a row */
@@ -103,9 +120,10 @@ sl_edges8(const group8 *q, int l, int i, int wide, int xoff, __m256i *e, __m256i
 
 /* The batch eight triangles at a time (sl_batch_flush with AVX2). */
 void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b);
-/* Exact Phong's tiny triangle, lane l (shade_avx2.c): columns box[0..1]
- * (at most eight), xoff columns on from the triangle's box. */
-long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int xoff);
+/* Exact Phong's tiny triangles, the group's lanes (shade_avx2.c), a box
+ * wider than eight columns in pieces of eight; returns the fragments
+ * tested. */
+long sl_phong_group8(const sl_renderer *r, const group8 *q);
 /* Shades and writes the fragments waiting in fq (the batch's end). */
 void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq);
 /* 1 when a tiny triangle's box is drawn by stamps: at most SL_STAMP_COLS

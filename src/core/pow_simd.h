@@ -141,15 +141,17 @@ SL_AVX2_FN __m256d sl_exp2s_avx2(__m256d f)
     return _mm256_add_pd(a, _mm256_mul_pd(g2, _mm256_add_pd(b, _mm256_mul_pd(g2, c))));
 }
 
-/* sl_pow2_sse2 in four lanes: the same operations, the tables gathered. */
+/* sl_pow2_sse2 in four lanes: the same operations, the tables gathered.
+ * (The bit masks as doubles, and/or in the double domain: gcc makes an
+ * integer constant in a general register and broadcasts it each time.) */
 SL_AVX2_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
 {
-    const __m256i mant = _mm256_set1_epi64x(0x000fffffffffffffLL);
+    const __m256d mant = _mm256_castsi256_pd(_mm256_set1_epi64x(0x000fffffffffffffLL));
     const __m256d two52 = _mm256_set1_pd(4503599627370496.0);
     __m256i bits = _mm256_castpd_si256(x), idx, kb, j;
-    __m256d e = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(bits, 52), _mm256_castpd_si256(two52))),
+    __m256d e = _mm256_sub_pd(_mm256_or_pd(_mm256_castsi256_pd(_mm256_srli_epi64(bits, 52)), two52),
                               _mm256_set1_pd(4503599627370496.0 + 1023.0));
-    __m256d m = _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(bits, mant), _mm256_castpd_si256(_mm256_set1_pd(1.0))));
+    __m256d m = _mm256_or_pd(_mm256_and_pd(x, mant), _mm256_set1_pd(1.0));
     __m256d r, l, t, y, f, p;
     idx = _mm256_and_si256(_mm256_srli_epi64(bits, 45), _mm256_set1_epi64x(127));
     r = _mm256_i64gather_pd(sl_pow_r, idx, 8);
@@ -167,16 +169,22 @@ SL_AVX2_FN __m256d sl_pow2_avx2(__m256d x, __m256d n)
                                                 _mm256_slli_epi64(_mm256_srli_epi64(_mm256_sub_epi64(kb, j), 6), 52)));
 }
 
-/* sl_pow4 in eight lanes. */
-SL_AVX2_FN __m256 sl_pow8(__m256 x, float n, __m256i live)
+/* sl_pow4 in eight lanes but for the lane mask: 0 where x is not > 0; nd:
+ * n in every lane, as doubles. */
+SL_AVX2_FN __m256 sl_pow8_pos(__m256 x, __m256d nd)
 {
-    __m256d nd = _mm256_set1_pd((double)n);
     __m128 lo = _mm256_cvtpd_ps(sl_pow2_avx2(_mm256_cvtps_pd(_mm256_castps256_ps128(x)), nd));
     __m128 hi = _mm256_cvtpd_ps(sl_pow2_avx2(_mm256_cvtps_pd(_mm256_extractf128_ps(x, 1)), nd));
     __m256 p = _mm256_set_m128(hi, lo);
     __m256 one = _mm256_cmp_ps(x, _mm256_set1_ps(1.0f), _CMP_GE_OQ), pos = _mm256_cmp_ps(x, _mm256_setzero_ps(), _CMP_GT_OQ);
     p = _mm256_blendv_ps(p, _mm256_set1_ps(1.0f), one);
-    return _mm256_and_ps(_mm256_and_ps(pos, _mm256_castsi256_ps(live)), p);
+    return _mm256_and_ps(pos, p);
+}
+
+/* sl_pow4 in eight lanes. */
+SL_AVX2_FN __m256 sl_pow8(__m256 x, float n, __m256i live)
+{
+    return _mm256_and_ps(_mm256_castsi256_ps(live), sl_pow8_pos(x, _mm256_set1_pd((double)n)));
 }
 
 #endif

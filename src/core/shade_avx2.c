@@ -50,23 +50,13 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
     return o;
 }
 
-/* What the equation takes of the lights and the material, in all lanes,
- * made once a span, a queue's batch or eight vertices (the loops' stores
- * through byte pointers would make the compiler read them again every
- * step).  The ambient sum is the same in every lane, so it is added up
- * here, in shade8's order. */
-typedef struct light_k {
-    __m256 pos[3];                /* point: eye-space position; directional: unit vector to it */
-    __m256 kdIL[3], ksIs[3];      /* Kd*IL, Ks*Is */
-    int directional, spec;        /* spec: Ks*Is is not 0 */
-} light_k;
-
-typedef struct phong_k {
-    __m256 amb[3];                /* Ke + (Ka*Ig + sum Ka*Ia) */
-    light_k l[SL_MAX_LIGHTS];
-    float n;                      /* the exponent */
-    int nlights, infinite, reflect, sep, vpow;
-} phong_k;
+/* What the equation takes of the lights and the material, in all lanes
+ * (batch.h's sl_phong_k), made once a span, a material's fragments on the
+ * queue or eight vertices (the loops' stores through byte pointers would
+ * make the compiler read them again every step).  The ambient sum is the
+ * same in every lane, so it is added up here, in shade8's order. */
+typedef sl_light_k light_k;
+typedef sl_phong_k phong_k;
 
 AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep, int vpow, phong_k *k)
 {
@@ -76,6 +66,8 @@ AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep,
     a[1] = m->ka.y * env->global_ambient.y;
     a[2] = m->ka.z * env->global_ambient.z;
     k->n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
+    k->nd = _mm256_set1_pd((double)k->n);
+    k->lanes = vpow && k->n > 0.0f;
     k->nlights = env->nlights;
     k->infinite = env->viewer == SL_VIEWER_INFINITE;
     k->reflect = env->form == SL_SPECULAR_REFLECT;
@@ -119,12 +111,13 @@ AVX2_FN v3x8 view8(const phong_k *k, v3x8 P)
 
 /* One light (light_simd.c's light4, w = 1): N.L and the diffuse sum in the
  * lanes; returns its lanes in front (of live), with the specular base
- * ((R.V) or (N.H)) there in *base; 0 when no specular term is added (f_i
- * = 0 in every lane, or Ks*Is = 0). */
+ * ((R.V) or (N.H)) there in *base (+0 in the lanes not in front, of live
+ * or not: their power 0); 0 when no specular term is added (f_i = 0 in
+ * every lane, or Ks*Is = 0). */
 AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8 V, int live,
                         v3x8 *dif, __m256 *base)
 {
-    __m256 NdotL, lit;
+    __m256 NdotL, lit, fv;
     v3x8 L;
     int front;
     if (l->directional) {
@@ -144,7 +137,8 @@ AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8
     dif->x = _mm256_add_ps(dif->x, _mm256_mul_ps(l->kdIL[0], lit));
     dif->y = _mm256_add_ps(dif->y, _mm256_mul_ps(l->kdIL[1], lit));
     dif->z = _mm256_add_ps(dif->z, _mm256_mul_ps(l->kdIL[2], lit));
-    front = _mm256_movemask_ps(_mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ)) & live;
+    fv = _mm256_cmp_ps(NdotL, _mm256_setzero_ps(), _CMP_GT_OQ);
+    front = _mm256_movemask_ps(fv) & live;
     if (!front || !l->spec)
         return 0;
     if (k->reflect) { /* R = 2(N.L)N - L, R.V */
@@ -153,23 +147,24 @@ AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8
         R.x = _mm256_sub_ps(_mm256_mul_ps(N.x, two), L.x);
         R.y = _mm256_sub_ps(_mm256_mul_ps(N.y, two), L.y);
         R.z = _mm256_sub_ps(_mm256_mul_ps(N.z, two), L.z);
-        *base = dot8(R, V);
+        *base = _mm256_and_ps(fv, dot8(R, V));
     } else { /* H = (L+V)/|L+V|, N.H */
         v3x8 H;
         H.x = _mm256_add_ps(L.x, V.x);
         H.y = _mm256_add_ps(L.y, V.y);
         H.z = _mm256_add_ps(L.z, V.z);
-        *base = dot8(N, normalize8(H));
+        *base = _mm256_and_ps(fv, dot8(N, normalize8(H)));
     }
     return front;
 }
 
-/* Ks*Is*max(base,0)^n of the lanes of front added to *spe. */
+/* Ks*Is*max(base,0)^n of the lanes of front added to *spe (the lanes past
+ * live are not written: what they add does not count). */
 AVX2_FN void spec_stage(const phong_k *k, const light_k *l, __m256 base, int front, v3x8 *spe)
 {
     __m256 pw;
-    if (k->vpow && k->n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
-        pw = sl_pow8(base, k->n, sl_mask8(front));
+    if (k->lanes) { /* exact Phong: the power in lanes (pow_simd.h); base is 0 out of front */
+        pw = sl_pow8_pos(base, k->nd);
     } else { /* the scalar power of each lane: the bytes of the portable loops */
         float b[8], p[8];
         int i;
@@ -236,19 +231,28 @@ AVX2_FN v3x8 load3_8(const float *const v[6], int k, int g)
 AVX2_FN void shade_groups(const phong_k *k, const float *const v[6], const int *live, int G,
                           __m256i *px)
 {
+    const __m256 zero = _mm256_setzero_ps();
+    const v3x8 V0 = set3_8(sl_v3(0.0f, 0.0f, 1.0f)); /* the infinite viewer's, every group's */
     v3x8 V[SL_FRAGQ_GROUPS], N[SL_FRAGQ_GROUPS], dif[SL_FRAGQ_GROUPS], spe[SL_FRAGQ_GROUPS];
     __m256 base[SL_FRAGQ_GROUPS];
     int front[SL_FRAGQ_GROUPS], g, i;
-    for (g = 0; g < G; g++) { /* V, and N normalized */
-        V[g] = view8(k, load3_8(v, 0, g));
+    for (g = 0; g < G; g++) { /* V, and N normalized; the sums 0 (member by member: gcc makes a
+                                 struct's copy of 16-byte halves) */
+        if (!k->infinite)
+            V[g] = view8(k, load3_8(v, 0, g));
         N[g] = normalize8(load3_8(v, 3, g));
-        dif[g] = spe[g] = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
+        dif[g].x = zero;
+        dif[g].y = zero;
+        dif[g].z = zero;
+        spe[g].x = zero;
+        spe[g].y = zero;
+        spe[g].z = zero;
     }
     for (i = 0; i < k->nlights; i++) {
         for (g = 0; g < G; g++) {
             base[g] = _mm256_setzero_ps();
-            front[g] = light_stage(k, &k->l[i], load3_8(v, 0, g), N[g], V[g], live[g], &dif[g],
-                                   &base[g]);
+            front[g] = light_stage(k, &k->l[i], load3_8(v, 0, g), N[g], k->infinite ? V0 : V[g], live[g],
+                                   &dif[g], &base[g]);
         }
         for (g = 0; g < G; g++)
             if (front[g])
@@ -261,19 +265,79 @@ AVX2_FN void shade_groups(const phong_k *k, const float *const v[6], const int *
     }
 }
 
-/* The lanes of an 8-bit mask, in order, as byte indices: those of the
- * low four bits, then those of the high four after them. */
-static const uint32_t compress_lo[16] = {
-    0x0, 0x0, 0x1, 0x100, 0x2, 0x200, 0x201, 0x20100, 0x3, 0x300, 0x301, 0x30100, 0x302,
-    0x30200, 0x30201, 0x3020100};
+/* The lanes of an 8-bit mask, in order, as byte indices (lane k's index
+ * in byte k; a table, where the stamps' every step would otherwise put
+ * the indices together). */
+static const uint64_t compress_idx[256] = {
+    0x0, 0x0, 0x1, 0x100,
+    0x2, 0x200, 0x201, 0x20100,
+    0x3, 0x300, 0x301, 0x30100,
+    0x302, 0x30200, 0x30201, 0x3020100,
+    0x4, 0x400, 0x401, 0x40100,
+    0x402, 0x40200, 0x40201, 0x4020100,
+    0x403, 0x40300, 0x40301, 0x4030100,
+    0x40302, 0x4030200, 0x4030201, 0x403020100,
+    0x5, 0x500, 0x501, 0x50100,
+    0x502, 0x50200, 0x50201, 0x5020100,
+    0x503, 0x50300, 0x50301, 0x5030100,
+    0x50302, 0x5030200, 0x5030201, 0x503020100,
+    0x504, 0x50400, 0x50401, 0x5040100,
+    0x50402, 0x5040200, 0x5040201, 0x504020100,
+    0x50403, 0x5040300, 0x5040301, 0x504030100,
+    0x5040302, 0x504030200, 0x504030201, 0x50403020100,
+    0x6, 0x600, 0x601, 0x60100,
+    0x602, 0x60200, 0x60201, 0x6020100,
+    0x603, 0x60300, 0x60301, 0x6030100,
+    0x60302, 0x6030200, 0x6030201, 0x603020100,
+    0x604, 0x60400, 0x60401, 0x6040100,
+    0x60402, 0x6040200, 0x6040201, 0x604020100,
+    0x60403, 0x6040300, 0x6040301, 0x604030100,
+    0x6040302, 0x604030200, 0x604030201, 0x60403020100,
+    0x605, 0x60500, 0x60501, 0x6050100,
+    0x60502, 0x6050200, 0x6050201, 0x605020100,
+    0x60503, 0x6050300, 0x6050301, 0x605030100,
+    0x6050302, 0x605030200, 0x605030201, 0x60503020100,
+    0x60504, 0x6050400, 0x6050401, 0x605040100,
+    0x6050402, 0x605040200, 0x605040201, 0x60504020100,
+    0x6050403, 0x605040300, 0x605040301, 0x60504030100,
+    0x605040302, 0x60504030200, 0x60504030201, 0x6050403020100,
+    0x7, 0x700, 0x701, 0x70100,
+    0x702, 0x70200, 0x70201, 0x7020100,
+    0x703, 0x70300, 0x70301, 0x7030100,
+    0x70302, 0x7030200, 0x7030201, 0x703020100,
+    0x704, 0x70400, 0x70401, 0x7040100,
+    0x70402, 0x7040200, 0x7040201, 0x704020100,
+    0x70403, 0x7040300, 0x7040301, 0x704030100,
+    0x7040302, 0x704030200, 0x704030201, 0x70403020100,
+    0x705, 0x70500, 0x70501, 0x7050100,
+    0x70502, 0x7050200, 0x7050201, 0x705020100,
+    0x70503, 0x7050300, 0x7050301, 0x705030100,
+    0x7050302, 0x705030200, 0x705030201, 0x70503020100,
+    0x70504, 0x7050400, 0x7050401, 0x705040100,
+    0x7050402, 0x705040200, 0x705040201, 0x70504020100,
+    0x7050403, 0x705040300, 0x705040301, 0x70504030100,
+    0x705040302, 0x70504030200, 0x70504030201, 0x7050403020100,
+    0x706, 0x70600, 0x70601, 0x7060100,
+    0x70602, 0x7060200, 0x7060201, 0x706020100,
+    0x70603, 0x7060300, 0x7060301, 0x706030100,
+    0x7060302, 0x706030200, 0x706030201, 0x70603020100,
+    0x70604, 0x7060400, 0x7060401, 0x706040100,
+    0x7060402, 0x706040200, 0x706040201, 0x70604020100,
+    0x7060403, 0x706040300, 0x706040301, 0x70604030100,
+    0x706040302, 0x70604030200, 0x70604030201, 0x7060403020100,
+    0x70605, 0x7060500, 0x7060501, 0x706050100,
+    0x7060502, 0x706050200, 0x706050201, 0x70605020100,
+    0x7060503, 0x706050300, 0x706050301, 0x70605030100,
+    0x706050302, 0x70605030200, 0x70605030201, 0x7060503020100,
+    0x7060504, 0x706050400, 0x706050401, 0x70605040100,
+    0x706050402, 0x70605040200, 0x70605040201, 0x7060504020100,
+    0x706050403, 0x70605040300, 0x70605040301, 0x7060504030100,
+    0x70605040302, 0x7060504030200, 0x7060504030201, 0x706050403020100,
+};
 
 AVX2_FN __m256i compress_perm(int m)
 {
-    int lo = m & 15, hi = m >> 4, nlo = __builtin_popcount((unsigned)lo);
-    /* the high nibble's lanes are the low table's plus four */
-    uint64_t h = (uint64_t)(compress_lo[hi] + (hi ? 0x04040404u & (0xffffffffu >> (8 * (4 - __builtin_popcount((unsigned)hi)))) : 0u));
-    uint64_t idx = (uint64_t)compress_lo[lo] | h << (8 * nlo);
-    return _mm256_cvtepu8_epi32(_mm_cvtsi64_si128((long long)idx));
+    return _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(const void *)&compress_idx[m]));
 }
 
 /* The pixel r | g << 8 | b << 16 at p: two bytes, then one. */
@@ -284,24 +348,42 @@ static inline void store_px(uint8_t *p, uint32_t v)
     p[2] = (uint8_t)(v >> 16);
 }
 
+/* The pixels of the eight lanes of rgb (r | g << 8 | b << 16) at color +
+ * off[0..7], in order: two bytes and one of each lane. */
+AVX2_FN void store8_px(uint8_t *color, const int32_t *off, __m256i rgb)
+{
+    const __m128i lo = _mm256_castsi256_si128(rgb), hi = _mm256_extracti128_si256(rgb, 1);
+#define SL_PX(k, h, j) do { \
+        uint8_t *p = color + off[k]; \
+        uint16_t w = (uint16_t)_mm_extract_epi16(h, 2 * (j)); \
+        memcpy(p, &w, 2); \
+        p[2] = (uint8_t)_mm_extract_epi8(h, 4 * (j) + 2); \
+    } while (0)
+    SL_PX(0, lo, 0); SL_PX(1, lo, 1); SL_PX(2, lo, 2); SL_PX(3, lo, 3);
+    SL_PX(4, hi, 0); SL_PX(5, hi, 1); SL_PX(6, hi, 2); SL_PX(7, hi, 3);
+#undef SL_PX
+}
+
 /* Shades the queue's first `count` fragments (at most 8 SL_FRAGQ_GROUPS)
- * and writes their pixels, in the queue's order. */
-AVX2_FN void shade_queued(const sl_renderer *r, sl_fragq *fq, int count)
+ * and writes their pixels, in the queue's order.  Not inlined: in the
+ * stamps' loop its registers would be theirs (their counters spilled). */
+__attribute__((target("avx2,popcnt"), noinline)) static void shade_queued(const sl_renderer *r, sl_fragq *fq, int count)
 {
     const float *const v[6] = {fq->v[0], fq->v[1], fq->v[2], fq->v[3], fq->v[4], fq->v[5]};
     uint8_t *color = r->fb->color;
-    uint32_t px[8 * SL_FRAGQ_GROUPS];
+    uint32_t px[8];
     __m256i pg[SL_FRAGQ_GROUPS];
     int live[SL_FRAGQ_GROUPS], G = (count + 7) / 8, g, k;
-    phong_k pk;
-    phong_k_init(&r->env, fq->mat, r->opts.separate_specular != 0, sl_pow_in_lanes(r), &pk);
     for (g = 0; g < G; g++)
         live[g] = count - 8 * g >= 8 ? 255 : (1 << (count - 8 * g)) - 1;
-    shade_groups(&pk, v, live, G, pg);
-    for (g = 0; g < G; g++)
-        _mm256_storeu_si256((__m256i *)(void *)(px + 8 * g), pg[g]);
-    for (k = 0; k < count; k++)
-        store_px(color + fq->off[k], px[k]);
+    shade_groups(&fq->k, v, live, G, pg);
+    for (g = 0; g < count / 8; g++) /* a whole group's straight from the lanes */
+        store8_px(color, fq->off + 8 * g, pg[g]);
+    if (count & 7) {
+        _mm256_storeu_si256((__m256i *)(void *)px, pg[g]);
+        for (k = 0; k < (count & 7); k++)
+            store_px(color + fq->off[8 * g + k], px[k]);
+    }
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq)
@@ -311,81 +393,114 @@ __attribute__((target("avx2,popcnt"))) void sl_phong_drain8(const sl_renderer *r
     fq->n = 0;
 }
 
-/* The fragments of lanes pm (P, N at them; off: their pixels) onto the
- * queue, eight shaded once there are eight. */
-AVX2_FN void enqueue(const sl_renderer *r, sl_fragq *fq, int pm, const __m256 v[6], __m256i off)
+/* P and N of the queue's fragments from..n-1, lane l's (the lanes past
+ * n too: numbers, overwritten before they count), from their centres as
+ * the stamps had them: each plane (a0 + dy*yc) + dx*xc; P = (P/w) w, N =
+ * ((N/w) w) side (1, or -1 for the back). */
+AVX2_FN void interp8(const group8 *q, int l, sl_fragq *fq, int from, int n, float side)
+{
+    const __m256 sign = _mm256_set1_ps(side);
+    int i;
+    for (i = from; i < n; i += 8) {
+        __m256 xc = _mm256_loadu_ps(fq->xc + i), yc = _mm256_loadu_ps(fq->yc + i), inv;
+#define SL_PL(p) _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((p)[0][l]), _mm256_mul_ps(_mm256_set1_ps((p)[2][l]), yc)), \
+                               _mm256_mul_ps(_mm256_set1_ps((p)[1][l]), xc))
+        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), SL_PL(q->pl[0]));
+        _mm256_storeu_ps(fq->v[0] + i, _mm256_mul_ps(SL_PL(q->pv[0]), inv)); /* unrolled: -O2 keeps loops */
+        _mm256_storeu_ps(fq->v[1] + i, _mm256_mul_ps(SL_PL(q->pv[1]), inv));
+        _mm256_storeu_ps(fq->v[2] + i, _mm256_mul_ps(SL_PL(q->pv[2]), inv));
+        _mm256_storeu_ps(fq->v[3] + i, _mm256_mul_ps(_mm256_mul_ps(SL_PL(q->pv[3]), inv), sign));
+        _mm256_storeu_ps(fq->v[4] + i, _mm256_mul_ps(_mm256_mul_ps(SL_PL(q->pv[4]), inv), sign));
+        _mm256_storeu_ps(fq->v[5] + i, _mm256_mul_ps(_mm256_mul_ps(SL_PL(q->pv[5]), inv), sign));
+#undef SL_PL
+    }
+}
+
+/* The queue's fragments shaded, then its material m. */
+__attribute__((target("avx2,popcnt"), noinline)) static void queue_material(const sl_renderer *r, sl_fragq *fq,
+                                                                           const sl_material *m)
+{
+    sl_phong_drain8(r, fq);
+    fq->mat = m;
+    phong_k_init(&r->env, m, r->opts.separate_specular != 0, sl_pow_in_lanes(r), &fq->k);
+}
+
+/* The fragments of lanes pm (xc, yc: their centres, the same yc in every
+ * lane when wide; off: their pixels) onto lane l's queue, fq, *np of them
+ * there (fq->n is the caller's to set: kept in a register, not read again
+ * after each store), eight groups shaded once there are that many; *from:
+ * its first fragment not yet interpolated. */
+AVX2_FN void enqueue(const sl_renderer *r, const group8 *q, int l, float side, sl_fragq *fq, int *np, int pm,
+                     __m256 xc, __m256 yc, __m256i off, int wide, int *from)
 {
     __m256i perm = compress_perm(pm);
-    int n = fq->n;
-#define SL_ENQ(k) _mm256_storeu_ps(fq->v[k] + n, _mm256_permutevar8x32_ps(v[k], perm))
-    SL_ENQ(0); SL_ENQ(1); SL_ENQ(2); SL_ENQ(3); SL_ENQ(4); SL_ENQ(5); /* unrolled: -O2 keeps loops */
-#undef SL_ENQ
+    int n = *np;
+    _mm256_storeu_ps(fq->xc + n, _mm256_permutevar8x32_ps(xc, perm));
+    _mm256_storeu_ps(fq->yc + n, wide ? yc : _mm256_permutevar8x32_ps(yc, perm));
     _mm256_storeu_si256((__m256i *)(void *)(fq->off + n), _mm256_permutevar8x32_epi32(off, perm));
     n += __builtin_popcount((unsigned)pm);
     if (n >= 8 * SL_FRAGQ_GROUPS) {
         const int full = 8 * SL_FRAGQ_GROUPS;
+        interp8(q, l, fq, *from, n, side);
         shade_queued(r, fq, full);
         n -= full;
+        *from = n;
 #define SL_FRONT(k) _mm256_storeu_ps(fq->v[k], _mm256_loadu_ps(fq->v[k] + full))
         SL_FRONT(0); SL_FRONT(1); SL_FRONT(2); SL_FRONT(3); SL_FRONT(4); SL_FRONT(5); /* the rest to the front */
 #undef SL_FRONT
         _mm256_storeu_si256((__m256i *)(void *)fq->off,
                             _mm256_loadu_si256((const __m256i *)(const void *)(fq->off + full)));
     }
-    fq->n = n;
+    *np = n;
 }
 
-/* Lane l of the group: 4x2 stamps (wide 0) or 8x1 (wide 1); the passing
- * fragments' P and N onto the queue. */
-AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t *box, const int wide,
-                    int xoff)
+/* What the stamps take of the frame, the same for all of a group's lanes
+ * (made once a group: the loops' stores through vector pointers would
+ * make the compiler read the frame's fields again each lane). */
+typedef struct stamp_env {
+    __m256i loff[2];              /* each lane's pixel from the step's first, 3 bytes a column: 4x2
+                                     (the upper four the row above), 8x1 */
+    float side[8];                /* the lanes' N sign: 1, or -1 for the back */
+    float *depth;
+    ptrdiff_t width, stride;
+} stamp_env;
+
+/* Lane l of the group, columns x0..x1 (at most eight, xoff on from its
+ * box's first) and rows row..last: 4x2 stamps (wide 0) or 8x1 (wide 1);
+ * the passing fragments onto the queue fq. */
+AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const stamp_env *env, int l, int x0,
+                    int x1, int row, const int last, const int wide, int xoff)
 {
-    const sl_framebuffer *fb = r->fb;
-    const sl_batch *b = q->b;
-    const sl_material *m = b->mat[q->g + l];
-    const int rows = wide ? 1 : 2, last = (int)box[3];
-    int row = (int)box[2], x0 = (int)box[0], ncols = (int)(box[1] - box[0] + 1);
-    ptrdiff_t width = fb->full_width, zo = q->zo[l] + xoff, co = q->co[l] + 3 * xoff;
-    const ptrdiff_t hz = wide ? 4 : -width, hc = wide ? 12 : -(ptrdiff_t)fb->stride;
+    const sl_material *m = q->b->mat[q->g + l];
+    const int rows = wide ? 1 : 2;
+    int from, n;
+    /* each lane's pixel's offset in the colour rows (32 bits, as the queue has it), stepped a row */
+    __m256i co = _mm256_add_epi32(_mm256_set1_epi32((int)(q->co[l] + 3 * xoff)), env->loff[wide]);
+    const ptrdiff_t hz = wide ? 4 : -env->width;
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m128 xc4 = _mm_add_ps(_mm_set1_ps((float)x0 + 0.5f), _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f));
     const __m256 xc = wide ? _mm256_set_m128(_mm_add_ps(xc4, _mm_set1_ps(4.0f)), xc4) : _mm256_set_m128(xc4, xc4);
     const __m256 up = wide ? _mm256_setzero_ps() : _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
-    const __m256i cols = _mm256_cmpgt_epi32(_mm256_set1_epi32(ncols),
-                                            wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)));
-    /* each lane's pixel, from the step's first: 3 bytes a column; 4x2, the row above for the upper four */
-    const __m256i loff = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(lanes, _mm256_set1_epi32(wide ? 7 : 3)),
-                                                             _mm256_set1_epi32(3)),
-                                          _mm256_setr_epi32(0, 0, 0, 0, (int)hc - 12 * wide, (int)hc - 12 * wide,
-                                                            (int)hc - 12 * wide, (int)hc - 12 * wide));
-    const __m256 sign = _mm256_set1_ps(b->side[q->g + l] ? -1.0f : 1.0f);
-    __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc), cw = _mm256_mul_ps(_mm256_set1_ps(q->pl[0][1][l]), xc);
-    /* the planes' a0 and dy as two vectors of four, in both halves (pv4) */
-    const __m256 a0 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[0][0] + sl_lane4(l)));
-    const __m256 y0 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[0][1] + sl_lane4(l)));
-    const __m256 a1 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[1][0] + sl_lane4(l)));
-    const __m256 y1 = _mm256_broadcast_ps((const __m128 *)(const void *)(q->pv4[1][1] + sl_lane4(l)));
-    __m256 px[6];
+    /* the lanes past the columns: the sign bit, as if outside an edge */
+    const __m256i past = _mm256_cmpgt_epi32(wide ? lanes : _mm256_and_si256(lanes, _mm256_set1_epi32(3)),
+                                            _mm256_set1_epi32(x1 - x0));
+    const __m256 cz = _mm256_mul_ps(_mm256_set1_ps(q->zdx[l]), xc);
     __m256i e[3], st[3];
-    sl_fragq *fq = q->fq;
     long fragments = 0;
-    if (fq->mat != m) { /* the queue holds one material's fragments */
-        sl_phong_drain8(r, fq);
-        fq->mat = m;
-    }
-#define SL_PLANE(i) (px[i] = _mm256_mul_ps(_mm256_set1_ps(q->pv[i][1][l]), xc))
-    SL_PLANE(0); SL_PLANE(1); SL_PLANE(2); SL_PLANE(3); SL_PLANE(4); SL_PLANE(5);
-#undef SL_PLANE
+    if (fq->mat != m) /* the queue holds one material's fragments */
+        queue_material(r, fq, m);
+    from = n = fq->n;
     sl_edges8(q, l, 0, wide, xoff, &e[0], &st[0]);
     sl_edges8(q, l, 1, wide, xoff, &e[1], &st[1]);
     sl_edges8(q, l, 2, wide, xoff, &e[2], &st[2]);
-    float *zb = fb->depth + zo;
-    const ptrdiff_t zstep = rows * width, cstep = rows * (ptrdiff_t)fb->stride;
-    for (; row <= last; row += rows, zb -= zstep, co -= cstep) {
-        __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
-            _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
-        int cm = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last, pm;
-        __m256 yc, z, old, pass, inv, v[6], r0, r1;
+    float *zb = env->depth + q->zo[l] + xoff;
+    const ptrdiff_t zstep = rows * env->width;
+    const __m256i cstep = _mm256_set1_epi32((int)(rows * env->stride));
+    for (; row <= last; row += rows, zb -= zstep, co = _mm256_sub_epi32(co, cstep)) {
+        /* a lane is in when no edge function (nor past) has its sign bit */
+        const __m256i out = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), _mm256_or_si256(e[2], past));
+        int cm = _mm256_movemask_ps(_mm256_castsi256_ps(out)) ^ 255, upper = wide || row < last, pm;
+        __m256 yc, z, old, pass;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
@@ -394,7 +509,7 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         if (!cm)
             continue;
         fragments += __builtin_popcount((unsigned)cm);
-        /* each lane's row centre, (float)row + 0.5f; the planes' row parts, then the column's */
+        /* each lane's row centre, (float)row + 0.5f */
         yc = wide ? _mm256_set1_ps((float)row + 0.5f)
                   : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
         z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
@@ -402,33 +517,62 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, int l, const int64_t 
         /* (8x1: the eight depths at once, all in the row: sl_batch_takes) */
         old = wide ? _mm256_loadu_ps(zb)
                    : _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : _mm_loadu_ps(zb), _mm_loadu_ps(zb));
-        pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
+        /* (blendv takes the sign bit: nearer, and in) */
+        pass = _mm256_andnot_ps(_mm256_castsi256_ps(out), _mm256_cmp_ps(z, old, _CMP_LT_OQ));
         if (!(pm = _mm256_movemask_ps(pass) & cm))
             continue;
         sl_stamp_depths(zb, hz, _mm256_blendv_ps(old, z, pass), pm, wide);
-        /* the rows' parts a0 + dy*yc, four planes a vector (4x2: row r's in the
-         * low half, r + 1's in the high), each spread over its half */
-        r0 = _mm256_add_ps(a0, _mm256_mul_ps(y0, yc));
-        r1 = _mm256_add_ps(a1, _mm256_mul_ps(y1, yc));
-        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_permute_ps(r1, 0xaa), cw));
-        /* P = (P/w) w, N = ((N/w) w) sign; each plane (a0 + dy*yc) + dx*xc */
-#define SL_PV(i) _mm256_add_ps(_mm256_permute_ps(i < 4 ? r0 : r1, (i & 3) * 0x55), px[i])
-        v[0] = _mm256_mul_ps(SL_PV(0), inv); /* unrolled: -O2 keeps loops */
-        v[1] = _mm256_mul_ps(SL_PV(1), inv);
-        v[2] = _mm256_mul_ps(SL_PV(2), inv);
-        v[3] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(3), inv), sign);
-        v[4] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(4), inv), sign);
-        v[5] = _mm256_mul_ps(_mm256_mul_ps(SL_PV(5), inv), sign);
-#undef SL_PV
-        enqueue(r, fq, pm, v, _mm256_add_epi32(_mm256_set1_epi32((int)co), loff));
+        enqueue(r, q, l, env->side[l], fq, &n, pm, xc, yc, co, wide, &from);
+    }
+    interp8(q, l, fq, from, n, env->side[l]);
+    fq->n = n;
+    return fragments;
+}
+
+/* Lane l's box wider than eight columns, in pieces of eight. */
+__attribute__((target("avx2,popcnt"), noinline)) static long phong8_pieces(const sl_renderer *r, const group8 *q,
+                                                                          sl_fragq *fq, const stamp_env *env,
+                                                                          int l, int x0, int x1, int y0, int y1)
+{
+    long fragments = 0;
+    int xoff;
+    for (xoff = 0; x0 + xoff <= x1; xoff += 8) {
+        int p0 = x0 + xoff, p1 = p0 + 7 < x1 ? p0 + 7 : x1;
+        fragments += p1 - p0 < 4 ? phong8(r, q, fq, env, l, p0, p1, y0, y1, 0, xoff)
+                                 : phong8(r, q, fq, env, l, p0, p1, y0, y1, 1, xoff);
     }
     return fragments;
 }
 
-__attribute__((target("avx2,popcnt"))) long sl_phong_tiny8(const sl_renderer *r, const group8 *q, int l,
-                                                          const int64_t *box, int xoff)
+__attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r, const group8 *q)
 {
-    return box[1] - box[0] < 4 ? phong8(r, q, l, box, 0, xoff) : phong8(r, q, l, box, 1, xoff);
+    const sl_framebuffer *fb = r->fb;
+    const sl_batch *b = q->b;
+    const __m256i col3 = _mm256_setr_epi32(0, 3, 6, 9, 0, 3, 6, 9);
+    sl_fragq *fq = q->fq;
+    stamp_env env;
+    long fragments = 0;
+    int l;
+    env.depth = fb->depth;
+    env.width = fb->full_width;
+    env.stride = (ptrdiff_t)fb->stride;
+    env.loff[0] = _mm256_add_epi32(col3, _mm256_setr_epi32(0, 0, 0, 0, (int)-env.stride, (int)-env.stride,
+                                                          (int)-env.stride, (int)-env.stride));
+    env.loff[1] = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+    _mm256_storeu_ps(env.side, _mm256_blendv_ps(_mm256_set1_ps(-1.0f), _mm256_set1_ps(1.0f),
+                                                _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+                                                    _mm256_loadu_si256((const __m256i *)(const void *)&b->side[q->g]),
+                                                    _mm256_setzero_si256()))));
+    for (l = 0; l < q->n; l++) {
+        const int k = q->g + l, x0 = b->box[0][k], x1 = b->box[1][k], y0 = b->box[2][k], y1 = b->box[3][k];
+        if (x1 - x0 >= 8)
+            fragments += phong8_pieces(r, q, fq, &env, l, x0, x1, y0, y1);
+        else if (x1 - x0 < 4)
+            fragments += phong8(r, q, fq, &env, l, x0, x1, y0, y1, 0, 0);
+        else
+            fragments += phong8(r, q, fq, &env, l, x0, x1, y0, y1, 1, 0);
+    }
+    return fragments;
 }
 
 /* Gouraud: the colour of one side of eight vertices lit with m (the
