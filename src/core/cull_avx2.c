@@ -83,22 +83,22 @@ box4(__m256i *mn, __m256i *mx, __m256i lo, __m256i hi, int *tiny, int *empty)
     *empty = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_cmpgt_epi32(*mn, *mx), _mm256_setzero_si256()))) ^ 15;
 }
 
-/* sl_cull8_avx2; fronts: the boxes only when a front face without an
- * outcode needs them (else every lane empty).  The corners' X | Y are
- * loaded as 64-bit pairs, four triangles a vector; no code is loaded
- * (SL_CV_CODED). */
+/* Triangles ix[0 .. 23]: the masks of front and back faces and of those
+ * with a corner's outcode, the corners' indices (v) and each four's
+ * minimum and maximum corner (mn, mx).  The corners' X | Y are loaded as
+ * 64-bit pairs, four triangles a vector; no code is loaded (SL_CV_CODED). */
 static inline __attribute__((target("avx2,popcnt"), always_inline)) void
-cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, unsigned *coded,
-      const int32_t band[3], sl_box8 *boxes, const int fronts)
+masks8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, unsigned *coded, __m256i v[3],
+       __m256i mn[2], __m256i mx[2])
 {
     const long long *base = (const long long *)(const void *)cv;
     const __m256i three = _mm256_set1_epi32(3);
-    __m256i v0, v1, v2, i0, i1, i2, mn[2], mx[2];
+    __m256i i0, i1, i2;
     int pos[2], neg[2], cd[2], h;
-    corners8(ix, &v0, &v1, &v2);
-    i0 = _mm256_mullo_epi32(v0, three);
-    i1 = _mm256_mullo_epi32(v1, three);
-    i2 = _mm256_mullo_epi32(v2, three);
+    corners8(ix, &v[0], &v[1], &v[2]);
+    i0 = _mm256_mullo_epi32(v[0], three);
+    i1 = _mm256_mullo_epi32(v[1], three);
+    i2 = _mm256_mullo_epi32(v[2], three);
     for (h = 0; h < 2; h++) { /* triangles 0..3, then 4..7 */
         __m128i j0 = h ? _mm256_extracti128_si256(i0, 1) : _mm256_castsi256_si128(i0);
         __m128i j1 = h ? _mm256_extracti128_si256(i1, 1) : _mm256_castsi256_si128(i1);
@@ -109,6 +109,29 @@ cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, 
     *front = (unsigned)(pos[0] | pos[1] << 4);
     *back = (unsigned)(neg[0] | neg[1] << 4);
     *coded = (unsigned)(cd[0] | cd[1] << 4);
+}
+
+/* masks8's mn, mx made the eight boxes in the band (box4 on each four). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+boxes8(__m256i mn[2], __m256i mx[2], const int32_t band[3], unsigned *tiny, unsigned *empty)
+{
+    const __m256i lo = _mm256_setr_epi32(0, band[1], 0, band[1], 0, band[1], 0, band[1]);
+    const __m256i hi = _mm256_setr_epi32(band[0], band[2], band[0], band[2], band[0], band[2], band[0], band[2]);
+    int t[2], e[2];
+    box4(&mn[0], &mx[0], lo, hi, &t[0], &e[0]);
+    box4(&mn[1], &mx[1], lo, hi, &t[1], &e[1]);
+    *tiny = (unsigned)(t[0] | t[1] << 4);
+    *empty = (unsigned)(e[0] | e[1] << 4);
+}
+
+/* sl_cull8_avx2; fronts: the boxes only when a front face without an
+ * outcode needs them (else every lane empty). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, unsigned *coded,
+      const int32_t band[3], sl_box8 *boxes, const int fronts)
+{
+    __m256i v[3], mn[2], mx[2];
+    masks8(cv, ix, front, back, coded, v, mn, mx);
     if (boxes && fronts && !(*front & ~*coded)) {
         boxes->tiny = 0;
         boxes->empty = 0xffu;
@@ -117,20 +140,14 @@ cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, 
         return;
     }
     if (boxes) { /* sl_cull_box32 in eight lanes (meaningful where no outcode) */
-        const __m256i lo = _mm256_setr_epi32(0, band[1], 0, band[1], 0, band[1], 0, band[1]);
-        const __m256i hi = _mm256_setr_epi32(band[0], band[2], band[0], band[2], band[0], band[2], band[0], band[2]);
-        int tiny[2], empty[2];
-        box4(&mn[0], &mx[0], lo, hi, &tiny[0], &empty[0]);
-        box4(&mn[1], &mx[1], lo, hi, &tiny[1], &empty[1]);
+        boxes8(mn, mx, band, &boxes->tiny, &boxes->empty);
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[0], halves8(mn[0], mn[1], 0));
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[1], halves8(mx[0], mx[1], 0));
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[2], halves8(mn[0], mn[1], 1));
         _mm256_storeu_si256((__m256i *)(void *)boxes->b[3], halves8(mx[0], mx[1], 1));
-        _mm256_storeu_si256((__m256i *)(void *)boxes->v[0], v0);
-        _mm256_storeu_si256((__m256i *)(void *)boxes->v[1], v1);
-        _mm256_storeu_si256((__m256i *)(void *)boxes->v[2], v2);
-        boxes->tiny = (unsigned)(tiny[0] | tiny[1] << 4);
-        boxes->empty = (unsigned)(empty[0] | empty[1] << 4);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->v[0], v[0]);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->v[1], v[1]);
+        _mm256_storeu_si256((__m256i *)(void *)boxes->v[2], v[2]);
         boxes->nback = _mm_popcnt_u32(*back & ~*coded);
         boxes->nempty = _mm_popcnt_u32(*front & ~*coded & boxes->empty);
     }
@@ -216,18 +233,21 @@ static inline __attribute__((target("avx2,popcnt"), always_inline)) __m256i comp
 
 /* Gouraud: the corners of the lanes of live not yet lit with mat onto the
  * batch's list, once each, in lane order (lit at the flush). */
-static void put_lit(sl_batch *b, sl_xvertex *cache, const sl_box8 *boxes, unsigned live,
-                    const sl_material *mat)
+/* Gouraud: the corners of the batch's triangles [n, end) not yet lit
+ * with mat onto its list, once each, in order (lit at the flush). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+put_lit(sl_batch *b, sl_xvertex *cache, int n, int end, const sl_material *mat)
 {
     int c;
-    for (; live; live &= live - 1) {
-        int k = __builtin_ctz(live);
+    for (; n < end; n++)
         for (c = 0; c < 3; c++)
-            sl_batch_list_corner(b, cache + boxes->v[c][k], mat);
-    }
+            sl_batch_list_corner(b, cache + b->vi[c][n], mat);
 }
 
-__attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const sl_box8 *boxes, unsigned live)
+/* sl_batch_put8 from the lanes' corners v, boxes (columns, GL rows) and
+ * tiny bits in registers. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) int
+put8(const sl_draw *d, const __m256i v[3], const __m256i box[4], unsigned tiny8, unsigned live)
 {
     sl_batch *b = d->batch;
     const sl_material *mat = d->front;
@@ -236,24 +256,21 @@ __attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const
     __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
                                                      _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28)),
                                    _mm256_set1_epi32(15));
-    __m256i tiny = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)boxes->tiny), bit), bit);
+    __m256i tiny = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)tiny8), bit), bit);
     __m256i m = _mm256_set1_epi64x((long long)(intptr_t)mat);
     int n = b->n, c;
     if (phong) { /* every lane tiny, under SL_STAMP_COLS columns, its pieces within the row */
-        __m256i x0 = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[0]);
-        __m256i w = _mm256_sub_epi32(_mm256_loadu_si256((const __m256i *)(const void *)boxes->b[1]), x0);
+        __m256i w = _mm256_sub_epi32(box[1], box[0]);
         __m256i fit = _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(SL_STAMP_COLS), w),
                                        _mm256_cmpgt_epi32(_mm256_set1_epi32(width),
-                                                          _mm256_add_epi32(x0, _mm256_or_si256(w, _mm256_set1_epi32(7)))));
-        if (live & ~(boxes->tiny & (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(fit))))
+                                                          _mm256_add_epi32(box[0], _mm256_or_si256(w, _mm256_set1_epi32(7)))));
+        if (live & ~(tiny8 & (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(fit))))
             return 0;
     }
     for (c = 0; c < 3; c++)
-        _mm256_storeu_si256((__m256i *)(void *)&b->vi[c][n],
-                            compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->v[c]), idx));
+        _mm256_storeu_si256((__m256i *)(void *)&b->vi[c][n], compress8(v[c], idx));
     for (c = 0; c < 4; c++)
-        _mm256_storeu_si256((__m256i *)(void *)&b->box[c][n],
-                            compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->b[c]), idx));
+        _mm256_storeu_si256((__m256i *)(void *)&b->box[c][n], compress8(box[c], idx));
     _mm256_storeu_si256((__m256i *)(void *)&b->tiny[n], compress8(tiny, idx));
     _mm256_storeu_si256((__m256i *)(void *)&b->side[n], _mm256_setzero_si256());
     _mm256_storeu_si256((__m256i *)(void *)&b->back_face[n], _mm256_setzero_si256());
@@ -261,8 +278,19 @@ __attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const
     _mm256_storeu_si256((__m256i *)(void *)&b->mat[n + 4], m);
     b->n = n + _mm_popcnt_u32(live);
     if (d->gouraud)
-        put_lit(b, d->cache, boxes, live, mat);
+        put_lit(b, d->cache, n, b->n, mat);
     return 1;
+}
+
+__attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const sl_box8 *boxes, unsigned live)
+{
+    __m256i v[3], box[4];
+    int c;
+    for (c = 0; c < 3; c++)
+        v[c] = _mm256_loadu_si256((const __m256i *)(const void *)boxes->v[c]);
+    for (c = 0; c < 4; c++)
+        box[c] = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[c]);
+    return put8(d, v, box, boxes->tiny, live);
 }
 
 /* The lanes of live of v (eight 32-bit codes) as bytes at out. */
@@ -272,18 +300,31 @@ static inline __attribute__((target("avx2,popcnt"), always_inline)) void store_c
     _mm_storel_epi64((__m128i *)(void *)out, _mm_packus_epi16(w, w));
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_seg_put8(sl_seg *s, const sl_box8 *boxes, unsigned live, int t,
-                                                    const int32_t *lo, int njobs)
+static inline __attribute__((target("avx2,popcnt"), always_inline)) unsigned
+cull8_seg(const cull_vert *cv, const uint32_t *ix, const int32_t band[3], sl_seg *s, int t, const int32_t *lo, int njobs,
+          long counts[3])
 {
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), one = _mm256_set1_epi32(1);
     const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
-                                                     _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28)),
-                                   _mm256_set1_epi32(15));
-    __m256i y0 = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[2]);
-    __m256i y1 = _mm256_loadu_si256((const __m256i *)(const void *)boxes->b[3]);
-    __m256i below = _mm256_sub_epi32(y0, one), top = _mm256_setzero_si256(), bot = top, code;
-    int n = s->n, c, b;
+    __m256i v[3], mn[2], mx[2], y0, y1, below, top, bot, code, in;
+    unsigned front, back, coded, tiny, empty, live;
+    int n = s->n, b;
+    masks8(cv, ix, &front, &back, &coded, v, mn, mx);
+    if (coded) /* one at a time, in order (and counted there) */
+        return coded;
+    counts[0] += _mm_popcnt_u32(back);
+    if (!front)
+        return 0;
+    boxes8(mn, mx, band, &tiny, &empty);
+    live = front & ~empty;
+    counts[1] += _mm_popcnt_u32(front & empty);
+    if (!live)
+        return 0;
+    counts[2] += _mm_popcnt_u32(live);
+    y0 = halves8(mn[0], mn[1], 1);
+    y1 = halves8(mx[0], mx[1], 1);
+    below = _mm256_sub_epi32(y0, one);
+    top = bot = _mm256_setzero_si256();
     /* the bands above a row: those whose lowest row is over it (band_of) */
     for (b = 0; b + 1 < njobs; b++) {
         __m256i l = _mm256_set1_epi32(lo[b]);
@@ -291,14 +332,33 @@ __attribute__((target("avx2,popcnt"))) void sl_seg_put8(sl_seg *s, const sl_box8
         bot = _mm256_sub_epi32(bot, _mm256_cmpgt_epi32(l, below));
     }
     code = _mm256_blendv_epi8(_mm256_set1_epi32(njobs), top, _mm256_cmpeq_epi32(top, bot));
-    code = _mm256_or_si256(code, _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)boxes->tiny), bit), bit),
+    code = _mm256_or_si256(code, _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)tiny), bit), bit),
                                                   _mm256_set1_epi32(SL_SEG_TINY)));
-    _mm256_storeu_si256((__m256i *)(void *)(s->t + n), compress8(_mm256_add_epi32(_mm256_set1_epi32(t), lanes), idx));
-    for (c = 0; c < 4; c++)
-        _mm256_storeu_si256((__m256i *)(void *)(s->box[c] + n),
-                            compress8(_mm256_loadu_si256((const __m256i *)(const void *)boxes->b[c]), idx));
-    store_codes(s->code + n, compress8(code, idx));
-    s->n = n + _mm_popcnt_u32(live);
+    in = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)live), bit), bit);
+    code = _mm256_blendv_epi8(_mm256_set1_epi32(SL_SEG_NONE), code, in);
+    /* all eight lanes, the others coded SL_SEG_NONE: no compress */
+    _mm256_storeu_si256((__m256i *)(void *)(s->t + n), _mm256_add_epi32(_mm256_set1_epi32(t), lanes));
+    _mm256_storeu_si256((__m256i *)(void *)(s->box[0] + n), halves8(mn[0], mn[1], 0));
+    _mm256_storeu_si256((__m256i *)(void *)(s->box[1] + n), halves8(mx[0], mx[1], 0));
+    _mm256_storeu_si256((__m256i *)(void *)(s->box[2] + n), y0);
+    _mm256_storeu_si256((__m256i *)(void *)(s->box[3] + n), y1);
+    store_codes(s->code + n, code);
+    s->n = n + 8;
+    return 0;
+}
+
+__attribute__((target("avx2,popcnt"))) int sl_cull_seg(const cull_vert *cv, const uint32_t *tri, int t, int end,
+                                                   const int32_t band[3], sl_seg *s, const int32_t *lo, int njobs,
+                                                   long counts[3])
+{
+    long c[3] = {counts[0], counts[1], counts[2]}; /* (in registers across the loop) */
+    for (; t + 8 <= end; t += 8)
+        if (cull8_seg(cv, tri + 3 * (size_t)t, band, s, t, lo, njobs, c))
+            break;
+    counts[0] = c[0];
+    counts[1] = c[1];
+    counts[2] = c[2];
+    return t;
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs,
@@ -319,49 +379,51 @@ __attribute__((target("avx2,popcnt"))) void sl_seg_draw(sl_draw *d, const sl_seg
         unsigned live = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
             _mm256_and_si256(in, _mm256_or_si256(_mm256_cmpeq_epi32(c7, own), meet))));
         unsigned clipped = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(in, _mm256_cmpeq_epi32(c7, clip))));
-        unsigned todo;
-        __m256i t3;
-        sl_box8 boxes;
+        unsigned todo, tiny;
+        __m256i t3, v[3], box[4];
         if (!(live | clipped))
             continue;
         t3 = _mm256_and_si256(_mm256_mullo_epi32(_mm256_loadu_si256((const __m256i *)(const void *)(s->t + i)), three),
                               in); /* (past the end: triangle 0's corners, unused) */
-        _mm256_storeu_si256((__m256i *)(void *)boxes.v[0], _mm256_i32gather_epi32(tri, t3, 4));
-        _mm256_storeu_si256((__m256i *)(void *)boxes.v[1], _mm256_i32gather_epi32(tri + 1, t3, 4));
-        _mm256_storeu_si256((__m256i *)(void *)boxes.v[2], _mm256_i32gather_epi32(tri + 2, t3, 4));
-        _mm256_storeu_si256((__m256i *)(void *)boxes.b[0], _mm256_loadu_si256((const __m256i *)(const void *)(s->box[0] + i)));
-        _mm256_storeu_si256((__m256i *)(void *)boxes.b[1], _mm256_loadu_si256((const __m256i *)(const void *)(s->box[1] + i)));
-        _mm256_storeu_si256((__m256i *)(void *)boxes.b[2], _mm256_max_epi32(y0, lo));
-        _mm256_storeu_si256((__m256i *)(void *)boxes.b[3], _mm256_min_epi32(y1, hi));
-        boxes.tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_slli_epi32(code, 24)));
-        if (!clipped && sl_batch_put8(d, &boxes, live)) {
+        v[0] = _mm256_i32gather_epi32(tri, t3, 4);
+        v[1] = _mm256_i32gather_epi32(tri + 1, t3, 4);
+        v[2] = _mm256_i32gather_epi32(tri + 2, t3, 4);
+        box[0] = _mm256_loadu_si256((const __m256i *)(const void *)(s->box[0] + i));
+        box[1] = _mm256_loadu_si256((const __m256i *)(const void *)(s->box[1] + i));
+        box[2] = _mm256_max_epi32(y0, lo);
+        box[3] = _mm256_min_epi32(y1, hi);
+        tiny = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_slli_epi32(code, 24)));
+        if (!clipped && put8(d, v, box, tiny, live)) {
             if (d->batch->n >= SL_BATCH)
                 sl_draw_flush(d);
             continue;
         }
-        for (todo = live | clipped; todo; todo &= todo - 1) {
+        for (todo = live | clipped; todo; todo &= todo - 1) { /* one at a time, in order */
             int k = __builtin_ctz(todo);
-            int64_t box[4];
+            int64_t b[4];
             if (clipped >> k & 1) {
                 sl_draw_clipped(d, (int)s->t[i + k]);
                 continue;
             }
-            sl_box8_get(&boxes, k, box);
-            sl_draw_listed(d, (int)s->t[i + k], box, (int)(boxes.tiny >> k & 1));
+            b[0] = s->box[0][i + k];
+            b[1] = s->box[1][i + k];
+            b[2] = s->box[2][i + k] < rlo ? rlo : s->box[2][i + k];
+            b[3] = s->box[3][i + k] > rhi ? rhi : s->box[3][i + k];
+            sl_draw_listed(d, (int)s->t[i + k], b, (int)(tiny >> k & 1));
         }
     }
 }
 
 __attribute__((target("avx2,popcnt"))) int sl_seg_next_across(const sl_seg *s, int i, int njobs)
 {
-    const __m256i low = _mm256_set1_epi8(0x7f), nj = _mm256_set1_epi8((char)njobs);
-    for (; i + 32 <= s->n; i += 32) { /* 32 codes a step: (code & 0x7f) >= njobs */
+    const __m256i low = _mm256_set1_epi8(0x7f), nj = _mm256_set1_epi8((char)njobs), clip = _mm256_set1_epi8(SL_SEG_CLIP);
+    for (; i + 32 <= s->n; i += 32) { /* 32 codes a step: code & 0x7f is njobs or SL_SEG_CLIP */
         __m256i c = _mm256_and_si256(_mm256_loadu_si256((const __m256i *)(const void *)(s->code + i)), low);
-        unsigned m = (unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(c, nj), c));
+        unsigned m = (unsigned)_mm256_movemask_epi8(_mm256_or_si256(_mm256_cmpeq_epi8(c, nj), _mm256_cmpeq_epi8(c, clip)));
         if (m)
             return i + __builtin_ctz(m);
     }
-    for (; i < s->n && (s->code[i] & 0x7f) < njobs; i++)
+    for (; i < s->n && (s->code[i] & 0x7f) != njobs && s->code[i] != SL_SEG_CLIP; i++)
         ;
     return i;
 }

@@ -323,6 +323,7 @@ void sl_draw_clipped(sl_draw *d, int t);
  * njobs), SL_SEG_CLIP for a triangle that crosses a clip plane; bit 7 the
  * tiny bit. */
 #define SL_SEG_CLIP 0x7f
+#define SL_SEG_NONE 0x7e /* a lane of a group stored whole, not to draw */
 #define SL_SEG_TINY 0x80
 typedef struct sl_seg {
     uint32_t *t;
@@ -330,15 +331,22 @@ typedef struct sl_seg {
     uint8_t *code;
     int n;
 } sl_seg;
-/* The front faces of live (a cull's boxes for triangles t .. t+7, cut to
- * the frame) onto s in lane order, coded by the bands lo[0 .. njobs-1]
- * (band b's lowest GL row; band 0 the top, lo[njobs - 1] INT32_MIN);
- * cull_avx2.c. */
-void sl_seg_put8(sl_seg *s, const sl_box8 *boxes, unsigned live, int t, const int32_t *lo, int njobs);
+/* sl_cull8_front_avx2 for the whole groups of eight of triangles [t, end)
+ * (tri: the mesh's indices) onto segment s, up to the first group with a
+ * corner's outcode: its first triangle returned (or where the whole groups
+ * end).  A group without an outcode has its back faces counted
+ * (counts[0]), its front faces around no pixel centre (counts[1]) and the
+ * others (counts[2]); when there are those, all eight lanes are stored,
+ * each front face with pixels coded by the bands lo[0 .. njobs-1] (band
+ * b's lowest GL row; band 0 the top, lo[njobs - 1] INT32_MIN), the other
+ * lanes SL_SEG_NONE (cull_avx2.c). */
+int sl_cull_seg(const cull_vert *cv, const uint32_t *tri, int t, int end, const int32_t band[3], sl_seg *s,
+                const int32_t *lo, int njobs, long counts[3]);
 /* Segment s's triangles of band `band` and those across that meet its GL
  * rows [rlo, rhi], cut to them, drawn through d->batch in draw order. */
 void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs, int32_t rlo, int32_t rhi);
-/* The first of s's entries from i on that is across or clipped, or s->n. */
+/* The first of s's entries from i on that is across bands or clipped, or
+ * s->n. */
 int sl_seg_next_across(const sl_seg *s, int i, int njobs);
 #endif
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot

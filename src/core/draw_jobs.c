@@ -306,41 +306,29 @@ static void cull_job_seg(void *arg, int k)
     const sl_draw *d = j->d;
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
     sl_seg *s = &j->seg[k];
-    long culled = 0, empty = 0;
-    int t, first, end;
+    long counts[3] = {0, 0, 0}; /* culled, empty, listed */
+    int t, first, end, n;
     int32_t band[3];
     sl_cull_band(d->r->fb, band);
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     s->n = 0;
-    for (t = first; t + 8 <= end; t += 8) {
+    for (t = first; (t = sl_cull_seg(cv, d->mesh->tri, t, end, band, s, j->lo, j->njobs, counts)) + 8 <= end; t += 8) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
-        unsigned fr, bk, coded, live, todo;
-        sl_box8 boxes;
-        sl_cull8_front_avx2(cv, ix, &fr, &bk, &coded, band, &boxes);
-        culled += boxes.nback;
-        empty += boxes.nempty;
-        live = fr & ~coded & ~boxes.empty;
-        if (!coded) {
-            if (live)
-                sl_seg_put8(s, &boxes, live, t, j->lo, j->njobs);
-            continue;
-        }
-        for (todo = live | coded; todo; todo &= todo - 1) { /* in draw order */
-            int l = __builtin_ctz(todo);
-            int64_t box[4];
-            if (coded >> l & 1) {
-                seg_one(j, s, t + l, ix + 3 * l, band, &culled, &empty);
-                continue;
-            }
-            sl_box8_get(&boxes, l, box);
-            seg_put1(j, s, t + l, box, (int)(boxes.tiny >> l & 1));
+        int l;
+        for (l = 0; l < 8; l++) { /* a corner with an outcode: the group one at a time, in order */
+            n = s->n;
+            seg_one(j, s, t + l, ix + 3 * l, band, &counts[0], &counts[1]);
+            counts[2] += s->n - n;
         }
     }
-    for (; t < end; t++)
-        seg_one(j, s, t, d->mesh->tri + 3 * (size_t)t, band, &culled, &empty);
-    j->stats[k].triangles_culled = culled;
-    j->stats[k].triangles_empty = empty;
-    j->listed[k] = s->n;
+    for (; t < end; t++) {
+        n = s->n;
+        seg_one(j, s, t, d->mesh->tri + 3 * (size_t)t, band, &counts[0], &counts[1]);
+        counts[2] += s->n - n;
+    }
+    j->stats[k].triangles_culled = counts[0];
+    j->stats[k].triangles_empty = counts[1];
+    j->listed[k] = (int)counts[2];
 }
 
 /* Phase 3 with segments: after_cull's work, the entries across bands and
