@@ -472,12 +472,55 @@ static int sort_triangles(tess *ts)
     return 1;
 }
 
+/* The vertices numbered in the order the sorted triangles first use them
+ * (any left over after them): the refinement made them level by level, so
+ * a triangle's corners lay far apart in the arrays, and the frame's cull,
+ * set-up and lighting, which fetch each corner's record, missed the cache
+ * (the torus at auto:0.1, exact Phong: 7.1 ms a frame, 2.0 after).  The
+ * triangles and their corners' order are kept: the same pixels.  0: no
+ * memory. */
+static int number_vertices(tess *ts)
+{
+    uint32_t *to = malloc((size_t)ts->nv * sizeof *to);
+    sl_vec3 *pos = malloc((size_t)ts->nv * sizeof *pos), *nrm = malloc((size_t)ts->nv * sizeof *nrm);
+    uint32_t n = 0;
+    int i, c;
+    if (!to || !pos || !nrm) {
+        free(to);
+        free(pos);
+        free(nrm);
+        return 0;
+    }
+    for (i = 0; i < ts->nv; i++)
+        to[i] = UINT32_MAX;
+    for (i = 0; i < ts->nt; i++)
+        for (c = 0; c < 3; c++) {
+            uint32_t v = ts->t[i].v[c];
+            if (to[v] == UINT32_MAX)
+                to[v] = n++;
+            ts->t[i].v[c] = to[v];
+        }
+    for (i = 0; i < ts->nv; i++) {
+        if (to[i] == UINT32_MAX)
+            to[i] = n++;
+        pos[to[i]] = ts->pos[i];
+        nrm[to[i]] = ts->nrm[i];
+    }
+    free(to);
+    free(ts->pos);
+    free(ts->nrm);
+    ts->pos = pos;
+    ts->nrm = nrm;
+    ts->capv = ts->nv;
+    return 1;
+}
+
 /* Hands the arrays over to *out as an owned mesh, the triangles sorted. */
 static int finish(tess *ts, sl_mesh *out)
 {
     uint32_t *tri;
     int i;
-    if (!sort_triangles(ts) || !(tri = malloc((size_t)ts->nt * 3 * sizeof *tri)))
+    if (!sort_triangles(ts) || !number_vertices(ts) || !(tri = malloc((size_t)ts->nt * 3 * sizeof *tri)))
         return 0;
     for (i = 0; i < ts->nt; i++)
         memcpy(tri + 3 * (size_t)i, ts->t[i].v, sizeof ts->t[i].v);
