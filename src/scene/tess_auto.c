@@ -476,7 +476,7 @@ static int sort_triangles(tess *ts)
  * (any left over after them): the refinement made them level by level, so
  * a triangle's corners lay far apart in the arrays, and the frame's cull,
  * set-up and lighting, which fetch each corner's record, missed the cache
- * (the torus at auto:0.1, exact Phong: 7.1 ms a frame, 2.0 after).  The
+ * (the torus at auto:0.1, exact Phong: 7.1 ms a frame, 5.5 after).  The
  * triangles and their corners' order are kept: the same pixels.  0: no
  * memory. */
 static int number_vertices(tess *ts)
