@@ -25,21 +25,23 @@
  *
  * With AVX2, a mesh of one material and side with back faces culled (the
  * case of draw.c's batched_front) keeps the list as segments of fields
- * (sl_seg), written and read eight triangles at a time, band codes in
- * place of chains; the other meshes keep the chains.
+ * (sl_seg): the cull stores each group of eight lanes from its registers
+ * with a band code a lane (sl_cull_seg), a band reads eight codes at a
+ * time and puts its lanes onto its batch from registers (sl_seg_draw);
+ * the other meshes keep the chains.
  *
  * Cost (canonical scene: models/sphere.scene with specular halfway and
  * viewer infinite; callgrind, all threads: valgrind --tool=callgrind
  * --separate-threads=yes --fair-sched=yes --toggle-collect=sl_scene_render
- * --toggle-collect=worker scanlit render SCENE --tess 128 --threads 2):
- * Gouraud 12.16 M instructions a frame over both threads at 128 stacks
- * (7.80 M the caller's, 4.36 M the worker's, its waits included) where one
- * thread does 11.65 M.  The chains cost about 100 instructions a drawn
- * triangle over the one thread's path (entries written and read back one
- * by one: 14.6 M then against 11.9 M); the segments about 25.  Time:
- * scanlit bench SCENE --methods gouraud,phong --tess 64,128 --no-gl
- * --cores 1 --repeat 31 --threads 2 against --threads 1 (README.md, "Two
- * threads on this 2-core machine").
+ * --toggle-collect=worker scanlit render SCENE --tess 128 --threads 2, as
+ * tools/pipeline-counts.sh does): Gouraud 11.67 M instructions a frame
+ * over both threads at 128 stacks (7.38 M the caller's, 4.29 M the
+ * worker's) where one thread does 11.72 M; exact Phong 15.70 M against
+ * 15.79 M.  The chains cost about 100 instructions a drawn triangle over
+ * the one thread's path (entries written and read back one by one: 14.6 M
+ * against 11.9 M then).  Time: scanlit bench SCENE --methods gouraud,phong
+ * --tess 64,128 --no-gl --cores 1 --repeat 31 --threads 2 against
+ * --threads 1 (README.md, "Two threads on this 2-core machine").
  */
 #include <string.h>
 #include "draw.h"
