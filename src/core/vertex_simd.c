@@ -343,23 +343,18 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
          * X is SL_CV_CODED where the code is not 0 */
         __m256i plain = _mm256_cmpeq_epi32(cvc, zero);
         X = _mm256_or_si256(_mm256_and_si256(plain, X), _mm256_andnot_si256(plain, _mm256_set1_epi32(SL_CV_CODED)));
-        p = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2);
-        xs = _mm256_permutevar8x32_epi32(X, p);
-        ys = _mm256_permutevar8x32_epi32(Y, p);
-        cs = _mm256_permutevar8x32_epi32(cvc, p);
-        _mm256_storeu_si256((__m256i *)(void *)&cv[0], _mm256_blend_epi32(_mm256_blend_epi32(xs, ys, 0x92), cs, 0x24));
-        p = _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5);
-        xs = _mm256_permutevar8x32_epi32(X, p);
-        ys = _mm256_permutevar8x32_epi32(Y, p);
-        cs = _mm256_permutevar8x32_epi32(cvc, p);
-        _mm256_storeu_si256((__m256i *)(void *)((int32_t *)(void *)cv + 8),
-                            _mm256_blend_epi32(_mm256_blend_epi32(cs, xs, 0x92), ys, 0x24));
-        p = _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7);
-        xs = _mm256_permutevar8x32_epi32(X, p);
-        ys = _mm256_permutevar8x32_epi32(Y, p);
-        cs = _mm256_permutevar8x32_epi32(cvc, p);
-        _mm256_storeu_si256((__m256i *)(void *)((int32_t *)(void *)cv + 16),
-                            _mm256_blend_epi32(_mm256_blend_epi32(ys, xs, 0x24), cs, 0x92));
+        for (k = 0; k < 3; k++) { /* int k of row r: vertex (8r + k) / 3's field (8r + k) % 3 */
+            static const int32_t vert[3][8] = {{0, 0, 0, 1, 1, 1, 2, 2}, {2, 3, 3, 3, 4, 4, 4, 5}, {5, 5, 6, 6, 6, 7, 7, 7}};
+            static const int32_t field[3][8] = {{0, 1, 2, 0, 1, 2, 0, 1}, {2, 0, 1, 2, 0, 1, 2, 0}, {1, 2, 0, 1, 2, 0, 1, 2}};
+            __m256i f = _mm256_loadu_si256((const __m256i *)(const void *)field[k]);
+            p = _mm256_loadu_si256((const __m256i *)(const void *)vert[k]);
+            xs = _mm256_permutevar8x32_epi32(X, p);
+            ys = _mm256_permutevar8x32_epi32(Y, p);
+            cs = _mm256_permutevar8x32_epi32(cvc, p);
+            xs = _mm256_blendv_epi8(xs, ys, _mm256_cmpeq_epi32(f, _mm256_set1_epi32(1)));
+            _mm256_storeu_si256((__m256i *)(void *)((int32_t *)(void *)cv + 8 * k),
+                                _mm256_blendv_epi8(xs, cs, _mm256_cmpeq_epi32(f, _mm256_set1_epi32(2))));
+        }
     }
     for (slow &= ~coded; slow; slow &= slow - 1) { /* inside, beyond the fast snap's range */
         float cl[4];
