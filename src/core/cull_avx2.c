@@ -293,6 +293,39 @@ __attribute__((target("avx2,popcnt"))) int sl_batch_put8(const sl_draw *d, const
     return put8(d, v, box, boxes->tiny, live);
 }
 
+__attribute__((target("avx2,popcnt"))) int sl_cull_batch(sl_draw *d, const cull_vert *cv, int t, int n,
+                                                     const int32_t band[3])
+{
+    const uint32_t *tri = d->mesh->tri;
+    sl_render_stats *st = &d->r->stats;
+    long culled = 0, empty = 0; /* (in registers across the loop) */
+    for (; t + 8 <= n; t += 8) {
+        __m256i v[3], mn[2], mx[2], box[4];
+        unsigned front, back, coded, tiny, bad, live;
+        masks8(cv, tri + 3 * (size_t)t, &front, &back, &coded, v, mn, mx);
+        if (coded)
+            break;
+        if (front) {
+            boxes8(mn, mx, band, &tiny, &bad);
+            live = front & ~bad;
+            box[0] = halves8(mn[0], mn[1], 0);
+            box[1] = halves8(mx[0], mx[1], 0);
+            box[2] = halves8(mn[0], mn[1], 1);
+            box[3] = halves8(mx[0], mx[1], 1);
+            if (live && !put8(d, v, box, tiny, live))
+                break; /* (nothing put) */
+            empty += _mm_popcnt_u32(front & bad);
+            if (d->batch->n >= SL_BATCH)
+                sl_draw_flush(d);
+        }
+        culled += _mm_popcnt_u32(back);
+    }
+    st->triangles_culled += culled;
+    st->triangles_empty += empty;
+    return t;
+}
+
+
 /* The lanes of live of v (eight 32-bit codes) as bytes at out. */
 static inline __attribute__((target("avx2,popcnt"), always_inline)) void store_codes(uint8_t *out, __m256i v)
 {

@@ -432,6 +432,12 @@ static void draw_batched(sl_draw *d)
         for (; t + 8 <= n; t += 8, ix += 24) { /* eight at a time; then only the ones left */
             unsigned fr, bk, coded, todo;
             sl_box8 boxes;
+            if (one) { /* the groups the cull puts onto the batch itself; then this one */
+                int to = sl_cull_batch(d, cv, t, n, band);
+                ix += 3 * (size_t)(to - t);
+                if ((t = to) + 8 > n)
+                    break;
+            }
             (one ? sl_cull8_front_avx2 : sl_cull8_avx2)(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;
             if (cull) {

@@ -191,6 +191,16 @@ void sl_batch_flush(sl_renderer *r, sl_batch *b);
 struct sl_draw;
 int sl_batch_put8(const struct sl_draw *d, const sl_box8 *boxes, unsigned live);
 #endif
+#if SL_AVX2
+/* draw.c's draw_batched for one material, one side shown and back faces
+ * culled: the whole groups of eight of triangles [t, n) culled, counted
+ * and their front faces with pixels put onto d->batch (flushed when
+ * full) straight from the cull's registers, up to the first group that
+ * has a corner's outcode or a front face the batch does not take (Phong),
+ * which is left whole, uncounted: its first triangle returned, or where
+ * the whole groups end (cull_avx2.c). */
+int sl_cull_batch(struct sl_draw *d, const cull_vert *cv, int t, int n, const int32_t band[3]);
+#endif
 /* Gouraud: lights four vertices (light_simd.c; the same colours as
  * sl_vertex_light). */
 struct sl_draw;
