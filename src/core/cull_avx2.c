@@ -17,6 +17,7 @@
 
 #if SL_AVX2
 #include <immintrin.h>
+#include "simd_avx2.h" /* sl_mask8 */
 
 /* The corners' indices of triangles ix[0 .. 23] as three 8-lane vectors
  * (corner 0, 1, 2 of each), from three loads: each lane's corner sits in
@@ -43,6 +44,17 @@ static inline __attribute__((target("avx2,popcnt"), always_inline)) __m256i halv
     __m256 t = odd ? _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(3, 1, 3, 1))
                    : _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(2, 0, 2, 0));
     return _mm256_permute4x64_epi64(_mm256_castps_si256(t), _MM_SHUFFLE(3, 1, 2, 0));
+}
+
+/* The boxes of boxes8 as rows over the eight lanes: first and last
+ * column, first and last GL row. */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void box_rows8(const __m256i mn[2], const __m256i mx[2],
+                                                                                 __m256i box[4])
+{
+    box[0] = halves8(mn[0], mn[1], 0);
+    box[1] = halves8(mx[0], mx[1], 0);
+    box[2] = halves8(mn[0], mn[1], 1);
+    box[3] = halves8(mx[0], mx[1], 1);
 }
 
 /* Four triangles (a, b, c: their corners' X | Y, 64 bits a lane): the
@@ -140,11 +152,12 @@ cull8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, 
         return;
     }
     if (boxes) { /* sl_cull_box32 in eight lanes (meaningful where no outcode) */
+        __m256i box[4];
+        int c;
         boxes8(mn, mx, band, &boxes->tiny, &boxes->empty);
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[0], halves8(mn[0], mn[1], 0));
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[1], halves8(mx[0], mx[1], 0));
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[2], halves8(mn[0], mn[1], 1));
-        _mm256_storeu_si256((__m256i *)(void *)boxes->b[3], halves8(mx[0], mx[1], 1));
+        box_rows8(mn, mx, box);
+        for (c = 0; c < 4; c++)
+            _mm256_storeu_si256((__m256i *)(void *)boxes->b[c], box[c]);
         _mm256_storeu_si256((__m256i *)(void *)boxes->v[0], v[0]);
         _mm256_storeu_si256((__m256i *)(void *)boxes->v[1], v[1]);
         _mm256_storeu_si256((__m256i *)(void *)boxes->v[2], v[2]);
@@ -252,11 +265,10 @@ put8(const sl_draw *d, const __m256i v[3], const __m256i box[4], unsigned tiny8,
     sl_batch *b = d->batch;
     const sl_material *mat = d->front;
     int width = d->r->fb->full_width, phong = d->r->opts.shading == SL_SHADE_PHONG;
-    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed[live & 255]),
                                                      _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28)),
                                    _mm256_set1_epi32(15));
-    __m256i tiny = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)tiny8), bit), bit);
+    __m256i tiny = sl_mask8((int)tiny8);
     __m256i m = _mm256_set1_epi64x((long long)(intptr_t)mat);
     int n = b->n, c;
     if (phong) { /* every lane tiny, under SL_STAMP_COLS columns, its pieces within the row */
@@ -308,10 +320,7 @@ __attribute__((target("avx2,popcnt"))) int sl_cull_batch(sl_draw *d, const cull_
         if (front) {
             boxes8(mn, mx, band, &tiny, &bad);
             live = front & ~bad;
-            box[0] = halves8(mn[0], mn[1], 0);
-            box[1] = halves8(mx[0], mx[1], 0);
-            box[2] = halves8(mn[0], mn[1], 1);
-            box[3] = halves8(mx[0], mx[1], 1);
+            box_rows8(mn, mx, box);
             if (live && !put8(d, v, box, tiny, live))
                 break; /* (nothing put) */
             empty += _mm_popcnt_u32(front & bad);
@@ -338,10 +347,9 @@ cull8_seg(const cull_vert *cv, const uint32_t *ix, const int32_t band[3], sl_seg
           long counts[3])
 {
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), one = _mm256_set1_epi32(1);
-    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    __m256i v[3], mn[2], mx[2], y0, y1, below, top, bot, code, in;
+    __m256i v[3], mn[2], mx[2], box[4], below, top, bot, code;
     unsigned front, back, coded, tiny, empty, live;
-    int n = s->n, b;
+    int n = s->n, b, c;
     masks8(cv, ix, &front, &back, &coded, v, mn, mx);
     if (coded) /* one at a time, in order (and counted there) */
         return coded;
@@ -354,27 +362,22 @@ cull8_seg(const cull_vert *cv, const uint32_t *ix, const int32_t band[3], sl_seg
     if (!live)
         return 0;
     counts[2] += _mm_popcnt_u32(live);
-    y0 = halves8(mn[0], mn[1], 1);
-    y1 = halves8(mx[0], mx[1], 1);
-    below = _mm256_sub_epi32(y0, one);
+    box_rows8(mn, mx, box);
+    below = _mm256_sub_epi32(box[2], one);
     top = bot = _mm256_setzero_si256();
     /* the bands above a row: those whose lowest row is over it (band_of) */
     for (b = 0; b + 1 < njobs; b++) {
         __m256i l = _mm256_set1_epi32(lo[b]);
-        top = _mm256_sub_epi32(top, _mm256_cmpgt_epi32(l, y1));
+        top = _mm256_sub_epi32(top, _mm256_cmpgt_epi32(l, box[3]));
         bot = _mm256_sub_epi32(bot, _mm256_cmpgt_epi32(l, below));
     }
     code = _mm256_blendv_epi8(_mm256_set1_epi32(njobs), top, _mm256_cmpeq_epi32(top, bot));
-    code = _mm256_or_si256(code, _mm256_and_si256(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)tiny), bit), bit),
-                                                  _mm256_set1_epi32(SL_SEG_TINY)));
-    in = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)live), bit), bit);
-    code = _mm256_blendv_epi8(_mm256_set1_epi32(SL_SEG_NONE), code, in);
+    code = _mm256_or_si256(code, _mm256_and_si256(sl_mask8((int)tiny), _mm256_set1_epi32(SL_SEG_TINY)));
+    code = _mm256_blendv_epi8(_mm256_set1_epi32(SL_SEG_NONE), code, sl_mask8((int)live));
     /* all eight lanes, the others coded SL_SEG_NONE: no compress */
     _mm256_storeu_si256((__m256i *)(void *)(s->t + n), _mm256_add_epi32(_mm256_set1_epi32(t), lanes));
-    _mm256_storeu_si256((__m256i *)(void *)(s->box[0] + n), halves8(mn[0], mn[1], 0));
-    _mm256_storeu_si256((__m256i *)(void *)(s->box[1] + n), halves8(mx[0], mx[1], 0));
-    _mm256_storeu_si256((__m256i *)(void *)(s->box[2] + n), y0);
-    _mm256_storeu_si256((__m256i *)(void *)(s->box[3] + n), y1);
+    for (c = 0; c < 4; c++)
+        _mm256_storeu_si256((__m256i *)(void *)(s->box[c] + n), box[c]);
     store_codes(s->code + n, code);
     s->n = n + 8;
     return 0;
