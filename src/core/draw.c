@@ -405,6 +405,13 @@ static inline void batched_front(sl_draw *d, int t, const uint32_t *ix, const sl
     batch_listed(d, t, ix, d->front, 0, box, (int)(boxes->tiny >> k & 1));
 }
 
+int sl_draw_fronts_only(const sl_draw *d)
+{
+    const sl_renderer *r = d->r;
+    return d->front && !d->two_sided && r->opts.cull_back && sl_light4_usable(&r->env) &&
+           (d->gouraud || r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_PHONG);
+}
+
 static void draw_batched(sl_draw *d)
 {
     const uint32_t *ix = d->mesh->tri;
@@ -422,8 +429,7 @@ static void draw_batched(sl_draw *d)
 #if SL_AVX2
     /* one material, one side, back faces culled: the front faces straight
      * onto the list (batched_front) */
-    int one = d->front && !d->two_sided && cull && batch.light4 &&
-              (d->gouraud || r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_PHONG);
+    int one = sl_draw_fronts_only(d);
     if (one) {
         batch.front = d->front;
         batch.back = d->back ? d->back : d->front;

@@ -319,6 +319,11 @@ typedef struct sl_listed {
  * it): chain p's boxes lie in those rows, chain q's are cut to them (and
  * skipped outside); Gouraud, the corners not yet lit onto the batch's list. */
 void sl_draw_chains(sl_draw *d, const sl_listed *list, int32_t p, int32_t q, int64_t rlo, int64_t rhi);
+/* 1 when d's front faces go straight from the cull onto the batch (SSE2
+ * builds): one material, one side shown, back faces culled, lights the
+ * vector lighting takes, and flat, Gouraud or exact Phong (draw.c's
+ * batched_front and sl_cull_batch; the jobs' segments). */
+int sl_draw_fronts_only(const sl_draw *d);
 /* One triangle the jobs left to draw through d->batch (as sl_draw_chains
  * draws it): a front face inside the clip volume with its box (cut to the
  * band's rows) and tiny bit; or one that crosses a clip plane, what waits

@@ -251,11 +251,44 @@ static void cull8(cull_state *cs, int t, const uint32_t *ix, const int32_t band[
 }
 #endif
 
+/* Job k's counts into the frame's: culled, around no pixel centre, listed
+ * (phase 3; a clipped triangle is counted by its pieces, after_one). */
+static void add_counts(jobs_draw *j, int k)
+{
+    sl_renderer *r = j->d->r;
+    r->stats.triangles_culled += j->stats[k].triangles_culled;
+    r->stats.triangles_empty += j->stats[k].triangles_empty;
+    r->stats.triangles_drawn += j->listed[k];
+}
+
+/* Phase 3 for listed triangle t across bands: clipped, its pieces
+ * counted (and its corners lit), drawing nothing; else, Gouraud, its
+ * corners lit. */
+static void after_one(jobs_draw *j, light_queue *q, int t, int clipped)
+{
+    sl_draw *d = j->d;
+    sl_renderer *r = d->r;
+    const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
+    sl_xvertex *xo[3];
+    int c;
+    for (c = 0; c < 3; c++)
+        xo[c] = d->cache + ix[c];
+    if (clipped) { /* (listed, not drawn) */
+        r->stats.triangles_drawn--;
+        r->count_only = 1;
+        sl_draw_culled(d, t, xo, NULL);
+        r->count_only = 0;
+    } else if (d->gouraud) {
+        for (c = 0; c < 3; c++)
+            queue_light(q, xo[c]);
+    }
+}
+
 #if SL_AVX2
 /* The segments' list (j->by_seg): a mesh drawn as by draw.c's
  * batched_front, one material and side, back faces culled.  A segment
  * holds fields, not entries with links, so that the cull writes a group's
- * front faces and a band reads its own eight at a time (sl_seg_put8,
+ * front faces and a band reads its own eight at a time (sl_cull_seg,
  * sl_seg_draw): the chains' entries cost about 100 instructions a drawn
  * triangle written and read back one by one. */
 
@@ -337,37 +370,20 @@ static void cull_job_seg(void *arg, int k)
  * the clipped ones found 32 codes a step. */
 static void after_cull_seg(jobs_draw *j)
 {
-    sl_draw *d = j->d;
-    sl_renderer *r = d->r;
-    sl_xvertex *xo[3];
     light_queue q;
-    int k, c, i;
+    int k, i;
     queue_init(&q, j);
     for (k = 0; k < j->njobs; k++) {
         const sl_seg *s = &j->seg[k];
-        r->stats.triangles_culled += j->stats[k].triangles_culled;
-        r->stats.triangles_empty += j->stats[k].triangles_empty;
-        r->stats.triangles_drawn += j->listed[k];
-        for (i = sl_seg_next_across(s, 0, j->njobs); i < s->n; i = sl_seg_next_across(s, i + 1, j->njobs)) {
-            const uint32_t *ix = d->mesh->tri + 3 * (size_t)s->t[i];
-            for (c = 0; c < 3; c++)
-                xo[c] = d->cache + ix[c];
-            if (s->code[i] == SL_SEG_CLIP) { /* (listed, not drawn) */
-                r->stats.triangles_drawn--;
-                r->count_only = 1;
-                sl_draw_culled(d, (int)s->t[i], xo, NULL);
-                r->count_only = 0;
-            } else if (d->gouraud) {
-                for (c = 0; c < 3; c++)
-                    queue_light(&q, xo[c]);
-            }
-        }
+        add_counts(j, k);
+        for (i = sl_seg_next_across(s, 0, j->njobs); i < s->n; i = sl_seg_next_across(s, i + 1, j->njobs))
+            after_one(j, &q, (int)s->t[i], s->code[i] == SL_SEG_CLIP);
     }
     queue_flush(&q);
 }
 
 /* Segments in the scratch from list on (avail bytes): 1 when they fit.
- * Segment k has room for its range and eight more (sl_seg_put8 stores
+ * Segment k has room for its range and eight more (sl_cull_seg stores
  * eight lanes). */
 static int seg_layout(jobs_draw *j, size_t avail)
 {
@@ -436,32 +452,14 @@ static void cull_job(void *arg, int k)
  * counted (and its corners lit). */
 static void after_cull(jobs_draw *j)
 {
-    sl_draw *d = j->d;
-    sl_renderer *r = d->r;
-    sl_xvertex *xo[3];
     light_queue q;
-    int k, c;
+    int k;
     queue_init(&q, j);
     for (k = 0; k < j->njobs; k++) {
         int32_t at;
-        r->stats.triangles_culled += j->stats[k].triangles_culled;
-        r->stats.triangles_empty += j->stats[k].triangles_empty;
-        r->stats.triangles_drawn += j->listed[k];
-        for (at = j->head[k][j->njobs]; at >= 0; at = j->list[at].next) {
-            const listed *l = &j->list[at];
-            const uint32_t *ix = d->mesh->tri + 3 * (size_t)(l->e >> 3);
-            for (c = 0; c < 3; c++)
-                xo[c] = d->cache + ix[c];
-            if (l->e & 2) { /* (listed, not drawn) */
-                r->stats.triangles_drawn--;
-                r->count_only = 1;
-                sl_draw_culled(d, (int)(l->e >> 3), xo, NULL);
-                r->count_only = 0;
-            } else if (d->gouraud) {
-                for (c = 0; c < 3; c++)
-                    queue_light(&q, xo[c]);
-            }
-        }
+        add_counts(j, k);
+        for (at = j->head[k][j->njobs]; at >= 0; at = j->list[at].next)
+            after_one(j, &q, (int)(j->list[at].e >> 3), (int)(j->list[at].e >> 1 & 1));
     }
     queue_flush(&q);
 }
@@ -573,9 +571,7 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
                                  ~(uintptr_t)3);
 #if SL_AVX2
     /* draw_batched's batched_front case, the bands drawing through batches */
-    j->by_seg = r->simd >= SL_SIMD_AVX2 && d->front && !d->two_sided && r->opts.cull_back &&
-                sl_light4_usable(&r->env) &&
-                (d->gouraud || r->opts.shading == SL_SHADE_FLAT || r->opts.shading == SL_SHADE_PHONG) &&
+    j->by_seg = r->simd >= SL_SIMD_AVX2 && sl_draw_fronts_only(d) &&
                 (d->plain || r->opts.shading == SL_SHADE_PHONG) && sl_batch_usable(r) &&
                 seg_layout(j, r->scratch_bytes - (size_t)((char *)(void *)j->list - (char *)r->scratch));
 #endif
