@@ -365,15 +365,30 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
     }
 }
 
+/* Eight vec3 at p (24 floats) as x, y, z rows: six 16-byte loads and five
+ * shuffles, not gathers (lanes 0-3 from the low halves, 4-7 the high). */
+AVX2_FN void soa8(const float *p, v8 *o)
+{
+    __m256 m03 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
+    __m256 m14 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 4)), _mm_loadu_ps(p + 16), 1);
+    __m256 m25 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 8)), _mm_loadu_ps(p + 20), 1);
+    /* m03: x0 y0 z0 x1, m14: y1 z1 x2 y2, m25: z2 x3 y3 z3 (and 4..7 above) */
+    __m256 xy = _mm256_shuffle_ps(m14, m25, _MM_SHUFFLE(2, 1, 3, 2)); /* x2 y2 x3 y3 */
+    __m256 yz = _mm256_shuffle_ps(m03, m14, _MM_SHUFFLE(1, 0, 2, 1)); /* y0 z0 y1 z1 */
+    o->x = _mm256_shuffle_ps(m03, xy, _MM_SHUFFLE(2, 0, 3, 0));
+    o->y = _mm256_shuffle_ps(yz, xy, _MM_SHUFFLE(3, 1, 2, 0));
+    o->z = _mm256_shuffle_ps(yz, m25, _MM_SHUFFLE(3, 0, 3, 1));
+    o->w = _mm256_setzero_ps();
+}
+
 /* transform4 in eight lanes: vertices i .. i+7, the positions and normals
- * gathered; the results stored four lanes at a time by store4. */
+ * loaded as rows by soa8; the results stored by store8. */
 __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer *r, const __m256 *mv,
                                                        const __m256 *nm, const __m256 *pj,
                                                        const sl_vec3 *pos, const sl_vec3 *nrm, float gx,
                                                        float gy, sl_xvertex *o, cull_vert *cv)
 {
     const sl_framebuffer *fb = r->fb;
-    const __m256i idx = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
     const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
     const __m256 sx = _mm256_set1_ps(0.5f * (float)fb->full_width), sy = _mm256_set1_ps(0.5f * (float)fb->full_height);
     const float *p = &pos->x, *n = &nrm->x;
@@ -381,10 +396,11 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     __m256i code;
     v8 e, nn, c;
     int slow = 0, okm;
-    e = mul8(mv, _mm256_i32gather_ps(p, idx, 4), _mm256_i32gather_ps(p + 1, idx, 4),
-             _mm256_i32gather_ps(p + 2, idx, 4), one);
-    nn = mul8(nm, _mm256_i32gather_ps(n, idx, 4), _mm256_i32gather_ps(n + 1, idx, 4),
-              _mm256_i32gather_ps(n + 2, idx, 4), zero);
+    v8 in;
+    soa8(p, &in);
+    e = mul8(mv, in.x, in.y, in.z, one);
+    soa8(n, &in);
+    nn = mul8(nm, in.x, in.y, in.z, zero);
     /* sl_v3_normalize */
     len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nn.x, nn.x), _mm256_mul_ps(nn.y, nn.y)), _mm256_mul_ps(nn.z, nn.z));
     ok = _mm256_and_ps(_mm256_cmp_ps(len2, zero, _CMP_GT_OQ), _mm256_cmp_ps(len2, _mm256_set1_ps(INFINITY), _CMP_LT_OQ));
