@@ -216,7 +216,10 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
     float *zb = fb->depth + zo;
     uint8_t *cp = fb->color + co;
     const ptrdiff_t zstep = rows * width, cstep = rows * (ptrdiff_t)fb->stride;
-    for (; row <= last; row += rows, zb -= zstep, cp -= cstep) {
+    /* the lanes' rows' centres, (float)row + 0.5f each: exact, so stepped */
+    __m256 yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
+    const __m256 ystep = _mm256_set1_ps((float)rows);
+    for (; row <= last; row += rows, zb -= zstep, cp -= cstep, yc = _mm256_add_ps(yc, ystep)) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
         int m = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last;
@@ -226,9 +229,6 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
         if (!upper)
             m &= 15; /* the box's last row: the upper lanes are past it */
         if (m) {
-            /* the lanes' rows' centres, (float)row + 0.5f each */
-            __m256 yc = wide ? _mm256_set1_ps((float)row + 0.5f)
-                             : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
             __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
             __m128 olo = _mm_loadu_ps(zb);
             /* (8x1: the eight depths at once, all in the row: sl_stamps_fit) */
@@ -252,8 +252,8 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
                     __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xff), cb), inv);
                     rgb = wide16 ? sl_rgb12_8(cr8, cg8, cb8) : sl_rgb8_8(cr8, cg8, cb8);
                 }
-                if (wide16 && wide)
-                    sl_store24x32_avx2(cp, rgb, pm);
+                if (wide16 && wide) /* (8x1: pm is pass's lanes) */
+                    sl_store24x32_avx2(cp, rgb, _mm256_castps_si256(pass));
                 else if (wide16)
                     sl_store12x2_avx2(cp, cp + hc, rgb, pm);
                 else

@@ -86,15 +86,18 @@ SL_AVX2_FN void sl_store12x2_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, int m)
         sl_blend16(p4, _mm256_extracti128_si256(rgb12, 1), _mm256_extracti128_si256(mask, 1));
 }
 
-/* sl_rgb12_8's pixels where m is set, packed as 24 bytes at p: a 32-byte
+/* sl_rgb12_8's pixels of the lanes set in the vector mask `lanes` (each
+ * lane all ones or all zeros), packed as 24 bytes at p: a 32-byte
  * read-modify-write (the 8 bytes after them the caller's, in the row). */
-SL_AVX2_FN void sl_store24x32_avx2(uint8_t *p, __m256i rgb12, int m)
+SL_AVX2_FN void sl_store24x32_avx2(uint8_t *p, __m256i rgb12, __m256i lanes)
 {
     const __m256i perm6 = _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 3, 7); /* the two 12s together */
+    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
+                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
     __m256i old = _mm256_loadu_si256((const __m256i *)(const void *)p);
     _mm256_storeu_si256((__m256i *)(void *)p,
                         _mm256_blendv_epi8(old, _mm256_permutevar8x32_epi32(rgb12, perm6),
-                                           _mm256_permutevar8x32_epi32(sl_mask12_8(m), perm6)));
+                                           _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(lanes, spread), perm6)));
 }
 
 /* Pixels r | g << 8 | b << 16 in eight lanes (sl_rgb8_8's) in sl_rgb12_8's
