@@ -222,12 +222,13 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
     for (; row <= last; row += rows, zb -= zstep, cp -= cstep, yc = _mm256_add_ps(yc, ystep)) {
         __m256i in = _mm256_and_si256(cols, _mm256_cmpgt_epi32(
             _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]), _mm256_set1_epi32(-1)));
-        int m = _mm256_movemask_ps(_mm256_castsi256_ps(in)), upper = wide || row < last;
+        int m, upper = wide || row < last;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
-        if (!upper)
-            m &= 15; /* the box's last row: the upper lanes are past it */
+        if (!upper) /* the box's last row: the upper lanes are past it */
+            in = _mm256_and_si256(in, _mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
+        m = _mm256_movemask_ps(_mm256_castsi256_ps(in));
         if (m) {
             __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
             __m128 olo = _mm_loadu_ps(zb);
@@ -235,7 +236,7 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
             __m256 old = wide ? _mm256_loadu_ps(zb) : _mm256_set_m128(upper ? _mm_loadu_ps(zb + hz) : olo, olo), pass;
             int pm;
             pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
-            pm = _mm256_movemask_ps(pass) & m;
+            pm = _mm256_movemask_ps(pass);
             fragments += __builtin_popcount((unsigned)m);
             if (pm) {
                 __m256 nz = _mm256_blendv_ps(old, z, pass);
@@ -252,10 +253,10 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
                     __m256 cb8 = _mm256_mul_ps(_mm256_add_ps(_mm256_permute_ps(rp, 0xff), cb), inv);
                     rgb = wide16 ? sl_rgb12_8(cr8, cg8, cb8) : sl_rgb8_8(cr8, cg8, cb8);
                 }
-                if (wide16 && wide) /* (8x1: pm is pass's lanes) */
+                if (wide16 && wide)
                     sl_store24x32_avx2(cp, rgb, _mm256_castps_si256(pass));
                 else if (wide16)
-                    sl_store12x2_avx2(cp, cp + hc, rgb, pm);
+                    sl_store12x2_avx2(cp, cp + hc, rgb, _mm256_castps_si256(pass), pm);
                 else
                     sl_store24_avx2(cp, cp + hc, rgb, pm);
             }

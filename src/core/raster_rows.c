@@ -303,16 +303,16 @@ __attribute__((target("avx2,popcnt"), noinline)) static void store_exact(uint8_t
     sl_store12x2_exact_avx2(p, p + 12, rgb12, m);
 }
 
-/* The pixels of the lanes of m of an eight-column step at column x of a
+/* The pixels of the lanes of pass (m: its bits) of an eight-column step at column x of a
  * row `width` wide: all eight as 24 bytes; others by 16-byte
  * read-modify-writes where the row holds the 4 bytes past each half
  * (x + 10 <= width), else exactly theirs. */
-AVX2_FN void store_step(uint8_t *p, __m256i rgb12, int m, int x, int width)
+AVX2_FN void store_step(uint8_t *p, __m256i rgb12, __m256 pass, int m, int x, int width)
 {
     if (m == 0xff) {
         store24_packed(p, rgb12);
     } else if (x + 10 <= width) {
-        sl_store12x2_avx2(p, p + 12, rgb12, m);
+        sl_store12x2_avx2(p, p + 12, rgb12, _mm256_castps_si256(pass), m);
     } else {
         store_exact(p, rgb12, m);
     }
@@ -344,7 +344,7 @@ AVX2_FN void step8(const row8 *q, float *zb, uint8_t *crow, int x, int width, __
                         _mm256_mul_ps(_mm256_add_ps(q->bG, _mm256_mul_ps(q->dg, xc)), inv),
                         _mm256_mul_ps(_mm256_add_ps(q->bB, _mm256_mul_ps(q->db, xc)), inv));
     }
-    store_step(crow + 3 * (size_t)x, px, m, x, width);
+    store_step(crow + 3 * (size_t)x, px, pass, m, x, width);
 }
 
 /* shade_row eight columns a step (AVX2): the steps inside the span with

@@ -59,14 +59,6 @@ SL_AVX2_FN __m256i sl_mask8(int m)
     return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(m), bit), bit);
 }
 
-/* The byte mask of sl_rgb12_8's layout for the lanes of mask m. */
-SL_AVX2_FN __m256i sl_mask12_8(int m)
-{
-    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
-                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
-    return _mm256_shuffle_epi8(sl_mask8(m), spread);
-}
-
 /* The bytes of v where mask is set into p[0..15] (a read-modify-write of
  * 16 bytes: the caller's own, within the row). */
 SL_AVX2_FN void sl_blend16(uint8_t *p, __m128i v, __m128i mask)
@@ -75,11 +67,15 @@ SL_AVX2_FN void sl_blend16(uint8_t *p, __m128i v, __m128i mask)
     _mm_storeu_si128((__m128i *)(void *)p, _mm_blendv_epi8(old, v, mask));
 }
 
-/* sl_rgb12_8's pixels where m is set: lanes 0-3 at p, 4-7 at p4, each as
- * 16 bytes read and written (4 past the pixels: the caller's, in the row). */
-SL_AVX2_FN void sl_store12x2_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, int m)
+/* sl_rgb12_8's pixels of the lanes set in the vector mask `lanes` (each
+ * lane all ones or all zeros; m: its bits): lanes 0-3 at p, 4-7 at p4,
+ * each as 16 bytes read and written (4 past the pixels: the caller's, in
+ * the row). */
+SL_AVX2_FN void sl_store12x2_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, __m256i lanes, int m)
 {
-    __m256i mask = sl_mask12_8(m);
+    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
+                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
+    __m256i mask = _mm256_shuffle_epi8(lanes, spread);
     if (m & 15)
         sl_blend16(p, _mm256_castsi256_si128(rgb12), _mm256_castsi256_si128(mask));
     if (m >> 4)
