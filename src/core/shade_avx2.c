@@ -496,11 +496,14 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const s
     float *zb = env->depth + q->zo[l] + xoff;
     const ptrdiff_t zstep = rows * env->width;
     const __m256i cstep = _mm256_set1_epi32((int)(rows * env->stride));
-    for (; row <= last; row += rows, zb -= zstep, co = _mm256_sub_epi32(co, cstep)) {
+    /* each lane's row centre, (float)row + 0.5f: exact, so stepped */
+    __m256 yc = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
+    const __m256 ystep = _mm256_set1_ps((float)rows);
+    for (; row <= last; row += rows, zb -= zstep, co = _mm256_sub_epi32(co, cstep), yc = _mm256_add_ps(yc, ystep)) {
         /* a lane is in when no edge function (nor past) has its sign bit */
         const __m256i out = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), _mm256_or_si256(e[2], past));
         int cm = _mm256_movemask_ps(_mm256_castsi256_ps(out)) ^ 255, upper = wide || row < last, pm;
-        __m256 yc, z, old, pass;
+        __m256 z, old, pass;
         e[0] = _mm256_add_epi32(e[0], st[0]);
         e[1] = _mm256_add_epi32(e[1], st[1]);
         e[2] = _mm256_add_epi32(e[2], st[2]);
@@ -509,9 +512,6 @@ AVX2_FN long phong8(const sl_renderer *r, const group8 *q, sl_fragq *fq, const s
         if (!cm)
             continue;
         fragments += __builtin_popcount((unsigned)cm);
-        /* each lane's row centre, (float)row + 0.5f */
-        yc = wide ? _mm256_set1_ps((float)row + 0.5f)
-                  : _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps((float)row), up), _mm256_set1_ps(0.5f));
         z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(q->za0[l]),
                                                   _mm256_mul_ps(_mm256_set1_ps(q->zdy[l]), yc)), cz));
         /* (8x1: the eight depths at once, all in the row: sl_batch_takes) */
