@@ -347,10 +347,24 @@ AVX2_FN void step8(const row8 *q, float *zb, uint8_t *crow, int x, int width, __
     store_step(crow + 3 * (size_t)x, px, pass, m, x, width);
 }
 
+/* The triangle's parts of row8: the x steps and the flat pixel. */
+AVX2_FN void row8_init(const rows *k, row8 *q, int gouraud)
+{
+    q->dz = _mm256_set1_ps(_mm_cvtss_f32(k->dz));
+    q->bz = q->bw = q->bR = q->bG = q->bB = q->dw = q->dr = q->dg = q->db = _mm256_setzero_ps();
+    q->px = _mm256_setzero_si256();
+    if (gouraud) {
+        q->dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); q->dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
+        q->dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); q->db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
+    } else {
+        q->px = sl_rgb12_of_rgb8(_mm256_set1_epi32((int)k->px[0]));
+    }
+}
+
 /* shade_row eight columns a step (AVX2): the steps inside the span with
  * every lane live, then the last one masked; columns past the row's last
- * eight, the scalar loop's. */
-AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
+ * eight, the scalar loop's.  q: row8_init's, its row parts set here. */
+AVX2_FN void shade_row8(rows *k, row8 *q, int row, int lo, int hi, int gouraud)
 {
     size_t br = (size_t)(k->gl_top - row);
     float *zb = k->depth + br * (size_t)k->width;
@@ -358,32 +372,24 @@ AVX2_FN void shade_row8(rows *k, int row, int lo, int hi, int gouraud)
     const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_ps(8.0f);
     const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
     row_base b;
-    row8 q;
     __m256 xc;
     int x = lo;
     row_base_at(k, row, &b, gouraud);
-    q.bz = _mm256_set_m128(b.z, b.z);
-    q.dz = _mm256_set1_ps(_mm_cvtss_f32(k->dz));
-    q.bw = q.bR = q.bG = q.bB = q.dw = q.dr = q.dg = q.db = _mm256_setzero_ps();
-    q.px = _mm256_setzero_si256();
+    q->bz = _mm256_set_m128(b.z, b.z);
     if (gouraud) {
-        q.bw = _mm256_set_m128(b.w, b.w); q.bR = _mm256_set_m128(b.r, b.r);
-        q.bG = _mm256_set_m128(b.g, b.g); q.bB = _mm256_set_m128(b.b, b.b);
-        q.dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); q.dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
-        q.dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); q.db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
-    } else {
-        q.px = sl_rgb12_of_rgb8(_mm256_set1_epi32((int)k->px[0]));
+        q->bw = _mm256_set_m128(b.w, b.w); q->bR = _mm256_set_m128(b.r, b.r);
+        q->bG = _mm256_set_m128(b.g, b.g); q->bB = _mm256_set_m128(b.b, b.b);
     }
     k->fragments += hi - lo + 1;
     xc = _mm256_add_ps(_mm256_set1_ps((float)lo + 0.5f), lanes); /* exact: centres < 2^23 */
     for (; x + 7 <= hi; x += 8, xc = _mm256_add_ps(xc, eight)) /* hi < width: inside the row */
-        step8(&q, zb, crow, x, k->width, xc, all, gouraud);
+        step8(q, zb, crow, x, k->width, xc, all, gouraud);
     if (x > hi)
         return;
     if (x + 7 >= k->width) /* a step would pass the row's end */
         row_pixels(k->t, zb, NULL, crow, SL_RGB888, (float)row + 0.5f, x, hi);
     else
-        step8(&q, zb, crow, x, k->width, xc,
+        step8(q, zb, crow, x, k->width, xc,
               _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ), gouraud);
 }
 
@@ -393,14 +399,19 @@ __attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int
 {
     edge e[3];
     int64_t row, lo, hi, wmax = k->width - 1;
+    row8 q;
+    if (gouraud)
+        row8_init(k, &q, 1);
+    else
+        row8_init(k, &q, 0);
     edges_setup(e, X, Y, box);
     for (row = box[2]; row <= box[3]; row++) {
         edges_row(e, row, wmax, &lo, &hi);
         if (lo <= hi) {
             if (gouraud)
-                shade_row8(k, (int)row, (int)lo, (int)hi, 1);
+                shade_row8(k, &q, (int)row, (int)lo, (int)hi, 1);
             else
-                shade_row8(k, (int)row, (int)lo, (int)hi, 0);
+                shade_row8(k, &q, (int)row, (int)lo, (int)hi, 0);
         }
     }
 }
