@@ -334,9 +334,9 @@ void sl_draw_clipped(sl_draw *d, int t);
 /* The jobs' list when the mesh is drawn as by batched_front (one material,
  * one side, back faces culled; AVX2): job k's segment, field by field, in
  * draw order.  code: the band whose rows hold all of the box's (as
- * draw_jobs.c's put decides), SL_SEG_ACROSS for across (the band count
- * njobs), SL_SEG_CLIP for a triangle that crosses a clip plane; bit 7 the
- * tiny bit. */
+ * draw_jobs.c's put decides), the band count njobs for across,
+ * SL_SEG_CLIP for a triangle that crosses a clip plane; bit 7 the tiny
+ * bit. */
 #define SL_SEG_CLIP 0x7f
 #define SL_SEG_NONE 0x7e /* a lane of a group stored whole, not to draw */
 #define SL_SEG_TINY 0x80

@@ -271,8 +271,7 @@ static void after_one(jobs_draw *j, light_queue *q, int t, int clipped)
     const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
     sl_xvertex *xo[3];
     int c;
-    for (c = 0; c < 3; c++)
-        xo[c] = d->cache + ix[c];
+    sl_cache_corners(d->cache, ix, xo);
     if (clipped) { /* (listed, not drawn) */
         r->stats.triangles_drawn--;
         r->count_only = 1;

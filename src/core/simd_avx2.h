@@ -59,6 +59,23 @@ SL_AVX2_FN __m256i sl_mask8(int m)
     return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(m), bit), bit);
 }
 
+/* The permute that packs the lanes of an 8-bit mask m to the front, in
+ * lane order (the lanes after them: any): for _mm256_permutevar8x32_*. */
+extern const uint64_t sl_compress_idx[256]; /* (cull_avx2.c) */
+SL_AVX2_FN __m256i sl_compress_perm8(int m)
+{
+    return _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(const void *)&sl_compress_idx[m]));
+}
+
+/* The byte mask of sl_rgb12_8's layout for the vector mask `lanes` (each
+ * lane all ones or all zeros). */
+SL_AVX2_FN __m256i sl_bytes12_8(__m256i lanes)
+{
+    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
+                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
+    return _mm256_shuffle_epi8(lanes, spread);
+}
+
 /* The bytes of v where mask is set into p[0..15] (a read-modify-write of
  * 16 bytes: the caller's own, within the row). */
 SL_AVX2_FN void sl_blend16(uint8_t *p, __m128i v, __m128i mask)
@@ -73,9 +90,7 @@ SL_AVX2_FN void sl_blend16(uint8_t *p, __m128i v, __m128i mask)
  * the row). */
 SL_AVX2_FN void sl_store12x2_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, __m256i lanes, int m)
 {
-    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
-                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
-    __m256i mask = _mm256_shuffle_epi8(lanes, spread);
+    __m256i mask = sl_bytes12_8(lanes);
     if (m & 15)
         sl_blend16(p, _mm256_castsi256_si128(rgb12), _mm256_castsi256_si128(mask));
     if (m >> 4)
@@ -88,12 +103,10 @@ SL_AVX2_FN void sl_store12x2_avx2(uint8_t *p, uint8_t *p4, __m256i rgb12, __m256
 SL_AVX2_FN void sl_store24x32_avx2(uint8_t *p, __m256i rgb12, __m256i lanes)
 {
     const __m256i perm6 = _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 3, 7); /* the two 12s together */
-    const __m256i spread = _mm256_setr_epi8(0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1,
-                                            0, 0, 0, 4, 4, 4, 8, 8, 8, 12, 12, 12, -1, -1, -1, -1);
     __m256i old = _mm256_loadu_si256((const __m256i *)(const void *)p);
     _mm256_storeu_si256((__m256i *)(void *)p,
                         _mm256_blendv_epi8(old, _mm256_permutevar8x32_epi32(rgb12, perm6),
-                                           _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(lanes, spread), perm6)));
+                                           _mm256_permutevar8x32_epi32(sl_bytes12_8(lanes), perm6)));
 }
 
 /* Pixels r | g << 8 | b << 16 in eight lanes (sl_rgb8_8's) in sl_rgb12_8's
