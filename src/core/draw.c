@@ -58,7 +58,9 @@ void sl_draw_flush(sl_draw *d)
     i = 0;
 #if SL_AVX2
     if (d->r->simd >= SL_SIMD_AVX2 && !d->sep_spec)
-        for (; i + 4 < b->nlit; i += 8) { /* eight at a time while more than four are left */
+        /* eight at a time while more than four are left (all of them when
+         * the records lack eye and n: sl_light4 reads them) */
+        for (; i + 4 < b->nlit || (d->hot && i < b->nlit); i += 8) {
             sl_xvertex *v8[8];
             for (l = 0; l < 8; l++)
                 v8[l] = b->lit[i + l < b->nlit ? i + l : b->nlit - 1];
@@ -146,11 +148,22 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
 }
 #endif
 
+/* sl_draw.hot: the corners' clip, eye and n, for a triangle drawn
+ * outside the batch (lit alone, or clipped). */
+static SL_NOINLINE void cold_corners(const sl_draw *d, sl_xvertex *const xo[3])
+{
+    sl_vertex_cold(d, xo[0]);
+    sl_vertex_cold(d, xo[1]);
+    sl_vertex_cold(d, xo[2]);
+}
+
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
     const sl_xvertex *xv[3];
     sl_vec3 flat[2];
+    if (d->hot)
+        cold_corners(d, xo);
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
@@ -180,6 +193,8 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s)
         sl_draw_plain(d, t, xo, s->back, s->box);
         return;
     }
+    if (d->hot)
+        cold_corners(d, xo);
     if (d->gouraud && !small)
         sl_vertex_light_corners(d, front, back, xo);
     for (c = 0; c < 3; c++) {
@@ -534,7 +549,7 @@ void sl_transform_range(const sl_draw *d, int first, int end)
         int piece = end - i < 256 ? end - i : 256;
         /* (the SSE2 stage writes the cull's copies as it goes) */
         int k0 = k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx,
-                                                 d->gy, d->cache) : i;
+                                                 d->gy, d->hot, d->cache) : i;
         for (; k < i + piece; k++)
             sl_vertex_transform(d, k, &d->cache[k]);
         cull_verts(d, k0, i + piece);
@@ -616,6 +631,13 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
         d.cache = (sl_xvertex *)r->scratch;
         if (sl_draw_by_jobs(&d))
             return SL_OK;
+#if SL_AVX2
+        /* Gouraud through the batch: the lighting reads eye and n from the
+         * mesh (sl_light8 only), the set-up only the window position and
+         * colour; the vertex stage writes no more */
+        d.hot = r->simd >= SL_SIMD_AVX2 && d.gouraud && d.plain && !d.tex && !d.sep_spec &&
+                sl_batch_usable(r) && sl_light4_usable(&r->env);
+#endif
         sl_transform_range(&d, 0, mesh->nverts);
     }
     if (d.cache) {

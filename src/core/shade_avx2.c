@@ -501,45 +501,39 @@ __attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r
 }
 
 /* Gouraud: the colour of one side of eight vertices lit with m (the
- * batch has no separate specular): light_vertex's, lane by lane. */
-AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *const v[8], int side)
+ * batch has no separate specular): light_vertex's, lane by lane, at their
+ * eye-space positions p and normals n. */
+AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *const v[8], int side,
+                         const __m256 p[3], const __m256 n[3])
 {
-    const float *base = (const float *)(const void *)d->cache;
-    const int stride = (int)(sizeof(sl_xvertex) / sizeof(float));
-    const int pe = (int)(offsetof(sl_xvertex, eye) / sizeof(float)), pn = (int)(offsetof(sl_xvertex, n) / sizeof(float));
-    __m256i idx = _mm256_mullo_epi32(_mm256_setr_epi32((int)(v[0] - d->cache), (int)(v[1] - d->cache),
-                                                       (int)(v[2] - d->cache), (int)(v[3] - d->cache),
-                                                       (int)(v[4] - d->cache), (int)(v[5] - d->cache),
-                                                       (int)(v[6] - d->cache), (int)(v[7] - d->cache)),
-                                     _mm256_set1_epi32(stride));
     __m256 c[3], sign = _mm256_set1_ps(side ? -0.0f : 0.0f);
     float out[3][8];
     v3x8 P, N;
     int l;
-    P.x = _mm256_i32gather_ps(base + pe, idx, 4);
-    P.y = _mm256_i32gather_ps(base + pe + 1, idx, 4);
-    P.z = _mm256_i32gather_ps(base + pe + 2, idx, 4);
-    N.x = _mm256_xor_ps(_mm256_i32gather_ps(base + pn, idx, 4), sign); /* the back: -N */
-    N.y = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 1, idx, 4), sign);
-    N.z = _mm256_xor_ps(_mm256_i32gather_ps(base + pn + 2, idx, 4), sign);
+    P.x = p[0];
+    P.y = p[1];
+    P.z = p[2];
+    N.x = _mm256_xor_ps(n[0], sign); /* the back: -N */
+    N.y = _mm256_xor_ps(n[1], sign);
+    N.z = _mm256_xor_ps(n[2], sign);
     phong_k pk;
     phong_k_init(&d->r->env, m, 0, 0, &pk);
     shade8(&pk, P, N, 255, c);
     _mm256_storeu_ps(out[0], c[0]);
     _mm256_storeu_ps(out[1], c[1]);
     _mm256_storeu_ps(out[2], c[2]);
-    for (l = 0; l < 8; l++) {
+    for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
         v[l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
-        v[l]->spec[side] = sl_v3(0.0f, 0.0f, 0.0f);
-    }
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl_material *front,
                                                      const sl_material *back, sl_xvertex *const v[8])
 {
-    light_side8(d, front, v, 0);
+    __m256 P[3], N[3];
+    sl_eye8_avx2(d, v, P, N); /* from the mesh: the records may not hold them */
+    light_side8(d, front, v, 0, P, N);
     if (d->two_sided)
-        light_side8(d, back, v, 1);
+        light_side8(d, back, v, 1, P, N);
 }
 
 /* shade.c's span_phong_sse2 eight fragments a step: the same operations

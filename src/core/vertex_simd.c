@@ -291,15 +291,16 @@ typedef char sl_ok_pad_then_lit[offsetof(sl_xvertex, win) + offsetof(sl_wvert, o
  * cv[0..7] (okm: the usable lanes; slow: lanes beyond the fast snap). */
 AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n, __m256 wx, __m256 wy,
                     __m256 wz, __m256 iw, __m256i code, __m256i X, __m256i Y, int okm, int slow,
-                    sl_xvertex *x, cull_vert *cv)
+                    int hot, sl_xvertex *x, cull_vert *cv)
 {
     const size_t step = sizeof(sl_xvertex) / sizeof(float);
     __m256i inside = _mm256_cmpeq_epi32(code, _mm256_setzero_si256()), okv, cvc;
     __m256 ny = _mm256_unpacklo_ps(n->y, n->z), nz = _mm256_unpackhi_ps(n->y, n->z); /* y0 z0 y1 z1 | y4 ..; y2 z2 .. */
     int k, coded;
+    quads8(&x[0].win.wx, step, wx, wy, wz, iw);
+    if (!hot) {
     quads8(&x[0].clip.x, step, c->x, c->y, c->z, c->w);
     quads8(&x[0].eye.x, step, e->x, e->y, e->z, n->x);
-    quads8(&x[0].win.wx, step, wx, wy, wz, iw);
     _mm_storel_pi((__m64 *)(void *)&x[0].n.y, _mm256_castps256_ps128(ny));
     _mm_storeh_pi((__m64 *)(void *)&x[1].n.y, _mm256_castps256_ps128(ny));
     _mm_storel_pi((__m64 *)(void *)&x[2].n.y, _mm256_castps256_ps128(nz));
@@ -308,6 +309,7 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
     _mm_storeh_pi((__m64 *)(void *)&x[5].n.y, _mm256_extractf128_ps(ny, 1));
     _mm_storel_pi((__m64 *)(void *)&x[6].n.y, _mm256_extractf128_ps(nz, 1));
     _mm_storeh_pi((__m64 *)(void *)&x[7].n.y, _mm256_extractf128_ps(nz, 1));
+    }
     pairs4(x, _mm256_castsi256_si128(X), _mm256_castsi256_si128(Y));
     pairs4(x + 4, _mm256_extracti128_si256(X, 1), _mm256_extracti128_si256(Y, 1));
     /* the cull's copy: the outcode, or for a vertex inside, NOT_OK when unusable */
@@ -356,12 +358,19 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
                                 _mm256_blendv_epi8(xs, cs, _mm256_cmpeq_epi32(f, _mm256_set1_epi32(2))));
         }
     }
-    for (slow &= ~coded; slow; slow &= slow - 1) { /* inside, beyond the fast snap's range */
-        float cl[4];
-        k = __builtin_ctz((unsigned)slow);
-        cl[0] = x[k].clip.x; cl[1] = x[k].clip.y; cl[2] = x[k].clip.z; cl[3] = x[k].clip.w;
-        sl_project_vertex(r, cl, &x[k].win);
-        sl_cull_vert_of(&cv[k], &x[k]);
+    if ((slow &= ~coded)) { /* inside, beyond the fast snap's range */
+        float cx[8], cy[8], cz[8], cw[8];
+        _mm256_storeu_ps(cx, c->x);
+        _mm256_storeu_ps(cy, c->y);
+        _mm256_storeu_ps(cz, c->z);
+        _mm256_storeu_ps(cw, c->w);
+        for (; slow; slow &= slow - 1) {
+            float cl[4];
+            k = __builtin_ctz((unsigned)slow);
+            cl[0] = cx[k]; cl[1] = cy[k]; cl[2] = cz[k]; cl[3] = cw[k];
+            sl_project_vertex(r, cl, &x[k].win);
+            sl_cull_vert_of(&cv[k], &x[k]);
+        }
     }
 }
 
@@ -381,18 +390,33 @@ AVX2_FN void soa8(const float *p, v8 *o)
     o->w = _mm256_setzero_ps();
 }
 
+/* sl_v3_normalize in eight lanes: 0 where the squared length is not a
+ * positive finite number. */
+AVX2_FN void normalize8(v8 *n)
+{
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(n->x, n->x), _mm256_mul_ps(n->y, n->y)),
+                                _mm256_mul_ps(n->z, n->z));
+    __m256 ok = _mm256_and_ps(_mm256_cmp_ps(len2, zero, _CMP_GT_OQ),
+                              _mm256_cmp_ps(len2, _mm256_set1_ps(INFINITY), _CMP_LT_OQ));
+    __m256 s = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_sqrt_ps(len2));
+    n->x = _mm256_and_ps(ok, _mm256_mul_ps(n->x, s));
+    n->y = _mm256_and_ps(ok, _mm256_mul_ps(n->y, s));
+    n->z = _mm256_and_ps(ok, _mm256_mul_ps(n->z, s));
+}
+
 /* transform4 in eight lanes: vertices i .. i+7, the positions and normals
  * loaded as rows by soa8; the results stored by store8. */
 __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer *r, const __m256 *mv,
                                                        const __m256 *nm, const __m256 *pj,
                                                        const sl_vec3 *pos, const sl_vec3 *nrm, float gx,
-                                                       float gy, sl_xvertex *o, cull_vert *cv)
+                                                       float gy, int hot, sl_xvertex *o, cull_vert *cv)
 {
     const sl_framebuffer *fb = r->fb;
     const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
     const __m256 sx = _mm256_set1_ps(0.5f * (float)fb->full_width), sy = _mm256_set1_ps(0.5f * (float)fb->full_height);
     const float *p = &pos->x, *n = &nrm->x;
-    __m256 len2, ok, s, gxw, gyw, fin, iw, wx, wy, wz, lim, nlim;
+    __m256 ok, gxw, gyw, fin, iw, wx, wy, wz, lim, nlim;
     __m256i code;
     v8 e, nn, c;
     int slow = 0, okm;
@@ -401,13 +425,7 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     e = mul8(mv, in.x, in.y, in.z, one);
     soa8(n, &in);
     nn = mul8(nm, in.x, in.y, in.z, zero);
-    /* sl_v3_normalize */
-    len2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nn.x, nn.x), _mm256_mul_ps(nn.y, nn.y)), _mm256_mul_ps(nn.z, nn.z));
-    ok = _mm256_and_ps(_mm256_cmp_ps(len2, zero, _CMP_GT_OQ), _mm256_cmp_ps(len2, _mm256_set1_ps(INFINITY), _CMP_LT_OQ));
-    s = _mm256_div_ps(one, _mm256_sqrt_ps(len2));
-    nn.x = _mm256_and_ps(ok, _mm256_mul_ps(nn.x, s));
-    nn.y = _mm256_and_ps(ok, _mm256_mul_ps(nn.y, s));
-    nn.z = _mm256_and_ps(ok, _mm256_mul_ps(nn.z, s));
+    normalize8(&nn);
     c = mul8(pj, e.x, e.y, e.z, e.w);
     /* sl_clip_outcode */
     gxw = _mm256_mul_ps(_mm256_set1_ps(gx), c.w);
@@ -436,13 +454,13 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     okm = _mm256_movemask_ps(ok);
     {
         __m256i X = snap8(wx, &slow), Y = snap8(wy, &slow);
-        store8(r, &c, &e, &nn, wx, wy, wz, iw, code, X, Y, okm, slow, o, cv);
+        store8(r, &c, &e, &nn, wx, wy, wz, iw, code, X, Y, okm, slow, hot, o, cv);
     }
 }
 
 /* Vertices [first, end) eight at a time; returns where it stopped. */
 __attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                          int first, int end, float gx, float gy, sl_xvertex *cache)
+                          int first, int end, float gx, float gy, int hot, sl_xvertex *cache)
 {
     cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
     __m256 m[3][16];
@@ -453,20 +471,61 @@ __attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_render
         m[2][k] = _mm256_set1_ps(r->proj.m[k]);
     }
     for (i = first; i < n; i += 8)
-        transform8(r, m[0], m[1], m[2], mesh->pos + i, mesh->nrm + i, gx, gy, cache + i, cv + i);
+        transform8(r, m[0], m[1], m[2], mesh->pos + i, mesh->nrm + i, gx, gy, hot, cache + i, cv + i);
     return n;
+}
+
+/* Eight vec3 of p at the lanes' indices i as x, y, z rows (gathers). */
+AVX2_FN void gather3_8(const sl_vec3 *p, __m256i i, v8 *o)
+{
+    const float *f = &p->x;
+    __m256i i3 = _mm256_add_epi32(_mm256_add_epi32(i, i), i);
+    o->x = _mm256_i32gather_ps(f, i3, 4);
+    o->y = _mm256_i32gather_ps(f + 1, i3, 4);
+    o->z = _mm256_i32gather_ps(f + 2, i3, 4);
+    o->w = _mm256_setzero_ps();
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xvertex *const v[8], __m256 P[3],
+                                                        __m256 N[3])
+{
+    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+    const __m256i idx = _mm256_setr_epi32((int)(v[0] - d->cache), (int)(v[1] - d->cache), (int)(v[2] - d->cache),
+                                          (int)(v[3] - d->cache), (int)(v[4] - d->cache), (int)(v[5] - d->cache),
+                                          (int)(v[6] - d->cache), (int)(v[7] - d->cache));
+    __m256 m[16];
+    v8 in, nn;
+    int k;
+    for (k = 0; k < 16; k++)
+        m[k] = _mm256_set1_ps(d->mv.m[k]);
+    gather3_8(d->mesh->pos, idx, &in); /* transform8's eye position */
+    P[0] = row8(m, 0, in.x, in.y, in.z, one);
+    P[1] = row8(m, 1, in.x, in.y, in.z, one);
+    P[2] = row8(m, 2, in.x, in.y, in.z, one);
+    for (k = 0; k < 16; k++)
+        m[k] = _mm256_set1_ps(d->nm.m[k]);
+    gather3_8(d->mesh->nrm, idx, &in); /* and its normal */
+    nn.x = row8(m, 0, in.x, in.y, in.z, zero);
+    nn.y = row8(m, 1, in.x, in.y, in.z, zero);
+    nn.z = row8(m, 2, in.x, in.y, in.z, zero);
+    normalize8(&nn);
+    N[0] = nn.x;
+    N[1] = nn.y;
+    N[2] = nn.z;
 }
 #endif
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      int first, int end, float gx, float gy, sl_xvertex *cache)
+                      int first, int end, float gx, float gy, int hot, sl_xvertex *cache)
 {
     int i, n = first + ((end - first) & ~3);
     cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
     mats mt;
 #if SL_AVX2
     if (r->simd >= SL_SIMD_AVX2) /* eight at a time, then four */
-        first = transform_avx2(r, mv, nm, mesh, first, end, gx, gy, cache);
+        first = transform_avx2(r, mv, nm, mesh, first, end, gx, gy, hot, cache);
+#else
+    (void)hot;
 #endif
     broadcast(mv, &mt.mv);
     broadcast(nm, &mt.nm);
@@ -479,9 +538,9 @@ int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
 #else
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      int first, int end, float gx, float gy, sl_xvertex *cache)
+                      int first, int end, float gx, float gy, int hot, sl_xvertex *cache)
 {
-    (void)r; (void)mv; (void)nm; (void)mesh; (void)end; (void)gx; (void)gy; (void)cache;
+    (void)r; (void)mv; (void)nm; (void)mesh; (void)end; (void)gx; (void)gy; (void)hot; (void)cache;
     return first;
 }
 
