@@ -423,9 +423,13 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
     v8 in;
     soa8(p, &in);
     e = mul8(mv, in.x, in.y, in.z, one);
-    soa8(n, &in);
-    nn = mul8(nm, in.x, in.y, in.z, zero);
-    normalize8(&nn);
+    if (!hot) { /* (left out of the records: the lighting makes its own) */
+        soa8(n, &in);
+        nn = mul8(nm, in.x, in.y, in.z, zero);
+        normalize8(&nn);
+    } else {
+        nn.x = nn.y = nn.z = nn.w = zero;
+    }
     c = mul8(pj, e.x, e.y, e.z, e.w);
     /* sl_clip_outcode */
     gxw = _mm256_mul_ps(_mm256_set1_ps(gx), c.w);
