@@ -148,22 +148,31 @@ static inline void batch_add(sl_draw *d, sl_xvertex *const xo[3], const sl_mater
 }
 #endif
 
+#if SL_AVX2
 /* sl_draw.hot: the corners' clip, eye and n, for a triangle drawn
- * outside the batch (lit alone, or clipped). */
+ * outside the batch (lit alone, or clipped): the vertex stage's values. */
 static SL_NOINLINE void cold_corners(const sl_draw *d, sl_xvertex *const xo[3])
 {
-    sl_vertex_cold(d, xo[0]);
-    sl_vertex_cold(d, xo[1]);
-    sl_vertex_cold(d, xo[2]);
+    int c;
+    for (c = 0; c < 3; c++) {
+        sl_xvertex x;
+        sl_vertex_transform(d, (int)(xo[c] - d->cache), &x);
+        xo[c]->clip = x.clip;
+        xo[c]->eye = x.eye;
+        xo[c]->n = x.n;
+    }
 }
+#endif
 
 void sl_draw_plain(sl_draw *d, int t, sl_xvertex *const xo[3], int back_face, const int64_t box[4])
 {
     const sl_material *front = sl_tri_material(d, t), *back = d->back ? d->back : front;
     const sl_xvertex *xv[3];
     sl_vec3 flat[2];
+#if SL_AVX2
     if (d->hot)
         cold_corners(d, xo);
+#endif
     xv[0] = xo[0];
     xv[1] = xo[1];
     xv[2] = xo[2];
@@ -193,8 +202,10 @@ void sl_draw_culled(sl_draw *d, int t, sl_xvertex *const xo[3], sl_setup *s)
         sl_draw_plain(d, t, xo, s->back, s->box);
         return;
     }
+#if SL_AVX2
     if (d->hot)
         cold_corners(d, xo);
+#endif
     if (d->gouraud && !small)
         sl_vertex_light_corners(d, front, back, xo);
     for (c = 0; c < 3; c++) {

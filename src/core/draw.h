@@ -256,8 +256,8 @@ typedef struct sl_draw {
     sl_batch *batch;        /* NULL, or where plain triangles wait (sl_batch_usable) */
     int hot;                /* 1: the cache's records lack clip, eye and n (Gouraud
                                through the AVX2 batch: its lighting takes them from the
-                               mesh, sl_eye8_avx2); sl_vertex_cold fills them in where
-                               a triangle leaves the batch's way */
+                               mesh, sl_eye8_avx2); a triangle that leaves the batch's
+                               way has them filled in (draw.c's cold_corners) */
 } sl_draw;
 
 /* The corners in cache of the triangle of indices ix. */
@@ -270,9 +270,6 @@ static inline void sl_cache_corners(sl_xvertex *cache, const uint32_t ix[3], sl_
 
 /* The vertex stage (vertex.c). */
 void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o);
-/* The clip position, eye-space position and normal of cached vertex o,
- * as sl_vertex_transform computes them (sl_draw.hot). */
-void sl_vertex_cold(const sl_draw *d, sl_xvertex *o);
 /* The three corners of triangle t: from the cache, or transformed into
  * local[]. */
 void sl_vertex_corners(const sl_draw *d, int t, sl_xvertex local[3], sl_xvertex *xv[3]);

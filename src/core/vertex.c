@@ -138,8 +138,7 @@ static void light_vertex(const sl_draw *d, const sl_material *m, sl_vec3 N, int 
     }
 }
 
-/* Vertex i's eye-space position and normal, and its clip position. */
-static void eye_clip(const sl_draw *d, int i, sl_xvertex *o)
+void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o)
 {
     sl_vec3 p = d->mesh->pos[i], n = d->mesh->nrm[i];
     sl_vec4 e = sl_mat4_mul_xyzw(&d->mv, p.x, p.y, p.z, 1.0f);
@@ -147,16 +146,6 @@ static void eye_clip(const sl_draw *d, int i, sl_xvertex *o)
     o->eye = sl_v3(e.x, e.y, e.z);
     o->n = sl_v3_normalize(sl_v3(ne.x, ne.y, ne.z));
     o->clip = sl_mat4_mul_xyzw(&d->r->proj, e.x, e.y, e.z, e.w);
-}
-
-void sl_vertex_cold(const sl_draw *d, sl_xvertex *o)
-{
-    eye_clip(d, (int)(o - d->cache), o);
-}
-
-void sl_vertex_transform(const sl_draw *d, int i, sl_xvertex *o)
-{
-    eye_clip(d, i, o);
     o->lit = NULL;
     {
         float c[4];
