@@ -195,6 +195,9 @@ typedef struct sl_renderer {
                                pixels for each (sl_renderer_set_simd) */
     const sl_jobs *jobs;    /* NULL (sl_renderer_init): one thread */
     int count_only;         /* internal: count the triangles, draw nothing */
+    int full_records;       /* internal: 1 keeps every field of each vertex's record in
+                               the scratch (what the probe reads after a render); 0 lets
+                               the AVX2 Gouraud batch leave clip, eye and n out */
     sl_render_stats stats;
 } sl_renderer;
 

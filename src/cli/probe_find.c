@@ -473,8 +473,10 @@ static int render_row(probe_ctx *c, const sl_render_opts *opts, sl_xvertex **xv,
         const sl_object *o = &s->objects[i];
         const sl_material *front = o->material >= 0 ? &s->materials[o->material] : NULL;
         const sl_material *back = o->back_material >= 0 ? &s->materials[o->back_material] : NULL;
-        if (xv)
+        if (xv) {
             sl_renderer_set_scratch(&r, xv[i], sl_scratch_bytes_for(o->mesh.nverts));
+            r.full_records = 1; /* the probe reads the records back */
+        }
         if (sl_draw_mesh(&r, &o->mesh, &o->model, front, back, &err) != SL_OK) {
             cli_print_error(&err);
             rc = EXIT_BAD_INPUT;

@@ -646,7 +646,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
         /* Gouraud through the batch: the lighting reads eye and n from the
          * mesh (sl_light8 only), the set-up only the window position and
          * colour; the vertex stage writes no more */
-        d.hot = r->simd >= SL_SIMD_AVX2 && d.gouraud && d.plain && !d.tex && !d.sep_spec &&
+        d.hot = r->simd >= SL_SIMD_AVX2 && !r->full_records && d.gouraud && d.plain && !d.tex && !d.sep_spec &&
                 sl_batch_usable(r) && sl_light4_usable(&r->env);
 #endif
         sl_transform_range(&d, 0, mesh->nverts);
