@@ -513,6 +513,14 @@ static void draw_batched(sl_draw *d)
 }
 #endif
 
+#if SL_SIMD
+/* 1 when draw_cached draws d's triangles through a batch (draw_batched). */
+static int draws_batched(const sl_draw *d)
+{
+    return (d->plain || d->r->opts.shading == SL_SHADE_PHONG) && !d->tex && sl_batch_usable(d->r);
+}
+#endif
+
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
  * reject and the back-face cull on the packed positions first, in one
  * tight loop, and only what survives goes on. */
@@ -524,7 +532,7 @@ static void draw_cached(sl_draw *d)
     sl_renderer *r = d->r;
     int t, cull = r->opts.cull_back;
 #if SL_SIMD
-    if ((d->plain || r->opts.shading == SL_SHADE_PHONG) && !d->tex && sl_batch_usable(r)) {
+    if (draws_batched(d)) {
         draw_batched(d);
         return;
     }
@@ -646,8 +654,8 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
         /* Gouraud through the batch: the lighting reads eye and n from the
          * mesh (sl_light8 only), the set-up only the window position and
          * colour; the vertex stage writes no more */
-        d.hot = r->simd >= SL_SIMD_AVX2 && !r->full_records && d.gouraud && d.plain && !d.tex && !d.sep_spec &&
-                sl_batch_usable(r) && sl_light4_usable(&r->env);
+        d.hot = r->simd >= SL_SIMD_AVX2 && !r->full_records && d.gouraud && d.plain && !d.sep_spec &&
+                sl_light4_usable(&r->env) && draws_batched(&d);
 #endif
         sl_transform_range(&d, 0, mesh->nverts);
     }

@@ -295,20 +295,20 @@ AVX2_FN void store8(const sl_renderer *r, const v8 *c, const v8 *e, const v8 *n,
 {
     const size_t step = sizeof(sl_xvertex) / sizeof(float);
     __m256i inside = _mm256_cmpeq_epi32(code, _mm256_setzero_si256()), okv, cvc;
-    __m256 ny = _mm256_unpacklo_ps(n->y, n->z), nz = _mm256_unpackhi_ps(n->y, n->z); /* y0 z0 y1 z1 | y4 ..; y2 z2 .. */
     int k, coded;
     quads8(&x[0].win.wx, step, wx, wy, wz, iw);
-    if (!hot) {
-    quads8(&x[0].clip.x, step, c->x, c->y, c->z, c->w);
-    quads8(&x[0].eye.x, step, e->x, e->y, e->z, n->x);
-    _mm_storel_pi((__m64 *)(void *)&x[0].n.y, _mm256_castps256_ps128(ny));
-    _mm_storeh_pi((__m64 *)(void *)&x[1].n.y, _mm256_castps256_ps128(ny));
-    _mm_storel_pi((__m64 *)(void *)&x[2].n.y, _mm256_castps256_ps128(nz));
-    _mm_storeh_pi((__m64 *)(void *)&x[3].n.y, _mm256_castps256_ps128(nz));
-    _mm_storel_pi((__m64 *)(void *)&x[4].n.y, _mm256_extractf128_ps(ny, 1));
-    _mm_storeh_pi((__m64 *)(void *)&x[5].n.y, _mm256_extractf128_ps(ny, 1));
-    _mm_storel_pi((__m64 *)(void *)&x[6].n.y, _mm256_extractf128_ps(nz, 1));
-    _mm_storeh_pi((__m64 *)(void *)&x[7].n.y, _mm256_extractf128_ps(nz, 1));
+    if (!hot) { /* (sl_draw.hot: the lighting makes its own eye and n, clip is not read) */
+        __m256 ny = _mm256_unpacklo_ps(n->y, n->z), nz = _mm256_unpackhi_ps(n->y, n->z); /* y0 z0 y1 z1 | y4 ..; y2 z2 .. */
+        quads8(&x[0].clip.x, step, c->x, c->y, c->z, c->w);
+        quads8(&x[0].eye.x, step, e->x, e->y, e->z, n->x);
+        _mm_storel_pi((__m64 *)(void *)&x[0].n.y, _mm256_castps256_ps128(ny));
+        _mm_storeh_pi((__m64 *)(void *)&x[1].n.y, _mm256_castps256_ps128(ny));
+        _mm_storel_pi((__m64 *)(void *)&x[2].n.y, _mm256_castps256_ps128(nz));
+        _mm_storeh_pi((__m64 *)(void *)&x[3].n.y, _mm256_castps256_ps128(nz));
+        _mm_storel_pi((__m64 *)(void *)&x[4].n.y, _mm256_extractf128_ps(ny, 1));
+        _mm_storeh_pi((__m64 *)(void *)&x[5].n.y, _mm256_extractf128_ps(ny, 1));
+        _mm_storel_pi((__m64 *)(void *)&x[6].n.y, _mm256_extractf128_ps(nz, 1));
+        _mm_storeh_pi((__m64 *)(void *)&x[7].n.y, _mm256_extractf128_ps(nz, 1));
     }
     pairs4(x, _mm256_castsi256_si128(X), _mm256_castsi256_si128(Y));
     pairs4(x + 4, _mm256_extracti128_si256(X, 1), _mm256_extracti128_si256(Y, 1));
