@@ -58,10 +58,8 @@ typedef struct sl_light_k {
 typedef struct sl_phong_k {
     __m256 amb[3];                /* Ke + (Ka*Ig + sum Ka*Ia) */
     sl_light_k l[SL_MAX_LIGHTS];
-    __m256d nd;                   /* the exponent, as doubles */
     float n;
-    int nlights, infinite, reflect, sep, vpow;
-    int lanes;                    /* the power in lanes: vpow, and n > 0 */
+    int nlights, infinite, reflect, sep;
 } sl_phong_k;
 #define SL_FRAGQ_GROUPS 8
 #define SL_FRAGQ_ROOM (8 * SL_FRAGQ_GROUPS + 16) /* up to 8 past the last group, 8 more read */

@@ -14,8 +14,10 @@
  *  - attenuation with a zero denominator saturates at 1e20, not infinity.
  */
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 #include "scanlit/light.h"
+#include "spec_pow.h"
 
 sl_material sl_material_default(void)
 {
@@ -44,15 +46,43 @@ sl_light sl_light_default(void)
     return l;
 }
 
+/* max(x,0)^n as 2^(n log2 x) in single precision (spec_pow.h: the steps
+ * and their error; the vector lanes of pow_simd.h repeat them). */
 float sl_spec_pow(float x, float n)
 {
+    float m, s, s2, t, k, f, q, scale;
+    int32_t e = 0;
+    uint32_t b;
     if (!(n > 0.0f))
         return 1.0f;            /* max(x,0)^0 = 1, including 0^0 */
     if (!(x > 0.0f))
         return 0.0f;            /* negative, zero or NaN base */
     if (x >= 1.0f)
         return 1.0f;            /* rounding can push a unit dot product past 1 */
-    return powf(x, n);
+    if (x < SL_POW_TINY) {      /* subnormal: made normal */
+        x *= SL_POW_TWO24;
+        e = -24;
+    }
+    memcpy(&b, &x, sizeof b);
+    e += (int32_t)(b >> 23) - 127;
+    b = (b & 0x7fffffu) | 0x3f800000u;
+    memcpy(&m, &b, sizeof m);   /* x = m 2^e, m in [1, 2) */
+    if (m > SL_POW_SQRT2) {
+        m *= 0.5f;
+        e += 1;
+    }
+    s = (m - 1.0f) / (m + 1.0f);
+    s2 = s * s;
+    t = n * ((float)e + s * (SL_POW_L1 + s2 * (SL_POW_L3 + s2 * (SL_POW_L5 + s2 * (SL_POW_L7 + s2 * SL_POW_L9)))));
+    if (!(t >= SL_POW_LOW))
+        return 0.0f;            /* under the least normal float */
+    k = (t + SL_POW_ROUND) - SL_POW_ROUND;
+    f = t - k;
+    q = 1.0f + f * (SL_POW_E1 + f * (SL_POW_E2 + f * (SL_POW_E3 + f * (SL_POW_E4 + f * (SL_POW_E5 +
+                    f * (SL_POW_E6 + f * SL_POW_E7))))));
+    b = (uint32_t)((int32_t)k + 127) << 23; /* 2^k */
+    memcpy(&scale, &b, sizeof scale);
+    return q * scale;
 }
 
 static sl_eye_light prepare_light(const sl_light *l, const sl_mat4 *view)

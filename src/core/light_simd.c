@@ -58,7 +58,7 @@ int sl_light4_usable(const sl_lighting *env)
 /* One light's terms added to the lanes' sums (light.c's light_terms with
  * w = 1: no attenuation, no spot). */
 SL_SPAN_LOOP void light4(const sl_lighting *env, const sl_eye_light *l, const sl_material *m, v3x4 P,
-                   v3x4 N, v3x4 V, int live, int vpow, v3x4 *amb, v3x4 *dif, v3x4 *spe)
+                   v3x4 N, v3x4 V, int live, v3x4 *amb, v3x4 *dif, v3x4 *spe)
 {
     float n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
     __m128 NdotL, lit, base, pw;
@@ -82,8 +82,7 @@ SL_SPAN_LOOP void light4(const sl_lighting *env, const sl_eye_light *l, const sl
     dif->y = _mm_add_ps(dif->y, _mm_mul_ps(_mm_set1_ps(m->kd.y * l->IL.y), lit));
     dif->z = _mm_add_ps(dif->z, _mm_mul_ps(_mm_set1_ps(m->kd.z * l->IL.z), lit));
     {
-        int front = _mm_movemask_ps(_mm_cmpgt_ps(NdotL, _mm_setzero_ps())) & live, k;
-        float b[4], p[4];
+        int front = _mm_movemask_ps(_mm_cmpgt_ps(NdotL, _mm_setzero_ps())) & live;
         if (!front || !((m->ks.x > 0.0f || m->ks.y > 0.0f || m->ks.z > 0.0f) &&
                         (l->Is.x > 0.0f || l->Is.y > 0.0f || l->Is.z > 0.0f)))
             return; /* f_i = 0, or Ks*Is = 0: nothing added */
@@ -101,14 +100,7 @@ SL_SPAN_LOOP void light4(const sl_lighting *env, const sl_eye_light *l, const sl
             H.z = _mm_add_ps(L.z, V.z);
             base = dot4(N, normalize4(H));
         }
-        if (vpow && n > 0.0f) { /* exact Phong: the power in lanes (pow_simd.h) */
-            pw = sl_pow4(base, n, sl_mask4(front));
-        } else { /* the scalar power of each lane: the portable loops' bytes */
-            _mm_storeu_ps(b, base);
-            for (k = 0; k < 4; k++)
-                p[k] = front >> k & 1 ? 1.0f * sl_spec_pow(b[k], n) : 0.0f;
-            pw = _mm_loadu_ps(p);
-        }
+        pw = sl_pow4(base, n, sl_mask4(front)); /* sl_spec_pow's bits */
         /* Ks*Is*max(R.V,0)^n: 0 in the lanes facing away (0 * ... is +0 there too) */
         spe->x = _mm_add_ps(spe->x, _mm_mul_ps(_mm_set1_ps(m->ks.x * l->Is.x), pw));
         spe->y = _mm_add_ps(spe->y, _mm_mul_ps(_mm_set1_ps(m->ks.y * l->Is.y), pw));
@@ -137,7 +129,7 @@ static void store_side(sl_xvertex *const v[4], int side, v3x4 c, v3x4 s)
 }
 
 void sl_shade4(const sl_lighting *env, const sl_material *m, int sep_spec, const __m128 p[3],
-               const __m128 n[3], int live, int vpow, __m128 col[3], __m128 sec[3])
+               const __m128 n[3], int live, __m128 col[3], __m128 sec[3])
 {
     v3x4 P, N, V, amb, dif, spe, c;
     int i;
@@ -156,7 +148,7 @@ void sl_shade4(const sl_lighting *env, const sl_material *m, int sep_spec, const
     amb = set3(sl_v3_mul(m->ka, env->global_ambient)); /* Ka*Ig */
     dif = spe = set3(sl_v3(0.0f, 0.0f, 0.0f));
     for (i = 0; i < env->nlights; i++)
-        light4(env, &env->light[i], m, P, N, V, live, vpow, &amb, &dif, &spe);
+        light4(env, &env->light[i], m, P, N, V, live, &amb, &dif, &spe);
     /* Ke + the sums, clamped: apart (primary, secondary) or together */
     c.x = _mm_add_ps(_mm_set1_ps(m->ke.x), amb.x);
     c.y = _mm_add_ps(_mm_set1_ps(m->ke.y), amb.y);
@@ -190,7 +182,7 @@ static void light_side(const sl_draw *d, const sl_material *m, sl_xvertex *const
         if (side) /* the back: -N */
             N[k] = _mm_xor_ps(N[k], _mm_set1_ps(-0.0f));
     }
-    sl_shade4(&d->r->env, m, d->sep_spec, P, N, 15, 0, col, sec);
+    sl_shade4(&d->r->env, m, d->sep_spec, P, N, 15, col, sec);
     c.x = col[0]; c.y = col[1]; c.z = col[2];
     s.x = sec[0]; s.y = sec[1]; s.z = sec[2];
     store_side(v, side, c, s);
@@ -247,7 +239,7 @@ void sl_flat4(const sl_draw *d, sl_batch *b, int k, const sl_material *m)
                                                           b->side[k + 3]), 31));
     for (c = 0; c < 3; c++) /* the back: -N */
         N[c] = _mm_xor_ps(N[c], side);
-    sl_shade4(&d->r->env, m, d->sep_spec, P, N, 15, 0, col, sec);
+    sl_shade4(&d->r->env, m, d->sep_spec, P, N, 15, col, sec);
     for (c = 0; c < 3; c++)
         _mm_storeu_ps(out[c], d->sep_spec ? _mm_add_ps(col[c], sec[c]) : col[c]);
     for (l = 0; l < 4; l++)

@@ -381,7 +381,7 @@ SL_SPAN_LOOP long phong_tiny(const sl_renderer *r, const group *q, int l, const 
                 P[k] = _mm_mul_ps(_mm_add_ps(pr, _mm_mul_ps(dq[k], xc[g])), inv);
                 N[k] = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(nr, _mm_mul_ps(dq[3 + k], xc[g])), inv), sign);
             }
-            sl_shade4(&r->env, m, sep, P, N, pm, sl_pow_in_lanes(r), c, sec);
+            sl_shade4(&r->env, m, sep, P, N, pm, c, sec);
             if (sep)
                 for (k = 0; k < 3; k++)
                     c[k] = _mm_add_ps(c[k], sec[k]);

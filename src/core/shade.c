@@ -46,7 +46,7 @@ static int span_phong_sse2(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, 
             P[k] = _mm_mul_ps(_mm_add_ps(qr[k], _mm_mul_ps(dq[k], xc)), inv);
             N[k] = _mm_mul_ps(_mm_mul_ps(_mm_add_ps(qr[3 + k], _mm_mul_ps(dq[3 + k], xc)), inv), sign);
         }
-        sl_shade4(&r->env, t->mat, t->sep_spec, P, N, m, sl_pow_in_lanes(r), c, sec);
+        sl_shade4(&r->env, t->mat, t->sep_spec, P, N, m, c, sec);
         if (t->sep_spec)
             for (k = 0; k < 3; k++)
                 c[k] = _mm_add_ps(c[k], sec[k]);

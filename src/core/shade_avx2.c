@@ -58,7 +58,7 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
 typedef sl_light_k light_k;
 typedef sl_phong_k phong_k;
 
-AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep, int vpow, phong_k *k)
+AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep, phong_k *k)
 {
     float a[3];
     int i;
@@ -66,13 +66,10 @@ AVX2_FN void phong_k_init(const sl_lighting *env, const sl_material *m, int sep,
     a[1] = m->ka.y * env->global_ambient.y;
     a[2] = m->ka.z * env->global_ambient.z;
     k->n = env->gl_shininess ? sl_clampf(m->n, 0.0f, 128.0f) : m->n;
-    k->nd = _mm256_set1_pd((double)k->n);
-    k->lanes = vpow && k->n > 0.0f;
     k->nlights = env->nlights;
     k->infinite = env->viewer == SL_VIEWER_INFINITE;
     k->reflect = env->form == SL_SPECULAR_REFLECT;
     k->sep = sep;
-    k->vpow = vpow;
     for (i = 0; i < env->nlights; i++) {
         const sl_eye_light *l = &env->light[i];
         light_k *o = &k->l[i];
@@ -162,17 +159,7 @@ AVX2_FN int light_stage(const phong_k *k, const light_k *l, v3x8 P, v3x8 N, v3x8
  * live are not written: what they add does not count). */
 AVX2_FN void spec_stage(const phong_k *k, const light_k *l, __m256 base, int front, v3x8 *spe)
 {
-    __m256 pw;
-    if (k->lanes) { /* exact Phong: the power in lanes (pow_simd.h); base is 0 out of front */
-        pw = sl_pow8_pos(base, k->nd);
-    } else { /* the scalar power of each lane: the bytes of the portable loops */
-        float b[8], p[8];
-        int i;
-        _mm256_storeu_ps(b, base);
-        for (i = 0; i < 8; i++)
-            p[i] = front >> i & 1 ? 1.0f * sl_spec_pow(b[i], k->n) : 0.0f;
-        pw = _mm256_loadu_ps(p);
-    }
+    __m256 pw = sl_pow8(base, k->n, sl_mask8(front)); /* sl_spec_pow's bits */
     spe->x = _mm256_add_ps(spe->x, _mm256_mul_ps(l->ksIs[0], pw));
     spe->y = _mm256_add_ps(spe->y, _mm256_mul_ps(l->ksIs[1], pw));
     spe->z = _mm256_add_ps(spe->z, _mm256_mul_ps(l->ksIs[2], pw));
@@ -347,7 +334,7 @@ __attribute__((target("avx2,popcnt"), noinline)) static void queue_material(cons
 {
     sl_phong_drain8(r, fq);
     fq->mat = m;
-    phong_k_init(&r->env, m, r->opts.separate_specular != 0, sl_pow_in_lanes(r), &fq->k);
+    phong_k_init(&r->env, m, r->opts.separate_specular != 0, &fq->k);
 }
 
 /* The fragments of lanes pm (xc, yc: their centres, the same yc in every
@@ -517,7 +504,7 @@ AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *con
     N.y = _mm256_xor_ps(n[1], sign);
     N.z = _mm256_xor_ps(n[2], sign);
     phong_k pk;
-    phong_k_init(&d->r->env, m, 0, 0, &pk);
+    phong_k_init(&d->r->env, m, 0, &pk);
     shade8(&pk, P, N, 255, c);
     _mm256_storeu_ps(out[0], c[0]);
     _mm256_storeu_ps(out[1], c[1]);
@@ -547,7 +534,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
     __m256 sign = _mm256_set1_ps(t->side ? -1.0f : 1.0f), zr = _mm256_set1_ps(s->zr), dz = _mm256_set1_ps(s->dz);
     int k, x, width = r->fb->full_width;
     phong_k pk;
-    phong_k_init(&r->env, t->mat, t->sep_spec, sl_pow_in_lanes(r), &pk);
+    phong_k_init(&r->env, t->mat, t->sep_spec, &pk);
     for (k = 0; k < 6; k++) {
         qr[k] = _mm256_set1_ps(t->vary[k].a0 + t->vary[k].dy * y);
         dq[k] = _mm256_set1_ps(t->vary[k].dx);

@@ -231,12 +231,11 @@ int sl_light4_usable(const sl_lighting *env);
 /* The illumination equation at four points P with normals N (not yet
  * normalized) in four lanes (light_simd.c): sl_illuminate and
  * sl_terms_primary/secondary (sep_spec) or sl_terms_sum, the same
- * operations lane by lane; the power only in the lanes of mask live:
- * sl_spec_pow's of each lane, or with vpow (exact Phong only) the vector
- * power of pow_simd.h.  Lights with attenuation or a spot are not for it
+ * operations lane by lane, the power (pow_simd.h's sl_pow4) only in the
+ * lanes of mask live.  Lights with attenuation or a spot are not for it
  * (sl_light4_usable). */
 void sl_shade4(const sl_lighting *env, const sl_material *m, int sep_spec, const __m128 P[3],
-               const __m128 N[3], int live, int vpow, __m128 col[3], __m128 sec[3]);
+               const __m128 N[3], int live, __m128 col[3], __m128 sec[3]);
 
 #endif
 #endif
