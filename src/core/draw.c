@@ -57,15 +57,13 @@ void sl_draw_flush(sl_draw *d)
         return;
     i = 0;
 #if SL_AVX2
-    if (d->r->simd >= SL_SIMD_AVX2 && !d->sep_spec)
+    if (d->r->simd >= SL_SIMD_AVX2 && !d->sep_spec) {
         /* eight at a time while more than four are left (all of them when
          * the records lack eye and n: sl_light4 reads them) */
-        for (; i + 4 < b->nlit || (d->hot && i < b->nlit); i += 8) {
-            sl_xvertex *v8[8];
-            for (l = 0; l < 8; l++)
-                v8[l] = b->lit[i + l < b->nlit ? i + l : b->nlit - 1];
-            sl_light8(d, b->front, b->back, v8);
-        }
+        i = d->hot ? b->nlit : (b->nlit + 3) / 8 * 8;
+        i = i < b->nlit ? i : b->nlit;
+        sl_light8_list(d, b->front, b->back, b->lit, i);
+    }
 #endif
     for (; i < b->nlit; i += 4) { /* four at a time, the last repeated */
         for (l = 0; l < 4; l++)

@@ -123,7 +123,7 @@ void sl_cull8_front_avx2(const cull_vert *cv, const uint32_t *ix, unsigned *fron
  * shown, its flat colour or material; the corners still to light, all
  * with one material pair.  They are drawn in the order they came, so the
  * bytes are those of one at a time. */
-#define SL_BATCH 32
+#define SL_BATCH 128
 /* Room for eight more: sl_batch_put8 stores a cull's eight lanes at once
  * while fewer than SL_BATCH wait; the flush takes SL_BATCH and carries the
  * rest over (sl_batch_carry). */
@@ -210,6 +210,11 @@ void sl_light4(const struct sl_draw *d, const sl_material *front, const sl_mater
 /* sl_light4 for eight vertices (shade_avx2.c; no separate specular). */
 void sl_light8(const struct sl_draw *d, const sl_material *front, const sl_material *back,
                sl_xvertex *const v[8]);
+/* sl_light8 of v[0 .. n-1] (the last repeated to fill a group of eight),
+ * up to SL_LIGHT_GROUPS groups at once, stage by stage. */
+#define SL_LIGHT_GROUPS 8
+void sl_light8_list(const struct sl_draw *d, const sl_material *front, const sl_material *back,
+                    sl_xvertex *const *v, int n);
 #endif
 /* Flat: the colours of the batch's triangles k .. k+3, all of material m
  * (light_simd.c; the same colours as sl_flat_color). */

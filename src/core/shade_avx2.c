@@ -523,6 +523,79 @@ __attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl
         light_side8(d, back, v, 1, P, N);
 }
 
+/* shade8 of groups 0..G-1 of eight vertices (P[g], N[g], every lane
+ * live), stage by stage as shade_groups, so that their chains overlap:
+ * the colours c[g]. */
+AVX2_FN void shade_vertex_groups(const phong_k *k, const v3x8 *P, const v3x8 *Nin, int G, __m256 (*c)[3])
+{
+    const __m256 zero = _mm256_setzero_ps();
+    v3x8 V[SL_LIGHT_GROUPS], N[SL_LIGHT_GROUPS], dif[SL_LIGHT_GROUPS], spe[SL_LIGHT_GROUPS];
+    __m256 base[SL_LIGHT_GROUPS];
+    int front[SL_LIGHT_GROUPS], g, i;
+    for (g = 0; g < G; g++) {
+        V[g] = view8(k, P[g]);
+        N[g] = normalize8(Nin[g]);
+        dif[g].x = dif[g].y = dif[g].z = zero;
+        spe[g].x = spe[g].y = spe[g].z = zero;
+    }
+    for (i = 0; i < k->nlights; i++) {
+        for (g = 0; g < G; g++) {
+            base[g] = zero;
+            front[g] = light_stage(k, &k->l[i], P[g], N[g], V[g], 255, &dif[g], &base[g]);
+        }
+        for (g = 0; g < G; g++)
+            if (front[g])
+                spec_stage(k, &k->l[i], base[g], front[g], &spe[g]);
+    }
+    for (g = 0; g < G; g++)
+        colour8(k, dif[g], spe[g], c[g]);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, const sl_material *front,
+                                                          const sl_material *back, sl_xvertex *const *v, int n)
+{
+    const __m256 sign = _mm256_set1_ps(-0.0f);
+    phong_k pk[2];
+    int i, sides = d->two_sided ? 2 : 1;
+    if (n <= 0)
+        return;
+    phong_k_init(&d->r->env, front, 0, &pk[0]);
+    if (d->two_sided)
+        phong_k_init(&d->r->env, back, 0, &pk[1]);
+    for (i = 0; i < n; i += 8 * SL_LIGHT_GROUPS) {
+        sl_xvertex *vg[SL_LIGHT_GROUPS][8];
+        v3x8 P[SL_LIGHT_GROUPS], N[SL_LIGHT_GROUPS], Ns[SL_LIGHT_GROUPS];
+        __m256 c[SL_LIGHT_GROUPS][3];
+        int G = (n - i + 7) / 8, g, l, side;
+        G = G < SL_LIGHT_GROUPS ? G : SL_LIGHT_GROUPS;
+        for (g = 0; g < G; g++) { /* from the mesh: the records may not hold eye and n */
+            __m256 p[3], q[3];
+            for (l = 0; l < 8; l++)
+                vg[g][l] = v[i + 8 * g + l < n ? i + 8 * g + l : n - 1];
+            sl_eye8_avx2(d, vg[g], p, q);
+            P[g].x = p[0]; P[g].y = p[1]; P[g].z = p[2];
+            N[g].x = q[0]; N[g].y = q[1]; N[g].z = q[2];
+        }
+        for (side = 0; side < sides; side++) {
+            for (g = 0; g < G; g++) { /* the back: -N */
+                __m256 s = side ? sign : _mm256_setzero_ps();
+                Ns[g].x = _mm256_xor_ps(N[g].x, s);
+                Ns[g].y = _mm256_xor_ps(N[g].y, s);
+                Ns[g].z = _mm256_xor_ps(N[g].z, s);
+            }
+            shade_vertex_groups(&pk[side], P, Ns, G, c);
+            for (g = 0; g < G; g++) {
+                float out[3][8];
+                _mm256_storeu_ps(out[0], c[g][0]);
+                _mm256_storeu_ps(out[1], c[g][1]);
+                _mm256_storeu_ps(out[2], c[g][2]);
+                for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
+                    vg[g][l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
+            }
+        }
+    }
+}
+
 /* shade.c's span_phong_sse2 eight fragments a step: the same operations
  * in each lane, the equation by shade8.  Returns where it stopped (the
  * row's last seven columns are the four-lane and scalar loops'). */
