@@ -597,15 +597,22 @@ __attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, con
 }
 
 /* shade.c's span_phong_sse2 eight fragments a step: the same operations
- * in each lane, the equation by shade8.  Returns where it stopped (the
- * row's last seven columns are the four-lane and scalar loops'). */
+ * in each lane, the equation by shade_groups (shade8's, up to
+ * SL_FRAGQ_GROUPS steps stage by stage, so that their dependency chains
+ * overlap; the depth of a step is written when it is tested, its pixels
+ * after).  Returns where it stopped (the row's last seven columns are the
+ * four-lane and scalar loops'). */
 __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, const sl_tri *t, sl_span *s,
                                                              int xl, int xr, float y)
 {
     const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
     __m256 qr[6], dq[6], wr = _mm256_set1_ps(t->w.a0 + t->w.dy * y), dw = _mm256_set1_ps(t->w.dx);
     __m256 sign = _mm256_set1_ps(t->side ? -1.0f : 1.0f), zr = _mm256_set1_ps(s->zr), dz = _mm256_set1_ps(s->dz);
-    int k, x, width = r->fb->full_width;
+    float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the steps waiting */
+    const float *const v[6] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5]};
+    int live[SL_FRAGQ_GROUPS], at[SL_FRAGQ_GROUPS], G = 0;
+    __m256i px[SL_FRAGQ_GROUPS];
+    int k, x, g, width = r->fb->full_width;
     phong_k pk;
     phong_k_init(&r->env, t->mat, t->sep_spec, &pk);
     for (k = 0; k < 6; k++) {
@@ -613,8 +620,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         dq[k] = _mm256_set1_ps(t->vary[k].dx);
     }
     for (x = xl; x <= xr && x + 7 < width; x += 8) {
-        __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes), inv, c[3], z, old, pass;
-        v3x8 P, N;
+        __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes), inv, z, old, pass;
         int m;
         /* the depth test: sl_span_z, clamped, "less"; the span's last step
          * only in its columns (the row holds all eight) */
@@ -628,14 +634,24 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
         inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(wr, _mm256_mul_ps(dw, xc)));
         /* P = (P/w) w, N = ((N/w) w) sign */
-        P.x = _mm256_mul_ps(_mm256_add_ps(qr[0], _mm256_mul_ps(dq[0], xc)), inv);
-        P.y = _mm256_mul_ps(_mm256_add_ps(qr[1], _mm256_mul_ps(dq[1], xc)), inv);
-        P.z = _mm256_mul_ps(_mm256_add_ps(qr[2], _mm256_mul_ps(dq[2], xc)), inv);
-        N.x = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[3], _mm256_mul_ps(dq[3], xc)), inv), sign);
-        N.y = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[4], _mm256_mul_ps(dq[4], xc)), inv), sign);
-        N.z = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[5], _mm256_mul_ps(dq[5], xc)), inv), sign);
-        shade8(&pk, P, N, m, c);
-        sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
+        for (k = 0; k < 3; k++)
+            _mm256_storeu_ps(buf[k] + 8 * G, _mm256_mul_ps(_mm256_add_ps(qr[k], _mm256_mul_ps(dq[k], xc)), inv));
+        for (k = 3; k < 6; k++)
+            _mm256_storeu_ps(buf[k] + 8 * G,
+                             _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(qr[k], _mm256_mul_ps(dq[k], xc)), inv), sign));
+        live[G] = m;
+        at[G] = x;
+        if (++G == SL_FRAGQ_GROUPS) {
+            shade_groups(&pk, v, live, G, px);
+            for (g = 0; g < G; g++)
+                sl_store24_avx2(s->crow + 3 * (size_t)at[g], s->crow + 3 * (size_t)at[g] + 12, px[g], live[g]);
+            G = 0;
+        }
+    }
+    if (G) {
+        shade_groups(&pk, v, live, G, px);
+        for (g = 0; g < G; g++)
+            sl_store24_avx2(s->crow + 3 * (size_t)at[g], s->crow + 3 * (size_t)at[g] + 12, px[g], live[g]);
     }
     return x;
 }
