@@ -211,8 +211,7 @@ void sl_light4(const struct sl_draw *d, const sl_material *front, const sl_mater
 void sl_light8(const struct sl_draw *d, const sl_material *front, const sl_material *back,
                sl_xvertex *const v[8]);
 /* sl_light8 of v[0 .. n-1] (the last repeated to fill a group of eight),
- * up to SL_LIGHT_GROUPS groups at once, stage by stage. */
-#define SL_LIGHT_GROUPS 8
+ * several groups at once, stage by stage. */
 void sl_light8_list(const struct sl_draw *d, const sl_material *front, const sl_material *back,
                     sl_xvertex *const *v, int n);
 #endif

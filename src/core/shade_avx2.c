@@ -1,16 +1,16 @@
-/* shade_avx2.c — exact Phong's tiny triangles eight fragments at a time
- * (AVX2, chosen at run time: sl_renderer.simd = SL_SIMD_AVX2).
+/* shade_avx2.c — the illumination equation eight lanes at a time (AVX2,
+ * chosen at run time: sl_renderer.simd = SL_SIMD_AVX2): exact Phong's
+ * tiny triangles and spans, and Gouraud's vertices.
  *
  * raster_batch.c's phong_tiny draws a tiny triangle as four-column groups
  * and evaluates the equation in four lanes (sl_shade4).  Here a step is a
  * 4x2 stamp (boxes at most four columns wide) or 8x1 (up to eight), and
  * the passing fragments wait on a queue, whose groups of eight are
- * shaded SL_FRAGQ_GROUPS at a time by shade_groups, stage by stage (a
- * span's steps by shade8, one at a time): sl_illuminate's operations in
- * the same order in each lane, IEEE single precision, no fused
- * multiply-add, the power in lanes for exact Phong (pow_simd.h) and the
- * scalar power of each lane otherwise.  The bytes are those of the scalar
- * span loop.
+ * shaded SL_FRAGQ_GROUPS at a time by equation_groups, stage by stage (a
+ * span's steps, and the vertices of a batch, likewise):
+ * sl_illuminate's operations in the same order in each lane, IEEE single
+ * precision, no fused multiply-add, the power in lanes (pow_simd.h, the
+ * scalar power's bits).  The bytes are those of the scalar loops.
  */
 #include <stddef.h>
 #include <string.h>
@@ -54,7 +54,7 @@ AVX2_FN v3x8 set3_8(sl_vec3 v)
  * (batch.h's sl_phong_k), made once a span, a material's fragments on the
  * queue or eight vertices (the loops' stores through byte pointers would
  * make the compiler read them again every step).  The ambient sum is the
- * same in every lane, so it is added up here, in shade8's order. */
+ * same in every lane, so it is added up here, in equation_groups' order. */
 typedef sl_light_k light_k;
 typedef sl_phong_k phong_k;
 
@@ -179,30 +179,15 @@ AVX2_FN void colour8(const phong_k *k, v3x8 dif, v3x8 spe, __m256 c[3])
     }
 }
 
-/* sl_shade4 in eight lanes: the colour (sl_terms_color) at P, N. */
-AVX2_FN void shade8(const phong_k *k, v3x8 P, v3x8 N, int live, __m256 c[3])
-{
-    v3x8 V = view8(k, P), dif, spe;
-    int i;
-    N = normalize8(N);
-    dif = spe = set3_8(sl_v3(0.0f, 0.0f, 0.0f));
-    for (i = 0; i < k->nlights; i++) {
-        __m256 base = _mm256_setzero_ps();
-        int front = light_stage(k, &k->l[i], P, N, V, live, &dif, &base);
-        if (front)
-            spec_stage(k, &k->l[i], base, front, &spe);
-    }
-    colour8(k, dif, spe, c);
-}
-
 /* ---- the equation over groups of eight, stage by stage -----------------
- * shade8 is one long dependency chain a group (three normalizations, the
- * power: a few hundred cycles), longer than the processor's window holds
- * of the next group, so one group at a time runs at the chain's latency.
- * shade_groups takes up to SL_FRAGQ_GROUPS groups and runs each stage over
- * all of them before the next, so that their chains overlap.  Each lane
- * goes through shade8's operations in the same order (the ambient sum,
- * the same in every lane, once for all), so the bytes are shade8's. */
+ * The equation for one group of eight is one long dependency chain (three
+ * normalizations, the power: a few hundred cycles), longer than the
+ * processor's window holds of the next group, so one group at a time runs
+ * at the chain's latency.  equation_groups takes up to SL_FRAGQ_GROUPS
+ * groups and runs each stage over all of them before the next, so that
+ * their chains overlap.  Each lane goes through sl_shade4's operations in
+ * the same order (the ambient sum, the same in every lane, once for all),
+ * so the bytes are the four-lane loops'. */
 
 AVX2_FN v3x8 load3_8(const float *const v[6], int k, int g)
 {
@@ -213,10 +198,11 @@ AVX2_FN v3x8 load3_8(const float *const v[6], int k, int g)
     return o;
 }
 
-/* The pixels (sl_rgb8_8) of groups 0..G-1 in px[g]: P, N of group g at
- * v[k] + 8 g, live[g] its lanes. */
-AVX2_FN void shade_groups(const phong_k *k, const float *const v[6], const int *live, int G,
-                          __m256i *px)
+/* The colours (sl_terms_color) of groups 0..G-1: P, N (not yet
+ * normalized) of group g at v[k] + 8 g, live[g] its lanes; as pixels
+ * (sl_rgb8_8) in px[g], or with px NULL as colours in c[g]. */
+AVX2_FN void equation_groups(const phong_k *k, const float *const v[6], const int *live, int G,
+                             __m256i *px, __m256 (*c)[3])
 {
     const __m256 zero = _mm256_setzero_ps();
     const v3x8 V0 = set3_8(sl_v3(0.0f, 0.0f, 1.0f)); /* the infinite viewer's, every group's */
@@ -246,9 +232,10 @@ AVX2_FN void shade_groups(const phong_k *k, const float *const v[6], const int *
                 spec_stage(k, &k->l[i], base[g], front[g], &spe[g]);
     }
     for (g = 0; g < G; g++) {
-        __m256 c[3];
-        colour8(k, dif[g], spe[g], c);
-        px[g] = sl_rgb8_8(c[0], c[1], c[2]);
+        __m256 cg[3];
+        colour8(k, dif[g], spe[g], px ? cg : c[g]);
+        if (px)
+            px[g] = sl_rgb8_8(cg[0], cg[1], cg[2]);
     }
 }
 
@@ -288,7 +275,7 @@ __attribute__((target("avx2,popcnt"), noinline)) static void shade_queued(const 
     int live[SL_FRAGQ_GROUPS], G = (count + 7) / 8, g, k;
     for (g = 0; g < G; g++)
         live[g] = count - 8 * g >= 8 ? 255 : (1 << (count - 8 * g)) - 1;
-    shade_groups(&fq->k, v, live, G, pg);
+    equation_groups(&fq->k, v, live, G, pg, NULL);
     for (g = 0; g < count / 8; g++) /* a whole group's straight from the lanes */
         store8_px(color, fq->off + 8 * g, pg[g]);
     if (count & 7) {
@@ -487,74 +474,17 @@ __attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r
     return fragments;
 }
 
-/* Gouraud: the colour of one side of eight vertices lit with m (the
- * batch has no separate specular): light_vertex's, lane by lane, at their
- * eye-space positions p and normals n. */
-AVX2_FN void light_side8(const sl_draw *d, const sl_material *m, sl_xvertex *const v[8], int side,
-                         const __m256 p[3], const __m256 n[3])
-{
-    __m256 c[3], sign = _mm256_set1_ps(side ? -0.0f : 0.0f);
-    float out[3][8];
-    v3x8 P, N;
-    int l;
-    P.x = p[0];
-    P.y = p[1];
-    P.z = p[2];
-    N.x = _mm256_xor_ps(n[0], sign); /* the back: -N */
-    N.y = _mm256_xor_ps(n[1], sign);
-    N.z = _mm256_xor_ps(n[2], sign);
-    phong_k pk;
-    phong_k_init(&d->r->env, m, 0, &pk);
-    shade8(&pk, P, N, 255, c);
-    _mm256_storeu_ps(out[0], c[0]);
-    _mm256_storeu_ps(out[1], c[1]);
-    _mm256_storeu_ps(out[2], c[2]);
-    for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
-        v[l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
-}
-
-__attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl_material *front,
-                                                     const sl_material *back, sl_xvertex *const v[8])
-{
-    __m256 P[3], N[3];
-    sl_eye8_avx2(d, v, P, N); /* from the mesh: the records may not hold them */
-    light_side8(d, front, v, 0, P, N);
-    if (d->two_sided)
-        light_side8(d, back, v, 1, P, N);
-}
-
-/* shade8 of groups 0..G-1 of eight vertices (P[g], N[g], every lane
- * live), stage by stage as shade_groups, so that their chains overlap:
- * the colours c[g]. */
-AVX2_FN void shade_vertex_groups(const phong_k *k, const v3x8 *P, const v3x8 *Nin, int G, __m256 (*c)[3])
-{
-    const __m256 zero = _mm256_setzero_ps();
-    v3x8 V[SL_LIGHT_GROUPS], N[SL_LIGHT_GROUPS], dif[SL_LIGHT_GROUPS], spe[SL_LIGHT_GROUPS];
-    __m256 base[SL_LIGHT_GROUPS];
-    int front[SL_LIGHT_GROUPS], g, i;
-    for (g = 0; g < G; g++) {
-        V[g] = view8(k, P[g]);
-        N[g] = normalize8(Nin[g]);
-        dif[g].x = dif[g].y = dif[g].z = zero;
-        spe[g].x = spe[g].y = spe[g].z = zero;
-    }
-    for (i = 0; i < k->nlights; i++) {
-        for (g = 0; g < G; g++) {
-            base[g] = zero;
-            front[g] = light_stage(k, &k->l[i], P[g], N[g], V[g], 255, &dif[g], &base[g]);
-        }
-        for (g = 0; g < G; g++)
-            if (front[g])
-                spec_stage(k, &k->l[i], base[g], front[g], &spe[g]);
-    }
-    for (g = 0; g < G; g++)
-        colour8(k, dif[g], spe[g], c[g]);
-}
-
+/* Gouraud (the batch has no separate specular): light_vertex's colours,
+ * lane by lane, at the eye-space positions and normals computed again
+ * from the mesh (the records may not hold them), eight vertices a group
+ * and up to SL_FRAGQ_GROUPS groups at once (equation_groups). */
 __attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, const sl_material *front,
                                                           const sl_material *back, sl_xvertex *const *v, int n)
 {
     const __m256 sign = _mm256_set1_ps(-0.0f);
+    float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the groups */
+    const float *const pn[6] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5]};
+    const int live[SL_FRAGQ_GROUPS] = {255, 255, 255, 255, 255, 255, 255, 255};
     phong_k pk[2];
     int i, sides = d->two_sided ? 2 : 1;
     if (n <= 0)
@@ -562,33 +492,28 @@ __attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, con
     phong_k_init(&d->r->env, front, 0, &pk[0]);
     if (d->two_sided)
         phong_k_init(&d->r->env, back, 0, &pk[1]);
-    for (i = 0; i < n; i += 8 * SL_LIGHT_GROUPS) {
-        sl_xvertex *vg[SL_LIGHT_GROUPS][8];
-        v3x8 P[SL_LIGHT_GROUPS], N[SL_LIGHT_GROUPS], Ns[SL_LIGHT_GROUPS];
-        __m256 c[SL_LIGHT_GROUPS][3];
-        int G = (n - i + 7) / 8, g, l, side;
-        G = G < SL_LIGHT_GROUPS ? G : SL_LIGHT_GROUPS;
-        for (g = 0; g < G; g++) { /* from the mesh: the records may not hold eye and n */
-            __m256 p[3], q[3];
+    for (i = 0; i < n; i += 8 * SL_FRAGQ_GROUPS) {
+        sl_xvertex *vg[SL_FRAGQ_GROUPS][8];
+        __m256 N[SL_FRAGQ_GROUPS][3], c[SL_FRAGQ_GROUPS][3];
+        int G = (n - i + 7) / 8, g, l, k, side;
+        G = G < SL_FRAGQ_GROUPS ? G : SL_FRAGQ_GROUPS;
+        for (g = 0; g < G; g++) {
+            __m256 P[3];
             for (l = 0; l < 8; l++)
                 vg[g][l] = v[i + 8 * g + l < n ? i + 8 * g + l : n - 1];
-            sl_eye8_avx2(d, vg[g], p, q);
-            P[g].x = p[0]; P[g].y = p[1]; P[g].z = p[2];
-            N[g].x = q[0]; N[g].y = q[1]; N[g].z = q[2];
+            sl_eye8_avx2(d, vg[g], P, N[g]);
+            for (k = 0; k < 3; k++)
+                _mm256_storeu_ps(buf[k] + 8 * g, P[k]);
         }
         for (side = 0; side < sides; side++) {
-            for (g = 0; g < G; g++) { /* the back: -N */
-                __m256 s = side ? sign : _mm256_setzero_ps();
-                Ns[g].x = _mm256_xor_ps(N[g].x, s);
-                Ns[g].y = _mm256_xor_ps(N[g].y, s);
-                Ns[g].z = _mm256_xor_ps(N[g].z, s);
-            }
-            shade_vertex_groups(&pk[side], P, Ns, G, c);
+            for (g = 0; g < G; g++) /* the back: -N */
+                for (k = 0; k < 3; k++)
+                    _mm256_storeu_ps(buf[3 + k] + 8 * g, side ? _mm256_xor_ps(N[g][k], sign) : N[g][k]);
+            equation_groups(&pk[side], pn, live, G, NULL, c);
             for (g = 0; g < G; g++) {
                 float out[3][8];
-                _mm256_storeu_ps(out[0], c[g][0]);
-                _mm256_storeu_ps(out[1], c[g][1]);
-                _mm256_storeu_ps(out[2], c[g][2]);
+                for (k = 0; k < 3; k++)
+                    _mm256_storeu_ps(out[k], c[g][k]);
                 for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
                     vg[g][l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
             }
@@ -596,11 +521,29 @@ __attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, con
     }
 }
 
+__attribute__((target("avx2,popcnt"))) void sl_light8(const sl_draw *d, const sl_material *front,
+                                                     const sl_material *back, sl_xvertex *const v[8])
+{
+    sl_light8_list(d, front, back, v, 8);
+}
+
+/* Steps 0..G-1 of a span shaded (P, N at v[k] + 8 g, live[g] their
+ * lanes) and their pixels written at columns at[g] of crow. */
+AVX2_FN void span_groups(const phong_k *k, const float *const v[6], const int *live, const int *at, int G,
+                         uint8_t *crow)
+{
+    __m256i px[SL_FRAGQ_GROUPS];
+    int g;
+    equation_groups(k, v, live, G, px, NULL);
+    for (g = 0; g < G; g++)
+        sl_store24_avx2(crow + 3 * (size_t)at[g], crow + 3 * (size_t)at[g] + 12, px[g], live[g]);
+}
+
 /* shade.c's span_phong_sse2 eight fragments a step: the same operations
- * in each lane, the equation by shade_groups (shade8's, up to
- * SL_FRAGQ_GROUPS steps stage by stage, so that their dependency chains
- * overlap; the depth of a step is written when it is tested, its pixels
- * after).  Returns where it stopped (the row's last seven columns are the
+ * in each lane, the equation for up to SL_FRAGQ_GROUPS steps at once,
+ * stage by stage, so that their dependency chains overlap (span_groups;
+ * the depth of a step is written when it is tested, its pixels after).
+ * Returns where it stopped (the row's last seven columns are the
  * four-lane and scalar loops'). */
 __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, const sl_tri *t, sl_span *s,
                                                              int xl, int xr, float y)
@@ -611,8 +554,7 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
     float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the steps waiting */
     const float *const v[6] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5]};
     int live[SL_FRAGQ_GROUPS], at[SL_FRAGQ_GROUPS], G = 0;
-    __m256i px[SL_FRAGQ_GROUPS];
-    int k, x, g, width = r->fb->full_width;
+    int k, x, width = r->fb->full_width;
     phong_k pk;
     phong_k_init(&r->env, t->mat, t->sep_spec, &pk);
     for (k = 0; k < 6; k++) {
@@ -642,17 +584,12 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         live[G] = m;
         at[G] = x;
         if (++G == SL_FRAGQ_GROUPS) {
-            shade_groups(&pk, v, live, G, px);
-            for (g = 0; g < G; g++)
-                sl_store24_avx2(s->crow + 3 * (size_t)at[g], s->crow + 3 * (size_t)at[g] + 12, px[g], live[g]);
+            span_groups(&pk, v, live, at, G, s->crow);
             G = 0;
         }
     }
-    if (G) {
-        shade_groups(&pk, v, live, G, px);
-        for (g = 0; g < G; g++)
-            sl_store24_avx2(s->crow + 3 * (size_t)at[g], s->crow + 3 * (size_t)at[g] + 12, px[g], live[g]);
-    }
+    if (G)
+        span_groups(&pk, v, live, at, G, s->crow);
     return x;
 }
 
