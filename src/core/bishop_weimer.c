@@ -33,6 +33,7 @@
 #include "shade.h"
 #include "fastmath.h"
 #include "simd.h"
+#include "simd_avx2.h"
 
 #if SL_FAST_METHODS
 
@@ -85,7 +86,7 @@ static void sample(const sl_tri *t, const sl_lighting *env, sl_vec3 P, sl_vec3 N
         const sl_eye_light *l = t->fl[i].l;
         sl_vec3 toL = sl_v3_sub(l->pos, P);
         sl_vec3 L = l->directional ? l->pos : sl_v3_normalize(toL);
-        float NdotL = sl_v3_dot(N, L), dist = sl_v3_length(toL);
+        float NdotL = sl_v3_dot(N, L);
         d[i][k] = NdotL;
         if (!t->fl[i].spec)
             s[i][k] = 0.0f; /* Ks*Is = 0: no highlight to fit */
@@ -95,7 +96,7 @@ static void sample(const sl_tri *t, const sl_lighting *env, sl_vec3 P, sl_vec3 N
             s[i][k] = sl_v3_dot(N, sl_v3_normalize(sl_v3_add(L, V)));  /* N.H */
         w[i][k] = 1.0f;
         if (l->attenuated)
-            w[i][k] = sl_attenuation(l, dist);
+            w[i][k] = sl_attenuation(l, sl_v3_length(toL));
     }
 }
 
@@ -239,13 +240,13 @@ static bw_row bw_row_of(const sl_quad *q, float Y)
 #if SL_SIMD
 /* Columns xl.. four at a time (the RGB888 + float depth framebuffer); returns the
  * first column left to the scalar loop. */
-static int one_light_sse2(const sl_tri *t, sl_span *s, int xl, int xr, float X0, bw_row rd, bw_row rs)
+static int one_light_sse2(const sl_tri *t, sl_span *s, int from, int xl, int xr, float X0, bw_row rd, bw_row rs)
 {
     const sl_fast_light *f = &t->fl[0];
     const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), zero = _mm_setzero_ps();
     const __m128 Ad = _mm_set1_ps(f->d.A), As = _mm_set1_ps(f->s.A);
     int x, k;
-    for (x = xl; x + 3 <= xr; x += 4) {
+    for (x = from; x + 3 <= xr; x += 4) {
         __m128 X, d, lit, c[3];
         int m = sse_depth_pass(s, x, lanes);
         if (!m)
@@ -278,7 +279,121 @@ static int one_light_sse2(const sl_tri *t, sl_span *s, int xl, int xr, float X0,
 }
 #endif
 
-SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, float X0, float Y,
+#if SL_AVX2
+/* sse_log2, sse_exp2 and sse_fast_spec in eight lanes. */
+SL_AVX2_FN __m256 log2_8(__m256 x)
+{
+    __m256i i = _mm256_castps_si256(x);
+    __m256i e = _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(i, 23), _mm256_set1_epi32(0xff)),
+                                 _mm256_set1_epi32(127));
+    __m256 m = _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(i, _mm256_set1_epi32(0x007fffff)),
+                                                   _mm256_set1_epi32(0x3f800000)));
+    __m256 big = _mm256_cmp_ps(m, _mm256_set1_ps(1.41421356f), _CMP_GT_OQ), t, t2, p;
+    m = _mm256_blendv_ps(m, _mm256_mul_ps(m, _mm256_set1_ps(0.5f)), big);
+    e = _mm256_sub_epi32(e, _mm256_castps_si256(big)); /* big lanes are -1: e + 1 */
+    t = _mm256_div_ps(_mm256_sub_ps(m, _mm256_set1_ps(1.0f)), _mm256_add_ps(m, _mm256_set1_ps(1.0f)));
+    t2 = _mm256_mul_ps(t, t);
+    p = _mm256_add_ps(_mm256_set1_ps(0.57707801f), _mm256_mul_ps(t2, _mm256_set1_ps(0.41219858f)));
+    p = _mm256_add_ps(_mm256_set1_ps(0.96179669f), _mm256_mul_ps(t2, p));
+    p = _mm256_add_ps(_mm256_set1_ps(2.88539008f), _mm256_mul_ps(t2, p));
+    return _mm256_add_ps(_mm256_cvtepi32_ps(e), _mm256_mul_ps(t, p));
+}
+
+SL_AVX2_FN __m256 exp2_8(__m256 y)
+{
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 live = _mm256_cmp_ps(y, _mm256_set1_ps(-126.0f), _CMP_GT_OQ), k, f, p, s;
+    __m256i ki;
+    y = _mm256_and_ps(live, y); /* dead lanes: 0, a harmless input */
+    y = _mm256_blendv_ps(y, zero, _mm256_cmp_ps(y, zero, _CMP_GT_OQ));
+    ki = _mm256_cvttps_epi32(_mm256_sub_ps(y, _mm256_set1_ps(0.5f)));
+    k = _mm256_cvtepi32_ps(ki);
+    f = _mm256_sub_ps(y, k);
+    p = _mm256_mul_ps(f, _mm256_set1_ps(0.69314718f));
+    s = _mm256_add_ps(_mm256_set1_ps(0.00833333f), _mm256_mul_ps(p, _mm256_set1_ps(0.00138889f)));
+    s = _mm256_add_ps(_mm256_set1_ps(0.04166667f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(0.16666667f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(0.5f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(p, s));
+    k = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_add_epi32(ki, _mm256_set1_epi32(127)), 23));
+    return _mm256_and_ps(live, _mm256_mul_ps(s, k));
+}
+
+SL_AVX2_FN __m256 fast_spec8(__m256 base, float n, float spec_min)
+{
+    const __m256 one = _mm256_set1_ps(1.0f);
+    __m256 live, sat, pw;
+    if (!(n > 0.0f))
+        return one;
+    live = _mm256_and_ps(_mm256_cmp_ps(base, _mm256_set1_ps(spec_min), _CMP_GT_OQ),
+                         _mm256_cmp_ps(base, _mm256_setzero_ps(), _CMP_GT_OQ));
+    if (!_mm256_movemask_ps(live))
+        return _mm256_setzero_ps();
+    sat = _mm256_cmp_ps(base, one, _CMP_GE_OQ);
+    pw = exp2_8(_mm256_mul_ps(_mm256_set1_ps(n), log2_8(_mm256_blendv_ps(one, base, live))));
+    return _mm256_and_ps(live, _mm256_blendv_ps(pw, one, sat));
+}
+
+/* one_light_sse2 eight columns a step, while the row holds eight from x
+ * (the span's last step only in its columns); returns the first column
+ * left. */
+__attribute__((target("avx2,popcnt"))) static int one_light_avx2(const sl_tri *t, sl_span *s, int xl, int xr,
+                                                                  int width, float X0, bw_row rd, bw_row rs)
+{
+    const sl_fast_light *f = &t->fl[0];
+    const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm256_setzero_ps();
+    const __m256 Ad = _mm256_set1_ps(f->d.A), As = _mm256_set1_ps(f->s.A);
+    const __m256 zr = _mm256_set1_ps(s->zr), dz = _mm256_set1_ps(s->dz);
+    const __m256 amb[3] = {_mm256_set1_ps(t->amb.x), _mm256_set1_ps(t->amb.y), _mm256_set1_ps(t->amb.z)};
+    const __m256 kd[3] = {_mm256_set1_ps(f->KdIL.x), _mm256_set1_ps(f->KdIL.y), _mm256_set1_ps(f->KdIL.z)};
+    const __m256 ks[3] = {_mm256_set1_ps(f->KsIs.x), _mm256_set1_ps(f->KsIs.y), _mm256_set1_ps(f->KsIs.z)};
+    const __m256 eight = _mm256_set1_ps(8.0f), X0v = _mm256_set1_ps(X0);
+    /* the centres' x and x - xl, whole numbers (plus a half) stepped exactly */
+    __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)xl + 0.5f), lanes), xi = lanes;
+    int x, k;
+    for (x = xl; x <= xr && x + 7 < width; x += 8, xc = _mm256_add_ps(xc, eight), xi = _mm256_add_ps(xi, eight)) {
+        __m256 z, old, pass, X, d, lit, c[3];
+        int m;
+        /* sse_depth_pass */
+        z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
+        old = _mm256_loadu_ps(s->zb + x);
+        pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
+        if (xr - x < 7)
+            pass = _mm256_and_ps(pass, _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(xr - x)), _CMP_LE_OQ));
+        if (!(m = _mm256_movemask_ps(pass)))
+            continue;
+        _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
+        X = _mm256_add_ps(X0v, xi);
+        d = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(Ad, X), _mm256_set1_ps(rd.k1)), X),
+                          _mm256_set1_ps(rd.k0));
+        lit = _mm256_cmp_ps(d, zero, _CMP_GT_OQ);
+        for (k = 0; k < 3; k++)
+            c[k] = amb[k];
+        if (_mm256_movemask_ps(lit)) {
+            __m256 cl[3];
+            for (k = 0; k < 3; k++)
+                cl[k] = _mm256_add_ps(amb[k], _mm256_mul_ps(kd[k], d));
+            if (f->spec) {
+                __m256 sv = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(As, X), _mm256_set1_ps(rs.k1)), X),
+                                          _mm256_set1_ps(rs.k0));
+                __m256 sp = fast_spec8(_mm256_and_ps(lit, sv), t->n, f->spec_min);
+                for (k = 0; k < 3; k++)
+                    cl[k] = _mm256_add_ps(cl[k], _mm256_mul_ps(ks[k], sp));
+            }
+            for (k = 0; k < 3; k++)
+                c[k] = _mm256_blendv_ps(c[k], cl[k], lit);
+        }
+        if (x + 11 <= width) /* the 8 bytes after the step's 24 are in the row */
+            sl_store24x32_avx2(s->crow + 3 * (size_t)x, sl_rgb12_8(c[0], c[1], c[2]), _mm256_castps_si256(pass));
+        else
+            sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
+    }
+    return x;
+}
+#endif
+
+SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, int width, float X0, float Y,
                                  int rgb888_zf32)
 {
     const sl_fast_light *f = &t->fl[0];
@@ -287,8 +402,12 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
     float n = t->n, spec_min = f->spec_min, Ad = f->d.A, As = f->s.A;
     int x = xl, spec = f->spec;
 #if SL_SIMD
+#if SL_AVX2
+    if (rgb888_zf32 && t->simd >= SL_SIMD_AVX2)
+        x = one_light_avx2(t, s, xl, xr, width, X0, rd, rs);
+#endif
     if (rgb888_zf32 && t->simd)
-        x = one_light_sse2(t, s, xl, xr, X0, rd, rs);
+        x = one_light_sse2(t, s, x, xl, xr, X0, rd, rs);
 #endif
     for (; x <= xr; x++) {
         if (sl_depth_pass_k(s, x, rgb888_zf32)) {
@@ -304,13 +423,13 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, fl
     }
 }
 
-static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, float X, float Y)
+static void span_one_light(const sl_tri *t, sl_span *s0, int xl, int xr, int width, float X, float Y)
 {
     sl_span sp = *s0;
     if (t->rgb888_zf32)
-        one_light_loop(t, &sp, xl, xr, X, Y, 1);
+        one_light_loop(t, &sp, xl, xr, width, X, Y, 1);
     else
-        one_light_loop(t, &sp, xl, xr, X, Y, 0);
+        one_light_loop(t, &sp, xl, xr, width, X, Y, 0);
 }
 
 void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, int xr, float y)
@@ -319,9 +438,8 @@ void sl_span_bishop_weimer(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl,
     fd dv[SL_MAX_LIGHTS], sv[SL_MAX_LIGHTS], wv[SL_MAX_LIGHTS];
     float X = (float)xl + 0.5f - t->x0, Y = y - t->y0;
     int i, x;
-    (void)r;
     if (t->nfl == 1 && !t->fl[0].varying_w) {
-        span_one_light(t, s, xl, xr, X, Y);
+        span_one_light(t, s, xl, xr, r->fb->full_width, X, Y);
         return;
     }
     for (i = 0; i < t->nfl; i++) {

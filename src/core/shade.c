@@ -143,7 +143,7 @@ static void tri_init(sl_tri *t, const sl_renderer *r, const sl_prim *p, int side
     }
     t->mat = p->mat[side];
     t->rgb888_zf32 = SL_SPAN_SPECIALIZE && r->fb->depth && r->fb->format == SL_RGB888;
-    t->simd = SL_SIMD && r->simd;
+    t->simd = SL_SIMD ? r->simd : SL_SIMD_SCALAR;
     t->phong_sse2 = 0;
 #if SL_SIMD
     t->phong_sse2 = t->simd && t->rgb888_zf32 && sl_light4_usable(&r->env);

@@ -96,7 +96,8 @@ typedef struct sl_tri {
     int flat_bytes;
     int rgb888_zf32;          /* 1: the framebuffer is RGB888 with float depth, and the
                                  loops specialized for it are built (SL_SPAN_SPECIALIZE) */
-    int simd;                 /* 1: the SSE2 loops where they apply (SL_SIMD) */
+    int simd;                 /* the vector loops where they apply (SL_SIMD): the
+                                 renderer's level, SL_SIMD_SSE2 or SL_SIMD_AVX2; 0 none */
     int phong_sse2;           /* 1: exact Phong's SSE2 loop (simd, RGB888 + float depth,
                                  and no attenuated or spot light) */
     sl_span_fn span;          /* the loop for this mode and framebuffer */
