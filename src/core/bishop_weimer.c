@@ -280,61 +280,6 @@ static int one_light_sse2(const sl_tri *t, sl_span *s, int from, int xl, int xr,
 #endif
 
 #if SL_AVX2
-/* sse_log2, sse_exp2 and sse_fast_spec in eight lanes. */
-SL_AVX2_FN __m256 log2_8(__m256 x)
-{
-    __m256i i = _mm256_castps_si256(x);
-    __m256i e = _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(i, 23), _mm256_set1_epi32(0xff)),
-                                 _mm256_set1_epi32(127));
-    __m256 m = _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(i, _mm256_set1_epi32(0x007fffff)),
-                                                   _mm256_set1_epi32(0x3f800000)));
-    __m256 big = _mm256_cmp_ps(m, _mm256_set1_ps(1.41421356f), _CMP_GT_OQ), t, t2, p;
-    m = _mm256_blendv_ps(m, _mm256_mul_ps(m, _mm256_set1_ps(0.5f)), big);
-    e = _mm256_sub_epi32(e, _mm256_castps_si256(big)); /* big lanes are -1: e + 1 */
-    t = _mm256_div_ps(_mm256_sub_ps(m, _mm256_set1_ps(1.0f)), _mm256_add_ps(m, _mm256_set1_ps(1.0f)));
-    t2 = _mm256_mul_ps(t, t);
-    p = _mm256_add_ps(_mm256_set1_ps(0.57707801f), _mm256_mul_ps(t2, _mm256_set1_ps(0.41219858f)));
-    p = _mm256_add_ps(_mm256_set1_ps(0.96179669f), _mm256_mul_ps(t2, p));
-    p = _mm256_add_ps(_mm256_set1_ps(2.88539008f), _mm256_mul_ps(t2, p));
-    return _mm256_add_ps(_mm256_cvtepi32_ps(e), _mm256_mul_ps(t, p));
-}
-
-SL_AVX2_FN __m256 exp2_8(__m256 y)
-{
-    const __m256 zero = _mm256_setzero_ps();
-    __m256 live = _mm256_cmp_ps(y, _mm256_set1_ps(-126.0f), _CMP_GT_OQ), k, f, p, s;
-    __m256i ki;
-    y = _mm256_and_ps(live, y); /* dead lanes: 0, a harmless input */
-    y = _mm256_blendv_ps(y, zero, _mm256_cmp_ps(y, zero, _CMP_GT_OQ));
-    ki = _mm256_cvttps_epi32(_mm256_sub_ps(y, _mm256_set1_ps(0.5f)));
-    k = _mm256_cvtepi32_ps(ki);
-    f = _mm256_sub_ps(y, k);
-    p = _mm256_mul_ps(f, _mm256_set1_ps(0.69314718f));
-    s = _mm256_add_ps(_mm256_set1_ps(0.00833333f), _mm256_mul_ps(p, _mm256_set1_ps(0.00138889f)));
-    s = _mm256_add_ps(_mm256_set1_ps(0.04166667f), _mm256_mul_ps(p, s));
-    s = _mm256_add_ps(_mm256_set1_ps(0.16666667f), _mm256_mul_ps(p, s));
-    s = _mm256_add_ps(_mm256_set1_ps(0.5f), _mm256_mul_ps(p, s));
-    s = _mm256_add_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(p, s));
-    s = _mm256_add_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(p, s));
-    k = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_add_epi32(ki, _mm256_set1_epi32(127)), 23));
-    return _mm256_and_ps(live, _mm256_mul_ps(s, k));
-}
-
-SL_AVX2_FN __m256 fast_spec8(__m256 base, float n, float spec_min)
-{
-    const __m256 one = _mm256_set1_ps(1.0f);
-    __m256 live, sat, pw;
-    if (!(n > 0.0f))
-        return one;
-    live = _mm256_and_ps(_mm256_cmp_ps(base, _mm256_set1_ps(spec_min), _CMP_GT_OQ),
-                         _mm256_cmp_ps(base, _mm256_setzero_ps(), _CMP_GT_OQ));
-    if (!_mm256_movemask_ps(live))
-        return _mm256_setzero_ps();
-    sat = _mm256_cmp_ps(base, one, _CMP_GE_OQ);
-    pw = exp2_8(_mm256_mul_ps(_mm256_set1_ps(n), log2_8(_mm256_blendv_ps(one, base, live))));
-    return _mm256_and_ps(live, _mm256_blendv_ps(pw, one, sat));
-}
-
 /* one_light_sse2 eight columns a step, while the row holds eight from x
  * (the span's last step only in its columns); returns the first column
  * left. */
@@ -377,7 +322,7 @@ __attribute__((target("avx2,popcnt"))) static int one_light_avx2(const sl_tri *t
             if (f->spec) {
                 __m256 sv = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(As, X), _mm256_set1_ps(rs.k1)), X),
                                           _mm256_set1_ps(rs.k0));
-                __m256 sp = fast_spec8(_mm256_and_ps(lit, sv), t->n, f->spec_min);
+                __m256 sp = sl_fast_spec8(_mm256_and_ps(lit, sv), t->n, f->spec_min);
                 for (k = 0; k < 3; k++)
                     cl[k] = _mm256_add_ps(cl[k], _mm256_mul_ps(ks[k], sp));
             }
@@ -401,6 +346,7 @@ SL_SPAN_LOOP void one_light_loop(const sl_tri *t, sl_span *s, int xl, int xr, in
     sl_vec3 amb = t->amb, kd = f->KdIL, ks = f->KsIs;
     float n = t->n, spec_min = f->spec_min, Ad = f->d.A, As = f->s.A;
     int x = xl, spec = f->spec;
+    (void)width; /* (the AVX2 loop's) */
 #if SL_SIMD
 #if SL_AVX2
     if (rgb888_zf32 && t->simd >= SL_SIMD_AVX2)

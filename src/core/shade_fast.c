@@ -19,6 +19,7 @@
 #include "shade.h"
 #include "fastmath.h"
 #include "simd.h"
+#include "simd_avx2.h"
 
 #if SL_FAST_METHODS
 
@@ -223,13 +224,13 @@ SL_SPAN_LOOP void phong_fast_step(const sl_renderer *r, const sl_tri *t, sl_span
  * loop; the cheap loops of shade.c leave their tails to it).  Returns the
  * first column left to the scalar loop: past xr, except at the row's
  * right end. */
-static int phong_fast_sse2(const sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int xr,
+static int phong_fast_sse2(const sl_renderer *r, const sl_tri *t, sl_span *s, int from, int xl, int xr,
                            const float q0[6], const float dq[6], float w0, float dw)
 {
     const __m128 lanes = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
     __m128 live = _mm_castsi128_ps(_mm_set1_epi32(-1));
     int x;
-    for (x = xl; x + 3 <= xr; x += 4)
+    for (x = from; x + 3 <= xr; x += 4)
         phong_fast_step(r, t, s, x, xl, q0, dq, w0, dw, live);
     if (sse_tail_lanes(r->fb->full_width, x, xr, lanes, &live)) {
         phong_fast_step(r, t, s, x, xl, q0, dq, w0, dw, live);
@@ -237,6 +238,115 @@ static int phong_fast_sse2(const sl_renderer *r, const sl_tri *t, sl_span *s, in
     }
     return x;
 }
+
+#if SL_AVX2
+/* light_fast4 in eight lanes. */
+SL_AVX2_FN void light_fast8(const sl_tri *t, const sl_fast_light *f, const sl_lighting *env, const __m256 P[3],
+                            const __m256 N[3], const __m256 V[3], __m256 NdotV, __m256 c[3])
+{
+    const sl_eye_light *l = f->l;
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 L[3], NdotL, lit, cl[3];
+    int k;
+    if (l->directional) {
+        L[0] = _mm256_set1_ps(l->pos.x);
+        L[1] = _mm256_set1_ps(l->pos.y);
+        L[2] = _mm256_set1_ps(l->pos.z);
+    } else {
+        __m256 toL[3], rl;
+        toL[0] = _mm256_sub_ps(_mm256_set1_ps(l->pos.x), P[0]);
+        toL[1] = _mm256_sub_ps(_mm256_set1_ps(l->pos.y), P[1]);
+        toL[2] = _mm256_sub_ps(_mm256_set1_ps(l->pos.z), P[2]);
+        rl = sl_rsqrt_pos8(sl_dot8(toL, toL));
+        for (k = 0; k < 3; k++)
+            L[k] = _mm256_mul_ps(toL[k], rl);
+    }
+    NdotL = sl_dot8(N, L);
+    lit = _mm256_cmp_ps(NdotL, zero, _CMP_GT_OQ);
+    if (!_mm256_movemask_ps(lit))
+        return;
+    cl[0] = _mm256_add_ps(zero, _mm256_mul_ps(_mm256_set1_ps(f->KdIL.x), NdotL));
+    cl[1] = _mm256_add_ps(zero, _mm256_mul_ps(_mm256_set1_ps(f->KdIL.y), NdotL));
+    cl[2] = _mm256_add_ps(zero, _mm256_mul_ps(_mm256_set1_ps(f->KdIL.z), NdotL));
+    if (f->spec) {
+        __m256 base, sp;
+        if (env->form == SL_SPECULAR_REFLECT) {
+            base = _mm256_sub_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), NdotL), NdotV), sl_dot8(L, V));
+        } else {
+            __m256 H[3], h2;
+            for (k = 0; k < 3; k++)
+                H[k] = _mm256_add_ps(L[k], V[k]);
+            h2 = sl_dot8(H, H);
+            base = _mm256_and_ps(_mm256_cmp_ps(h2, zero, _CMP_GT_OQ), _mm256_mul_ps(sl_dot8(N, H), sl_rsqrt8(h2)));
+        }
+        sp = sl_fast_spec8(_mm256_and_ps(lit, base), t->n, f->spec_min);
+        cl[0] = _mm256_add_ps(cl[0], _mm256_mul_ps(_mm256_set1_ps(f->KsIs.x), sp));
+        cl[1] = _mm256_add_ps(cl[1], _mm256_mul_ps(_mm256_set1_ps(f->KsIs.y), sp));
+        cl[2] = _mm256_add_ps(cl[2], _mm256_mul_ps(_mm256_set1_ps(f->KsIs.z), sp));
+    }
+    for (k = 0; k < 3; k++)
+        c[k] = _mm256_add_ps(c[k], _mm256_and_ps(lit, cl[k]));
+}
+
+/* phong_fast_sse2 eight columns a step while the row holds eight from x
+ * (the span's last step only in its columns): fragment4 and
+ * phong_fast_step in eight lanes.  Returns the first column left. */
+__attribute__((target("avx2,popcnt"))) static int phong_fast_avx2(const sl_renderer *r, const sl_tri *t,
+                                                                  sl_span *s, int xl, int xr, const float q0[6],
+                                                                  const float dq[6], float w0, float dw)
+{
+    const sl_lighting *env = &r->env;
+    const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm256_setzero_ps();
+    const __m256 eight = _mm256_set1_ps(8.0f), sign = _mm256_set1_ps(t->side ? -1.0f : 1.0f);
+    const __m256 zr = _mm256_set1_ps(s->zr), dz = _mm256_set1_ps(s->dz);
+    const int width = r->fb->full_width, local = t->fast_spec && env->viewer == SL_VIEWER_LOCAL;
+    /* the centres' x, and i = x - xl, whole numbers (plus a half) stepped exactly */
+    __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)xl + 0.5f), lanes), fi = lanes;
+    int x, k, i;
+    for (x = xl; x <= xr && x + 7 < width; x += 8, xc = _mm256_add_ps(xc, eight), fi = _mm256_add_ps(fi, eight)) {
+        __m256 z, old, pass, inv, n2, P[3], N[3], V[3], c[3], NdotV;
+        int m;
+        z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
+        old = _mm256_loadu_ps(s->zb + x);
+        pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
+        if (xr - x < 7)
+            pass = _mm256_and_ps(pass, _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(xr - x)), _CMP_LE_OQ));
+        if (!(m = _mm256_movemask_ps(pass)))
+            continue;
+        _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
+        inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_set1_ps(w0), _mm256_mul_ps(_mm256_set1_ps(dw), fi)));
+        for (k = 0; k < 3; k++) {
+            P[k] = _mm256_mul_ps(_mm256_add_ps(_mm256_set1_ps(q0[k]), _mm256_mul_ps(_mm256_set1_ps(dq[k]), fi)), inv);
+            N[k] = _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_set1_ps(q0[3 + k]),
+                                                             _mm256_mul_ps(_mm256_set1_ps(dq[3 + k]), fi)), inv), sign);
+        }
+        n2 = sl_rsqrt_pos8(sl_dot8(N, N));
+        for (k = 0; k < 3; k++)
+            N[k] = _mm256_mul_ps(N[k], n2);
+        if (local) {
+            __m256 p2 = sl_dot8(P, P);
+            __m256 vs = _mm256_and_ps(_mm256_cmp_ps(p2, zero, _CMP_GT_OQ), _mm256_sub_ps(zero, sl_rsqrt8(p2)));
+            for (k = 0; k < 3; k++)
+                V[k] = _mm256_mul_ps(P[k], vs);
+        } else {
+            V[0] = zero;
+            V[1] = zero;
+            V[2] = _mm256_set1_ps(1.0f);
+        }
+        NdotV = t->fast_spec ? sl_dot8(N, V) : zero;
+        c[0] = _mm256_set1_ps(t->amb.x);
+        c[1] = _mm256_set1_ps(t->amb.y);
+        c[2] = _mm256_set1_ps(t->amb.z);
+        for (i = 0; i < t->nfl; i++)
+            light_fast8(t, &t->fl[i], env, P, N, V, NdotV, c);
+        if (x + 11 <= width) /* the 8 bytes after the step's 24 are in the row */
+            sl_store24x32_avx2(s->crow + 3 * (size_t)x, sl_rgb12_8(c[0], c[1], c[2]), _mm256_castps_si256(pass));
+        else
+            sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
+    }
+    return x;
+}
+#endif
 #endif
 
 /* The interpolants P/w, N/w and 1/w at column x are start + i * step,
@@ -249,8 +359,12 @@ void sl_span_phong_fast(sl_renderer *r, const sl_tri *t, sl_span *s0, int xl, in
     int k, x = xl, i;
     sl_phong_start(t, xl, y, q0, dq, &w0, &dw);
 #if SL_SIMD
+#if SL_AVX2
+    if (t->fast_sse2 && t->simd >= SL_SIMD_AVX2)
+        x = phong_fast_avx2(r, t, s, xl, xr, q0, dq, w0, dw);
+#endif
     if (t->fast_sse2)
-        x = phong_fast_sse2(r, t, s, xl, xr, q0, dq, w0, dw);
+        x = phong_fast_sse2(r, t, s, x, xl, xr, q0, dq, w0, dw);
 #endif
     for (; x <= xr; x++) {
         if (sl_depth_pass(s, x)) {

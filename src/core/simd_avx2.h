@@ -135,5 +135,84 @@ SL_AVX2_FN void sl_store24_avx2(uint8_t *p, uint8_t *p4, __m256i rgb, int m)
     sl_store12x2_exact_avx2(p, p4, sl_rgb12_of_rgb8(rgb), m);
 }
 
+/* sse_log2, sse_exp2 and sse_fast_spec (the fast methods' power) in eight
+ * lanes. */
+SL_AVX2_FN __m256 sl_log2_8(__m256 x)
+{
+    __m256i i = _mm256_castps_si256(x);
+    __m256i e = _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(i, 23), _mm256_set1_epi32(0xff)),
+                                 _mm256_set1_epi32(127));
+    __m256 m = _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(i, _mm256_set1_epi32(0x007fffff)),
+                                                   _mm256_set1_epi32(0x3f800000)));
+    __m256 big = _mm256_cmp_ps(m, _mm256_set1_ps(1.41421356f), _CMP_GT_OQ), t, t2, p;
+    m = _mm256_blendv_ps(m, _mm256_mul_ps(m, _mm256_set1_ps(0.5f)), big);
+    e = _mm256_sub_epi32(e, _mm256_castps_si256(big)); /* big lanes are -1: e + 1 */
+    t = _mm256_div_ps(_mm256_sub_ps(m, _mm256_set1_ps(1.0f)), _mm256_add_ps(m, _mm256_set1_ps(1.0f)));
+    t2 = _mm256_mul_ps(t, t);
+    p = _mm256_add_ps(_mm256_set1_ps(0.57707801f), _mm256_mul_ps(t2, _mm256_set1_ps(0.41219858f)));
+    p = _mm256_add_ps(_mm256_set1_ps(0.96179669f), _mm256_mul_ps(t2, p));
+    p = _mm256_add_ps(_mm256_set1_ps(2.88539008f), _mm256_mul_ps(t2, p));
+    return _mm256_add_ps(_mm256_cvtepi32_ps(e), _mm256_mul_ps(t, p));
+}
+
+SL_AVX2_FN __m256 sl_exp2_8(__m256 y)
+{
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 live = _mm256_cmp_ps(y, _mm256_set1_ps(-126.0f), _CMP_GT_OQ), k, f, p, s;
+    __m256i ki;
+    y = _mm256_and_ps(live, y); /* dead lanes: 0, a harmless input */
+    y = _mm256_blendv_ps(y, zero, _mm256_cmp_ps(y, zero, _CMP_GT_OQ));
+    ki = _mm256_cvttps_epi32(_mm256_sub_ps(y, _mm256_set1_ps(0.5f)));
+    k = _mm256_cvtepi32_ps(ki);
+    f = _mm256_sub_ps(y, k);
+    p = _mm256_mul_ps(f, _mm256_set1_ps(0.69314718f));
+    s = _mm256_add_ps(_mm256_set1_ps(0.00833333f), _mm256_mul_ps(p, _mm256_set1_ps(0.00138889f)));
+    s = _mm256_add_ps(_mm256_set1_ps(0.04166667f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(0.16666667f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(0.5f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(p, s));
+    s = _mm256_add_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(p, s));
+    k = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_add_epi32(ki, _mm256_set1_epi32(127)), 23));
+    return _mm256_and_ps(live, _mm256_mul_ps(s, k));
+}
+
+SL_AVX2_FN __m256 sl_fast_spec8(__m256 base, float n, float spec_min)
+{
+    const __m256 one = _mm256_set1_ps(1.0f);
+    __m256 live, sat, pw;
+    if (!(n > 0.0f))
+        return one;
+    live = _mm256_and_ps(_mm256_cmp_ps(base, _mm256_set1_ps(spec_min), _CMP_GT_OQ),
+                         _mm256_cmp_ps(base, _mm256_setzero_ps(), _CMP_GT_OQ));
+    if (!_mm256_movemask_ps(live))
+        return _mm256_setzero_ps();
+    sat = _mm256_cmp_ps(base, one, _CMP_GE_OQ);
+    pw = sl_exp2_8(_mm256_mul_ps(_mm256_set1_ps(n), sl_log2_8(_mm256_blendv_ps(one, base, live))));
+    return _mm256_and_ps(live, _mm256_blendv_ps(pw, one, sat));
+}
+
+/* sse_dot of three-lane-vector pairs in eight lanes. */
+SL_AVX2_FN __m256 sl_dot8(const __m256 *a, const __m256 *b)
+{
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
+                         _mm256_mul_ps(a[2], b[2]));
+}
+
+/* sse_rsqrt: the same guess and two Newton steps. */
+SL_AVX2_FN __m256 sl_rsqrt8(__m256 x)
+{
+    __m256i i = _mm256_sub_epi32(_mm256_set1_epi32(0x5f375a86), _mm256_srli_epi32(_mm256_castps_si256(x), 1));
+    __m256 y = _mm256_castsi256_ps(i), h = _mm256_set1_ps(0.5f), k = _mm256_set1_ps(1.5f);
+    y = _mm256_mul_ps(y, _mm256_sub_ps(k, _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(h, x), y), y)));
+    y = _mm256_mul_ps(y, _mm256_sub_ps(k, _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(h, x), y), y)));
+    return y;
+}
+
+/* sse_rsqrt_pos: v > 0 ? sl_rsqrt(v) : 0 */
+SL_AVX2_FN __m256 sl_rsqrt_pos8(__m256 v)
+{
+    return _mm256_and_ps(_mm256_cmp_ps(v, _mm256_setzero_ps(), _CMP_GT_OQ), sl_rsqrt8(v));
+}
+
 #endif
 #endif
