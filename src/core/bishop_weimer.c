@@ -458,6 +458,112 @@ static void sample_at(const sl_tri *t, const sl_lighting *env, float x, float y,
     sample(t, env, sl_v3(v[0], v[1], v[2]), sl_v3(v[3], v[4], v[5]), k, q->d, q->s, q->w);
 }
 
+#if SL_SIMD
+/* sse's v normalized, as sl_v3_normalize (0 where the squared length is
+ * not a positive finite number). */
+static void normalize_sse(__m128 v[3])
+{
+    __m128 len2 = sse_dot(v, v);
+    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
+    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
+    int k;
+    for (k = 0; k < 3; k++)
+        v[k] = _mm_and_ps(ok, _mm_mul_ps(v[k], inv));
+}
+
+/* sample_at of up to four columns x[0 .. n-1] of row y into slots
+ * slot[0 .. n-1], in lanes: the same operations in each (IEEE single
+ * precision, correctly rounded square roots and divisions), so the same
+ * floats; an attenuated light's weight lane by lane. */
+static void samples_at_sse2(const sl_tri *t, const sl_lighting *env, const float *x, int n, float y,
+                            const int *slot, seg_samples *q)
+{
+    const __m128 neg = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps(), Y = _mm_set1_ps(y);
+    float xs[4], d[4], sv[4], w[4];
+    __m128 X, iw, P[3], N[3], V[3];
+    int i, k;
+    for (k = 0; k < 4; k++)
+        xs[k] = x[k < n ? k : 0] + 0.5f;
+    X = _mm_loadu_ps(xs);
+    /* sl_plane_at: (a0 + dx X) + dy Y */
+#define PLANE_AT(pl) _mm_add_ps(_mm_add_ps(_mm_set1_ps((pl)->a0), _mm_mul_ps(_mm_set1_ps((pl)->dx), X)), \
+                                _mm_mul_ps(_mm_set1_ps((pl)->dy), Y))
+    iw = PLANE_AT(&t->w);
+    for (k = 0; k < 3; k++) {
+        P[k] = _mm_div_ps(PLANE_AT(&t->vary[k]), iw);
+        N[k] = _mm_div_ps(PLANE_AT(&t->vary[3 + k]), iw);
+    }
+#undef PLANE_AT
+    /* sample */
+    if (env->viewer == SL_VIEWER_LOCAL) {
+        for (k = 0; k < 3; k++)
+            V[k] = _mm_xor_ps(P[k], neg);
+        normalize_sse(V);
+    } else {
+        V[0] = zero;
+        V[1] = zero;
+        V[2] = _mm_set1_ps(1.0f);
+    }
+    if (t->side)
+        for (k = 0; k < 3; k++)
+            N[k] = _mm_xor_ps(N[k], neg);
+    normalize_sse(N);
+    for (i = 0; i < t->nfl; i++) {
+        const sl_eye_light *l = t->fl[i].l;
+        __m128 toL[3], L[3], NdotL, sp;
+        for (k = 0; k < 3; k++)
+            toL[k] = _mm_sub_ps(_mm_set1_ps((&l->pos.x)[k]), P[k]);
+        for (k = 0; k < 3; k++)
+            L[k] = l->directional ? _mm_set1_ps((&l->pos.x)[k]) : toL[k];
+        if (!l->directional)
+            normalize_sse(L);
+        NdotL = sse_dot(N, L);
+        if (!t->fl[i].spec) {
+            sp = zero;
+        } else if (env->form == SL_SPECULAR_REFLECT) {
+            sp = _mm_sub_ps(_mm_mul_ps(_mm_mul_ps(_mm_set1_ps(2.0f), NdotL), sse_dot(N, V)), sse_dot(L, V));
+        } else {
+            __m128 H[3];
+            for (k = 0; k < 3; k++)
+                H[k] = _mm_add_ps(L[k], V[k]);
+            normalize_sse(H);
+            sp = sse_dot(N, H);
+        }
+        _mm_storeu_ps(d, NdotL);
+        _mm_storeu_ps(sv, sp);
+        for (k = 0; k < 4; k++)
+            w[k] = 1.0f;
+        if (l->attenuated) {
+            float tl[3][4];
+            for (k = 0; k < 3; k++)
+                _mm_storeu_ps(tl[k], toL[k]);
+            for (k = 0; k < n; k++)
+                w[k] = sl_attenuation(l, sl_v3_length(sl_v3(tl[0][k], tl[1][k], tl[2][k])));
+        }
+        for (k = 0; k < n; k++) {
+            q->d[i][slot[k]] = d[k];
+            q->s[i][slot[k]] = sv[k];
+            q->w[i][slot[k]] = w[k];
+        }
+    }
+}
+#endif
+
+/* sample_at of columns x[0 .. n-1] (n <= 4) of row y into slots slot[]. */
+static void samples_at(const sl_tri *t, const sl_lighting *env, const float *x, int n, float y,
+                       const int *slot, seg_samples *q)
+{
+    int k;
+#if SL_SIMD
+    if (t->simd) {
+        samples_at_sse2(t, env, x, n, y, slot, q);
+        return;
+    }
+#endif
+    for (k = 0; k < n; k++)
+        sample_at(t, env, x[k], y, slot[k], q);
+}
+
 static void move_slot(seg_samples *q, int nfl, int from, int to)
 {
     int i;
@@ -532,12 +638,19 @@ static int shade_piece(sl_renderer *r, const sl_tri *t, sl_tri *seg, sl_span *sp
 {
     const sl_lighting *env = &r->env;
     float fa = (float)a, L = (float)len, worst;
-    if (!st->have_start)
-        sample_at(t, env, fa, y, 0, q);
-    sample_at(t, env, fa + 0.5f * L, y, 1, q);
-    sample_at(t, env, fa + L, y, 2, q);
-    sample_at(t, env, fa + 0.25f * L, y, 3, q);
-    sample_at(t, env, fa + 0.75f * L, y, 4, q);
+    {
+        static const int first[4] = {0, 1, 2, 3}, rest[4] = {1, 2, 3, 4};
+        float at[5];
+        int from = st->have_start; /* slot 0 there already */
+        at[0] = fa;
+        at[1] = fa + 0.5f * L;
+        at[2] = fa + L;
+        at[3] = fa + 0.25f * L;
+        at[4] = fa + 0.75f * L;
+        samples_at(t, env, at + from, 4, y, from ? rest : first, q);
+        if (!from)
+            sample_at(t, env, at[4], y, 4, q);
+    }
     for (;;) {
         if (fit_segment(seg, t, q, a, L, y, &worst)) {
             sl_span_bishop_weimer(r, seg, sp, a, a + len - 1, y);
@@ -561,8 +674,13 @@ static int shade_piece(sl_renderer *r, const sl_tri *t, sl_tri *seg, sl_span *sp
         L *= 0.5f;
         move_slot(q, t->nfl, 1, 2);
         move_slot(q, t->nfl, 3, 1);
-        sample_at(t, env, fa + 0.25f * L, y, 3, q);
-        sample_at(t, env, fa + 0.75f * L, y, 4, q);
+        {
+            static const int quarters[2] = {3, 4};
+            float at[2];
+            at[0] = fa + 0.25f * L;
+            at[1] = fa + 0.75f * L;
+            samples_at(t, env, at, 2, y, quarters, q);
+        }
     }
 }
 
