@@ -393,18 +393,109 @@ AVX2_FN void shade_row8(rows *k, row8 *q, int row, int lo, int hi, int gouraud)
               _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ), gouraud);
 }
 
+/* A left or right edge's bound f (edge.h), stepped row by row in
+ * registers: edge_step's operations. */
+typedef struct bound { int64_t f, rem, D, sq, sr; } bound;
+
+static inline bound bound_of(const edge *e)
+{
+    bound b;
+    b.f = e->f; b.rem = e->rem; b.D = e->D; b.sq = e->sq; b.sr = e->sr;
+    return b;
+}
+
+static inline void bound_step(bound *b)
+{
+    int64_t carry;
+    b->rem += b->sr;
+    carry = b->rem >= b->D;
+    b->rem -= b->D & -carry;
+    b->f += b->sq + carry;
+}
+
+/* rows_walk8's rows when the edges are two left ones and a right one
+ * (kind 0), a left and two right (1), or a left, a right and a horizontal
+ * one h (2): each row's columns as edges_row finds them (the larger of
+ * the left bounds, the smaller of the right; a horizontal edge's rows
+ * outside it left out), from bounds kept in registers. */
+AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int *ri, int h,
+                       const int64_t *box, const int kind, const int gouraud)
+{
+    const int64_t wmax = k->width - 1;
+    bound l0 = bound_of(&e[li[0]]), l1 = bound_of(&e[kind == 0 ? li[1] : li[0]]);
+    bound r0 = bound_of(&e[ri[0]]), r1 = bound_of(&e[kind == 1 ? ri[1] : ri[0]]);
+    int64_t hB = 0, hstep = 0, hbias = 0, row;
+    if (kind == 2) { /* edge_B at the box's first row, then 256 dx a row */
+        hB = edge_B(&e[h], box[2] * SUBPIXEL);
+        hstep = (int64_t)SUBPIXEL * e[h].dx;
+        hbias = e[h].bias;
+    }
+    for (row = box[2]; row <= box[3]; row++) {
+        int64_t lo = -l0.f, hi = r0.f;
+        int in = 1;
+        if (kind == 0 && -l1.f > lo)
+            lo = -l1.f;
+        if (kind == 1 && r1.f < hi)
+            hi = r1.f;
+        if (kind == 2) {
+            in = hB >= hbias;
+            hB += hstep;
+        }
+        lo = lo > 0 ? lo : 0;
+        hi = hi < wmax ? hi : wmax;
+        bound_step(&l0);
+        bound_step(&r0);
+        if (kind == 0)
+            bound_step(&l1);
+        if (kind == 1)
+            bound_step(&r1);
+        if (in && lo <= hi)
+            shade_row8(k, q, (int)row, (int)lo, (int)hi, gouraud);
+    }
+}
+
 /* rows_walk with eight-column steps. */
 __attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int64_t *X, const int64_t *Y,
                                                        const int64_t *box, int gouraud)
 {
     edge e[3];
     int64_t row, lo, hi, wmax = k->width - 1;
+    int li[3], ri[3], hz[3], nl = 0, nr = 0, nh = 0, i;
     row8 q;
     if (gouraud)
         row8_init(k, &q, 1);
     else
         row8_init(k, &q, 0);
     edges_setup(e, X, Y, box);
+    for (i = 0; i < 3; i++) {
+        if (e[i].A > 0)
+            li[nl++] = i;
+        else if (e[i].A < 0)
+            ri[nr++] = i;
+        else
+            hz[nh++] = i;
+    }
+    if (nl == 2 && nr == 1) {
+        if (gouraud)
+            walk_kind(k, &q, e, li, ri, 0, box, 0, 1);
+        else
+            walk_kind(k, &q, e, li, ri, 0, box, 0, 0);
+        return;
+    }
+    if (nl == 1 && nr == 2) {
+        if (gouraud)
+            walk_kind(k, &q, e, li, ri, 0, box, 1, 1);
+        else
+            walk_kind(k, &q, e, li, ri, 0, box, 1, 0);
+        return;
+    }
+    if (nl == 1 && nr == 1 && nh == 1) {
+        if (gouraud)
+            walk_kind(k, &q, e, li, ri, hz[0], box, 2, 1);
+        else
+            walk_kind(k, &q, e, li, ri, hz[0], box, 2, 0);
+        return;
+    }
     for (row = box[2]; row <= box[3]; row++) {
         edges_row(e, row, wmax, &lo, &hi);
         if (lo <= hi) {
