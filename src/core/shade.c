@@ -70,7 +70,10 @@ static void span_phong(sl_renderer *r, const sl_tri *t, sl_span *s, int xl, int 
         if (r->simd >= SL_SIMD_AVX2) /* eight lanes first, then four */
             xl = sl_span_phong_avx2(r, t, s, xl, xr, y);
 #endif
-        xl = span_phong_sse2(r, t, s, xl, xr, y);
+        if (xl <= xr)
+            xl = span_phong_sse2(r, t, s, xl, xr, y);
+        if (xl > xr)
+            return;
     }
 #endif
     for (k = 0; k < 6; k++)
