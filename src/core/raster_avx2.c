@@ -1,9 +1,10 @@
 /* raster_avx2.c — a batch's triangles eight at a time (AVX2, chosen at
  * run time: sl_renderer.simd = SL_SIMD_AVX2).
  *
- * Set-up: the corners of eight triangles gathered from the vertex cache
- * (window position, colour or eye-space P and N), then the planes of
- * depth, 1/w and the varyings over w (shade.h's sl_plane_setup: the same
+ * Set-up: the corners of eight triangles loaded from the vertex cache
+ * (window position, colour or eye-space P and N; each record's fields read
+ * whole and transposed into lanes, cheaper than gathers), then the planes
+ * of depth, 1/w and the varyings over w (shade.h's sl_plane_setup: the same
  * operations in each lane, so the same floats), and for the tiny
  * triangles (under 64 px each way) the edge functions at the box's first
  * centre, E = dx (Y0 - Yi) + A (X0 - Xi) - bias, exact in 32 bits.
@@ -20,21 +21,14 @@
 #include "batch.h"
 
 #if SL_SIMD && SL_AVX2
-/* The 3-byte pixels of rgb's four lanes (r | g << 8 | b << 16) where m is
- * set, at p: packed into 12 bytes by one byte shuffle, merged with what is
- * there unless all four are set. */
-/* Lane l of the group: a 4x2 stamp a step (wide 0: the box at most four
- * columns wide; lanes 4-7 are the row above) or 8x1 (wide 1: lanes 4-7 are
- * columns 4-7). */
-/* Eight lanes of the float at float offset `off` of the corners with cache indices idx*/
-#define SL_XV_FLOATS ((int)(sizeof(sl_xvertex) / sizeof(float)))
-typedef char sl_xvertex_is_floats[sizeof(sl_xvertex) % sizeof(float) == 0 ? 1 : -1];
-#define OFF(f) ((int)(offsetof(sl_xvertex, f) / sizeof(float)))
-
-SL_AVX2_FN __m256 gather8(const float *base, __m256i idx, int off)
-{
-    return _mm256_i32gather_ps(base + off, idx, 4);
-}
+/* The set-up reads a corner's record as columns (columns8, columns4x8):
+ * win's 32 bytes, wx wy wz iw then X and Y (64-bit, little-endian: their
+ * low halves are floats 4 and 6); color[side] and the float after it;
+ * eye and n and the two floats after them. */
+typedef char sl_win_as_columns[offsetof(sl_wvert, X) == 16 && offsetof(sl_wvert, Y) == 24 ? 1 : -1];
+typedef char sl_colour_then_a_float[offsetof(sl_xvertex, color) + 2 * sizeof(sl_vec3) + 4 <= sizeof(sl_xvertex) ? 1 : -1];
+typedef char sl_eye_then_n[offsetof(sl_xvertex, n) == offsetof(sl_xvertex, eye) + 12 &&
+                           offsetof(sl_xvertex, eye) + 32 <= sizeof(sl_xvertex) ? 1 : -1];
 
 /* sl_plane_setup in eight lanes, into o[0..2][8] (a0, dx, dy). */
 SL_AVX2_FN void plane8(const __m256 s[7], __m256 a0, __m256 a1, __m256 a2, float o[3][8])
@@ -89,26 +83,71 @@ SL_AVX2_FN void lane_kinds(const sl_framebuffer *fb, const sl_batch *b, int g, g
     q->one8 = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(8), w)));
 }
 
+/* The eight floats at p[0..7] as columns: o[k] holds float k of each
+ * (an 8x8 transpose of eight 32-byte loads: cheaper than gathers). */
+SL_AVX2_FN void columns8(const float *const p[8], __m256 o[8])
+{
+    __m256 r[8], t[8], u[8];
+    int k;
+    for (k = 0; k < 8; k++)
+        r[k] = _mm256_loadu_ps(p[k]);
+    for (k = 0; k < 8; k += 2) {
+        t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);     /* a0 b0 a1 b1 | a4 b4 a5 b5 */
+        t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]); /* a2 b2 a3 b3 | a6 b6 a7 b7 */
+    }
+    for (k = 0; k < 8; k += 4) {
+        u[k] = _mm256_shuffle_ps(t[k], t[k + 2], 0x44);     /* a0 b0 c0 d0 | a4 .. */
+        u[k + 1] = _mm256_shuffle_ps(t[k], t[k + 2], 0xee); /* a1 b1 c1 d1 | a5 .. */
+        u[k + 2] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0x44);
+        u[k + 3] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0xee);
+    }
+    for (k = 0; k < 4; k++) {
+        o[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
+        o[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
+    }
+}
+
+/* The first four floats at p[0..7] as columns o[0..3] (a 4x4 transpose
+ * in each half of eight 16-byte loads). */
+SL_AVX2_FN void columns4x8(const float *const p[8], __m256 o[4])
+{
+    __m256 r[4], t0, t1, t2, t3;
+    int k;
+    for (k = 0; k < 4; k++) /* record k low, k + 4 high */
+        r[k] = _mm256_set_m128(_mm_loadu_ps(p[k + 4]), _mm_loadu_ps(p[k]));
+    t0 = _mm256_unpacklo_ps(r[0], r[1]);
+    t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    t2 = _mm256_unpacklo_ps(r[2], r[3]);
+    t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    o[0] = _mm256_shuffle_ps(t0, t2, 0x44);
+    o[1] = _mm256_shuffle_ps(t0, t2, 0xee);
+    o[2] = _mm256_shuffle_ps(t1, t3, 0x44);
+    o[3] = _mm256_shuffle_ps(t1, t3, 0xee);
+}
+
 /* Triangles g .. g+7 of the batch (spare entries: copies of the first). */
 __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, const sl_batch *b,
                                                           int g, group8 *q)
 {
-    const float *base = (const float *)(const void *)b->cache;
-    const __m256i stride = _mm256_set1_epi32(SL_XV_FLOATS);
     int shading = r->opts.shading, affine = r->opts.interp == SL_INTERP_AFFINE, c, k;
-    __m256i idx[3], X[3], Y[3], X0, Y0, zero = _mm256_setzero_si256();
+    __m256i X[3], Y[3], X0, Y0, zero = _mm256_setzero_si256();
     __m256 x[3], y[3], z[3], w[3], s[7], area, ok, zb[3];
     q->b = b;
     q->g = g;
     q->n = b->n - g < 8 ? b->n - g : 8;
-    for (c = 0; c < 3; c++) {
-        idx[c] = _mm256_mullo_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->vi[c][g]), stride);
-        x[c] = gather8(base, idx[c], OFF(win.wx));
-        y[c] = gather8(base, idx[c], OFF(win.wy));
-        z[c] = gather8(base, idx[c], OFF(win.wz));
-        w[c] = affine ? _mm256_set1_ps(1.0f) : gather8(base, idx[c], OFF(win.iw));
-        X[c] = _mm256_i32gather_epi32((const int *)(const void *)base + OFF(win.X), idx[c], 4); /* low halves */
-        Y[c] = _mm256_i32gather_epi32((const int *)(const void *)base + OFF(win.Y), idx[c], 4);
+    for (c = 0; c < 3; c++) { /* win's wx wy wz iw, then X and Y's low halves */
+        const float *p[8];
+        __m256 col[8];
+        int l;
+        for (l = 0; l < 8; l++)
+            p[l] = &b->cache[b->vi[c][g + l]].win.wx;
+        columns8(p, col);
+        x[c] = col[0];
+        y[c] = col[1];
+        z[c] = col[2];
+        w[c] = affine ? _mm256_set1_ps(1.0f) : col[3];
+        X[c] = _mm256_castps_si256(col[4]);
+        Y[c] = _mm256_castps_si256(col[6]);
     }
     /* sl_tri_shape_init */
     s[0] = x[0];
@@ -132,25 +171,34 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
     if (shading == SL_SHADE_GOURAUD || shading == SL_SHADE_PHONG)
         plane8(s, w[0], w[1], w[2], q->pl[0]);
     if (shading == SL_SHADE_GOURAUD) {
-        /* the side's colour: color[side] */
-        __m256i side = _mm256_mullo_epi32(_mm256_loadu_si256((const __m256i *)(const void *)&b->side[g]),
-                                          _mm256_set1_epi32(3));
-        for (c = 0; c < 3; c++)
-            idx[c] = _mm256_add_epi32(idx[c], side);
+        /* the side's colour: color[side] (and the float after it, not used) */
+        __m256 col[3][4];
+        for (c = 0; c < 3; c++) {
+            const float *p[8];
+            int l;
+            for (l = 0; l < 8; l++)
+                p[l] = &b->cache[b->vi[c][g + l]].color[b->side[g + l]].x;
+            columns4x8(p, col[c]);
+        }
         for (k = 0; k < 3; k++) { /* colour/w */
             for (c = 0; c < 3; c++)
-                zb[c] = _mm256_mul_ps(gather8(base, idx[c], OFF(color[0].x) + k), w[c]);
+                zb[c] = _mm256_mul_ps(col[c][k], w[c]);
             plane8(s, zb[0], zb[1], zb[2], q->pl[1 + k]);
         }
-        for (c = 0; c < 3; c++)
-            idx[c] = _mm256_sub_epi32(idx[c], side);
         for (k = 0; k < 3; k += 2) /* a0, dy */
             lanes4(q->pl[0][k], q->pl[1][k], q->pl[2][k], q->pl[3][k], k ? q->dy4 : q->a4);
     } else if (shading == SL_SHADE_PHONG) {
+        __m256 col[3][8];
+        for (c = 0; c < 3; c++) { /* eye and n (and the two floats after them, not used) */
+            const float *p[8];
+            int l;
+            for (l = 0; l < 8; l++)
+                p[l] = &b->cache[b->vi[c][g + l]].eye.x;
+            columns8(p, col[c]);
+        }
         for (k = 0; k < 6; k++) { /* P/w, N/w: what sl_corner_varyings puts, times 1/w */
-            int off = k < 3 ? OFF(eye.x) + k : OFF(n.x) + k - 3;
             for (c = 0; c < 3; c++)
-                zb[c] = _mm256_mul_ps(gather8(base, idx[c], off), w[c]);
+                zb[c] = _mm256_mul_ps(col[c][k], w[c]);
             plane8(s, zb[0], zb[1], zb[2], q->pv[k]);
         }
     }
