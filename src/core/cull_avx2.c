@@ -6,9 +6,9 @@
  *     (bx - ax)(cy - ay) - (cx - ax)(by - ay)
  * exactly, in 64-bit lanes (the differences are under 2^25: 32 bits hold
  * them, 64 their products).  The corners' indices come from three loads,
- * their snapped X | Y pairs from 64-bit gathers, four triangles a vector;
+ * their snapped X | Y pairs from 64-bit loads, four triangles a vector;
  * a corner with an outcode is known by its X (SL_CV_CODED), so no code is
- * loaded (gathers cost time by the element).  A triangle with an outcode (to clip, to drop,
+ * loaded.  A triangle with an outcode (to clip, to drop,
  * or unusable) is left to the scalar sl_cull_triangle.  Also here: a
  * group's front faces onto the batch in one go (sl_batch_put8), and the
  * mesh's index check 32 indices a step.
@@ -98,25 +98,25 @@ box4(__m256i *mn, __m256i *mx, __m256i lo, __m256i hi, int *tiny, int *empty)
 /* Triangles ix[0 .. 23]: the masks of front and back faces and of those
  * with a corner's outcode, the corners' indices (v) and each four's
  * minimum and maximum corner (mn, mx).  The corners' X | Y are loaded as
- * 64-bit pairs, four triangles a vector; no code is loaded (SL_CV_CODED). */
+ * 64-bit pairs, four triangles a vector (scalar loads: they cost less time
+ * than gathers); no code is loaded (SL_CV_CODED). */
 static inline __attribute__((target("avx2,popcnt"), always_inline)) void
 masks8(const cull_vert *cv, const uint32_t *ix, unsigned *front, unsigned *back, unsigned *coded, __m256i v[3],
        __m256i mn[2], __m256i mx[2])
 {
-    const long long *base = (const long long *)(const void *)cv;
-    const __m256i three = _mm256_set1_epi32(3);
-    __m256i i0, i1, i2;
     int pos[2], neg[2], cd[2], h;
     corners8(ix, &v[0], &v[1], &v[2]);
-    i0 = _mm256_mullo_epi32(v[0], three);
-    i1 = _mm256_mullo_epi32(v[1], three);
-    i2 = _mm256_mullo_epi32(v[2], three);
     for (h = 0; h < 2; h++) { /* triangles 0..3, then 4..7 */
-        __m128i j0 = h ? _mm256_extracti128_si256(i0, 1) : _mm256_castsi256_si128(i0);
-        __m128i j1 = h ? _mm256_extracti128_si256(i1, 1) : _mm256_castsi256_si128(i1);
-        __m128i j2 = h ? _mm256_extracti128_si256(i2, 1) : _mm256_castsi256_si128(i2);
-        quad4(_mm256_i32gather_epi64(base, j0, 4), _mm256_i32gather_epi64(base, j1, 4),
-              _mm256_i32gather_epi64(base, j2, 4), &pos[h], &neg[h], &cd[h], &mn[h], &mx[h]);
+        const uint32_t *q = ix + 12 * h;
+        __m256i a, b, c;
+#define XY(k, c) _mm_loadl_epi64((const __m128i *)(const void *)&cv[q[3 * (k) + (c)]])
+#define XY4(c) _mm256_set_m128i(_mm_unpacklo_epi64(XY(2, c), XY(3, c)), _mm_unpacklo_epi64(XY(0, c), XY(1, c)))
+        a = XY4(0);
+        b = XY4(1);
+        c = XY4(2);
+#undef XY4
+#undef XY
+        quad4(a, b, c, &pos[h], &neg[h], &cd[h], &mn[h], &mx[h]);
     }
     *front = (unsigned)(pos[0] | pos[1] << 4);
     *back = (unsigned)(neg[0] | neg[1] << 4);
