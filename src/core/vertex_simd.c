@@ -479,14 +479,28 @@ __attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_render
     return n;
 }
 
-/* Eight vec3 of p at the lanes' indices i as x, y, z rows (gathers). */
-AVX2_FN void gather3_8(const sl_vec3 *p, __m256i i, v8 *o)
+/* Vector p[i] as x y z 0 (twelve bytes read: the last of an array too). */
+AVX2_FN __m128 load3_xyz0(const sl_vec3 *p)
 {
-    const float *f = &p->x;
-    __m256i i3 = _mm256_add_epi32(_mm256_add_epi32(i, i), i);
-    o->x = _mm256_i32gather_ps(f, i3, 4);
-    o->y = _mm256_i32gather_ps(f + 1, i3, 4);
-    o->z = _mm256_i32gather_ps(f + 2, i3, 4);
+    __m128 xy = _mm_castsi128_ps(_mm_loadl_epi64((const __m128i *)(const void *)p));
+    return _mm_movelh_ps(xy, _mm_load_ss(&p->z));
+}
+
+/* Eight vec3 p[i[0..7]] as x, y, z rows: loaded and transposed (cheaper
+ * than gathers). */
+AVX2_FN void rows3_8(const sl_vec3 *p, const int *i, v8 *o)
+{
+    __m256 r[4], t0, t1, t2, t3;
+    int k;
+    for (k = 0; k < 4; k++) /* vector k low, k + 4 high */
+        r[k] = _mm256_set_m128(load3_xyz0(p + i[k + 4]), load3_xyz0(p + i[k]));
+    t0 = _mm256_unpacklo_ps(r[0], r[1]);
+    t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    t2 = _mm256_unpacklo_ps(r[2], r[3]);
+    t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    o->x = _mm256_shuffle_ps(t0, t2, 0x44);
+    o->y = _mm256_shuffle_ps(t0, t2, 0xee);
+    o->z = _mm256_shuffle_ps(t1, t3, 0x44);
     o->w = _mm256_setzero_ps();
 }
 
@@ -494,21 +508,20 @@ __attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xv
                                                         __m256 N[3])
 {
     const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
-    const __m256i idx = _mm256_setr_epi32((int)(v[0] - d->cache), (int)(v[1] - d->cache), (int)(v[2] - d->cache),
-                                          (int)(v[3] - d->cache), (int)(v[4] - d->cache), (int)(v[5] - d->cache),
-                                          (int)(v[6] - d->cache), (int)(v[7] - d->cache));
     __m256 m[16];
     v8 in, nn;
-    int k;
+    int k, idx[8];
+    for (k = 0; k < 8; k++)
+        idx[k] = (int)(v[k] - d->cache);
     for (k = 0; k < 16; k++)
         m[k] = _mm256_set1_ps(d->mv.m[k]);
-    gather3_8(d->mesh->pos, idx, &in); /* transform8's eye position */
+    rows3_8(d->mesh->pos, idx, &in); /* transform8's eye position */
     P[0] = row8(m, 0, in.x, in.y, in.z, one);
     P[1] = row8(m, 1, in.x, in.y, in.z, one);
     P[2] = row8(m, 2, in.x, in.y, in.z, one);
     for (k = 0; k < 16; k++)
         m[k] = _mm256_set1_ps(d->nm.m[k]);
-    gather3_8(d->mesh->nrm, idx, &in); /* and its normal */
+    rows3_8(d->mesh->nrm, idx, &in); /* and its normal */
     nn.x = row8(m, 0, in.x, in.y, in.z, zero);
     nn.y = row8(m, 1, in.x, in.y, in.z, zero);
     nn.z = row8(m, 2, in.x, in.y, in.z, zero);
