@@ -83,14 +83,15 @@ SL_AVX2_FN void lane_kinds(const sl_framebuffer *fb, const sl_batch *b, int g, g
     q->one8 = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(8), w)));
 }
 
-/* The eight floats at p[0..7] as columns: o[k] holds float k of each
- * (an 8x8 transpose of eight 32-byte loads: cheaper than gathers). */
-SL_AVX2_FN void columns8(const float *const p[8], __m256 o[8])
+/* The eight floats at p[0..7] + off (bytes) as columns: o[k] holds float
+ * k of each (an 8x8 transpose of eight 32-byte loads: cheaper than
+ * gathers). */
+SL_AVX2_FN void columns8(const char *const p[8], size_t off, __m256 o[8])
 {
     __m256 r[8], t[8], u[8];
     int k;
     for (k = 0; k < 8; k++)
-        r[k] = _mm256_loadu_ps(p[k]);
+        r[k] = _mm256_loadu_ps((const float *)(const void *)(p[k] + off));
     for (k = 0; k < 8; k += 2) {
         t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);     /* a0 b0 a1 b1 | a4 b4 a5 b5 */
         t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]); /* a2 b2 a3 b3 | a6 b6 a7 b7 */
@@ -107,14 +108,15 @@ SL_AVX2_FN void columns8(const float *const p[8], __m256 o[8])
     }
 }
 
-/* The first four floats at p[0..7] as columns o[0..3] (a 4x4 transpose
- * in each half of eight 16-byte loads). */
-SL_AVX2_FN void columns4x8(const float *const p[8], __m256 o[4])
+/* The first four floats at p[0..7] + off[0..7] (bytes) as columns o[0..3]
+ * (a 4x4 transpose in each half of eight 16-byte loads). */
+SL_AVX2_FN void columns4x8(const char *const p[8], const size_t *off, __m256 o[4])
 {
     __m256 r[4], t0, t1, t2, t3;
     int k;
     for (k = 0; k < 4; k++) /* record k low, k + 4 high */
-        r[k] = _mm256_set_m128(_mm_loadu_ps(p[k + 4]), _mm_loadu_ps(p[k]));
+        r[k] = _mm256_set_m128(_mm_loadu_ps((const float *)(const void *)(p[k + 4] + off[k + 4])),
+                               _mm_loadu_ps((const float *)(const void *)(p[k] + off[k])));
     t0 = _mm256_unpacklo_ps(r[0], r[1]);
     t1 = _mm256_unpackhi_ps(r[0], r[1]);
     t2 = _mm256_unpacklo_ps(r[2], r[3]);
@@ -130,18 +132,20 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
                                                           int g, group8 *q)
 {
     int shading = r->opts.shading, affine = r->opts.interp == SL_INTERP_AFFINE, c, k;
+    const char *rec[3][8];
     __m256i X[3], Y[3], X0, Y0, zero = _mm256_setzero_si256();
     __m256 x[3], y[3], z[3], w[3], s[7], area, ok, zb[3];
     q->b = b;
     q->g = g;
     q->n = b->n - g < 8 ? b->n - g : 8;
-    for (c = 0; c < 3; c++) { /* win's wx wy wz iw, then X and Y's low halves */
-        const float *p[8];
-        __m256 col[8];
+    for (c = 0; c < 3; c++) { /* the corners' records */
         int l;
         for (l = 0; l < 8; l++)
-            p[l] = &b->cache[b->vi[c][g + l]].win.wx;
-        columns8(p, col);
+            rec[c][l] = (const char *)(const void *)(b->cache + b->vi[c][g + l]);
+    }
+    for (c = 0; c < 3; c++) { /* win's wx wy wz iw, then X and Y's low halves */
+        __m256 col[8];
+        columns8(rec[c], offsetof(sl_xvertex, win), col);
         x[c] = col[0];
         y[c] = col[1];
         z[c] = col[2];
@@ -173,13 +177,12 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
     if (shading == SL_SHADE_GOURAUD) {
         /* the side's colour: color[side] (and the float after it, not used) */
         __m256 col[3][4];
-        for (c = 0; c < 3; c++) {
-            const float *p[8];
-            int l;
-            for (l = 0; l < 8; l++)
-                p[l] = &b->cache[b->vi[c][g + l]].color[b->side[g + l]].x;
-            columns4x8(p, col[c]);
-        }
+        size_t off[8];
+        int l;
+        for (l = 0; l < 8; l++)
+            off[l] = offsetof(sl_xvertex, color) + sizeof(sl_vec3) * (size_t)b->side[g + l];
+        for (c = 0; c < 3; c++)
+            columns4x8(rec[c], off, col[c]);
         for (k = 0; k < 3; k++) { /* colour/w */
             for (c = 0; c < 3; c++)
                 zb[c] = _mm256_mul_ps(col[c][k], w[c]);
@@ -189,13 +192,8 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
             lanes4(q->pl[0][k], q->pl[1][k], q->pl[2][k], q->pl[3][k], k ? q->dy4 : q->a4);
     } else if (shading == SL_SHADE_PHONG) {
         __m256 col[3][8];
-        for (c = 0; c < 3; c++) { /* eye and n (and the two floats after them, not used) */
-            const float *p[8];
-            int l;
-            for (l = 0; l < 8; l++)
-                p[l] = &b->cache[b->vi[c][g + l]].eye.x;
-            columns8(p, col[c]);
-        }
+        for (c = 0; c < 3; c++) /* eye and n (and the two floats after them, not used) */
+            columns8(rec[c], offsetof(sl_xvertex, eye), col[c]);
         for (k = 0; k < 6; k++) { /* P/w, N/w: what sl_corner_varyings puts, times 1/w */
             for (c = 0; c < 3; c++)
                 zb[c] = _mm256_mul_ps(col[c][k], w[c]);
