@@ -298,17 +298,10 @@ __attribute__((target("avx2,popcnt"))) static int one_light_avx2(const sl_tri *t
     __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)xl + 0.5f), lanes), xi = lanes;
     int x, k;
     for (x = xl; x <= xr && x + 7 < width; x += 8, xc = _mm256_add_ps(xc, eight), xi = _mm256_add_ps(xi, eight)) {
-        __m256 z, old, pass, X, d, lit, c[3];
-        int m;
-        /* sse_depth_pass */
-        z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
-        old = _mm256_loadu_ps(s->zb + x);
-        pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
-        if (xr - x < 7)
-            pass = _mm256_and_ps(pass, _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(xr - x)), _CMP_LE_OQ));
-        if (!(m = _mm256_movemask_ps(pass)))
+        __m256 pass, X, d, lit, c[3];
+        int m = sl_depth_step8(s->zb, x, xr, xc, zr, dz, &pass);
+        if (!m)
             continue;
-        _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
         X = _mm256_add_ps(X0v, xi);
         d = _mm256_add_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(Ad, X), _mm256_set1_ps(rd.k1)), X),
                           _mm256_set1_ps(rd.k0));

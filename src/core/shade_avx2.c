@@ -562,18 +562,10 @@ __attribute__((target("avx2,popcnt"))) int sl_span_phong_avx2(sl_renderer *r, co
         dq[k] = _mm256_set1_ps(t->vary[k].dx);
     }
     for (x = xl; x <= xr && x + 7 < width; x += 8) {
-        __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes), inv, z, old, pass;
-        int m;
-        /* the depth test: sl_span_z, clamped, "less"; the span's last step
-         * only in its columns (the row holds all eight) */
-        z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
-        old = _mm256_loadu_ps(s->zb + x);
-        pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
-        if (xr - x < 7)
-            pass = _mm256_and_ps(pass, _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(xr - x)), _CMP_LE_OQ));
-        if (!(m = _mm256_movemask_ps(pass)))
+        __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)x + 0.5f), lanes), inv, pass;
+        int m = sl_depth_step8(s->zb, x, xr, xc, zr, dz, &pass);
+        if (!m)
             continue;
-        _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
         inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(wr, _mm256_mul_ps(dw, xc)));
         /* P = (P/w) w, N = ((N/w) w) sign */
         for (k = 0; k < 3; k++)

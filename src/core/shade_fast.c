@@ -304,16 +304,10 @@ __attribute__((target("avx2,popcnt"))) static int phong_fast_avx2(const sl_rende
     __m256 xc = _mm256_add_ps(_mm256_set1_ps((float)xl + 0.5f), lanes), fi = lanes;
     int x, k, i;
     for (x = xl; x <= xr && x + 7 < width; x += 8, xc = _mm256_add_ps(xc, eight), fi = _mm256_add_ps(fi, eight)) {
-        __m256 z, old, pass, inv, n2, P[3], N[3], V[3], c[3], NdotV;
-        int m;
-        z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
-        old = _mm256_loadu_ps(s->zb + x);
-        pass = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
-        if (xr - x < 7)
-            pass = _mm256_and_ps(pass, _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(xr - x)), _CMP_LE_OQ));
-        if (!(m = _mm256_movemask_ps(pass)))
+        __m256 pass, inv, n2, P[3], N[3], V[3], c[3], NdotV;
+        int m = sl_depth_step8(s->zb, x, xr, xc, zr, dz, &pass);
+        if (!m)
             continue;
-        _mm256_storeu_ps(s->zb + x, _mm256_blendv_ps(old, z, pass));
         inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_set1_ps(w0), _mm256_mul_ps(_mm256_set1_ps(dw), fi)));
         for (k = 0; k < 3; k++) {
             P[k] = _mm256_mul_ps(_mm256_add_ps(_mm256_set1_ps(q0[k]), _mm256_mul_ps(_mm256_set1_ps(dq[k]), fi)), inv);

@@ -135,6 +135,24 @@ SL_AVX2_FN void sl_store24_avx2(uint8_t *p, uint8_t *p4, __m256i rgb, int m)
     sl_store12x2_exact_avx2(p, p4, sl_rgb12_of_rgb8(rgb), m);
 }
 
+/* sse_depth_pass for an eight-column step at x of a span ending at xr
+ * (depth row zb, the span's depth zr + dz xc at the centres xc): the
+ * span's last step only in its columns (the row holds all eight).  Writes
+ * the passing lanes' depth; returns their mask, *pass the lanes. */
+SL_AVX2_FN int sl_depth_step8(float *zb, int x, int xr, __m256 xc, __m256 zr, __m256 dz, __m256 *pass)
+{
+    __m256 z = sl_clamp01_8(_mm256_add_ps(zr, _mm256_mul_ps(dz, xc)));
+    __m256 old = _mm256_loadu_ps(zb + x), p = _mm256_cmp_ps(z, old, _CMP_LT_OQ);
+    int m;
+    if (xr - x < 7)
+        p = _mm256_and_ps(p, _mm256_cmp_ps(_mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_ps((float)(xr - x)),
+                                           _CMP_LE_OQ));
+    if ((m = _mm256_movemask_ps(p)))
+        _mm256_storeu_ps(zb + x, _mm256_blendv_ps(old, z, p));
+    *pass = p;
+    return m;
+}
+
 /* sse_log2, sse_exp2 and sse_fast_spec (the fast methods' power) in eight
  * lanes. */
 SL_AVX2_FN __m256 sl_log2_8(__m256 x)
