@@ -165,16 +165,27 @@ static void closed_make(closed *c, uint32_t seed, int perturb)
 /* Moves every vertex, at its own depth, to where it projects onto the
  * half-pixel lattice, so edges and corners hit pixel centres exactly and
  * the fill rule's ties decide.  Shared vertices stay shared. */
-static void snap_to_lattice(closed *c)
+/* Points p[0 .. n-1] moved so that the canonical camera puts them on the
+ * half-pixel lattice of a w x h frame (pixel centres and edges: the fill
+ * rule's ties); those at or behind the eye left where they are. */
+static void snap_points(sl_vec3 *p, int n, int w, int h)
 {
     int i;
-    for (i = 0; i < c->mesh.nverts; i++) {
-        double d = 3.0 - c->pos[i].z, hx = 0.5 * d * CW / CH, hy = 0.5 * d;
-        double wx = floor((c->pos[i].x / hx + 1.0) * CW + 0.5) / 2.0;
-        double wy = floor((c->pos[i].y / hy + 1.0) * CH + 0.5) / 2.0;
-        c->pos[i].x = (float)((wx * 2.0 / CW - 1.0) * hx);
-        c->pos[i].y = (float)((wy * 2.0 / CH - 1.0) * hy);
+    for (i = 0; i < n; i++) {
+        double d = 3.0 - p[i].z, hx = 0.5 * d * w / h, hy = 0.5 * d;
+        double wx, wy;
+        if (!(d > 0.01))
+            continue;
+        wx = floor((p[i].x / hx + 1.0) * w + 0.5) / 2.0;
+        wy = floor((p[i].y / hy + 1.0) * h + 0.5) / 2.0;
+        p[i].x = (float)((wx * 2.0 / w - 1.0) * hx);
+        p[i].y = (float)((wy * 2.0 / h - 1.0) * hy);
     }
+}
+
+static void snap_to_lattice(closed *c)
+{
+    snap_points(c->pos, c->mesh.nverts, CW, CH);
 }
 
 static void closed_free(closed *c)
@@ -627,7 +638,9 @@ static void test_scan_and_walk_agree(void **state)
  * bytes.  The framebuffer is the one they apply to (RGB888, float depth),
  * and half the sets are drawn in the modes they cover: flat, Gouraud,
  * phong-fast, and bishop-weimer (whose small triangles and failed pieces
- * go to phong-fast). */
+ * go to phong-fast).  Half the sets have their corners on the half-pixel
+ * lattice, some edges level on screen: the fill rule's ties, where the
+ * vector loops' row bounds must be the walk's. */
 static void simd_property(uint32_t seed, int level, long *fragments)
 {
     soup s;
@@ -648,6 +661,15 @@ static void simd_property(uint32_t seed, int level, long *fragments)
         static const float odd[4] = {(float)NAN, (float)INFINITY, -1e30f, 1e30f};
         int v = below(&r, s.mesh.nverts);
         s.nrm[v].x = odd[below(&r, 4)];
+    }
+    if (below(&r, 2)) { /* ties: edges level on screen, corners on pixel centres and edges */
+        int v;
+        for (v = 1; v < s.mesh.nverts; v++)
+            if (below(&r, 3) == 0) { /* the same height and depth as the one before */
+                s.pos[v].y = s.pos[v - 1].y;
+                s.pos[v].z = s.pos[v - 1].z;
+            }
+        snap_points(s.pos, s.mesh.nverts, TW, TH);
     }
     guarded_alloc(&vec, rows, 3);
     guarded_alloc(&scalar, rows, 3);
