@@ -452,18 +452,6 @@ static void sample_at(const sl_tri *t, const sl_lighting *env, float x, float y,
 }
 
 #if SL_SIMD
-/* sse's v normalized, as sl_v3_normalize (0 where the squared length is
- * not a positive finite number). */
-static void normalize_sse(__m128 v[3])
-{
-    __m128 len2 = sse_dot(v, v);
-    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
-    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
-    int k;
-    for (k = 0; k < 3; k++)
-        v[k] = _mm_and_ps(ok, _mm_mul_ps(v[k], inv));
-}
-
 /* sample_at of up to four columns x[0 .. n-1] of row y into slots
  * slot[0 .. n-1], in lanes: the same operations in each (IEEE single
  * precision, correctly rounded square roots and divisions), so the same
@@ -491,7 +479,7 @@ static void samples_at_sse2(const sl_tri *t, const sl_lighting *env, const float
     if (env->viewer == SL_VIEWER_LOCAL) {
         for (k = 0; k < 3; k++)
             V[k] = _mm_xor_ps(P[k], neg);
-        normalize_sse(V);
+        sse_normalize3(&V[0], &V[1], &V[2]);
     } else {
         V[0] = zero;
         V[1] = zero;
@@ -500,7 +488,7 @@ static void samples_at_sse2(const sl_tri *t, const sl_lighting *env, const float
     if (t->side)
         for (k = 0; k < 3; k++)
             N[k] = _mm_xor_ps(N[k], neg);
-    normalize_sse(N);
+    sse_normalize3(&N[0], &N[1], &N[2]);
     for (i = 0; i < t->nfl; i++) {
         const sl_eye_light *l = t->fl[i].l;
         __m128 toL[3], L[3], NdotL, sp;
@@ -509,7 +497,7 @@ static void samples_at_sse2(const sl_tri *t, const sl_lighting *env, const float
         for (k = 0; k < 3; k++)
             L[k] = l->directional ? _mm_set1_ps((&l->pos.x)[k]) : toL[k];
         if (!l->directional)
-            normalize_sse(L);
+            sse_normalize3(&L[0], &L[1], &L[2]);
         NdotL = sse_dot(N, L);
         if (!t->fl[i].spec) {
             sp = zero;
@@ -519,7 +507,7 @@ static void samples_at_sse2(const sl_tri *t, const sl_lighting *env, const float
             __m128 H[3];
             for (k = 0; k < 3; k++)
                 H[k] = _mm_add_ps(L[k], V[k]);
-            normalize_sse(H);
+            sse_normalize3(&H[0], &H[1], &H[2]);
             sp = sse_dot(N, H);
         }
         _mm_storeu_ps(d, NdotL);

@@ -28,12 +28,7 @@ SL_SPAN_LOOP __m128 dot4(v3x4 a, v3x4 b)
 /* sl_v3_normalize: the zero vector where |a|^2 is 0, infinite or NaN. */
 SL_SPAN_LOOP v3x4 normalize4(v3x4 a)
 {
-    __m128 len2 = dot4(a, a);
-    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
-    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
-    a.x = _mm_and_ps(ok, _mm_mul_ps(a.x, inv));
-    a.y = _mm_and_ps(ok, _mm_mul_ps(a.y, inv));
-    a.z = _mm_and_ps(ok, _mm_mul_ps(a.z, inv));
+    sse_normalize3(&a.x, &a.y, &a.z);
     return a;
 }
 

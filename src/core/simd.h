@@ -150,6 +150,20 @@ static inline __m128 sse_dot(const __m128 *a, const __m128 *b)
     return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a[0], b[0]), _mm_mul_ps(a[1], b[1])), _mm_mul_ps(a[2], b[2]));
 }
 
+/* sl_v3_normalize of each lane's (x, y, z): the zero vector where the
+ * squared length (x x + y y) + z z is not a positive finite number, else
+ * each component times 1 / sqrt of it (correctly rounded, so the scalar
+ * function's floats). */
+static inline void sse_normalize3(__m128 *x, __m128 *y, __m128 *z)
+{
+    __m128 len2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(*x, *x), _mm_mul_ps(*y, *y)), _mm_mul_ps(*z, *z));
+    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
+    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
+    *x = _mm_and_ps(ok, _mm_mul_ps(*x, inv));
+    *y = _mm_and_ps(ok, _mm_mul_ps(*y, inv));
+    *z = _mm_and_ps(ok, _mm_mul_ps(*z, inv));
+}
+
 /* sl_rsqrt of each lane: the same guess and two Newton steps. */
 static inline __m128 sse_rsqrt(__m128 x)
 {

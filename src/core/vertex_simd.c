@@ -59,18 +59,6 @@ static inline v4 mul4(const m4 *a, __m128 x, __m128 y, __m128 z, __m128 w)
     return o;
 }
 
-/* sl_v3_normalize lane by lane: 0 where the squared length is not a
- * positive finite number. */
-static void normalize4(__m128 *x, __m128 *y, __m128 *z)
-{
-    __m128 len2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(*x, *x), _mm_mul_ps(*y, *y)), _mm_mul_ps(*z, *z));
-    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(len2, _mm_setzero_ps()), _mm_cmplt_ps(len2, _mm_set1_ps(INFINITY)));
-    __m128 s = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
-    *x = _mm_and_ps(ok, _mm_mul_ps(*x, s));
-    *y = _mm_and_ps(ok, _mm_mul_ps(*y, s));
-    *z = _mm_and_ps(ok, _mm_mul_ps(*z, s));
-}
-
 static __m128i bit_if_not_ge0(__m128 v, int bit) /* !(v >= 0) ? bit : 0 */
 {
     return _mm_andnot_si128(_mm_castps_si128(_mm_cmpge_ps(v, _mm_setzero_ps())), _mm_set1_epi32(bit));
@@ -191,7 +179,7 @@ static void transform4(const sl_renderer *r, const mats *mt, const sl_vec3 *pos,
     q.e = mul4(&mt->mv, x, y, z, one);
     load3(nrm, &x, &y, &z);
     q.n = mul4(&mt->nm, x, y, z, _mm_setzero_ps());
-    normalize4(&q.n.x, &q.n.y, &q.n.z);
+    sse_normalize3(&q.n.x, &q.n.y, &q.n.z);
     q.c = mul4(&mt->proj, q.e.x, q.e.y, q.e.z, q.e.w);
     q.code = outcode4(&q.c, gx, gy);
     /* sl_project_vertex: iw = 1/w, wx = x iw sx + sx, ..., wz = z iw 0.5 + 0.5 */
