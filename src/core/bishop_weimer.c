@@ -322,10 +322,7 @@ __attribute__((target("avx2,popcnt"))) static int one_light_avx2(const sl_tri *t
             for (k = 0; k < 3; k++)
                 c[k] = _mm256_blendv_ps(c[k], cl[k], lit);
         }
-        if (x + 11 <= width) /* the 8 bytes after the step's 24 are in the row */
-            sl_store24x32_avx2(s->crow + 3 * (size_t)x, sl_rgb12_8(c[0], c[1], c[2]), _mm256_castps_si256(pass));
-        else
-            sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
+        sl_store_step8(s->crow + 3 * (size_t)x, sl_rgb12_8(c[0], c[1], c[2]), pass, m, x, width);
     }
     return x;
 }

@@ -288,36 +288,6 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 #if SL_AVX2
 #define AVX2_FN SL_AVX2_FN
 
-/* The 24 bytes of eight pixels in sl_rgb12_8's layout (each half's 12
- * bytes and 4 zeros) stored at p, no byte past them written. */
-AVX2_FN void store24_packed(uint8_t *p, __m256i rgb12)
-{
-    __m256i v = _mm256_permutevar8x32_epi32(rgb12, _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 7, 7));
-    _mm_storeu_si128((__m128i *)(void *)p, _mm256_castsi256_si128(v));
-    _mm_storel_epi64((__m128i *)(void *)(p + 16), _mm256_extracti128_si256(v, 1));
-}
-
-/* The row's last columns, rare: kept out of the step's loop. */
-__attribute__((target("avx2,popcnt"), noinline)) static void store_exact(uint8_t *p, __m256i rgb12, int m)
-{
-    sl_store12x2_exact_avx2(p, p + 12, rgb12, m);
-}
-
-/* The pixels of the lanes of pass (m: its bits) of an eight-column step at column x of a
- * row `width` wide: all eight as 24 bytes; others by 16-byte
- * read-modify-writes where the row holds the 4 bytes past each half
- * (x + 10 <= width), else exactly theirs. */
-AVX2_FN void store_step(uint8_t *p, __m256i rgb12, __m256 pass, int m, int x, int width)
-{
-    if (m == 0xff) {
-        store24_packed(p, rgb12);
-    } else if (x + 10 <= width) {
-        sl_store12x2_avx2(p, p + 12, rgb12, _mm256_castps_si256(pass), m);
-    } else {
-        store_exact(p, rgb12, m);
-    }
-}
-
 /* The planes of one row of shade_row8, in all eight lanes. */
 typedef struct row8 {
     __m256 bz, bw, bR, bG, bB, dz, dw, dr, dg, db;
@@ -344,7 +314,7 @@ AVX2_FN void step8(const row8 *q, float *zb, uint8_t *crow, int x, int width, __
                         _mm256_mul_ps(_mm256_add_ps(q->bG, _mm256_mul_ps(q->dg, xc)), inv),
                         _mm256_mul_ps(_mm256_add_ps(q->bB, _mm256_mul_ps(q->db, xc)), inv));
     }
-    store_step(crow + 3 * (size_t)x, px, pass, m, x, width);
+    sl_store_step8(crow + 3 * (size_t)x, px, pass, m, x, width);
 }
 
 /* The triangle's parts of row8: the x steps and the flat pixel. */

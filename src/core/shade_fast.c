@@ -333,10 +333,7 @@ __attribute__((target("avx2,popcnt"))) static int phong_fast_avx2(const sl_rende
         c[2] = _mm256_set1_ps(t->amb.z);
         for (i = 0; i < t->nfl; i++)
             light_fast8(t, &t->fl[i], env, P, N, V, NdotV, c);
-        if (x + 11 <= width) /* the 8 bytes after the step's 24 are in the row */
-            sl_store24x32_avx2(s->crow + 3 * (size_t)x, sl_rgb12_8(c[0], c[1], c[2]), _mm256_castps_si256(pass));
-        else
-            sl_store24_avx2(s->crow + 3 * (size_t)x, s->crow + 3 * (size_t)x + 12, sl_rgb8_8(c[0], c[1], c[2]), m);
+        sl_store_step8(s->crow + 3 * (size_t)x, sl_rgb12_8(c[0], c[1], c[2]), pass, m, x, width);
     }
     return x;
 }

@@ -135,6 +135,36 @@ SL_AVX2_FN void sl_store24_avx2(uint8_t *p, uint8_t *p4, __m256i rgb, int m)
     sl_store12x2_exact_avx2(p, p4, sl_rgb12_of_rgb8(rgb), m);
 }
 
+/* The 24 bytes of eight pixels in sl_rgb12_8's layout (each half's 12
+ * bytes and 4 zeros) stored at p, no byte past them written. */
+SL_AVX2_FN void sl_store24_packed(uint8_t *p, __m256i rgb12)
+{
+    __m256i v = _mm256_permutevar8x32_epi32(rgb12, _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 7, 7));
+    _mm_storeu_si128((__m128i *)(void *)p, _mm256_castsi256_si128(v));
+    _mm_storel_epi64((__m128i *)(void *)(p + 16), _mm256_extracti128_si256(v, 1));
+}
+
+/* A row's last columns, rare: kept out of the steps' loops. */
+__attribute__((target("avx2,popcnt"), noinline, unused)) static void sl_store_exact8(uint8_t *p, __m256i rgb12, int m)
+{
+    sl_store12x2_exact_avx2(p, p + 12, rgb12, m);
+}
+
+/* The pixels (sl_rgb12_8's layout) of the lanes of pass (m: its bits) of
+ * an eight-column step at column x of a row `width` wide: all eight as 24
+ * bytes; others by 16-byte read-modify-writes where the row holds the 4
+ * bytes past each half (x + 10 <= width), else exactly theirs. */
+SL_AVX2_FN void sl_store_step8(uint8_t *p, __m256i rgb12, __m256 pass, int m, int x, int width)
+{
+    if (m == 0xff) {
+        sl_store24_packed(p, rgb12);
+    } else if (x + 10 <= width) {
+        sl_store12x2_avx2(p, p + 12, rgb12, _mm256_castps_si256(pass), m);
+    } else {
+        sl_store_exact8(p, rgb12, m);
+    }
+}
+
 /* sse_depth_pass for an eight-column step at x of a span ending at xr
  * (depth row zb, the span's depth zr + dz xc at the centres xc): the
  * span's last step only in its columns (the row holds all eight).  Writes
