@@ -363,37 +363,17 @@ AVX2_FN void shade_row8(rows *k, row8 *q, int row, int lo, int hi, int gouraud)
               _mm256_cmp_ps(lanes, _mm256_set1_ps((float)(hi - x + 1)), _CMP_LT_OQ), gouraud);
 }
 
-/* A left or right edge's bound f (edge.h), stepped row by row in
- * registers: edge_step's operations. */
-typedef struct bound { int64_t f, rem, D, sq, sr; } bound;
-
-static inline bound bound_of(const edge *e)
-{
-    bound b;
-    b.f = e->f; b.rem = e->rem; b.D = e->D; b.sq = e->sq; b.sr = e->sr;
-    return b;
-}
-
-static inline void bound_step(bound *b)
-{
-    int64_t carry;
-    b->rem += b->sr;
-    carry = b->rem >= b->D;
-    b->rem -= b->D & -carry;
-    b->f += b->sq + carry;
-}
-
 /* rows_walk8's rows when the edges are two left ones and a right one
  * (kind 0), a left and two right (1), or a left, a right and a horizontal
  * one h (2): each row's columns as edges_row finds them (the larger of
  * the left bounds, the smaller of the right; a horizontal edge's rows
- * outside it left out), from bounds kept in registers. */
+ * outside it left out), from local copies of the edges, which the
+ * compiler keeps in registers (the array's stay in memory). */
 AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int *ri, int h,
                        const int64_t *box, const int kind, const int gouraud)
 {
     const int64_t wmax = k->width - 1;
-    bound l0 = bound_of(&e[li[0]]), l1 = bound_of(&e[kind == 0 ? li[1] : li[0]]);
-    bound r0 = bound_of(&e[ri[0]]), r1 = bound_of(&e[kind == 1 ? ri[1] : ri[0]]);
+    edge l0 = e[li[0]], l1 = e[kind == 0 ? li[1] : li[0]], r0 = e[ri[0]], r1 = e[kind == 1 ? ri[1] : ri[0]];
     int64_t hB = 0, hstep = 0, hbias = 0, row;
     if (kind == 2) { /* edge_B at the box's first row, then 256 dx a row */
         hB = edge_B(&e[h], box[2] * SUBPIXEL);
@@ -413,12 +393,12 @@ AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int
         }
         lo = lo > 0 ? lo : 0;
         hi = hi < wmax ? hi : wmax;
-        bound_step(&l0);
-        bound_step(&r0);
+        edge_step(&l0);
+        edge_step(&r0);
         if (kind == 0)
-            bound_step(&l1);
+            edge_step(&l1);
         if (kind == 1)
-            bound_step(&r1);
+            edge_step(&r1);
         if (in && lo <= hi)
             shade_row8(k, q, (int)row, (int)lo, (int)hi, gouraud);
     }
