@@ -112,19 +112,12 @@ SL_AVX2_FN void columns8(const char *const p[8], size_t off, __m256 o[8])
  * (a 4x4 transpose in each half of eight 16-byte loads). */
 SL_AVX2_FN void columns4x8(const char *const p[8], const size_t *off, __m256 o[4])
 {
-    __m256 r[4], t0, t1, t2, t3;
+    __m256 r[4];
     int k;
     for (k = 0; k < 4; k++) /* record k low, k + 4 high */
         r[k] = _mm256_set_m128(_mm_loadu_ps((const float *)(const void *)(p[k + 4] + off[k + 4])),
                                _mm_loadu_ps((const float *)(const void *)(p[k] + off[k])));
-    t0 = _mm256_unpacklo_ps(r[0], r[1]);
-    t1 = _mm256_unpackhi_ps(r[0], r[1]);
-    t2 = _mm256_unpacklo_ps(r[2], r[3]);
-    t3 = _mm256_unpackhi_ps(r[2], r[3]);
-    o[0] = _mm256_shuffle_ps(t0, t2, 0x44);
-    o[1] = _mm256_shuffle_ps(t0, t2, 0xee);
-    o[2] = _mm256_shuffle_ps(t1, t3, 0x44);
-    o[3] = _mm256_shuffle_ps(t1, t3, 0xee);
+    sl_transpose4_8(r, o);
 }
 
 /* Triangles g .. g+7 of the batch (spare entries: copies of the first). */

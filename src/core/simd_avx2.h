@@ -135,6 +135,19 @@ SL_AVX2_FN void sl_store24_avx2(uint8_t *p, uint8_t *p4, __m256i rgb, int m)
     sl_store12x2_exact_avx2(p, p4, sl_rgb12_of_rgb8(rgb), m);
 }
 
+/* Four floats of eight records as four rows: r[k] holds record k's four
+ * in its low half and record k + 4's in its high; o[j] gets float j of
+ * records 0..7 (a 4x4 transpose in each half). */
+SL_AVX2_FN void sl_transpose4_8(const __m256 r[4], __m256 o[4])
+{
+    __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    o[0] = _mm256_shuffle_ps(t0, t2, 0x44);
+    o[1] = _mm256_shuffle_ps(t0, t2, 0xee);
+    o[2] = _mm256_shuffle_ps(t1, t3, 0x44);
+    o[3] = _mm256_shuffle_ps(t1, t3, 0xee);
+}
+
 /* The 24 bytes of eight pixels in sl_rgb12_8's layout (each half's 12
  * bytes and 4 zeros) stored at p, no byte past them written. */
 SL_AVX2_FN void sl_store24_packed(uint8_t *p, __m256i rgb12)

@@ -478,17 +478,14 @@ AVX2_FN __m128 load3_xyz0(const sl_vec3 *p)
  * than gathers). */
 AVX2_FN void rows3_8(const sl_vec3 *p, const int *i, v8 *o)
 {
-    __m256 r[4], t0, t1, t2, t3;
+    __m256 r[4], c[4];
     int k;
     for (k = 0; k < 4; k++) /* vector k low, k + 4 high */
         r[k] = _mm256_set_m128(load3_xyz0(p + i[k + 4]), load3_xyz0(p + i[k]));
-    t0 = _mm256_unpacklo_ps(r[0], r[1]);
-    t1 = _mm256_unpackhi_ps(r[0], r[1]);
-    t2 = _mm256_unpacklo_ps(r[2], r[3]);
-    t3 = _mm256_unpackhi_ps(r[2], r[3]);
-    o->x = _mm256_shuffle_ps(t0, t2, 0x44);
-    o->y = _mm256_shuffle_ps(t0, t2, 0xee);
-    o->z = _mm256_shuffle_ps(t1, t3, 0x44);
+    sl_transpose4_8(r, c);
+    o->x = c[0];
+    o->y = c[1];
+    o->z = c[2];
     o->w = _mm256_setzero_ps();
 }
 
