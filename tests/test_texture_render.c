@@ -292,7 +292,7 @@ static void draw_code_plane(const sl_texture *t, int filter, sl_pixel_format f, 
     static const float uv[8] = {0, 0, 8, 0, 8, 8, 0, 8};
     static const uint32_t tri[6] = {0, 1, 2, 0, 2, 3};
     static uint16_t depth[64 * 48];
-    const sl_mesh mesh = {pos, nrm, 4, tri, 2, NULL, NULL, 0, 0, uv, NULL, 0};
+    const sl_mesh mesh = {pos, nrm, 4, tri, 2, NULL, NULL, 0, 0, uv, NULL, 0, NULL};
     sl_camera cam = {{0, 1, 3}, {0, 0, -4}, {0, 1, 0}, 60.0f, 0.5f, 100.0f};
     sl_render_opts o = sl_render_opts_default();
     sl_material m = sl_material_default();

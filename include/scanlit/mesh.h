@@ -13,6 +13,7 @@
 #ifndef SCANLIT_MESH_H
 #define SCANLIT_MESH_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "scanlit/math.h"
 #include "scanlit/light.h"
@@ -45,9 +46,29 @@ typedef struct sl_mesh {
     const float *uv;          /* 2 * nverts texture coordinates u v, or NULL */
     sl_texture *const *textures; /* owned: the materials' textures, freed with it */
     int ntextures;
+    const float *cones;       /* NULL, or the bounds of each group of eight triangles
+                                 (sl_mesh_cones_fill) that let the renderer cull a group
+                                 of back faces whole: the same pixels and counts, less
+                                 work; made from pos and tri, so made again when they change */
 } sl_mesh;
 
 void sl_mesh_release(sl_mesh *m);
+
+/* The cones (sl_mesh.cones): SL_CONE_HEADER floats (a sphere holding every
+ * vertex), then SL_CONE_FLOATS for each whole group of eight triangles (a
+ * cone holding their normals, a sphere holding their corners, two shape
+ * bounds), four groups' side by side (field f of group g at 4 *
+ * SL_CONE_FLOATS * (g / 4) + 4 f + g % 4 after the header; the groups
+ * padded to a multiple of four).  sl_mesh_cone_floats: how many floats a
+ * mesh of ntris takes (0 under eight triangles); sl_mesh_cones_fill writes them for m's pos and
+ * tri into out (SL_FAIL: no groups, an index out of range, or a position
+ * beyond float range); sl_mesh_add_cones allocates them for an owned mesh
+ * (freed with it). */
+#define SL_CONE_HEADER 4
+#define SL_CONE_FLOATS 12
+size_t sl_mesh_cone_floats(int ntris);
+int sl_mesh_cones_fill(const sl_mesh *m, float *out);
+int sl_mesh_add_cones(sl_mesh *m);
 
 /* Procedural shapes (object space, centred at the origin).  They allocate. */
 /* UV sphere: stacks rings from pole to pole, slices around; poles are fans.

@@ -87,6 +87,8 @@ typedef struct sl_scene {
                              thread, else by these jobs (the same bytes for any count) */
     int simd;             /* the vector loops: -1 (sl_scene_init) the best there is, else
                              SL_SIMD_* (sl_renderer_set_simd; the same bytes for each) */
+    int cones;            /* 1 (sl_scene_init): sl_scene_build gives each mesh its groups'
+                             cones (sl_mesh_add_cones; the same bytes and counts), 0: none */
     sl_texture **textures; /* what the scene's own mtllib maps loaded (the materials point
                              at them); freed by sl_scene_release */
     int ntextures;

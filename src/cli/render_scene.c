@@ -76,11 +76,19 @@ static int pick_simd(const cli_render_opts *o, int *level)
 
 int cli_read_scene(sl_scene *s, const char *path, int view, sl_warnings *warn, sl_error *err)
 {
-    if (sl_path_is_obj(path))
-        return sl_scene_from_obj(s, path, view < 0 ? SL_VIEW_FRONT : (sl_view)view, warn, err);
-    sl_scene_init(s);
-    return !strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, err)
-                              : sl_scene_load(s, path, err);
+    const char *cones = getenv("SCANLIT_CONES");
+    int rc;
+    if (sl_path_is_obj(path)) {
+        rc = sl_scene_from_obj(s, path, view < 0 ? SL_VIEW_FRONT : (sl_view)view, warn, err);
+    } else {
+        sl_scene_init(s);
+        rc = !strcmp(path, "-") ? sl_scene_load_stream(s, stdin, CLI_STDIN_NAME, err) : sl_scene_load(s, path, err);
+    }
+    /* SCANLIT_CONES=off: meshes built from here on without their groups'
+     * cones (the same bytes, for timing them against each other) */
+    if (cones && !strcmp(cones, "off"))
+        s->cones = 0;
+    return rc;
 }
 
 void cli_print_warnings(const sl_warnings *w)

@@ -332,10 +332,15 @@ __attribute__((target("avx2,popcnt"))) int sl_cull_batch(sl_draw *d, const cull_
 {
     const uint32_t *tri = d->mesh->tri;
     sl_render_stats *st = &d->r->stats;
+    const uint8_t *whole = d->cone_culled;
     long culled = 0, empty = 0; /* (in registers across the loop) */
     for (; t + 8 <= n; t += 8) {
         __m256i v[3], mn[2], mx[2], box[4];
         unsigned front, back, coded, tiny, bad, live;
+        if (whole && whole[t >> 3]) { /* eight back faces, culled whole (cones.c) */
+            culled += 8;
+            continue;
+        }
         masks8(cv, tri + 3 * (size_t)t, &front, &back, &coded, v, mn, mx);
         if (coded)
             break;

@@ -468,6 +468,10 @@ static void draw_batched(sl_draw *d)
                 if ((t = to) + 8 > n)
                     break;
             }
+            if (d->cone_culled && d->cone_culled[t >> 3]) { /* eight back faces (cones.c) */
+                r->stats.triangles_culled += 8;
+                continue;
+            }
             (one ? sl_cull8_front_avx2 : sl_cull8_avx2)(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;
             if (cull) {
@@ -566,7 +570,7 @@ void sl_transform_range(const sl_draw *d, int first, int end)
         int piece = end - i < 256 ? end - i : 256;
         /* (the SSE2 stage writes the cull's copies as it goes) */
         int k0 = k = r->simd ? sl_transform_sse2(r, &d->mv, &d->nm, d->mesh, i, i + piece, d->gx,
-                                                 d->gy, d->hot, d->cache) : i;
+                                                 d->gy, d->hot, d->need, d->cache) : i;
         for (; k < i + piece; k++)
             sl_vertex_transform(d, k, &d->cache[k]);
         cull_verts(d, k0, i + piece);
@@ -615,6 +619,28 @@ static int first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int
     return n;
 }
 
+#if SL_AVX2
+/* The groups of eight back faces the mesh's cones cull whole (cones.c),
+ * when d is drawn by draw_batched's one-material AVX2 cull on this thread
+ * and nothing reads the records of the vertices they skip: their bytes in
+ * the scratch after the cull's copies, where the jobs' list would be. */
+static void cone_groups(sl_draw *d)
+{
+    const sl_renderer *r = d->r;
+    const sl_mesh *m = d->mesh;
+    size_t base = sl_scratch_bytes_for(m->nverts), groups = (size_t)(m->ntris / 8);
+    uint8_t *culled = (uint8_t *)r->scratch + base, *need = culled + groups;
+    if (!m->cones || m->ntris < 8 || r->simd < SL_SIMD_AVX2 || r->full_records || r->count_only ||
+        !r->opts.cull_back || !draws_batched(d) || !sl_draw_fronts_only(d) ||
+        r->scratch_bytes < base + groups + (size_t)m->nverts / 8 + 1)
+        return;
+    if (sl_cones_mark(d, culled, need)) {
+        d->cone_culled = culled;
+        d->need = need;
+    }
+}
+#endif
+
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
@@ -654,6 +680,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
          * colour; the vertex stage writes no more */
         d.hot = r->simd >= SL_SIMD_AVX2 && !r->full_records && d.gouraud && d.plain && !d.sep_spec &&
                 sl_light4_usable(&r->env) && draws_batched(&d);
+        cone_groups(&d);
 #endif
         sl_transform_range(&d, 0, mesh->nverts);
     }

@@ -262,7 +262,36 @@ typedef struct sl_draw {
                                through the AVX2 batch: its lighting takes them from the
                                mesh, sl_eye8_avx2); a triangle that leaves the batch's
                                way has them filled in (draw.c's cold_corners) */
+    const uint8_t *cone_culled; /* NULL, or 1 for each group of eight triangles culled
+                               whole (cones.c): the cull skips it, its vertices are
+                               transformed only where another group needs them */
+    const uint8_t *need;    /* with cone_culled: 1 for each block of eight vertices
+                               a group not culled whole uses */
 } sl_draw;
+
+#if SL_AVX2
+/* cones.c: what the bound of a group's cull needs of a draw. */
+typedef struct sl_cone_view {
+    double M[3][3], t[3];   /* the model-view */
+    double E[3];            /* the eye in object space */
+    double sgn, sigma;      /* the sign of det M3, a bound on its stretch */
+    double P0, P5, P10, P14, gx, gy;
+    double kdet, G;         /* sx sy P0 P5 |det M3|; the window scale at w = 1 */
+    double rkdet, rP0, rP5; /* 1 / kdet, 1 / P0, 1 / P5, rounded up */
+    double err[3];          /* the vertex stage's eye-space rounding */
+    double sx, sy;          /* the window's half sizes */
+    int inside;             /* 1: the mesh's sphere lies inside the clip volume */
+} sl_cone_view;
+int sl_cone_view_init(const sl_draw *d, sl_cone_view *v);
+/* 1 when every triangle of the group in lane `lane` of the four at q (see
+ * sl_mesh.cones) is a back face inside the clip volume whose snapped
+ * determinant is negative. */
+int sl_cone_culls(const sl_cone_view *v, const float *q, int lane);
+/* Each group's culled[] and the vertex blocks' need[] (nverts / 8 + 1
+ * bytes); 0 when no group is culled (or the view is not one the bound is
+ * made for). */
+int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need);
+#endif
 
 /* The corners in cache of the triangle of indices ix. */
 static inline void sl_cache_corners(sl_xvertex *cache, const uint32_t ix[3], sl_xvertex *xo[3])

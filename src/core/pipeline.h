@@ -132,10 +132,13 @@ int sl_setup_has_pixels(sl_renderer *r, const sl_setup *s);
 /* The vertex stage of vertices [first, end) into the scratch cache, four
  * at a time (vertex_simd.c, SSE2): the same values as the scalar stage.
  * hot: with AVX2, eight at a time, the records' clip, eye and n left
- * unwritten (sl_draw.hot).  Returns where it stopped (first without
- * SSE2): the rest, fewer than four, are the caller's. */
+ * unwritten (sl_draw.hot), and (need not NULL) only the blocks of eight
+ * vertices [8k, 8k + 8) with need[k] set (sl_draw.need).  Returns where it
+ * stopped (first without SSE2): the rest, fewer than four, are the
+ * caller's. */
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      int first, int end, float gx, float gy, int hot, sl_xvertex *cache);
+                      int first, int end, float gx, float gy, int hot, const uint8_t *need,
+                      sl_xvertex *cache);
 
 /* Scan-converts a set-up triangle, vertices v (their varyings used). */
 void sl_raster_triangle(sl_renderer *r, const sl_prim *p, const sl_cvert *v0,

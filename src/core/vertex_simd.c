@@ -452,7 +452,8 @@ __attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer 
 
 /* Vertices [first, end) eight at a time; returns where it stopped. */
 __attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                          int first, int end, float gx, float gy, int hot, sl_xvertex *cache)
+                          int first, int end, float gx, float gy, int hot, const uint8_t *need,
+                          sl_xvertex *cache)
 {
     cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
     __m256 m[3][16];
@@ -461,6 +462,12 @@ __attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_render
         m[0][k] = _mm256_set1_ps(mv->m[k]);
         m[1][k] = _mm256_set1_ps(nm->m[k]);
         m[2][k] = _mm256_set1_ps(r->proj.m[k]);
+    }
+    if (need) { /* (first is a multiple of eight) */
+        for (i = first; i < n; i += 8)
+            if (need[i >> 3])
+                transform8(r, m[0], m[1], m[2], mesh->pos + i, mesh->nrm + i, gx, gy, hot, cache + i, cv + i);
+        return n;
     }
     for (i = first; i < n; i += 8)
         transform8(r, m[0], m[1], m[2], mesh->pos + i, mesh->nrm + i, gx, gy, hot, cache + i, cv + i);
@@ -518,16 +525,18 @@ __attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xv
 #endif
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      int first, int end, float gx, float gy, int hot, sl_xvertex *cache)
+                      int first, int end, float gx, float gy, int hot, const uint8_t *need,
+                      sl_xvertex *cache)
 {
     int i, n = first + ((end - first) & ~3);
     cull_vert *cv = (cull_vert *)(void *)(cache + mesh->nverts);
     mats mt;
 #if SL_AVX2
     if (r->simd >= SL_SIMD_AVX2) /* eight at a time, then four */
-        first = transform_avx2(r, mv, nm, mesh, first, end, gx, gy, hot, cache);
+        first = transform_avx2(r, mv, nm, mesh, first, end, gx, gy, hot, need, cache);
 #else
     (void)hot;
+    (void)need;
 #endif
     broadcast(mv, &mt.mv);
     broadcast(nm, &mt.nm);
@@ -540,9 +549,10 @@ int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm
 #else
 
 int sl_transform_sse2(const sl_renderer *r, const sl_mat4 *mv, const sl_mat4 *nm, const sl_mesh *mesh,
-                      int first, int end, float gx, float gy, int hot, sl_xvertex *cache)
+                      int first, int end, float gx, float gy, int hot, const uint8_t *need,
+                      sl_xvertex *cache)
 {
-    (void)r; (void)mv; (void)nm; (void)mesh; (void)end; (void)gx; (void)gy; (void)hot; (void)cache;
+    (void)r; (void)mv; (void)nm; (void)mesh; (void)end; (void)gx; (void)gy; (void)hot; (void)need; (void)cache;
     return first;
 }
 

@@ -327,6 +327,7 @@ void sl_mesh_release(sl_mesh *m)
         for (int i = 0; i < m->ntextures; i++)
             free(m->textures[i]);
         free((void *)m->textures);
+        free((void *)m->cones);
     }
     memset(m, 0, sizeof *m);
 }

@@ -53,6 +53,7 @@ void sl_scene_init(sl_scene *s)
     s->opts = sl_render_opts_default();
     s->tess_override = -1;
     s->simd = -1;
+    s->cones = 1;
 }
 
 /* All of stream f in a malloc'd buffer with a terminating NUL; `path`
@@ -301,8 +302,12 @@ static int build_object(const sl_scene *s, sl_object *o, sl_warnings *warn, sl_e
         return sl_error_set(err, s->path, o->line, "material index out of range");
     sl_error_clear(&e);
     memset(&o->mesh, 0, sizeof o->mesh);
-    if (build_shape(s, o, tess, warn, &e) == SL_OK)
+    if (build_shape(s, o, tess, warn, &e) == SL_OK) {
+        /* the groups' cones (out of memory: drawn without them) */
+        if (s->cones)
+            (void)sl_mesh_add_cones(&o->mesh);
         return plane_uv(s, o, err);
+    }
     memset(&o->mesh, 0, sizeof o->mesh);
     if (o->kind == SL_OBJ_MESH && e.file[0] && e.line > 0) /* the OBJ's own file and line */
         return sl_error_set(err, e.file, e.line, "%s", e.msg);

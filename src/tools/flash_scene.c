@@ -105,9 +105,9 @@ static void put_object(FILE *f, const char *p, const char *sp, const sl_object *
     else
         fputs("NULL, ", f);
     if (m->nmaterials > 0)
-        fprintf(f, "%s_mat, %d, 0, NULL, NULL, 0},\n     {{", p, m->nmaterials);
+        fprintf(f, "%s_mat, %d, 0, NULL, NULL, 0, NULL},\n     {{", p, m->nmaterials);
     else
-        fputs("NULL, 0, 0, NULL, NULL, 0},\n     {{", f);
+        fputs("NULL, 0, 0, NULL, NULL, 0, NULL},\n     {{", f);
     for (i = 0; i < 16; i++) {
         put_f(f, o->model.m[i]);
         fputs(i < 15 ? ", " : "}},\n     ", f);

@@ -1,0 +1,437 @@
+/* test_cones.c — groups of eight back faces culled whole (sl_mesh.cones,
+ * src/core/cones.c) change no byte and no count, and do cull.
+ *
+ *  - Soundness, over seeded random meshes (UV spheres and tori of random
+ *    tessellation, spheres with perturbed vertices and slivers, clustered
+ *    triangle soups with degenerate triangles) and random views (eyes from
+ *    just off the surface to far away, the mesh across the near plane or
+ *    the frame's edge, fields of view from 10 to 150 degrees, odd frame
+ *    sizes, model matrices rotated, scaled unevenly and mirrored): every
+ *    group the cones mark culled has all eight triangles culled by the
+ *    exact test, on the scalar vertex stage's snapped positions.
+ *  - Identity: the same draws with and without cones give the same bytes
+ *    and the same counts, flat, Gouraud and Phong (AVX2; elsewhere the
+ *    cones are never used, and the test says so).
+ *  - Effect: on the canonical sphere at 64 stacks most back-facing groups
+ *    are culled whole, and their vertices are left out of the vertex stage.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "testutil.h"
+#include "scanlit/scanlit.h"
+#include "draw.h"
+
+#define SOUND_SEEDS 600
+#define SAME_SEEDS 120
+
+typedef struct rng { uint64_t s; } rng;
+
+static uint32_t next_u32(rng *r) /* xorshift64* */
+{
+    r->s ^= r->s >> 12;
+    r->s ^= r->s << 25;
+    r->s ^= r->s >> 27;
+    return (uint32_t)((r->s * 2685821657736338717ULL) >> 32);
+}
+
+static double uniform(rng *r, double lo, double hi)
+{
+    return lo + (hi - lo) * (next_u32(r) / 4294967296.0);
+}
+
+static int below(rng *r, int n)
+{
+    return (int)(next_u32(r) % (uint32_t)n);
+}
+
+static sl_vec3 unit(rng *r)
+{
+    for (;;) {
+        double x = uniform(r, -1, 1), y = uniform(r, -1, 1), z = uniform(r, -1, 1), l = x * x + y * y + z * z;
+        if (l > 1e-4 && l <= 1.0)
+            return sl_v3((float)(x / sqrt(l)), (float)(y / sqrt(l)), (float)(z / sqrt(l)));
+    }
+}
+
+/* A random mesh (owned): a sphere, a torus, a perturbed sphere with
+ * slivers, or a clustered soup. */
+static void random_mesh(rng *r, sl_mesh *m)
+{
+    int kind = below(r, 5);
+    if (kind == 0) {
+        assert_int_equal(sl_mesh_sphere(m, (float)uniform(r, 0.2, 3), 3 + below(r, 90), 4 + below(r, 180), NULL), SL_OK);
+    } else if (kind == 1) {
+        assert_int_equal(sl_mesh_torus(m, 1.0f, (float)uniform(r, 0.05, 0.8), 3 + below(r, 120), 3 + below(r, 60), NULL),
+                         SL_OK);
+    } else if (kind == 2) { /* vertices moved off the sphere, some pinched into slivers */
+        sl_vec3 *p;
+        int i;
+        assert_int_equal(sl_mesh_sphere(m, 1.0f, 4 + below(r, 60), 4 + below(r, 120), NULL), SL_OK);
+        p = (sl_vec3 *)(void *)m->pos;
+        for (i = 0; i < m->nverts; i++) {
+            float k = (float)uniform(r, 0.97, 1.03);
+            p[i] = sl_v3_scale(p[i], k);
+            if (below(r, 20) == 0 && i > 0) /* next to its neighbour: slivers */
+                p[i] = sl_v3_add(p[i - 1], sl_v3_scale(sl_v3_sub(p[i], p[i - 1]), 1e-3f));
+        }
+    } else { /* groups of triangles spread over a thick patch, facing nearly
+              * one way (the cone and the sphere both matter), some
+              * degenerate; kind 4 of large triangles, where the margin
+              * for snapping is small beside the patch's thickness */
+        int n = 8 * (1 + below(r, 200)), i, big = kind == 4;
+        sl_vec3 *p = malloc(sizeof *p * (size_t)(3 * n)), *nr = malloc(sizeof *nr * (size_t)(3 * n));
+        uint32_t *t = malloc(sizeof *t * (size_t)(3 * n));
+        sl_vec3 c = sl_v3(0, 0, 0), N = sl_v3(0, 0, 1), u = N, w = N;
+        float spread = 0.1f, tilt = 0.0f;
+        assert_non_null(p);
+        assert_non_null(nr);
+        assert_non_null(t);
+        for (i = 0; i < n; i++) {
+            sl_vec3 nt, a, b, o;
+            float sz = big ? (float)uniform(r, 0.3, 1.0) : (float)uniform(r, 1e-3, 0.2);
+            int k;
+            if (i % 8 == 0) { /* a new group: its centre, plane and spread */
+                c = sl_v3_scale(unit(r), (float)uniform(r, 0, 2));
+                N = unit(r);
+                u = sl_v3_normalize(sl_v3_cross(N, unit(r)));
+                w = sl_v3_cross(N, u);
+                spread = big ? (float)uniform(r, 0.2, 1.0) : (float)uniform(r, 0.001, 1.0);
+                tilt = big ? (float)uniform(r, 0.0, 0.05) : (float)uniform(r, 0.0, 0.3);
+            }
+            nt = sl_v3_normalize(sl_v3_add(N, sl_v3_scale(unit(r), tilt * (float)uniform(r, 0, 1))));
+            a = sl_v3_normalize(sl_v3_cross(nt, unit(r)));
+            b = sl_v3_cross(nt, a);
+            o = sl_v3_add(sl_v3_scale(u, spread * (float)uniform(r, -1, 1)), sl_v3_scale(w, spread * (float)uniform(r, -1, 1)));
+            if (big) /* a stack of near-parallel triangles, deep along N */
+                o = sl_v3_scale(o, 0.05f);
+            o = sl_v3_add(o, sl_v3_scale(N, spread * (float)uniform(r, -1, 1))); /* a thick group */
+            p[3 * i] = sl_v3_add(c, o);
+            p[3 * i + 1] = sl_v3_add(p[3 * i], sl_v3_scale(a, sz));
+            p[3 * i + 2] = !big && below(r, 50) == 0 ? p[3 * i + 1]
+                                             : sl_v3_add(p[3 * i], sl_v3_scale(sl_v3_add(sl_v3_scale(a, (float)uniform(r, -1, 1)), b),
+                                                                               sz * (float)uniform(r, 0.001, 1)));
+            for (k = 0; k < 3; k++) {
+                nr[3 * i + k] = nt;
+                t[3 * i + k] = (uint32_t)(3 * i + k);
+            }
+        }
+        memset(m, 0, sizeof *m);
+        m->pos = p;
+        m->nrm = nr;
+        m->tri = t;
+        m->nverts = 3 * n;
+        m->ntris = n;
+        m->owned = 1;
+    }
+    assert_int_equal(sl_mesh_add_cones(m), SL_OK);
+}
+
+typedef struct view {
+    sl_camera cam;
+    sl_mat4 model;
+    int w, h;
+} view;
+
+static void random_view(rng *r, view *v)
+{
+    sl_vec3 axis = unit(r);
+    double d;
+    int kind = below(r, 4);
+    float sx = (float)uniform(r, 0.3, 2.5), sy = below(r, 3) ? sx : (float)uniform(r, 0.3, 2.5);
+    float sz = below(r, 3) ? sx : (float)uniform(r, 0.3, 2.5);
+    sl_mat4 rot = sl_mat4_rotate((float)uniform(r, 0, 360), axis), sc, tr;
+    if (below(r, 4) == 0)
+        sx = -sx; /* mirrored: the triangles' winding flips */
+    sc = sl_mat4_scale(sx, sy, sz);
+    tr = sl_mat4_translate((float)uniform(r, -0.5, 0.5), (float)uniform(r, -0.5, 0.5), (float)uniform(r, -0.5, 0.5));
+    v->model = sl_mat4_mul(&tr, &rot);
+    v->model = sl_mat4_mul(&v->model, &sc);
+    /* the eye: near the surface, in the frame, far, or with the near plane through the mesh */
+    d = kind == 0 ? uniform(r, 1.02, 1.5) : kind == 1 ? uniform(r, 1.5, 6) : kind == 2 ? uniform(r, 6, 60) : uniform(r, 2, 4);
+    v->cam.eye = sl_v3_scale(unit(r), (float)(d * 2.6));
+    v->cam.at = sl_v3_scale(unit(r), (float)uniform(r, 0, kind == 2 ? 3 : 0.8));
+    v->cam.up = unit(r);
+    v->cam.fovy_degrees = (float)uniform(r, 10, 150);
+    v->cam.znear = kind == 3 ? (float)uniform(r, 1.5, 6) : (float)uniform(r, 0.01, 1);
+    v->cam.zfar = kind == 3 ? v->cam.znear + (float)uniform(r, 0.5, 4) : (float)uniform(r, 50, 500);
+    v->w = 16 + below(r, 600);
+    v->h = 16 + below(r, 600);
+}
+
+typedef struct target {
+    uint8_t *rgb;
+    float *depth;
+    void *scratch;
+    size_t scratch_bytes;
+    sl_framebuffer fb;
+} target;
+
+static void target_make(target *t, const view *v, const sl_mesh *m)
+{
+    t->rgb = calloc((size_t)v->w * (size_t)v->h, 3);
+    t->depth = calloc((size_t)v->w * (size_t)v->h, sizeof *t->depth);
+    t->scratch_bytes = sl_scratch_bytes_for_mesh(m->nverts, m->ntris);
+    t->scratch = malloc(t->scratch_bytes);
+    assert_non_null(t->rgb);
+    assert_non_null(t->depth);
+    assert_non_null(t->scratch);
+    sl_framebuffer_init(&t->fb, v->w, v->h, t->rgb, t->depth);
+}
+
+static void target_free(target *t)
+{
+    free(t->rgb);
+    free(t->depth);
+    free(t->scratch);
+}
+
+static void renderer(sl_renderer *r, target *t, const view *v, sl_shading shading, const sl_light *light)
+{
+    sl_render_opts o = sl_render_opts_default();
+    o.shading = shading;
+    o.cull_back = 1;
+    sl_renderer_init(r, &t->fb, &v->cam, light, 1, sl_v3(0.1f, 0.1f, 0.1f), &o);
+    sl_renderer_set_scratch(r, t->scratch, t->scratch_bytes);
+}
+
+static sl_light the_light(void)
+{
+    sl_light l;
+    memset(&l, 0, sizeof l);
+    l.kind = SL_LIGHT_POINT;
+    l.position = sl_v3(2.0f, 2.0f, 5.0f);
+    l.ambient = sl_v3(1, 1, 1);
+    l.diffuse = sl_v3(1, 1, 1);
+    l.specular = sl_v3(1, 1, 1);
+    l.k0 = 1.0f;
+    l.spot_cutoff = 180.0f;
+    return l;
+}
+
+#if SL_AVX2
+/* d as sl_draw_mesh fills it for r, m and model. */
+static void draw_of(sl_renderer *r, const sl_mesh *m, const sl_mat4 *model, sl_draw *d)
+{
+    memset(d, 0, sizeof *d);
+    d->r = r;
+    d->mesh = m;
+    d->mv = sl_mat4_mul(&r->view, model);
+    d->nm = sl_mat4_normal_matrix(&d->mv);
+    d->gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);
+    d->gy = SL_GUARD_BAND / (0.5f * (float)r->fb->full_height);
+}
+
+/* The groups the cones cull, checked against the exact cull of each of
+ * their triangles; returns how many groups were culled whole, and counts
+ * the groups whose eight triangles are all culled (*back). */
+static int check_groups(sl_renderer *r, const sl_mesh *m, const sl_mat4 *model, uint32_t seed, int *back)
+{
+    sl_draw d;
+    int ng = m->ntris / 8, g, k, culled = 0;
+    uint8_t *marks = malloc((size_t)ng + (size_t)m->nverts / 8 + 1);
+    cull_vert *cv = malloc(sizeof *cv * (size_t)m->nverts);
+    assert_non_null(marks);
+    assert_non_null(cv);
+    draw_of(r, m, model, &d);
+    for (k = 0; k < m->nverts; k++) {
+        sl_xvertex x;
+        sl_vertex_transform(&d, k, &x);
+        sl_cull_vert_of(&cv[k], &x);
+    }
+    if (!sl_cones_mark(&d, marks, marks + ng))
+        memset(marks, 0, (size_t)ng);
+    *back = 0;
+    for (g = 0; g < ng; g++) {
+        int all = 1;
+        for (k = 0; k < 8; k++)
+            all = all && sl_cull_triangle(cv, m->tri + 24 * (size_t)g + 3 * k, 1) == SL_TRI_CULLED;
+        *back += all;
+        if (marks[g] && !all) {
+            for (k = 0; k < 8; k++)
+                fprintf(stderr, "seed %u: group %d culled whole, its triangle %d: fate %d\n", seed, g, k,
+                        sl_cull_triangle(cv, m->tri + 24 * (size_t)g + 3 * k, 1));
+            fail();
+        }
+        culled += marks[g];
+    }
+    /* the scalar test of each lane is sound too (it is the one used when
+     * the mesh is not wholly inside the clip volume) */
+    {
+        sl_cone_view v;
+        if (sl_cone_view_init(&d, &v))
+            for (g = 0; g < ng; g++) {
+                const float *q = m->cones + SL_CONE_HEADER + 4 * SL_CONE_FLOATS * (size_t)(g / 4);
+                int all = 1;
+                if (!sl_cone_culls(&v, q, g % 4))
+                    continue;
+                for (k = 0; k < 8; k++)
+                    all = all && sl_cull_triangle(cv, m->tri + 24 * (size_t)g + 3 * k, 1) == SL_TRI_CULLED;
+                if (!all)
+                    fprintf(stderr, "seed %u: group %d culled by the scalar test, not every triangle culled\n", seed, g);
+                assert_true(all);
+            }
+    }
+    free(marks);
+    free(cv);
+    return culled;
+}
+
+static void test_cones_sound(void **state)
+{
+    long groups = 0, culled = 0, back = 0;
+    uint32_t seed;
+    (void)state;
+    for (seed = 1; seed <= SOUND_SEEDS; seed++) {
+        rng r;
+        sl_mesh m;
+        view v;
+        target t;
+        sl_renderer ren;
+        sl_light l = the_light();
+        int b;
+        r.s = 0x9e3779b97f4a7c15ULL ^ ((uint64_t)seed << 17);
+        random_mesh(&r, &m);
+        random_view(&r, &v);
+        target_make(&t, &v, &m);
+        renderer(&ren, &t, &v, SL_SHADE_GOURAUD, &l);
+        culled += check_groups(&ren, &m, &v.model, seed, &b);
+        back += b;
+        groups += m.ntris / 8;
+        target_free(&t);
+        sl_mesh_release(&m);
+    }
+    printf("cones: %ld groups, %ld wholly culled by the exact test, %ld of them culled whole by the cones\n",
+           groups, back, culled);
+    /* (the bound is loose at grazing angles and near the planes, not useless) */
+    assert_true(culled > back / 4);
+}
+
+#endif
+
+/* The same draws with and without the cones: the same bytes and counts. */
+static void test_cones_same_pixels(void **state)
+{
+    uint32_t seed;
+    long with = 0;
+    (void)state;
+    if (!SL_AVX2 || sl_simd_best() < SL_SIMD_AVX2)
+        printf("cones: no AVX2 here, the cones are never used (compared all the same)\n");
+    for (seed = 1; seed <= SAME_SEEDS; seed++) {
+        static const sl_shading modes[] = {SL_SHADE_FLAT, SL_SHADE_GOURAUD, SL_SHADE_PHONG};
+        rng r;
+        sl_mesh m, bare;
+        view v;
+        target a, b;
+        sl_light l = the_light();
+        sl_renderer ra, rb;
+        sl_shading mode;
+        size_t n;
+        r.s = 0x51ed270b27f3c8a1ULL ^ ((uint64_t)seed << 21);
+        random_mesh(&r, &m);
+        random_view(&r, &v);
+        mode = modes[seed % 3];
+        bare = m;
+        bare.cones = NULL;
+        target_make(&a, &v, &m);
+        target_make(&b, &v, &m);
+        renderer(&ra, &a, &v, mode, &l);
+        renderer(&rb, &b, &v, mode, &l);
+        sl_framebuffer_clear(&a.fb, sl_v3(0, 0, 0));
+        sl_framebuffer_clear(&b.fb, sl_v3(0, 0, 0));
+        assert_int_equal(sl_draw_mesh(&ra, &m, &v.model, NULL, NULL, NULL), SL_OK);
+        assert_int_equal(sl_draw_mesh(&rb, &bare, &v.model, NULL, NULL, NULL), SL_OK);
+        n = (size_t)v.w * (size_t)v.h;
+        if (memcmp(a.rgb, b.rgb, 3 * n) || memcmp(a.depth, b.depth, n * sizeof *a.depth))
+            fprintf(stderr, "seed %u: the cones changed the image\n", seed);
+        assert_memory_equal(a.rgb, b.rgb, 3 * n);
+        assert_memory_equal(a.depth, b.depth, n * sizeof *a.depth);
+        assert_memory_equal(&ra.stats, &rb.stats, sizeof ra.stats);
+        with += ra.stats.triangles_culled;
+        target_free(&a);
+        target_free(&b);
+        sl_mesh_release(&m);
+    }
+    assert_true(with > 0);
+}
+
+#if SL_AVX2
+/* The canonical view of the 64-stack sphere: most back-facing groups go
+ * whole, and the vertices only they use are not transformed. */
+static void test_cones_cull_the_canonical_sphere(void **state)
+{
+    sl_mesh m;
+    view v;
+    target t;
+    sl_renderer ren;
+    sl_light l = the_light();
+    sl_draw d;
+    uint8_t *marks;
+    int back, culled, ng, k, needed = 0;
+    (void)state;
+    assert_int_equal(sl_mesh_sphere(&m, 1.0f, 64, 128, NULL), SL_OK);
+    assert_int_equal(sl_mesh_add_cones(&m), SL_OK);
+    v.cam.eye = sl_v3(0, 0, 3);
+    v.cam.at = sl_v3(0, 0, 0);
+    v.cam.up = sl_v3(0, 1, 0);
+    v.cam.fovy_degrees = 53.13010235415598f;
+    v.cam.znear = 1.0f;
+    v.cam.zfar = 10.0f;
+    v.model = sl_mat4_identity();
+    v.w = v.h = 512;
+    target_make(&t, &v, &m);
+    renderer(&ren, &t, &v, SL_SHADE_GOURAUD, &l);
+    culled = check_groups(&ren, &m, &v.model, 0, &back);
+    printf("cones: canonical sphere, 64 stacks: %d of %d groups wholly back-facing culled whole\n", culled, back);
+    assert_true(culled >= back * 3 / 4);
+    ng = m.ntris / 8;
+    marks = malloc((size_t)ng + (size_t)m.nverts / 8 + 1);
+    assert_non_null(marks);
+    draw_of(&ren, &m, &v.model, &d);
+    assert_true(sl_cones_mark(&d, marks, marks + ng));
+    for (k = 0; k <= m.nverts / 8; k++)
+        needed += marks[ng + k];
+    printf("cones: %d of %d blocks of eight vertices transformed\n", needed, m.nverts / 8 + 1);
+    assert_true(needed < (m.nverts / 8 + 1) * 3 / 4);
+    free(marks);
+    target_free(&t);
+    sl_mesh_release(&m);
+}
+
+#endif
+
+static void test_cones_refuse_bad_meshes(void **state)
+{
+    sl_mesh m;
+    float out[64];
+    uint32_t *t;
+    (void)state;
+    assert_int_equal(sl_mesh_sphere(&m, 1.0f, 8, 16, NULL), SL_OK);
+    assert_true(sl_mesh_cone_floats(m.ntris) >= SL_CONE_HEADER + SL_CONE_FLOATS * (size_t)(m.ntris / 8));
+    assert_int_equal(sl_mesh_cone_floats(7), 0);
+    t = (uint32_t *)(void *)m.tri;
+    t[5] = (uint32_t)m.nverts; /* out of range */
+    assert_int_equal(sl_mesh_cones_fill(&m, out), SL_FAIL);
+    assert_int_equal(sl_mesh_add_cones(&m), SL_FAIL);
+    assert_null(m.cones);
+    sl_mesh_release(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+#if SL_AVX2
+        cmocka_unit_test(test_cones_sound),
+        cmocka_unit_test(test_cones_cull_the_canonical_sphere),
+#endif
+        cmocka_unit_test(test_cones_same_pixels),
+        cmocka_unit_test(test_cones_refuse_bad_meshes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
