@@ -395,7 +395,7 @@ AVX2_FN void normalize8(v8 *n)
 
 /* transform4 in eight lanes: vertices i .. i+7, the positions and normals
  * loaded as rows by soa8; the results stored by store8. */
-__attribute__((target("avx2,popcnt"))) static void transform8(const sl_renderer *r, const __m256 *mv,
+__attribute__((target("avx2,popcnt"), always_inline)) static inline void transform8(const sl_renderer *r, const __m256 *mv,
                                                        const __m256 *nm, const __m256 *pj,
                                                        const sl_vec3 *pos, const sl_vec3 *nrm, float gx,
                                                        float gy, int hot, sl_xvertex *o, cull_vert *cv)
@@ -463,7 +463,7 @@ __attribute__((target("avx2,popcnt"))) static int transform_avx2(const sl_render
         m[1][k] = _mm256_set1_ps(nm->m[k]);
         m[2][k] = _mm256_set1_ps(r->proj.m[k]);
     }
-    if (need) { /* (first is a multiple of eight) */
+    if (need) { /* (first is a multiple of eight: need's blocks) */
         for (i = first; i < n; i += 8)
             if (need[i >> 3])
                 transform8(r, m[0], m[1], m[2], mesh->pos + i, mesh->nrm + i, gx, gy, hot, cache + i, cv + i);
