@@ -31,25 +31,6 @@
 #define SOUND_SEEDS 600
 #define SAME_SEEDS 120
 
-typedef struct rng { uint64_t s; } rng;
-
-static uint32_t next_u32(rng *r) /* xorshift64* */
-{
-    r->s ^= r->s >> 12;
-    r->s ^= r->s << 25;
-    r->s ^= r->s >> 27;
-    return (uint32_t)((r->s * 2685821657736338717ULL) >> 32);
-}
-
-static double uniform(rng *r, double lo, double hi)
-{
-    return lo + (hi - lo) * (next_u32(r) / 4294967296.0);
-}
-
-static int below(rng *r, int n)
-{
-    return (int)(next_u32(r) % (uint32_t)n);
-}
 
 static sl_vec3 unit(rng *r)
 {

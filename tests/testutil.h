@@ -37,4 +37,26 @@ void tu_frame_release(tu_frame *f);
 /* 1 when a and b (frames of s) hold the same colours, depths and counts. */
 int tu_frame_same(const sl_scene *s, const tu_frame *a, const tu_frame *b);
 
+/* A seeded generator for the property tests: xorshift64*, its next 32
+ * bits, a double in [lo, hi), an int in [0, n). */
+typedef struct rng { uint64_t s; } rng;
+
+static inline uint32_t next_u32(rng *r)
+{
+    r->s ^= r->s >> 12;
+    r->s ^= r->s << 25;
+    r->s ^= r->s >> 27;
+    return (uint32_t)((r->s * 2685821657736338717ULL) >> 32);
+}
+
+static inline double uniform(rng *r, double lo, double hi)
+{
+    return lo + (hi - lo) * (next_u32(r) / 4294967296.0);
+}
+
+static inline int below(rng *r, int n)
+{
+    return (int)(next_u32(r) % (uint32_t)n);
+}
+
 #endif
