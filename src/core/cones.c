@@ -266,6 +266,19 @@ __attribute__((target("avx2,popcnt"))) static int culls4(const sl_cone_view *v, 
     return _mm256_movemask_pd(ok);
 }
 
+/* need[] set for the vertex blocks of the 24 corners at ix: their block
+ * numbers in three vector shifts, then 24 byte stores. */
+__attribute__((target("avx2,popcnt"))) static void mark24(const uint32_t *ix, uint8_t *need)
+{
+    uint32_t b[24];
+    int k;
+    for (k = 0; k < 3; k++)
+        _mm256_storeu_si256((__m256i *)(void *)(b + 8 * k),
+                            _mm256_srli_epi32(_mm256_loadu_si256((const __m256i *)(const void *)(ix + 8 * k)), 3));
+    for (k = 0; k < 24; k++)
+        need[b[k]] = 1;
+}
+
 int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need)
 {
     const sl_mesh *m = d->mesh;
@@ -288,8 +301,7 @@ int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need)
             const uint32_t *ix = m->tri + 24 * (size_t)(g + l);
             culled[g + l] = (uint8_t)(bits >> l & 1);
             if (!(bits >> l & 1))
-                for (k = 0; k < 24; k++)
-                    need[ix[k] >> 3] = 1;
+                mark24(ix, need);
         }
         any |= bits;
     }
