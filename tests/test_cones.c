@@ -32,10 +32,10 @@
 #define SAME_SEEDS 120
 
 
-static sl_vec3 unit(rng *r)
+static sl_vec3 unit(tu_rng *r)
 {
     for (;;) {
-        double x = uniform(r, -1, 1), y = uniform(r, -1, 1), z = uniform(r, -1, 1), l = x * x + y * y + z * z;
+        double x = tu_uniform(r, -1, 1), y = tu_uniform(r, -1, 1), z = tu_uniform(r, -1, 1), l = x * x + y * y + z * z;
         if (l > 1e-4 && l <= 1.0)
             return sl_v3((float)(x / sqrt(l)), (float)(y / sqrt(l)), (float)(z / sqrt(l)));
     }
@@ -43,30 +43,30 @@ static sl_vec3 unit(rng *r)
 
 /* A random mesh (owned): a sphere, a torus, a perturbed sphere with
  * slivers, or a clustered soup. */
-static void random_mesh(rng *r, sl_mesh *m)
+static void random_mesh(tu_rng *r, sl_mesh *m)
 {
-    int kind = below(r, 5);
+    int kind = tu_below(r, 5);
     if (kind == 0) {
-        assert_int_equal(sl_mesh_sphere(m, (float)uniform(r, 0.2, 3), 3 + below(r, 90), 4 + below(r, 180), NULL), SL_OK);
+        assert_int_equal(sl_mesh_sphere(m, (float)tu_uniform(r, 0.2, 3), 3 + tu_below(r, 90), 4 + tu_below(r, 180), NULL), SL_OK);
     } else if (kind == 1) {
-        assert_int_equal(sl_mesh_torus(m, 1.0f, (float)uniform(r, 0.05, 0.8), 3 + below(r, 120), 3 + below(r, 60), NULL),
+        assert_int_equal(sl_mesh_torus(m, 1.0f, (float)tu_uniform(r, 0.05, 0.8), 3 + tu_below(r, 120), 3 + tu_below(r, 60), NULL),
                          SL_OK);
     } else if (kind == 2) { /* vertices moved off the sphere, some pinched into slivers */
         sl_vec3 *p;
         int i;
-        assert_int_equal(sl_mesh_sphere(m, 1.0f, 4 + below(r, 60), 4 + below(r, 120), NULL), SL_OK);
+        assert_int_equal(sl_mesh_sphere(m, 1.0f, 4 + tu_below(r, 60), 4 + tu_below(r, 120), NULL), SL_OK);
         p = (sl_vec3 *)(void *)m->pos;
         for (i = 0; i < m->nverts; i++) {
-            float k = (float)uniform(r, 0.97, 1.03);
+            float k = (float)tu_uniform(r, 0.97, 1.03);
             p[i] = sl_v3_scale(p[i], k);
-            if (below(r, 20) == 0 && i > 0) /* next to its neighbour: slivers */
+            if (tu_below(r, 20) == 0 && i > 0) /* next to its neighbour: slivers */
                 p[i] = sl_v3_add(p[i - 1], sl_v3_scale(sl_v3_sub(p[i], p[i - 1]), 1e-3f));
         }
     } else { /* groups of triangles spread over a thick patch, facing nearly
               * one way (the cone and the sphere both matter), some
               * degenerate; kind 4 of large triangles, where the margin
               * for snapping is small beside the patch's thickness */
-        int n = 8 * (1 + below(r, 200)), i, big = kind == 4;
+        int n = 8 * (1 + tu_below(r, 200)), i, big = kind == 4;
         sl_vec3 *p = malloc(sizeof *p * (size_t)(3 * n)), *nr = malloc(sizeof *nr * (size_t)(3 * n));
         uint32_t *t = malloc(sizeof *t * (size_t)(3 * n));
         sl_vec3 c = sl_v3(0, 0, 0), N = sl_v3(0, 0, 1), u = N, w = N;
@@ -76,28 +76,28 @@ static void random_mesh(rng *r, sl_mesh *m)
         assert_non_null(t);
         for (i = 0; i < n; i++) {
             sl_vec3 nt, a, b, o;
-            float sz = big ? (float)uniform(r, 0.3, 1.0) : (float)uniform(r, 1e-3, 0.2);
+            float sz = big ? (float)tu_uniform(r, 0.3, 1.0) : (float)tu_uniform(r, 1e-3, 0.2);
             int k;
             if (i % 8 == 0) { /* a new group: its centre, plane and spread */
-                c = sl_v3_scale(unit(r), (float)uniform(r, 0, 2));
+                c = sl_v3_scale(unit(r), (float)tu_uniform(r, 0, 2));
                 N = unit(r);
                 u = sl_v3_normalize(sl_v3_cross(N, unit(r)));
                 w = sl_v3_cross(N, u);
-                spread = big ? (float)uniform(r, 0.2, 1.0) : (float)uniform(r, 0.001, 1.0);
-                tilt = big ? (float)uniform(r, 0.0, 0.05) : (float)uniform(r, 0.0, 0.3);
+                spread = big ? (float)tu_uniform(r, 0.2, 1.0) : (float)tu_uniform(r, 0.001, 1.0);
+                tilt = big ? (float)tu_uniform(r, 0.0, 0.05) : (float)tu_uniform(r, 0.0, 0.3);
             }
-            nt = sl_v3_normalize(sl_v3_add(N, sl_v3_scale(unit(r), tilt * (float)uniform(r, 0, 1))));
+            nt = sl_v3_normalize(sl_v3_add(N, sl_v3_scale(unit(r), tilt * (float)tu_uniform(r, 0, 1))));
             a = sl_v3_normalize(sl_v3_cross(nt, unit(r)));
             b = sl_v3_cross(nt, a);
-            o = sl_v3_add(sl_v3_scale(u, spread * (float)uniform(r, -1, 1)), sl_v3_scale(w, spread * (float)uniform(r, -1, 1)));
+            o = sl_v3_add(sl_v3_scale(u, spread * (float)tu_uniform(r, -1, 1)), sl_v3_scale(w, spread * (float)tu_uniform(r, -1, 1)));
             if (big) /* a stack of near-parallel triangles, deep along N */
                 o = sl_v3_scale(o, 0.05f);
-            o = sl_v3_add(o, sl_v3_scale(N, spread * (float)uniform(r, -1, 1))); /* a thick group */
+            o = sl_v3_add(o, sl_v3_scale(N, spread * (float)tu_uniform(r, -1, 1))); /* a thick group */
             p[3 * i] = sl_v3_add(c, o);
             p[3 * i + 1] = sl_v3_add(p[3 * i], sl_v3_scale(a, sz));
-            p[3 * i + 2] = !big && below(r, 50) == 0 ? p[3 * i + 1]
-                                             : sl_v3_add(p[3 * i], sl_v3_scale(sl_v3_add(sl_v3_scale(a, (float)uniform(r, -1, 1)), b),
-                                                                               sz * (float)uniform(r, 0.001, 1)));
+            p[3 * i + 2] = !big && tu_below(r, 50) == 0 ? p[3 * i + 1]
+                                             : sl_v3_add(p[3 * i], sl_v3_scale(sl_v3_add(sl_v3_scale(a, (float)tu_uniform(r, -1, 1)), b),
+                                                                               sz * (float)tu_uniform(r, 0.001, 1)));
             for (k = 0; k < 3; k++) {
                 nr[3 * i + k] = nt;
                 t[3 * i + k] = (uint32_t)(3 * i + k);
@@ -120,30 +120,30 @@ typedef struct view {
     int w, h;
 } view;
 
-static void random_view(rng *r, view *v)
+static void random_view(tu_rng *r, view *v)
 {
     sl_vec3 axis = unit(r);
     double d;
-    int kind = below(r, 4);
-    float sx = (float)uniform(r, 0.3, 2.5), sy = below(r, 3) ? sx : (float)uniform(r, 0.3, 2.5);
-    float sz = below(r, 3) ? sx : (float)uniform(r, 0.3, 2.5);
-    sl_mat4 rot = sl_mat4_rotate((float)uniform(r, 0, 360), axis), sc, tr;
-    if (below(r, 4) == 0)
+    int kind = tu_below(r, 4);
+    float sx = (float)tu_uniform(r, 0.3, 2.5), sy = tu_below(r, 3) ? sx : (float)tu_uniform(r, 0.3, 2.5);
+    float sz = tu_below(r, 3) ? sx : (float)tu_uniform(r, 0.3, 2.5);
+    sl_mat4 rot = sl_mat4_rotate((float)tu_uniform(r, 0, 360), axis), sc, tr;
+    if (tu_below(r, 4) == 0)
         sx = -sx; /* mirrored: the triangles' winding flips */
     sc = sl_mat4_scale(sx, sy, sz);
-    tr = sl_mat4_translate((float)uniform(r, -0.5, 0.5), (float)uniform(r, -0.5, 0.5), (float)uniform(r, -0.5, 0.5));
+    tr = sl_mat4_translate((float)tu_uniform(r, -0.5, 0.5), (float)tu_uniform(r, -0.5, 0.5), (float)tu_uniform(r, -0.5, 0.5));
     v->model = sl_mat4_mul(&tr, &rot);
     v->model = sl_mat4_mul(&v->model, &sc);
     /* the eye: near the surface, in the frame, far, or with the near plane through the mesh */
-    d = kind == 0 ? uniform(r, 1.02, 1.5) : kind == 1 ? uniform(r, 1.5, 6) : kind == 2 ? uniform(r, 6, 60) : uniform(r, 2, 4);
+    d = kind == 0 ? tu_uniform(r, 1.02, 1.5) : kind == 1 ? tu_uniform(r, 1.5, 6) : kind == 2 ? tu_uniform(r, 6, 60) : tu_uniform(r, 2, 4);
     v->cam.eye = sl_v3_scale(unit(r), (float)(d * 2.6));
-    v->cam.at = sl_v3_scale(unit(r), (float)uniform(r, 0, kind == 2 ? 3 : 0.8));
+    v->cam.at = sl_v3_scale(unit(r), (float)tu_uniform(r, 0, kind == 2 ? 3 : 0.8));
     v->cam.up = unit(r);
-    v->cam.fovy_degrees = (float)uniform(r, 10, 150);
-    v->cam.znear = kind == 3 ? (float)uniform(r, 1.5, 6) : (float)uniform(r, 0.01, 1);
-    v->cam.zfar = kind == 3 ? v->cam.znear + (float)uniform(r, 0.5, 4) : (float)uniform(r, 50, 500);
-    v->w = 16 + below(r, 600);
-    v->h = 16 + below(r, 600);
+    v->cam.fovy_degrees = (float)tu_uniform(r, 10, 150);
+    v->cam.znear = kind == 3 ? (float)tu_uniform(r, 1.5, 6) : (float)tu_uniform(r, 0.01, 1);
+    v->cam.zfar = kind == 3 ? v->cam.znear + (float)tu_uniform(r, 0.5, 4) : (float)tu_uniform(r, 50, 500);
+    v->w = 16 + tu_below(r, 600);
+    v->h = 16 + tu_below(r, 600);
 }
 
 typedef struct target {
@@ -270,7 +270,7 @@ static void test_cones_sound(void **state)
     uint32_t seed;
     (void)state;
     for (seed = 1; seed <= SOUND_SEEDS; seed++) {
-        rng r;
+        tu_rng r;
         sl_mesh m;
         view v;
         target t;
@@ -306,7 +306,7 @@ static void test_cones_same_pixels(void **state)
         printf("cones: no AVX2 here, the cones are never used (compared all the same)\n");
     for (seed = 1; seed <= SAME_SEEDS; seed++) {
         static const sl_shading modes[] = {SL_SHADE_FLAT, SL_SHADE_GOURAUD, SL_SHADE_PHONG};
-        rng r;
+        tu_rng r;
         sl_mesh m, bare;
         view v;
         target a, b;

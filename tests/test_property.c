@@ -36,13 +36,13 @@
 #define TRIANGLE_SEEDS 2000
 
 
-static rng seeded(uint32_t seed, uint32_t stream)
+static tu_rng seeded(uint32_t seed, uint32_t stream)
 {
-    rng r;
+    tu_rng r;
     int i;
     r.s = ((uint64_t)seed << 32 | stream) * 0x9E3779B97F4A7C15ULL + 1;
     for (i = 0; i < 4; i++)
-        next_u32(&r);
+        tu_next_u32(&r);
     return r;
 }
 
@@ -98,26 +98,26 @@ static int depth_within(const closed *c, double lo, double hi)
  * are flattened and turned nearly face on so they fit in depth. */
 static void closed_make(closed *c, uint32_t seed, int perturb)
 {
-    rng r = seeded(seed, perturb ? 2 : 1);
-    int stacks = 2 + below(&r, 7), slices = 3 + below(&r, 12), i, tries;
-    double depth = uniform(&r, 2.0, 8.0);
+    tu_rng r = seeded(seed, perturb ? 2 : 1);
+    int stacks = 2 + tu_below(&r, 7), slices = 3 + tu_below(&r, 12), i, tries;
+    double depth = tu_uniform(&r, 2.0, 8.0);
     double px_per_unit = CH / depth;                      /* tan(fovy/2) = 0.5 */
-    double size = exp(uniform(&r, log(0.05), log(1000.0 * CW))) / px_per_unit;
-    double ax = size, ay = size * uniform(&r, 0.2, 1.0), az = size * uniform(&r, 0.05, 1.0);
-    double k[3], phase = uniform(&r, 0, 6.28), amp = perturb ? uniform(&r, 0.05, 0.4) : 0.0;
-    double cx = uniform(&r, -0.6, 0.6) * depth, cy = uniform(&r, -0.5, 0.5) * depth;
+    double size = exp(tu_uniform(&r, log(0.05), log(1000.0 * CW))) / px_per_unit;
+    double ax = size, ay = size * tu_uniform(&r, 0.2, 1.0), az = size * tu_uniform(&r, 0.05, 1.0);
+    double k[3], phase = tu_uniform(&r, 0, 6.28), amp = perturb ? tu_uniform(&r, 0.05, 0.4) : 0.0;
+    double cx = tu_uniform(&r, -0.6, 0.6) * depth, cy = tu_uniform(&r, -0.5, 0.5) * depth;
     sl_error err;
     assert_int_equal(sl_mesh_sphere(&c->sphere, 1.0f, stacks, 2 * slices, &err), SL_OK);
     c->pos = malloc(sizeof *c->pos * (size_t)c->sphere.nverts);
     assert_non_null(c->pos);
     for (i = 0; i < 3; i++)
-        k[i] = uniform(&r, -4, 4);
+        k[i] = tu_uniform(&r, -4, 4);
     if (az > 0.4 * (depth - 1.0))
         az = 0.4 * (depth - 1.0);
     for (tries = 0;; tries++) {
         double q[4], len = 0, tilt = tries < 20 ? 1.0 : 0.0;
         for (i = 0; i < 4; i++) {
-            q[i] = uniform(&r, -1, 1) * (i == 1 || i == 2 ? tilt : 1.0);
+            q[i] = tu_uniform(&r, -1, 1) * (i == 1 || i == 2 ? tilt : 1.0);
             len += q[i] * q[i];
         }
         len = sqrt(len);
@@ -366,10 +366,10 @@ typedef struct soup {
     int scratch;
 } soup;
 
-static sl_vec3 random_unit(rng *r)
+static sl_vec3 random_unit(tu_rng *r)
 {
     for (;;) {
-        double x = uniform(r, -1, 1), y = uniform(r, -1, 1), z = uniform(r, -1, 1);
+        double x = tu_uniform(r, -1, 1), y = tu_uniform(r, -1, 1), z = tu_uniform(r, -1, 1);
         double l = x * x + y * y + z * z;
         if (l > 1e-4 && l <= 1)
             return sl_v3((float)(x / sqrt(l)), (float)(y / sqrt(l)), (float)(z / sqrt(l)));
@@ -378,28 +378,28 @@ static sl_vec3 random_unit(rng *r)
 
 /* A random point in eye space at depth d (which may be behind the camera),
  * within `spread` screens of the view axis; returned in world space. */
-static sl_vec3 random_point(rng *r, double d, double spread)
+static sl_vec3 random_point(tu_rng *r, double d, double spread)
 {
     double half = 0.5 * (fabs(d) > 0.5 ? fabs(d) : 0.5);
-    double x = uniform(r, -1, 1) * half * spread, y = uniform(r, -1, 1) * half * spread;
+    double x = tu_uniform(r, -1, 1) * half * spread, y = tu_uniform(r, -1, 1) * half * spread;
     return sl_v3((float)x, (float)y, (float)(3.0 - d));
 }
 
-static void soup_triangles(soup *s, rng *r, int n)
+static void soup_triangles(soup *s, tu_rng *r, int n)
 {
     int t, c, v = 0;
     for (t = 0; t < n; t++) {
-        double d = uniform(r, -3.0, 14.0);
-        double size = exp(uniform(r, log(0.01 / TH), log(100.0))) * (fabs(d) + 0.5);
-        sl_vec3 centre = random_point(r, d, below(r, 4) ? 1.5 : 50.0);
-        int share = t > 0 && below(r, 2); /* reuse an edge of the previous triangle */
+        double d = tu_uniform(r, -3.0, 14.0);
+        double size = exp(tu_uniform(r, log(0.01 / TH), log(100.0))) * (fabs(d) + 0.5);
+        sl_vec3 centre = random_point(r, d, tu_below(r, 4) ? 1.5 : 50.0);
+        int share = t > 0 && tu_below(r, 2); /* reuse an edge of the previous triangle */
         for (c = 0; c < 3; c++) {
             if (share && c < 2) {
                 s->tri[3 * t + c] = s->tri[3 * (t - 1) + (c == 0 ? 2 : 1)];
                 continue;
             }
             s->pos[v] = sl_v3_add(centre, sl_v3_scale(random_unit(r), (float)size));
-            s->nrm[v] = below(r, 8) ? random_unit(r) : sl_v3(0, 0, 0);
+            s->nrm[v] = tu_below(r, 8) ? random_unit(r) : sl_v3(0, 0, 0);
             s->tri[3 * t + c] = (uint32_t)v++;
         }
     }
@@ -413,31 +413,31 @@ static void soup_triangles(soup *s, rng *r, int n)
 
 static void soup_make(soup *s, uint32_t seed)
 {
-    rng r = seeded(seed, 3);
+    tu_rng r = seeded(seed, 3);
     int i;
     memset(s, 0, sizeof *s);
-    soup_triangles(s, &r, 1 + below(&r, TMAXTRI));
+    soup_triangles(s, &r, 1 + tu_below(&r, TMAXTRI));
     s->opts = sl_render_opts_default();
-    s->opts.shading = (sl_shading)below(&r, sl_shading_count());
-    s->opts.specular = (sl_specular_form)below(&r, 2);
-    s->opts.viewer = (sl_viewer)below(&r, 2);
-    s->opts.interp = (sl_interp)below(&r, 2);
-    s->opts.lighting = (sl_lighting_model)below(&r, 2);
-    s->opts.cull_back = below(&r, 2);
-    s->opts.two_sided = below(&r, 2);
-    s->opts.separate_specular = below(&r, 2);
-    s->nlights = below(&r, 4);
+    s->opts.shading = (sl_shading)tu_below(&r, sl_shading_count());
+    s->opts.specular = (sl_specular_form)tu_below(&r, 2);
+    s->opts.viewer = (sl_viewer)tu_below(&r, 2);
+    s->opts.interp = (sl_interp)tu_below(&r, 2);
+    s->opts.lighting = (sl_lighting_model)tu_below(&r, 2);
+    s->opts.cull_back = tu_below(&r, 2);
+    s->opts.two_sided = tu_below(&r, 2);
+    s->opts.separate_specular = tu_below(&r, 2);
+    s->nlights = tu_below(&r, 4);
     for (i = 0; i < s->nlights; i++) {
         s->lights[i] = sl_light_default();
-        s->lights[i].kind = below(&r, 3) ? SL_LIGHT_POINT : SL_LIGHT_DIRECTIONAL;
-        s->lights[i].position = random_point(&r, uniform(&r, -2, 12), 2.0);
+        s->lights[i].kind = tu_below(&r, 3) ? SL_LIGHT_POINT : SL_LIGHT_DIRECTIONAL;
+        s->lights[i].position = random_point(&r, tu_uniform(&r, -2, 12), 2.0);
     }
     s->mat = sl_material_default();
-    s->mat.n = (float)exp(uniform(&r, log(0.5), log(1e6)));
+    s->mat.n = (float)exp(tu_uniform(&r, log(0.5), log(1e6)));
     s->mat.ke = sl_v3(0.05f, 0.0f, 0.02f);
-    s->format = (sl_pixel_format)below(&r, 3);
-    s->depth = below(&r, 3);
-    s->scratch = below(&r, 2);
+    s->format = (sl_pixel_format)tu_below(&r, 3);
+    s->depth = tu_below(&r, 3);
+    s->scratch = tu_below(&r, 2);
 }
 
 typedef struct guarded {
@@ -533,8 +533,8 @@ static void band_property(uint32_t seed)
 {
     soup s;
     guarded full, band, again;
-    rng r = seeded(seed, 4);
-    int y0 = below(&r, TH), rows = 1 + below(&r, TH - y0), y;
+    tu_rng r = seeded(seed, 4);
+    int y0 = tu_below(&r, TH), rows = 1 + tu_below(&r, TH - y0), y;
     size_t px, zb;
     soup_make(&s, seed);
     px = sl_pixel_bytes(s.format);
@@ -582,8 +582,8 @@ static void scan_walk_property(uint32_t seed)
 {
     soup s;
     guarded walk, scan, mix;
-    rng r = seeded(seed, 5);
-    int y0 = below(&r, TH), rows = 1 + below(&r, TH - y0);
+    tu_rng r = seeded(seed, 5);
+    int y0 = tu_below(&r, TH), rows = 1 + tu_below(&r, TH - y0);
     size_t px, n = (size_t)TW * (size_t)rows;
     soup_make(&s, seed);
     px = sl_pixel_bytes(s.format);
@@ -626,27 +626,27 @@ static void simd_property(uint32_t seed, int level, long *fragments)
 {
     soup s;
     guarded vec, scalar;
-    rng r = seeded(seed, 6);
-    int y0 = below(&r, TH), rows = 1 + below(&r, TH - y0);
+    tu_rng r = seeded(seed, 6);
+    int y0 = tu_below(&r, TH), rows = 1 + tu_below(&r, TH - y0);
     size_t n = (size_t)TW * (size_t)rows;
     long f;
     soup_make(&s, seed);
     s.format = SL_RGB888;
     s.depth = 1;
-    if (below(&r, 2)) {
+    if (tu_below(&r, 2)) {
         static const sl_shading covered[4] = {SL_SHADE_FLAT, SL_SHADE_GOURAUD, SL_SHADE_PHONG_FAST,
                                               SL_SHADE_BISHOP_WEIMER};
-        s.opts.shading = covered[below(&r, 4)];
+        s.opts.shading = covered[tu_below(&r, 4)];
     }
-    if (below(&r, 4) == 0 && s.mesh.nverts > 0) { /* a normal the lanes must clamp alike */
+    if (tu_below(&r, 4) == 0 && s.mesh.nverts > 0) { /* a normal the lanes must clamp alike */
         static const float odd[4] = {(float)NAN, (float)INFINITY, -1e30f, 1e30f};
-        int v = below(&r, s.mesh.nverts);
-        s.nrm[v].x = odd[below(&r, 4)];
+        int v = tu_below(&r, s.mesh.nverts);
+        s.nrm[v].x = odd[tu_below(&r, 4)];
     }
-    if (below(&r, 2)) { /* ties: edges level on screen, corners on pixel centres and edges */
+    if (tu_below(&r, 2)) { /* ties: edges level on screen, corners on pixel centres and edges */
         int v;
         for (v = 1; v < s.mesh.nverts; v++)
-            if (below(&r, 3) == 0) { /* the same height and depth as the one before */
+            if (tu_below(&r, 3) == 0) { /* the same height and depth as the one before */
                 s.pos[v].y = s.pos[v - 1].y;
                 s.pos[v].z = s.pos[v - 1].z;
             }

@@ -39,9 +39,9 @@ int tu_frame_same(const sl_scene *s, const tu_frame *a, const tu_frame *b);
 
 /* A seeded generator for the property tests: xorshift64*, its next 32
  * bits, a double in [lo, hi), an int in [0, n). */
-typedef struct rng { uint64_t s; } rng;
+typedef struct tu_rng { uint64_t s; } tu_rng;
 
-static inline uint32_t next_u32(rng *r)
+static inline uint32_t tu_next_u32(tu_rng *r)
 {
     r->s ^= r->s >> 12;
     r->s ^= r->s << 25;
@@ -49,14 +49,14 @@ static inline uint32_t next_u32(rng *r)
     return (uint32_t)((r->s * 2685821657736338717ULL) >> 32);
 }
 
-static inline double uniform(rng *r, double lo, double hi)
+static inline double tu_uniform(tu_rng *r, double lo, double hi)
 {
-    return lo + (hi - lo) * (next_u32(r) / 4294967296.0);
+    return lo + (hi - lo) * (tu_next_u32(r) / 4294967296.0);
 }
 
-static inline int below(rng *r, int n)
+static inline int tu_below(tu_rng *r, int n)
 {
-    return (int)(next_u32(r) % (uint32_t)n);
+    return (int)(tu_next_u32(r) % (uint32_t)n);
 }
 
 #endif
