@@ -10,8 +10,9 @@
  *    group the cones mark culled has all eight triangles culled by the
  *    exact test, on the scalar vertex stage's snapped positions.
  *  - Identity: the same draws with and without cones give the same bytes
- *    and the same counts, flat, Gouraud and Phong (AVX2; elsewhere the
- *    cones are never used, and the test says so).
+ *    and the same counts, flat, Gouraud and Phong, on one thread and on
+ *    two (the bands' cull skips the groups too; AVX2; elsewhere the cones
+ *    are never used, and the test says so).
  *  - Effect: on the canonical sphere at 64 stacks most back-facing groups
  *    are culled whole, and their vertices are left out of the vertex stage.
  */
@@ -301,7 +302,10 @@ static void test_cones_same_pixels(void **state)
 {
     uint32_t seed;
     long with = 0;
+    sl_jobs jobs;
+    sl_thread_pool *pool = sl_jobs_start(&jobs, 2);
     (void)state;
+    assert_non_null(pool);
     if (!SL_AVX2 || sl_simd_best() < SL_SIMD_AVX2)
         printf("cones: no AVX2 here, the cones are never used (compared all the same)\n");
     for (seed = 1; seed <= SAME_SEEDS; seed++) {
@@ -309,36 +313,42 @@ static void test_cones_same_pixels(void **state)
         tu_rng r;
         sl_mesh m, bare;
         view v;
-        target a, b;
+        target t[3];
         sl_light l = the_light();
-        sl_renderer ra, rb;
+        sl_renderer rr[3];
         sl_shading mode;
         size_t n;
+        int k;
         r.s = 0x51ed270b27f3c8a1ULL ^ ((uint64_t)seed << 21);
         random_mesh(&r, &m);
         random_view(&r, &v);
         mode = modes[seed % 3];
         bare = m;
         bare.cones = NULL;
-        target_make(&a, &v, &m);
-        target_make(&b, &v, &m);
-        renderer(&ra, &a, &v, mode, &l);
-        renderer(&rb, &b, &v, mode, &l);
-        sl_framebuffer_clear(&a.fb, sl_v3(0, 0, 0));
-        sl_framebuffer_clear(&b.fb, sl_v3(0, 0, 0));
-        assert_int_equal(sl_draw_mesh(&ra, &m, &v.model, NULL, NULL, NULL), SL_OK);
-        assert_int_equal(sl_draw_mesh(&rb, &bare, &v.model, NULL, NULL, NULL), SL_OK);
+        /* with the cones on one thread and on two (the bands' cull), and
+         * without them on one */
+        for (k = 0; k < 3; k++) {
+            target_make(&t[k], &v, &m);
+            renderer(&rr[k], &t[k], &v, mode, &l);
+            if (k == 1)
+                sl_renderer_set_jobs(&rr[k], &jobs);
+            sl_framebuffer_clear(&t[k].fb, sl_v3(0, 0, 0));
+            assert_int_equal(sl_draw_mesh(&rr[k], k == 2 ? &bare : &m, &v.model, NULL, NULL, NULL), SL_OK);
+        }
         n = (size_t)v.w * (size_t)v.h;
-        if (memcmp(a.rgb, b.rgb, 3 * n) || memcmp(a.depth, b.depth, n * sizeof *a.depth))
-            fprintf(stderr, "seed %u: the cones changed the image\n", seed);
-        assert_memory_equal(a.rgb, b.rgb, 3 * n);
-        assert_memory_equal(a.depth, b.depth, n * sizeof *a.depth);
-        assert_memory_equal(&ra.stats, &rb.stats, sizeof ra.stats);
-        with += ra.stats.triangles_culled;
-        target_free(&a);
-        target_free(&b);
+        for (k = 0; k < 2; k++) {
+            if (memcmp(t[k].rgb, t[2].rgb, 3 * n) || memcmp(t[k].depth, t[2].depth, n * sizeof *t[k].depth))
+                fprintf(stderr, "seed %u: the cones changed the image (%s)\n", seed, k ? "two threads" : "one thread");
+            assert_memory_equal(t[k].rgb, t[2].rgb, 3 * n);
+            assert_memory_equal(t[k].depth, t[2].depth, n * sizeof *t[k].depth);
+            assert_memory_equal(&rr[k].stats, &rr[2].stats, sizeof rr[k].stats);
+        }
+        with += rr[0].stats.triangles_culled;
+        for (k = 0; k < 3; k++)
+            target_free(&t[k]);
         sl_mesh_release(&m);
     }
+    sl_jobs_stop(pool);
     assert_true(with > 0);
 }
 

@@ -266,6 +266,11 @@ __attribute__((target("avx2,popcnt"))) static int culls4(const sl_cone_view *v, 
     return _mm256_movemask_pd(ok);
 }
 
+__attribute__((target("avx2,popcnt"))) int sl_cones_quad(const sl_cone_view *v, const float *quads, int q)
+{
+    return culls4(v, quads + 4 * SL_CONE_FLOATS * (size_t)q);
+}
+
 /* need[] set for the vertex blocks of the 24 corners at ix: their block
  * numbers in three vector shifts, then 24 byte stores. */
 __attribute__((target("avx2,popcnt"))) static void mark24(const uint32_t *ix, uint8_t *need)

@@ -291,6 +291,9 @@ int sl_cone_culls(const sl_cone_view *v, const float *q, int lane);
  * bytes); 0 when no group is culled (or the view is not one the bound is
  * made for). */
 int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need);
+/* The groups of quad q (four, bit l for group 4 q + l) that are culled
+ * whole, for a view with the mesh inside the clip volume (v->inside). */
+int sl_cones_quad(const sl_cone_view *v, const float *quads, int q);
 #endif
 
 /* The corners in cache of the triangle of indices ix. */
@@ -391,9 +394,11 @@ typedef struct sl_seg {
  * others (counts[2]); when there are those, all eight lanes are stored,
  * each front face with pixels coded by the bands lo[0 .. njobs-1] (band
  * b's lowest GL row; band 0 the top, lo[njobs - 1] INT32_MIN), the other
- * lanes SL_SEG_NONE (cull_avx2.c). */
+ * lanes SL_SEG_NONE (cull_avx2.c).  cones (not NULL): the view of the
+ * mesh's groups' bounds quads (sl_mesh.cones after its header), whose
+ * groups culled whole are counted back faces without their triangles read. */
 int sl_cull_seg(const cull_vert *cv, const uint32_t *tri, int t, int end, const int32_t band[3], sl_seg *s,
-                const int32_t *lo, int njobs, long counts[3]);
+                const int32_t *lo, int njobs, long counts[3], const sl_cone_view *cones, const float *quads);
 /* Segment s's triangles of band `band` and those across that meet its GL
  * rows [rlo, rhi], cut to them, drawn through d->batch in draw order. */
 void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs, int32_t rlo, int32_t rhi);

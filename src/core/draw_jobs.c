@@ -73,6 +73,10 @@ typedef struct jobs_draw {
 #if SL_AVX2
     int by_seg;                   /* 1: the list as segments (sl_seg), not chains */
     sl_seg seg[SL_MAX_JOBS];
+    int cones;                    /* 1: the segments' cull skips the groups the mesh's
+                                     cones cull whole (cones.c; its vertices are all
+                                     transformed: the jobs' ranges are the vertices') */
+    sl_cone_view cone_view;
 #endif
 } jobs_draw;
 
@@ -346,7 +350,9 @@ static void cull_job_seg(void *arg, int k)
     sl_cull_band(d->r->fb, band);
     job_range(d->mesh->ntris, j->njobs, k, &first, &end);
     s->n = 0;
-    for (t = first; (t = sl_cull_seg(cv, d->mesh->tri, t, end, band, s, j->lo, j->njobs, counts)) + 8 <= end; t += 8) {
+    for (t = first; (t = sl_cull_seg(cv, d->mesh->tri, t, end, band, s, j->lo, j->njobs, counts,
+                                      j->cones ? &j->cone_view : NULL, d->mesh->cones + SL_CONE_HEADER)) + 8 <= end;
+         t += 8) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
         int l;
         for (l = 0; l < 8; l++) { /* a corner with an outcode: the group one at a time, in order */
@@ -573,6 +579,8 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
     j->by_seg = r->simd >= SL_SIMD_AVX2 && sl_draw_fronts_only(d) &&
                 (d->plain || r->opts.shading == SL_SHADE_PHONG) && sl_batch_usable(r) &&
                 seg_layout(j, r->scratch_bytes - (size_t)((char *)(void *)j->list - (char *)r->scratch));
+    j->cones = j->by_seg && m->cones && m->ntris >= 8 && !r->full_records && !r->count_only &&
+               sl_cone_view_init(d, &j->cone_view) && j->cone_view.inside;
 #endif
     return j->njobs;
 }
