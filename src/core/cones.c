@@ -268,7 +268,13 @@ __attribute__((target("avx2,popcnt"))) static int culls4(const sl_cone_view *v, 
 
 __attribute__((target("avx2,popcnt"))) int sl_cones_quad(const sl_cone_view *v, const float *quads, int q)
 {
-    return culls4(v, quads + 4 * SL_CONE_FLOATS * (size_t)q);
+    const float *g = quads + 4 * SL_CONE_FLOATS * (size_t)q;
+    int bits = 0, l;
+    if (v->inside)
+        return culls4(v, g);
+    for (l = 0; l < 4; l++) /* each group's own clip-volume test */
+        bits |= culls(v, g, l) << l;
+    return bits;
 }
 
 /* need[] set for the vertex blocks of the 24 corners at ix: their block
@@ -294,14 +300,7 @@ int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need)
         return 0;
     memset(need, 0, (size_t)m->nverts / 8 + 1);
     for (g = 0; g < n; g += 4) {
-        const float *q = quads + 4 * SL_CONE_FLOATS * (size_t)(g / 4);
-        int bits = 0, l;
-        if (v.inside) {
-            bits = culls4(&v, q);
-        } else {
-            for (l = 0; l < 4; l++)
-                bits |= culls(&v, q, l) << l;
-        }
+        int bits = sl_cones_quad(&v, quads, g / 4), l;
         for (l = 0; l < 4 && g + l < n; l++) {
             const uint32_t *ix = m->tri + 24 * (size_t)(g + l);
             culled[g + l] = (uint8_t)(bits >> l & 1);

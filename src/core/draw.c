@@ -467,10 +467,8 @@ static void draw_batched(sl_draw *d)
                 ix += 3 * (size_t)(to - t);
                 if ((t = to) + 8 > n)
                     break;
-            }
-            if (d->cone_culled && d->cone_culled[t >> 3]) { /* eight back faces (cones.c) */
-                r->stats.triangles_culled += 8;
-                continue;
+                /* (a group the cones cull whole is never where it stops:
+                 * it skips those itself) */
             }
             (one ? sl_cull8_front_avx2 : sl_cull8_avx2)(cv, ix, &fr, &bk, &coded, band, &boxes);
             bk &= ~coded;

@@ -292,7 +292,8 @@ int sl_cone_culls(const sl_cone_view *v, const float *q, int lane);
  * made for). */
 int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need);
 /* The groups of quad q (four, bit l for group 4 q + l) that are culled
- * whole, for a view with the mesh inside the clip volume (v->inside). */
+ * whole: four lanes at once when the mesh is inside the clip volume
+ * (v->inside), else group by group with its own clip-volume test. */
 int sl_cones_quad(const sl_cone_view *v, const float *quads, int q);
 #endif
 

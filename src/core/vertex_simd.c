@@ -394,7 +394,9 @@ AVX2_FN void normalize8(v8 *n)
 }
 
 /* transform4 in eight lanes: vertices i .. i+7, the positions and normals
- * loaded as rows by soa8; the results stored by store8. */
+ * loaded as rows by soa8; the results stored by store8.  Inlined into
+ * both of transform_avx2's loops (called, it cost 0.12 M instructions a
+ * 128-stack frame). */
 __attribute__((target("avx2,popcnt"), always_inline)) static inline void transform8(const sl_renderer *r, const __m256 *mv,
                                                        const __m256 *nm, const __m256 *pj,
                                                        const sl_vec3 *pos, const sl_vec3 *nrm, float gx,
