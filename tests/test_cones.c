@@ -352,6 +352,63 @@ static void test_cones_same_pixels(void **state)
     assert_true(with > 0);
 }
 
+/* Gouraud through the AVX2 batch lights whole blocks of eight vertices
+ * from the mesh's rows (sl_draw.lit_blocks, with the scratch's room for
+ * them): the same bytes and counts as the corner by corner lists (a
+ * scratch without that room) and as SSE2, with point and directional
+ * lights, local and infinite viewers, both specular forms. */
+static void test_lit_blocks_same_pixels(void **state)
+{
+    uint32_t seed;
+    (void)state;
+    for (seed = 1; seed <= SAME_SEEDS; seed++) {
+        tu_rng r;
+        sl_mesh m;
+        view v;
+        target t[3];
+        sl_light l = the_light();
+        sl_renderer rr[3];
+        sl_render_opts o;
+        size_t n;
+        int k;
+        r.s = 0x9b1f4e0d5a37c2e5ULL ^ ((uint64_t)seed << 17);
+        random_mesh(&r, &m);
+        random_view(&r, &v);
+        if (seed & 1) { /* directional: the equation reads no eye position with the infinite viewer */
+            l.kind = SL_LIGHT_DIRECTIONAL;
+            l.position = sl_v3(-1.0f, 1.5f, 2.0f);
+        }
+        for (k = 0; k < 3; k++) {
+            target_make(&t[k], &v, &m);
+            if (k == 1)
+                t[k].scratch_bytes = sl_scratch_bytes_for(m.nverts); /* no room for the blocks' bytes */
+            o = sl_render_opts_default();
+            o.shading = SL_SHADE_GOURAUD;
+            o.cull_back = 1;
+            o.viewer = seed & 2 ? SL_VIEWER_INFINITE : SL_VIEWER_LOCAL;
+            o.specular = seed & 4 ? SL_SPECULAR_HALFWAY : SL_SPECULAR_REFLECT;
+            sl_renderer_init(&rr[k], &t[k].fb, &v.cam, &l, 1, sl_v3(0.1f, 0.1f, 0.1f), &o);
+            sl_renderer_set_scratch(&rr[k], t[k].scratch, t[k].scratch_bytes);
+            if (k == 2)
+                sl_renderer_set_simd(&rr[k], SL_SIMD_SSE2);
+            sl_framebuffer_clear(&t[k].fb, sl_v3(0, 0, 0));
+            assert_int_equal(sl_draw_mesh(&rr[k], &m, &v.model, NULL, NULL, NULL), SL_OK);
+        }
+        n = (size_t)v.w * (size_t)v.h;
+        for (k = 1; k < 3; k++) {
+            if (memcmp(t[0].rgb, t[k].rgb, 3 * n))
+                fprintf(stderr, "seed %u: the blocks' lighting changed the image (against %s)\n", seed,
+                        k == 1 ? "the corners' lists" : "SSE2");
+            assert_memory_equal(t[0].rgb, t[k].rgb, 3 * n);
+            assert_memory_equal(t[0].depth, t[k].depth, n * sizeof *t[k].depth);
+            assert_memory_equal(&rr[0].stats, &rr[k].stats, sizeof rr[k].stats);
+        }
+        for (k = 0; k < 3; k++)
+            target_free(&t[k]);
+        sl_mesh_release(&m);
+    }
+}
+
 #if SL_AVX2
 /* The canonical view of the 64-stack sphere: most back-facing groups go
  * whole, and the vertices only they use are not transformed. */
@@ -422,6 +479,7 @@ int main(void)
         cmocka_unit_test(test_cones_cull_the_canonical_sphere),
 #endif
         cmocka_unit_test(test_cones_same_pixels),
+        cmocka_unit_test(test_lit_blocks_same_pixels),
         cmocka_unit_test(test_cones_refuse_bad_meshes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

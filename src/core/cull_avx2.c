@@ -281,6 +281,41 @@ put_lit(sl_batch *b, sl_xvertex *cache, int n, int end, const sl_material *mat)
             sl_batch_list_corner(b, cache + b->vi[c][n], mat);
 }
 
+/* Gouraud with sl_draw.lit_blocks: the blocks of eight vertices that the
+ * corners v of the lanes of live are in, those not listed yet onto the
+ * batch's list (lit whole at the flush); one gather a corner tells which
+ * are new (each block's byte and the three after it read). */
+static inline __attribute__((target("avx2,popcnt"), always_inline)) void
+put_blocks(sl_batch *b, uint8_t *listed, const __m256i v[3], unsigned live)
+{
+    const __m256i byte = _mm256_set1_epi32(0xff), zero = _mm256_setzero_si256();
+    __m256i on = sl_mask8((int)live), blk[3];
+    unsigned fresh[3], any = 0;
+    int c;
+    for (c = 0; c < 3; c++) {
+        __m256i m;
+        blk[c] = _mm256_srli_epi32(v[c], 3);
+        m = _mm256_mask_i32gather_epi32(zero, (const int *)(const void *)listed, blk[c], on, 1);
+        fresh[c] = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+                       _mm256_cmpeq_epi32(_mm256_and_si256(m, byte), zero))) & live;
+        any |= fresh[c];
+    }
+    if (!any) /* (most groups: their blocks are listed already) */
+        return;
+    for (c = 0; c < 3; c++) {
+        uint32_t k[8];
+        unsigned todo;
+        _mm256_storeu_si256((__m256i *)(void *)k, blk[c]);
+        for (todo = fresh[c]; todo; todo &= todo - 1) {
+            uint32_t q = k[__builtin_ctz(todo)];
+            if (!listed[q]) {
+                listed[q] = 1;
+                b->lit_block[b->nlit_block++] = q;
+            }
+        }
+    }
+}
+
 /* sl_batch_put8 from the lanes' corners v, boxes (columns, GL rows) and
  * tiny bits in registers. */
 static inline __attribute__((target("avx2,popcnt"), always_inline)) int
@@ -311,7 +346,9 @@ put8(const sl_draw *d, const __m256i v[3], const __m256i box[4], unsigned tiny8,
     _mm256_storeu_si256((__m256i *)(void *)&b->mat[n], m);
     _mm256_storeu_si256((__m256i *)(void *)&b->mat[n + 4], m);
     b->n = n + _mm_popcnt_u32(live);
-    if (d->gouraud)
+    if (d->gouraud && d->lit_blocks)
+        put_blocks(b, d->lit_blocks, v, live);
+    else if (d->gouraud)
         put_lit(b, d->cache, n, b->n, mat);
     return 1;
 }

@@ -57,6 +57,10 @@ void sl_draw_flush(sl_draw *d)
         return;
     i = 0;
 #if SL_AVX2
+    if (b->nlit_block) { /* (sl_draw.lit_blocks) */
+        sl_light8_blocks(d, b->front, b->back, b->lit_block, b->nlit_block);
+        b->nlit_block = 0;
+    }
     if (d->r->simd >= SL_SIMD_AVX2 && !d->sep_spec) {
         /* eight at a time while more than four are left (all of them when
          * the records lack eye and n: sl_light4 reads them) */
@@ -446,6 +450,9 @@ static void draw_batched(sl_draw *d)
     int t = 0, cull = r->opts.cull_back, n = d->mesh->ntris;
     sl_batch batch;
     batch.n = batch.nlit = 0;
+#if SL_AVX2
+    batch.nlit_block = 0;
+#endif
     batch.light4 = sl_light4_usable(&r->env);
     batch.cache = d->cache;
     d->batch = &batch;
@@ -639,6 +646,24 @@ static void cone_groups(sl_draw *d)
 }
 #endif
 
+#if SL_AVX2
+/* Gouraud through the AVX2 batch with one material: the corners' vertices
+ * listed to light by blocks of eight (sl_draw.lit_blocks), one byte a
+ * block in the scratch after cone_groups' (nothing else there on this
+ * thread). */
+static void lit_blocks(sl_draw *d)
+{
+    const sl_renderer *r = d->r;
+    const sl_mesh *m = d->mesh;
+    size_t nb = (size_t)m->nverts / 8 + 1;
+    size_t at = sl_scratch_bytes_for(m->nverts) + (size_t)(m->ntris / 8) + nb;
+    if (!d->hot || !sl_draw_fronts_only(d) || r->scratch_bytes < at + nb + 3)
+        return;
+    d->lit_blocks = (uint8_t *)r->scratch + at;
+    memset(d->lit_blocks, 0, nb + 3);
+}
+#endif
+
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
@@ -679,6 +704,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
         d.hot = r->simd >= SL_SIMD_AVX2 && !r->full_records && d.gouraud && d.plain && !d.sep_spec &&
                 sl_light4_usable(&r->env) && draws_batched(&d);
         cone_groups(&d);
+        lit_blocks(&d);
 #endif
         sl_transform_range(&d, 0, mesh->nverts);
     }

@@ -139,6 +139,10 @@ typedef struct sl_batch {
     const sl_material *mat[SL_BATCH_ROOM]; /* flat, lit at the flush: the side's material */
     int back_face[SL_BATCH_ROOM];
     sl_xvertex *lit[3 * SL_BATCH_ROOM];
+#if SL_AVX2
+    uint32_t lit_block[3 * SL_BATCH_ROOM]; /* blocks of eight vertices to light (sl_draw.lit_blocks) */
+    int nlit_block;
+#endif
     const sl_material *front, *back;
     int light4;             /* 1: sl_light4 lights them (sl_light4_usable) */
 } sl_batch;
@@ -214,6 +218,11 @@ void sl_light8(const struct sl_draw *d, const sl_material *front, const sl_mater
  * several groups at once, stage by stage. */
 void sl_light8_list(const struct sl_draw *d, const sl_material *front, const sl_material *back,
                     sl_xvertex *const *v, int n);
+/* ... of the blocks of eight vertices blocks[0 .. n-1] (the vertices
+ * 8 b .. 8 b + 7 of the cache, lit with front), read from the mesh's rows
+ * as they lie. */
+void sl_light8_blocks(const struct sl_draw *d, const sl_material *front, const sl_material *back,
+                      const uint32_t *blocks, int n);
 #endif
 /* Flat: the colours of the batch's triangles k .. k+3, all of material m
  * (light_simd.c; the same colours as sl_flat_color). */
@@ -267,6 +276,9 @@ typedef struct sl_draw {
                                transformed only where another group needs them */
     const uint8_t *need;    /* with cone_culled: 1 for each block of eight vertices
                                a group not culled whole uses */
+    uint8_t *lit_blocks;    /* NULL, or (Gouraud through the AVX2 batch, one material)
+                               1 for each block of eight vertices listed to light whole
+                               (sl_batch.lit_block), then 3 bytes more */
 } sl_draw;
 
 #if SL_AVX2

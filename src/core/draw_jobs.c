@@ -512,6 +512,9 @@ static void band_job(void *arg, int k)
 #if SL_SIMD
     sl_batch batch;
     batch.n = batch.nlit = 0;
+#if SL_AVX2
+    batch.nlit_block = 0; /* (d.lit_blocks is NULL here: sl_draw_mesh sets it after the jobs) */
+#endif
     batch.light4 = sl_light4_usable(&r.env);
     batch.cache = d.cache;
     batch.front = j->front;

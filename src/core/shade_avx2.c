@@ -474,6 +474,54 @@ __attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r
     return fragments;
 }
 
+/* 1 when the equation reads P: a light at a point, or the local viewer. */
+AVX2_FN int reads_p(const phong_k *k)
+{
+    int i;
+    if (!k->infinite)
+        return 1;
+    for (i = 0; i < k->nlights; i++)
+        if (!k->l[i].directional)
+            return 1;
+    return 0;
+}
+
+/* Gouraud's vertices (no separate specular): light_vertex's colours of
+ * groups 0..G-1, group g's vertices vg[g] with their eye-space P in
+ * buf[0..2] and unit N in N[g], each side's colours into its records. */
+AVX2_FN void light_groups(const phong_k pk[2], int sides, int G, sl_xvertex *const (*vg)[8],
+                          const __m256 (*N)[3], float (*buf)[8 * SL_FRAGQ_GROUPS])
+{
+    const __m256 sign = _mm256_set1_ps(-0.0f);
+    const float *const pn[6] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5]};
+    const int live[SL_FRAGQ_GROUPS] = {255, 255, 255, 255, 255, 255, 255, 255};
+    __m256 c[SL_FRAGQ_GROUPS][3];
+    int side, g, k, l;
+    for (side = 0; side < sides; side++) {
+        for (g = 0; g < G; g++) /* the back: -N */
+            for (k = 0; k < 3; k++)
+                _mm256_storeu_ps(buf[3 + k] + 8 * g, side ? _mm256_xor_ps(N[g][k], sign) : N[g][k]);
+        equation_groups(&pk[side], pn, live, G, NULL, c);
+        for (g = 0; g < G; g++) {
+            float out[3][8];
+            for (k = 0; k < 3; k++)
+                _mm256_storeu_ps(out[k], c[g][k]);
+            for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
+                vg[g][l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
+        }
+    }
+}
+
+/* The lighting's constants of a batch's materials: pk[0] front, pk[1] the
+ * back (two-sided); the number of sides. */
+AVX2_FN int light_k_init(const sl_draw *d, const sl_material *front, const sl_material *back, phong_k pk[2])
+{
+    phong_k_init(&d->r->env, front, 0, &pk[0]);
+    if (d->two_sided)
+        phong_k_init(&d->r->env, back, 0, &pk[1]);
+    return d->two_sided ? 2 : 1;
+}
+
 /* Gouraud (the batch has no separate specular): light_vertex's colours,
  * lane by lane, at the eye-space positions and normals computed again
  * from the mesh (the records may not hold them), eight vertices a group
@@ -481,43 +529,58 @@ __attribute__((target("avx2,popcnt"))) long sl_phong_group8(const sl_renderer *r
 __attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, const sl_material *front,
                                                           const sl_material *back, sl_xvertex *const *v, int n)
 {
-    const __m256 sign = _mm256_set1_ps(-0.0f);
     float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the groups */
-    const float *const pn[6] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5]};
-    const int live[SL_FRAGQ_GROUPS] = {255, 255, 255, 255, 255, 255, 255, 255};
     phong_k pk[2];
-    int i, sides = d->two_sided ? 2 : 1;
+    int i, sides, p;
     if (n <= 0)
         return;
-    phong_k_init(&d->r->env, front, 0, &pk[0]);
-    if (d->two_sided)
-        phong_k_init(&d->r->env, back, 0, &pk[1]);
+    sides = light_k_init(d, front, back, pk);
+    if (!(p = reads_p(&pk[0]) || (sides > 1 && reads_p(&pk[1]))))
+        memset(buf, 0, 3 * sizeof buf[0]); /* (P: read, not used) */
     for (i = 0; i < n; i += 8 * SL_FRAGQ_GROUPS) {
         sl_xvertex *vg[SL_FRAGQ_GROUPS][8];
-        __m256 N[SL_FRAGQ_GROUPS][3], c[SL_FRAGQ_GROUPS][3];
-        int G = (n - i + 7) / 8, g, l, k, side;
+        __m256 N[SL_FRAGQ_GROUPS][3];
+        int G = (n - i + 7) / 8, g, l, k;
         G = G < SL_FRAGQ_GROUPS ? G : SL_FRAGQ_GROUPS;
         for (g = 0; g < G; g++) {
             __m256 P[3];
             for (l = 0; l < 8; l++)
                 vg[g][l] = v[i + 8 * g + l < n ? i + 8 * g + l : n - 1];
-            sl_eye8_avx2(d, vg[g], P, N[g]);
-            for (k = 0; k < 3; k++)
+            sl_eye8_avx2(d, vg[g], p ? P : NULL, N[g]);
+            for (k = 0; p && k < 3; k++)
                 _mm256_storeu_ps(buf[k] + 8 * g, P[k]);
         }
-        for (side = 0; side < sides; side++) {
-            for (g = 0; g < G; g++) /* the back: -N */
-                for (k = 0; k < 3; k++)
-                    _mm256_storeu_ps(buf[3 + k] + 8 * g, side ? _mm256_xor_ps(N[g][k], sign) : N[g][k]);
-            equation_groups(&pk[side], pn, live, G, NULL, c);
-            for (g = 0; g < G; g++) {
-                float out[3][8];
-                for (k = 0; k < 3; k++)
-                    _mm256_storeu_ps(out[k], c[g][k]);
-                for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
-                    vg[g][l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
+        light_groups(pk, sides, G, (sl_xvertex *const(*)[8])vg, (const __m256(*)[3])N, buf);
+    }
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_light8_blocks(const sl_draw *d, const sl_material *front,
+                                                            const sl_material *back, const uint32_t *blocks, int n)
+{
+    float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the groups */
+    phong_k pk[2];
+    int i, sides, p, last = d->mesh->nverts - 1;
+    if (n <= 0)
+        return;
+    sides = light_k_init(d, front, back, pk);
+    if (!(p = reads_p(&pk[0]) || (sides > 1 && reads_p(&pk[1]))))
+        memset(buf, 0, 3 * sizeof buf[0]); /* (P: read, not used) */
+    for (i = 0; i < n; i += SL_FRAGQ_GROUPS) {
+        sl_xvertex *vg[SL_FRAGQ_GROUPS][8];
+        __m256 N[SL_FRAGQ_GROUPS][3];
+        int G = n - i < SL_FRAGQ_GROUPS ? n - i : SL_FRAGQ_GROUPS, g, l, k;
+        for (g = 0; g < G; g++) {
+            int first = 8 * (int)blocks[i + g];
+            __m256 P[3];
+            for (l = 0; l < 8; l++) { /* (past the end: the last vertex again) */
+                vg[g][l] = d->cache + (first + l < last ? first + l : last);
+                vg[g][l]->lit = front;
             }
+            sl_eye8_block_avx2(d, first, p ? P : NULL, N[g]);
+            for (k = 0; p && k < 3; k++)
+                _mm256_storeu_ps(buf[k] + 8 * g, P[k]);
         }
+        light_groups(pk, sides, G, (sl_xvertex *const(*)[8])vg, (const __m256(*)[3])N, buf);
     }
 }
 

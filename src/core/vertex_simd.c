@@ -498,24 +498,31 @@ AVX2_FN void rows3_8(const sl_vec3 *p, const int *i, v8 *o)
     o->w = _mm256_setzero_ps();
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xvertex *const v[8], __m256 P[3],
-                                                        __m256 N[3])
+/* sl_eye8_avx2's P (when P is not NULL) and N from the mesh's rows:
+ * vertices idx[0..7], or with idx NULL the eight from `first` on. */
+AVX2_FN void eye8(const sl_draw *d, const int *idx, int first, __m256 *P, __m256 N[3])
 {
     const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
     __m256 m[16];
     v8 in, nn;
-    int k, idx[8];
-    for (k = 0; k < 8; k++)
-        idx[k] = (int)(v[k] - d->cache);
-    for (k = 0; k < 16; k++)
-        m[k] = _mm256_set1_ps(d->mv.m[k]);
-    rows3_8(d->mesh->pos, idx, &in); /* transform8's eye position */
-    P[0] = row8(m, 0, in.x, in.y, in.z, one);
-    P[1] = row8(m, 1, in.x, in.y, in.z, one);
-    P[2] = row8(m, 2, in.x, in.y, in.z, one);
+    int k;
+    if (P) {
+        for (k = 0; k < 16; k++)
+            m[k] = _mm256_set1_ps(d->mv.m[k]);
+        if (idx) /* transform8's eye position */
+            rows3_8(d->mesh->pos, idx, &in);
+        else
+            soa8(&d->mesh->pos[first].x, &in);
+        P[0] = row8(m, 0, in.x, in.y, in.z, one);
+        P[1] = row8(m, 1, in.x, in.y, in.z, one);
+        P[2] = row8(m, 2, in.x, in.y, in.z, one);
+    }
     for (k = 0; k < 16; k++)
         m[k] = _mm256_set1_ps(d->nm.m[k]);
-    rows3_8(d->mesh->nrm, idx, &in); /* and its normal */
+    if (idx) /* and its normal */
+        rows3_8(d->mesh->nrm, idx, &in);
+    else
+        soa8(&d->mesh->nrm[first].x, &in);
     nn.x = row8(m, 0, in.x, in.y, in.z, zero);
     nn.y = row8(m, 1, in.x, in.y, in.z, zero);
     nn.z = row8(m, 2, in.x, in.y, in.z, zero);
@@ -523,6 +530,27 @@ __attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xv
     N[0] = nn.x;
     N[1] = nn.y;
     N[2] = nn.z;
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xvertex *const v[8], __m256 P[3],
+                                                        __m256 N[3])
+{
+    int k, idx[8];
+    for (k = 0; k < 8; k++)
+        idx[k] = (int)(v[k] - d->cache);
+    eye8(d, idx, 0, P, N);
+}
+
+__attribute__((target("avx2,popcnt"))) void sl_eye8_block_avx2(const sl_draw *d, int first, __m256 *P, __m256 N[3])
+{
+    int k, idx[8], last = d->mesh->nverts - 1;
+    if (first + 8 <= d->mesh->nverts) { /* the mesh's rows as they lie */
+        eye8(d, NULL, first, P, N);
+        return;
+    }
+    for (k = 0; k < 8; k++) /* the mesh's last block: its last vertex repeated */
+        idx[k] = first + k < last ? first + k : last;
+    eye8(d, idx, 0, P, N);
 }
 #endif
 
