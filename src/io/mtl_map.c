@@ -98,7 +98,7 @@ static int map_options(sl_objtext *t, sl_texmap *m, int opt_kind, int *first, sl
     for (i = 1; i < t->ntok - 1 && t->tok[i][0] == '-'; i++) {
         const char *o = t->tok[i];
         float v[3];
-        int n, on;
+        int n = 0, on = 0; /* (set by the calls; -O3 cannot tell) */
         if (!strcmp(o, "-s") || !strcmp(o, "-o")) {
             int s = o[1] == 's';
             if (option_numbers(t, &i, 3, v, &n, err))
