@@ -35,16 +35,22 @@ void sl_batch_rows(sl_renderer *r, const sl_batch *b, int i, const float z[3], f
  * ones as 4x2 or 8x1 stamps (raster_avx2.c, shade_avx2.c). */
 #if SL_AVX2
 #include "simd_avx2.h"
+/* The model-view and normal matrices' elements, each in all eight lanes. */
+typedef struct sl_eye_mats {
+    __m256 mv[16], nm[16];
+} sl_eye_mats;
+__attribute__((target("avx2,popcnt"))) void sl_eye_mats_init(const sl_draw *d, sl_eye_mats *m);
 /* The eye-space positions P (when P is not NULL) and unit normals N (x,
- * y, z rows) of eight cached vertices v, computed again from the mesh:
- * the vertex stage's values, bit for bit, whether or not it wrote them
- * (sl_draw.hot; vertex_simd.c). */
-__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xvertex *const v[8], __m256 P[3],
-                                                        __m256 N[3]);
+ * y, z rows) of eight cached vertices v, computed again from the mesh
+ * (m: sl_eye_mats_init's of d): the vertex stage's values, bit for bit,
+ * whether or not it wrote them (sl_draw.hot; vertex_simd.c). */
+__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, const sl_eye_mats *m,
+                                                        sl_xvertex *const v[8], __m256 *P, __m256 N[3]);
 /* ... of the block of eight vertices from `first` on (a multiple of
  * eight; past the mesh's end, its last vertex repeated), read from the
- * mesh's rows as they lie; P only when not NULL. */
-__attribute__((target("avx2,popcnt"))) void sl_eye8_block_avx2(const sl_draw *d, int first, __m256 *P, __m256 N[3]);
+ * mesh's rows as they lie. */
+__attribute__((target("avx2,popcnt"))) void sl_eye8_block_avx2(const sl_draw *d, const sl_eye_mats *m, int first,
+                                                              __m256 *P, __m256 N[3]);
 /* Exact Phong's fragments that passed the depth test, waiting to be shaded
  * (shade_avx2.c): the tiny triangles' stamps hold a few fragments each,
  * the queue fills all eight lanes of the equation, and SL_FRAGQ_GROUPS

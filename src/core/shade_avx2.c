@@ -486,40 +486,35 @@ AVX2_FN int reads_p(const phong_k *k)
     return 0;
 }
 
-/* Gouraud's vertices (no separate specular): light_vertex's colours of
- * groups 0..G-1, group g's vertices vg[g] with their eye-space P in
- * buf[0..2] and unit N in N[g], each side's colours into its records. */
-AVX2_FN void light_groups(const phong_k pk[2], int sides, int G, sl_xvertex *const (*vg)[8],
-                          const __m256 (*N)[3], float (*buf)[8 * SL_FRAGQ_GROUPS])
+/* Gouraud's vertices (no separate specular): light_vertex's colours c of
+ * groups 0..G-1 for one side (the back: -N), their eye-space P in
+ * buf[0..2] and unit N in N[g]. */
+AVX2_FN void side_colours(const phong_k *k, int side, int G, const __m256 (*N)[3], float (*buf)[8 * SL_FRAGQ_GROUPS],
+                          __m256 (*c)[3])
 {
     const __m256 sign = _mm256_set1_ps(-0.0f);
     const float *const pn[6] = {buf[0], buf[1], buf[2], buf[3], buf[4], buf[5]};
     const int live[SL_FRAGQ_GROUPS] = {255, 255, 255, 255, 255, 255, 255, 255};
-    __m256 c[SL_FRAGQ_GROUPS][3];
-    int side, g, k, l;
-    for (side = 0; side < sides; side++) {
-        for (g = 0; g < G; g++) /* the back: -N */
-            for (k = 0; k < 3; k++)
-                _mm256_storeu_ps(buf[3 + k] + 8 * g, side ? _mm256_xor_ps(N[g][k], sign) : N[g][k]);
-        equation_groups(&pk[side], pn, live, G, NULL, c);
-        for (g = 0; g < G; g++) {
-            float out[3][8];
-            for (k = 0; k < 3; k++)
-                _mm256_storeu_ps(out[k], c[g][k]);
-            for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
-                vg[g][l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
-        }
-    }
+    int g, j;
+    for (g = 0; g < G; g++)
+        for (j = 0; j < 3; j++)
+            _mm256_storeu_ps(buf[3 + j] + 8 * g, side ? _mm256_xor_ps(N[g][j], sign) : N[g][j]);
+    equation_groups(k, pn, live, G, NULL, c);
 }
 
 /* The lighting's constants of a batch's materials: pk[0] front, pk[1] the
- * back (two-sided); the number of sides. */
-AVX2_FN int light_k_init(const sl_draw *d, const sl_material *front, const sl_material *back, phong_k pk[2])
+ * back (two-sided); the number of sides; *p: whether P is read (else its
+ * rows in buf are zeros). */
+AVX2_FN int light_k_init(const sl_draw *d, const sl_material *front, const sl_material *back, phong_k pk[2],
+                         float (*buf)[8 * SL_FRAGQ_GROUPS], int *p)
 {
+    int sides = d->two_sided ? 2 : 1;
     phong_k_init(&d->r->env, front, 0, &pk[0]);
-    if (d->two_sided)
+    if (sides > 1)
         phong_k_init(&d->r->env, back, 0, &pk[1]);
-    return d->two_sided ? 2 : 1;
+    if (!(*p = reads_p(&pk[0]) || (sides > 1 && reads_p(&pk[1]))))
+        memset(buf, 0, 3 * sizeof buf[0]); /* (P: read, not used) */
+    return sides;
 }
 
 /* Gouraud (the batch has no separate specular): light_vertex's colours,
@@ -531,26 +526,54 @@ __attribute__((target("avx2,popcnt"))) void sl_light8_list(const sl_draw *d, con
 {
     float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the groups */
     phong_k pk[2];
+    sl_eye_mats m;
     int i, sides, p;
     if (n <= 0)
         return;
-    sides = light_k_init(d, front, back, pk);
-    if (!(p = reads_p(&pk[0]) || (sides > 1 && reads_p(&pk[1]))))
-        memset(buf, 0, 3 * sizeof buf[0]); /* (P: read, not used) */
+    sides = light_k_init(d, front, back, pk, buf, &p);
+    sl_eye_mats_init(d, &m);
     for (i = 0; i < n; i += 8 * SL_FRAGQ_GROUPS) {
         sl_xvertex *vg[SL_FRAGQ_GROUPS][8];
-        __m256 N[SL_FRAGQ_GROUPS][3];
-        int G = (n - i + 7) / 8, g, l, k;
+        __m256 N[SL_FRAGQ_GROUPS][3], c[SL_FRAGQ_GROUPS][3];
+        int G = (n - i + 7) / 8, g, l, k, side;
         G = G < SL_FRAGQ_GROUPS ? G : SL_FRAGQ_GROUPS;
         for (g = 0; g < G; g++) {
             __m256 P[3];
             for (l = 0; l < 8; l++)
                 vg[g][l] = v[i + 8 * g + l < n ? i + 8 * g + l : n - 1];
-            sl_eye8_avx2(d, vg[g], p ? P : NULL, N[g]);
+            sl_eye8_avx2(d, &m, vg[g], p ? P : NULL, N[g]);
             for (k = 0; p && k < 3; k++)
                 _mm256_storeu_ps(buf[k] + 8 * g, P[k]);
         }
-        light_groups(pk, sides, G, (sl_xvertex *const(*)[8])vg, (const __m256(*)[3])N, buf);
+        for (side = 0; side < sides; side++) {
+            side_colours(&pk[side], side, G, (const __m256(*)[3])N, buf, c);
+            for (g = 0; g < G; g++) {
+                float out[3][8];
+                for (k = 0; k < 3; k++)
+                    _mm256_storeu_ps(out[k], c[g][k]);
+                for (l = 0; l < 8; l++) /* (spec[] is read only with separate specular, never here) */
+                    vg[g][l]->color[side] = sl_v3(out[0][l], out[1][l], out[2][l]);
+            }
+        }
+    }
+}
+
+/* A side's colours c of eight records from rec on into the first n (x y
+ * as 8 bytes, z as 4: nothing else written), by a 4x4 transpose in each
+ * half: record j's r g b in the low half of o[j & 3] or the high. */
+AVX2_FN void store_block(sl_xvertex *rec, int n, const __m256 c[3], int side)
+{
+    __m256 r[4], o[4];
+    int j;
+    r[0] = c[0];
+    r[1] = c[1];
+    r[2] = c[2];
+    r[3] = _mm256_setzero_ps();
+    sl_transpose4_8(r, o);
+    for (j = 0; j < n; j++) {
+        __m128 v = j < 4 ? _mm256_castps256_ps128(o[j]) : _mm256_extractf128_ps(o[j - 4], 1);
+        _mm_storel_pi((__m64 *)(void *)&rec[j].color[side].x, v);
+        _mm_store_ss(&rec[j].color[side].z, _mm_movehl_ps(v, v));
     }
 }
 
@@ -559,28 +582,33 @@ __attribute__((target("avx2,popcnt"))) void sl_light8_blocks(const sl_draw *d, c
 {
     float buf[6][8 * SL_FRAGQ_GROUPS]; /* P, N of the groups */
     phong_k pk[2];
-    int i, sides, p, last = d->mesh->nverts - 1;
+    sl_eye_mats m;
+    int i, sides, p, nverts = d->mesh->nverts;
     if (n <= 0)
         return;
-    sides = light_k_init(d, front, back, pk);
-    if (!(p = reads_p(&pk[0]) || (sides > 1 && reads_p(&pk[1]))))
-        memset(buf, 0, 3 * sizeof buf[0]); /* (P: read, not used) */
+    sides = light_k_init(d, front, back, pk, buf, &p);
+    sl_eye_mats_init(d, &m);
     for (i = 0; i < n; i += SL_FRAGQ_GROUPS) {
-        sl_xvertex *vg[SL_FRAGQ_GROUPS][8];
-        __m256 N[SL_FRAGQ_GROUPS][3];
-        int G = n - i < SL_FRAGQ_GROUPS ? n - i : SL_FRAGQ_GROUPS, g, l, k;
+        __m256 N[SL_FRAGQ_GROUPS][3], c[SL_FRAGQ_GROUPS][3];
+        int G = n - i < SL_FRAGQ_GROUPS ? n - i : SL_FRAGQ_GROUPS, g, k, side;
         for (g = 0; g < G; g++) {
-            int first = 8 * (int)blocks[i + g];
             __m256 P[3];
-            for (l = 0; l < 8; l++) { /* (past the end: the last vertex again) */
-                vg[g][l] = d->cache + (first + l < last ? first + l : last);
-                vg[g][l]->lit = front;
-            }
-            sl_eye8_block_avx2(d, first, p ? P : NULL, N[g]);
+            sl_eye8_block_avx2(d, &m, 8 * (int)blocks[i + g], p ? P : NULL, N[g]);
             for (k = 0; p && k < 3; k++)
                 _mm256_storeu_ps(buf[k] + 8 * g, P[k]);
         }
-        light_groups(pk, sides, G, (sl_xvertex *const(*)[8])vg, (const __m256(*)[3])N, buf);
+        for (side = 0; side < sides; side++) {
+            side_colours(&pk[side], side, G, (const __m256(*)[3])N, buf, c);
+            for (g = 0; g < G; g++) {
+                int first = 8 * (int)blocks[i + g];
+                store_block(d->cache + first, nverts - first < 8 ? nverts - first : 8, c[g], side);
+            }
+        }
+        for (g = 0; g < G; g++) { /* lit with front, as sl_batch_list_corner marks them */
+            int first = 8 * (int)blocks[i + g], l, to = nverts - first < 8 ? nverts : first + 8;
+            for (l = first; l < to; l++)
+                d->cache[l].lit = front;
+        }
     }
 }
 

@@ -10,6 +10,7 @@
  */
 #include <stddef.h>
 #include "draw.h" /* SL_SIMD, cull_vert */
+#include "batch.h" /* sl_eye_mats */
 #include "simd_avx2.h"
 
 #if SL_SIMD
@@ -498,59 +499,63 @@ AVX2_FN void rows3_8(const sl_vec3 *p, const int *i, v8 *o)
     o->w = _mm256_setzero_ps();
 }
 
+__attribute__((target("avx2,popcnt"))) void sl_eye_mats_init(const sl_draw *d, sl_eye_mats *m)
+{
+    int k;
+    for (k = 0; k < 16; k++) {
+        m->mv[k] = _mm256_set1_ps(d->mv.m[k]);
+        m->nm[k] = _mm256_set1_ps(d->nm.m[k]);
+    }
+}
+
 /* sl_eye8_avx2's P (when P is not NULL) and N from the mesh's rows:
  * vertices idx[0..7], or with idx NULL the eight from `first` on. */
-AVX2_FN void eye8(const sl_draw *d, const int *idx, int first, __m256 *P, __m256 N[3])
+AVX2_FN void eye8(const sl_draw *d, const sl_eye_mats *m, const int *idx, int first, __m256 *P, __m256 N[3])
 {
     const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
-    __m256 m[16];
     v8 in, nn;
-    int k;
     if (P) {
-        for (k = 0; k < 16; k++)
-            m[k] = _mm256_set1_ps(d->mv.m[k]);
         if (idx) /* transform8's eye position */
             rows3_8(d->mesh->pos, idx, &in);
         else
             soa8(&d->mesh->pos[first].x, &in);
-        P[0] = row8(m, 0, in.x, in.y, in.z, one);
-        P[1] = row8(m, 1, in.x, in.y, in.z, one);
-        P[2] = row8(m, 2, in.x, in.y, in.z, one);
+        P[0] = row8(m->mv, 0, in.x, in.y, in.z, one);
+        P[1] = row8(m->mv, 1, in.x, in.y, in.z, one);
+        P[2] = row8(m->mv, 2, in.x, in.y, in.z, one);
     }
-    for (k = 0; k < 16; k++)
-        m[k] = _mm256_set1_ps(d->nm.m[k]);
     if (idx) /* and its normal */
         rows3_8(d->mesh->nrm, idx, &in);
     else
         soa8(&d->mesh->nrm[first].x, &in);
-    nn.x = row8(m, 0, in.x, in.y, in.z, zero);
-    nn.y = row8(m, 1, in.x, in.y, in.z, zero);
-    nn.z = row8(m, 2, in.x, in.y, in.z, zero);
+    nn.x = row8(m->nm, 0, in.x, in.y, in.z, zero);
+    nn.y = row8(m->nm, 1, in.x, in.y, in.z, zero);
+    nn.z = row8(m->nm, 2, in.x, in.y, in.z, zero);
     normalize8(&nn);
     N[0] = nn.x;
     N[1] = nn.y;
     N[2] = nn.z;
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, sl_xvertex *const v[8], __m256 P[3],
-                                                        __m256 N[3])
+__attribute__((target("avx2,popcnt"))) void sl_eye8_avx2(const sl_draw *d, const sl_eye_mats *m,
+                                                        sl_xvertex *const v[8], __m256 *P, __m256 N[3])
 {
     int k, idx[8];
     for (k = 0; k < 8; k++)
         idx[k] = (int)(v[k] - d->cache);
-    eye8(d, idx, 0, P, N);
+    eye8(d, m, idx, 0, P, N);
 }
 
-__attribute__((target("avx2,popcnt"))) void sl_eye8_block_avx2(const sl_draw *d, int first, __m256 *P, __m256 N[3])
+__attribute__((target("avx2,popcnt"))) void sl_eye8_block_avx2(const sl_draw *d, const sl_eye_mats *m, int first,
+                                                              __m256 *P, __m256 N[3])
 {
     int k, idx[8], last = d->mesh->nverts - 1;
     if (first + 8 <= d->mesh->nverts) { /* the mesh's rows as they lie */
-        eye8(d, NULL, first, P, N);
+        eye8(d, m, NULL, first, P, N);
         return;
     }
     for (k = 0; k < 8; k++) /* the mesh's last block: its last vertex repeated */
         idx[k] = first + k < last ? first + k : last;
-    eye8(d, idx, 0, P, N);
+    eye8(d, m, idx, 0, P, N);
 }
 #endif
 
