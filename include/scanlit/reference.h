@@ -59,10 +59,16 @@ int sl_gl_render_pipeline(const sl_scene *s, sl_gl_pipeline pipeline, uint8_t *r
                           uint8_t *mask, char *renderer, size_t renderer_size,
                           sl_error *err);
 
-/* Uploads the geometry once (a display list), draws two frames to warm up
- * (llvmpipe compiles its shader variants on first use), then times `repeat`
- * frames of clear + draw + glFinish; *ms_median is the median in
- * milliseconds.  Uses the AUTO pipeline. */
+/* The untimed frames a renderer draws before a timed series (sl_gl_time,
+ * `scanlit bench`'s scanlit points): the first frames after a build are
+ * slower until the caches and branch predictors settle (scanlit's canonical
+ * 64-stack Gouraud: about 6, 0.5, 0.36, 0.34, 0.35 ms, then 0.30), and
+ * llvmpipe compiles its shader variants on first use. */
+#define SL_WARMUP_FRAMES 5
+
+/* Uploads the geometry once (a display list), draws SL_WARMUP_FRAMES frames
+ * to warm up, then times `repeat` frames of clear + draw + glFinish;
+ * *ms_median is the median in milliseconds.  Uses the AUTO pipeline. */
 int sl_gl_time(const sl_scene *s, int repeat, double *ms_median, sl_error *err);
 
 /* Draws s as sl_gl_time does (display list, two warm-up frames), then one

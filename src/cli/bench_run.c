@@ -3,8 +3,9 @@
  * For one scene: the analytic truth is ray-cast once (and once more in the
  * halfway form, for OpenGL's fixed-function Gouraud, which has no other);
  * then for each method x tessellation the scene is built with
- * s->tess_override, rendered once to warm up and `repeat` times more into a
- * framebuffer, depth buffer and scratch allocated beforehand, each frame
+ * s->tess_override, rendered SL_WARMUP_FRAMES times to warm up and `repeat`
+ * times more into a framebuffer, depth buffer and scratch allocated
+ * beforehand, each frame
  * (clear + sl_scene_render, which allocates nothing) timed apart with
  * CLOCK_MONOTONIC; the median is the point's time.  scanlit's coverage is
  * depth < 1 after the render; the error is sl_metrics_compute against the
@@ -207,12 +208,14 @@ static bench_tess sweep_tess(const scene_ctx *c, const bench_tess *tess, int k)
     return c->truth_mode == SL_TRUTH_MESH ? c->own_tess : tess[k];
 }
 
-/* One warm-up frame, then `repeat` timed frames; the last one stays in fb. */
+/* SL_WARMUP_FRAMES untimed frames (as OpenGL's, sl_gl_time), then
+ * `repeat` timed frames; the last one stays in fb. */
 static int time_frames(scene_ctx *c, sl_framebuffer *fb, int repeat, double *ms, sl_error *err)
 {
     int i;
-    if (sl_scene_render(&c->s, fb, c->scratch, c->scratch_bytes, NULL, err) != SL_OK)
-        return SL_FAIL;
+    for (i = 0; i < SL_WARMUP_FRAMES; i++)
+        if (sl_scene_render(&c->s, fb, c->scratch, c->scratch_bytes, NULL, err) != SL_OK)
+            return SL_FAIL;
     for (i = 0; i < repeat; i++) {
         double t0 = cli_now_ms();
         int rc = sl_scene_render(&c->s, fb, c->scratch, c->scratch_bytes, NULL, err);

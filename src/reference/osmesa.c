@@ -208,8 +208,8 @@ static void frame(GLuint list)
 static void time_frames(GLuint list, int repeat, double *t)
 {
     int i;
-    frame(list); /* warm-up: llvmpipe compiles its shader variants here */
-    frame(list);
+    for (i = 0; i < SL_WARMUP_FRAMES; i++) /* llvmpipe compiles its shader variants in the first */
+        frame(list);
     for (i = 0; i < repeat; i++) {
         double t0 = now_ms();
         frame(list);
