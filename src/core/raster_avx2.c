@@ -21,6 +21,16 @@
 #include "batch.h"
 
 #if SL_SIMD && SL_AVX2
+/* A box of one piece (at most eight columns) and at most this many rows
+ * is drawn "dense" (tiny8_k's dense): every step computes its depths and,
+ * 8x1, its colours and stores them, whether or not a centre is covered,
+ * instead of branching on it.  With a few steps a triangle the branches'
+ * outcomes are too irregular to predict: the canonical Gouraud frame at
+ * 128 stacks 0.860 -> 0.812 ms; taller boxes have rows empty at their ends
+ * often enough that the work costs more than the branches (64 stacks:
+ * 0.299 ms, 0.302 at this limit, 0.311 at 10 rows, 0.314 for every
+ * one-piece box). */
+#define SL_DENSE_ROWS 6
 /* The set-up reads a corner's record as columns (columns8, columns4x8):
  * win's 32 bytes, wx wy wz iw then X and Y (64-bit, little-endian: their
  * low halves are floats 4 and 6); color[side] and the float after it;
@@ -213,8 +223,12 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
     lane_kinds(r->fb, b, g, q);
 }
 
+/* Lane l's columns box[0..1] (at most eight, xoff on from its box's
+ * first) as 4x2 (wide 0) or 8x1 stamps; dense (SL_DENSE_ROWS): no branch
+ * on whether a step covers a centre, nor 8x1 on whether one passed (the
+ * stores then write back what they read). */
 SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
-                        const int gouraud, const int wide, const int wide16, int xoff)
+                        const int gouraud, const int wide, const int wide16, int xoff, const int dense)
 {
     const sl_framebuffer *fb = r->fb;
     const int rows = wide ? 1 : 2, last = (int)box[3];
@@ -268,7 +282,7 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
         if (!upper) /* the box's last row: the upper lanes are past it */
             in = _mm256_and_si256(in, _mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
         m = _mm256_movemask_ps(_mm256_castsi256_ps(in));
-        if (m) {
+        if (dense || m) {
             __m256 z = sl_clamp01_8(_mm256_add_ps(_mm256_add_ps(za0, _mm256_mul_ps(zdy, yc)), cz));
             __m128 olo = _mm_loadu_ps(zb);
             /* (8x1: the eight depths at once, all in the row: sl_stamps_fit) */
@@ -277,7 +291,7 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
             pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
             pm = _mm256_movemask_ps(pass);
             fragments += __builtin_popcount((unsigned)m);
-            if (pm) {
+            if ((dense && wide) || pm) {
                 __m256 nz = _mm256_blendv_ps(old, z, pass);
                 __m256i rgb = px;
                 sl_stamp_depths(zb, hz, nz, pm, wide);
@@ -308,20 +322,21 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
  * read-modify-writes where the 4 (8) bytes past the stamp's columns are
  * still in the row. */
 SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
-                      const int gouraud, const int wide, int xoff)
+                      const int gouraud, const int wide, int xoff, const int dense)
 {
     if (box[0] + (wide ? 11 : 6) <= r->fb->full_width)
-        return tiny8_k(r, q, l, box, gouraud, wide, 1, xoff);
-    return tiny8_k(r, q, l, box, gouraud, wide, 0, xoff);
+        return tiny8_k(r, q, l, box, gouraud, wide, 1, xoff, dense);
+    return tiny8_k(r, q, l, box, gouraud, wide, 0, xoff, dense);
 }
 
 /* Lane l's columns box[0..1] (at most eight), xoff on from its box, by
  * the kernel of its method. */
-SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud, int xoff)
+SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud, int xoff,
+                      const int dense)
 {
     if (box[1] - box[0] < 4) /* (the lane's q->narrow bit, in a piece of eight: its last) */
-        return gouraud ? tiny8(r, q, l, box, 1, 0, xoff) : tiny8(r, q, l, box, 0, 0, xoff);
-    return gouraud ? tiny8(r, q, l, box, 1, 1, xoff) : tiny8(r, q, l, box, 0, 1, xoff);
+        return gouraud ? tiny8(r, q, l, box, 1, 0, xoff, dense) : tiny8(r, q, l, box, 0, 0, xoff, dense);
+    return gouraud ? tiny8(r, q, l, box, 1, 1, xoff, dense) : tiny8(r, q, l, box, 0, 1, xoff, dense);
 }
 
 /* Lane l by raster_rows.c's row loops, from its planes. */
@@ -354,10 +369,10 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
             }
             /* stamps; a box wider than eight columns in pieces of eight */
             sl_batch_box(b, g + l, box);
-            if (q.one8 >> l & 1) {
-                fragments += q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0)
-                                                          : tiny8(r, &q, l, box, 0, 0, 0))
-                                               : stamps(r, &q, l, box, gouraud, 0);
+            if ((q.one8 >> l & 1) && box[3] - box[2] < SL_DENSE_ROWS) { /* one piece, short: dense */
+                fragments += q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0, 1)
+                                                          : tiny8(r, &q, l, box, 0, 0, 0, 1))
+                                               : stamps(r, &q, l, box, gouraud, 0, 1);
             } else {
                 int64_t piece[4];
                 int xoff;
@@ -366,7 +381,7 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
                 for (xoff = 0; box[0] + xoff <= box[1]; xoff += 8) {
                     piece[0] = box[0] + xoff;
                     piece[1] = piece[0] + 7 < box[1] ? piece[0] + 7 : box[1];
-                    fragments += stamps(r, &q, l, piece, gouraud, xoff);
+                    fragments += stamps(r, &q, l, piece, gouraud, xoff, 0);
                 }
             }
         }
