@@ -225,8 +225,9 @@ __attribute__((target("avx2,popcnt"))) static void setup8(const sl_renderer *r, 
 
 /* Lane l's columns box[0..1] (at most eight, xoff on from its box's
  * first) as 4x2 (wide 0) or 8x1 stamps; dense (SL_DENSE_ROWS): no branch
- * on whether a step covers a centre, nor 8x1 on whether one passed (the
- * stores then write back what they read). */
+ * on whether a step covers a centre nor on whether one passed (the stores
+ * then write back what they read; 4x2, the upper four whenever the row
+ * above is in the box). */
 SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, const int64_t *box,
                         const int gouraud, const int wide, const int wide16, int xoff, const int dense)
 {
@@ -291,10 +292,11 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
             pass = _mm256_and_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ), _mm256_castsi256_ps(in));
             pm = _mm256_movemask_ps(pass);
             fragments += __builtin_popcount((unsigned)m);
-            if ((dense && wide) || pm) {
+            if (dense || pm) {
                 __m256 nz = _mm256_blendv_ps(old, z, pass);
                 __m256i rgb = px;
-                sl_stamp_depths(zb, hz, nz, pm, wide);
+                /* (dense 4x2: the upper four whenever the row above is the box's) */
+                sl_stamp_depths(zb, hz, nz, dense && upper ? 0xf0 : pm, wide);
                 if (gouraud) {
                     /* the rows' parts a0 + dy*yc of the four planes at once: 4x2,
                      * row r's in the low half, r + 1's in the high; 8x1, row r's in
@@ -309,7 +311,7 @@ SL_AVX2_FN long tiny8_k(const sl_renderer *r, const group8 *restrict q, int l, c
                 if (wide16 && wide)
                     sl_store24x32_avx2(cp, rgb, _mm256_castps_si256(pass));
                 else if (wide16)
-                    sl_store12x2_avx2(cp, cp + hc, rgb, _mm256_castps_si256(pass), pm);
+                    sl_store12x2_avx2(cp, cp + hc, rgb, _mm256_castps_si256(pass), dense ? (upper ? 0xff : 0x0f) : pm);
                 else
                     sl_store24_avx2(cp, cp + hc, rgb, pm);
             }
