@@ -448,12 +448,18 @@ cull8_seg(const cull_vert *cv, const uint32_t *ix, const int32_t band[3], sl_seg
 
 __attribute__((target("avx2,popcnt"))) int sl_cull_seg(const cull_vert *cv, const uint32_t *tri, int t, int end,
                                                    const int32_t band[3], sl_seg *s, const int32_t *lo, int njobs,
-                                                   long counts[3], const sl_cone_view *cones, const float *quads)
+                                                   long counts[3], const uint8_t *whole,
+                                                   const sl_cone_view *cones, const float *quads)
 {
     long c[3] = {counts[0], counts[1], counts[2]}; /* (in registers across the loop) */
     int quad = -1, bits = 0;
     for (; t + 8 <= end; t += 8) {
-        if (cones && !(t & 7)) { /* a whole group: culled whole? (its quad's four tested at once) */
+        if (whole && !(t & 7)) { /* a whole group the marks say is culled whole */
+            if (whole[t >> 3]) {
+                c[0] += 8;
+                continue;
+            }
+        } else if (cones && !(t & 7)) { /* a whole group: culled whole? (its quad's four tested at once) */
             if (t >> 5 != quad) {
                 quad = t >> 5;
                 bits = sl_cones_quad(cones, quads, quad);

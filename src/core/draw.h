@@ -407,11 +407,14 @@ typedef struct sl_seg {
  * others (counts[2]); when there are those, all eight lanes are stored,
  * each front face with pixels coded by the bands lo[0 .. njobs-1] (band
  * b's lowest GL row; band 0 the top, lo[njobs - 1] INT32_MIN), the other
- * lanes SL_SEG_NONE (cull_avx2.c).  cones (not NULL): the view of the
- * mesh's groups' bounds quads (sl_mesh.cones after its header), whose
- * groups culled whole are counted back faces without their triangles read. */
+ * lanes SL_SEG_NONE (cull_avx2.c).  whole (not NULL): 1 for each group of
+ * eight the mesh's cones cull whole (sl_cones_mark's); else cones (not
+ * NULL): the view of the mesh's groups' bounds quads (sl_mesh.cones after
+ * its header), tested as met.  Either way a group culled whole is counted
+ * eight back faces without its triangles read. */
 int sl_cull_seg(const cull_vert *cv, const uint32_t *tri, int t, int end, const int32_t band[3], sl_seg *s,
-                const int32_t *lo, int njobs, long counts[3], const sl_cone_view *cones, const float *quads);
+                const int32_t *lo, int njobs, long counts[3], const uint8_t *whole, const sl_cone_view *cones,
+                const float *quads);
 /* Segment s's triangles of band `band` and those across that meet its GL
  * rows [rlo, rhi], cut to them, drawn through d->batch in draw order. */
 void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs, int32_t rlo, int32_t rhi);

@@ -74,9 +74,12 @@ typedef struct jobs_draw {
     int by_seg;                   /* 1: the list as segments (sl_seg), not chains */
     sl_seg seg[SL_MAX_JOBS];
     int cones;                    /* 1: the segments' cull skips the groups the mesh's
-                                     cones cull whole (cones.c; its vertices are all
-                                     transformed: the jobs' ranges are the vertices') */
+                                     cones cull whole (cones.c) */
     sl_cone_view cone_view;
+    size_t seg_bytes;             /* the segments' bytes from list on */
+    const uint8_t *culled;        /* NULL, or sl_cones_mark's marks of the groups culled
+                                     whole, made before the vertex jobs (which then skip
+                                     the vertices only those use: sl_draw.need) */
 #endif
 } jobs_draw;
 
@@ -99,19 +102,27 @@ typedef struct cull_state {
     long culled, empty;
 } cull_state;
 
-/* [first, end) of n items cut into njobs ranges, each a multiple of 4 long. */
-static void job_range(int n, int njobs, int k, int *first, int *end)
+/* [first, end) of n items cut into njobs ranges, each a multiple of
+ * `align` (a power of two) long. */
+static void job_range_of(int n, int njobs, int k, int align, int *first, int *end)
 {
-    int per = ((n + njobs - 1) / njobs + 3) & ~3;
+    int per = ((n + njobs - 1) / njobs + align - 1) & ~(align - 1);
     *first = per * k < n ? per * k : n;
     *end = per * (k + 1) < n ? per * (k + 1) : n;
 }
 
+/* ... a multiple of 4. */
+static void job_range(int n, int njobs, int k, int *first, int *end)
+{
+    job_range_of(n, njobs, k, 4, first, end);
+}
+
+/* Vertices by ranges of whole blocks of eight (sl_draw.need's). */
 static void transform_job(void *arg, int k)
 {
     const jobs_draw *j = arg;
     int first, end;
-    job_range(j->d->mesh->nverts, j->njobs, k, &first, &end);
+    job_range_of(j->d->mesh->nverts, j->njobs, k, 8, &first, &end);
     sl_transform_range(j->d, first, end);
 }
 
@@ -348,9 +359,9 @@ static void cull_job_seg(void *arg, int k)
     int t, first, end, n;
     int32_t band[3];
     sl_cull_band(d->r->fb, band);
-    job_range(d->mesh->ntris, j->njobs, k, &first, &end);
+    job_range_of(d->mesh->ntris, j->njobs, k, 8, &first, &end); /* (whole groups: sl_cull_seg's) */
     s->n = 0;
-    for (t = first; (t = sl_cull_seg(cv, d->mesh->tri, t, end, band, s, j->lo, j->njobs, counts,
+    for (t = first; (t = sl_cull_seg(cv, d->mesh->tri, t, end, band, s, j->lo, j->njobs, counts, j->culled,
                                       j->cones ? &j->cone_view : NULL, d->mesh->cones + SL_CONE_HEADER)) + 8 <= end;
          t += 8) {
         const uint32_t *ix = d->mesh->tri + 3 * (size_t)t;
@@ -398,11 +409,12 @@ static int seg_layout(jobs_draw *j, size_t avail)
     for (k = 0; k < j->njobs; k++) {
         int first, end;
         size_t room, bytes;
-        job_range(j->d->mesh->ntris, j->njobs, k, &first, &end);
+        job_range_of(j->d->mesh->ntris, j->njobs, k, 8, &first, &end); /* (cull_job_seg's ranges) */
         room = (size_t)(end - first) + 8;
         bytes = 5 * 4 * room + ((room + 3) & ~(size_t)3);
         if (bytes > avail - used)
             return 0;
+        j->seg_bytes = used + bytes;
         j->seg[k].t = (uint32_t *)(void *)(p + used);
         for (c = 0; c < 4; c++)
             j->seg[k].box[c] = (int32_t *)(void *)(p + used + 4 * room * (size_t)(c + 1));
@@ -584,6 +596,15 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
                 seg_layout(j, r->scratch_bytes - (size_t)((char *)(void *)j->list - (char *)r->scratch));
     j->cones = j->by_seg && m->cones && m->ntris >= 8 && !r->full_records && !r->count_only &&
                sl_cone_view_init(d, &j->cone_view) && j->cone_view.inside;
+    j->culled = NULL;
+    if (j->cones) { /* the groups' marks after the segments, when they fit, made here */
+        size_t ng = (size_t)(m->ntris / 8), nb = (size_t)m->nverts / 8 + 1;
+        uint8_t *at = (uint8_t *)(void *)j->list + j->seg_bytes;
+        if ((size_t)(at - (uint8_t *)r->scratch) + ng + nb <= r->scratch_bytes && sl_cones_mark(d, at, at + ng)) {
+            j->culled = at;
+            d->need = at + ng;
+        }
+    }
 #endif
     return j->njobs;
 }
