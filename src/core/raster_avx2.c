@@ -22,14 +22,14 @@
 
 #if SL_SIMD && SL_AVX2
 /* A box of one piece (at most eight columns) and at most this many rows
- * is drawn "dense" (tiny8_k's dense): every step computes its depths and,
- * 8x1, its colours and stores them, whether or not a centre is covered,
+ * is drawn "dense" (tiny8_k's dense): every step computes its depths and
+ * colours and stores them, whether or not a centre is covered or passes,
  * instead of branching on it.  With a few steps a triangle the branches'
  * outcomes are too irregular to predict: the canonical Gouraud frame at
- * 128 stacks 0.860 -> 0.812 ms; taller boxes have rows empty at their ends
+ * 128 stacks 0.860 -> 0.750 ms; taller boxes have rows empty at their ends
  * often enough that the work costs more than the branches (64 stacks:
  * 0.299 ms, 0.302 at this limit, 0.311 at 10 rows, 0.314 for every
- * one-piece box). */
+ * one-piece box; 0.342 with narrow boxes and last pieces up to 12 rows). */
 #define SL_DENSE_ROWS 6
 /* The set-up reads a corner's record as columns (columns8, columns4x8):
  * win's 32 bytes, wx wy wz iw then X and Y (64-bit, little-endian: their
