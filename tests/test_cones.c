@@ -147,6 +147,15 @@ static void random_view(tu_rng *r, view *v)
     v->h = 16 + tu_below(r, 600);
 }
 
+/* The seed-th random mesh and view of a test (key: the test's own). */
+static void random_case(uint64_t key, uint32_t seed, int shift, sl_mesh *m, view *v)
+{
+    tu_rng r;
+    r.s = key ^ ((uint64_t)seed << shift);
+    random_mesh(&r, m);
+    random_view(&r, v);
+}
+
 typedef struct target {
     uint8_t *rgb;
     float *depth;
@@ -310,19 +319,15 @@ static void test_cones_same_pixels(void **state)
         printf("cones: no AVX2 here, the cones are never used (compared all the same)\n");
     for (seed = 1; seed <= SAME_SEEDS; seed++) {
         static const sl_shading modes[] = {SL_SHADE_FLAT, SL_SHADE_GOURAUD, SL_SHADE_PHONG};
-        tu_rng r;
         sl_mesh m, bare;
         view v;
         target t[3];
         sl_light l = the_light();
         sl_renderer rr[3];
-        sl_shading mode;
+        sl_shading mode = modes[seed % 3];
         size_t n;
         int k;
-        r.s = 0x51ed270b27f3c8a1ULL ^ ((uint64_t)seed << 21);
-        random_mesh(&r, &m);
-        random_view(&r, &v);
-        mode = modes[seed % 3];
+        random_case(0x51ed270b27f3c8a1ULL, seed, 21, &m, &v);
         bare = m;
         bare.cones = NULL;
         /* with the cones on one thread and on two (the bands' cull), and
@@ -362,18 +367,15 @@ static void test_lit_blocks_same_pixels(void **state)
     uint32_t seed;
     (void)state;
     for (seed = 1; seed <= SAME_SEEDS; seed++) {
-        tu_rng r;
+        sl_render_opts o;
+        sl_light l = the_light();
         sl_mesh m;
         view v;
-        target t[3];
-        sl_light l = the_light();
         sl_renderer rr[3];
-        sl_render_opts o;
-        size_t n;
+        target t[3];
         int k;
-        r.s = 0x9b1f4e0d5a37c2e5ULL ^ ((uint64_t)seed << 17);
-        random_mesh(&r, &m);
-        random_view(&r, &v);
+        size_t n;
+        random_case(0x9b1f4e0d5a37c2e5ULL, seed, 17, &m, &v);
         if (seed & 1) { /* directional: the equation reads no eye position with the infinite viewer */
             l.kind = SL_LIGHT_DIRECTIONAL;
             l.position = sl_v3(-1.0f, 1.5f, 2.0f);
