@@ -625,42 +625,48 @@ static int first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int
 }
 
 #if SL_AVX2
+/* The one-thread draw's bytes in the scratch after the cull's copies,
+ * where the jobs' list would be (nothing else is there on this thread):
+ * part 0 the groups' culled[] (ntris / 8), 1 the vertex blocks' need[]
+ * (nverts / 8 + 1), 2 the blocks' lit_blocks (as many and 3 more); NULL
+ * when the scratch ends before the part does. */
+static uint8_t *one_thread_bytes(const sl_draw *d, int part)
+{
+    const sl_mesh *m = d->mesh;
+    const size_t size[3] = {(size_t)(m->ntris / 8), (size_t)m->nverts / 8 + 1, (size_t)m->nverts / 8 + 4};
+    size_t at = sl_scratch_bytes_for(m->nverts);
+    int k;
+    for (k = 0; k < part; k++)
+        at += size[k];
+    return d->r->scratch_bytes < at + size[part] ? NULL : (uint8_t *)d->r->scratch + at;
+}
+
 /* The groups of eight back faces the mesh's cones cull whole (cones.c),
  * when d is drawn by draw_batched's one-material AVX2 cull on this thread
- * and nothing reads the records of the vertices they skip: their bytes in
- * the scratch after the cull's copies, where the jobs' list would be. */
+ * and nothing reads the records of the vertices they skip. */
 static void cone_groups(sl_draw *d)
 {
     const sl_renderer *r = d->r;
     const sl_mesh *m = d->mesh;
-    size_t base = sl_scratch_bytes_for(m->nverts), groups = (size_t)(m->ntris / 8);
-    uint8_t *culled = (uint8_t *)r->scratch + base, *need = culled + groups;
+    uint8_t *culled = one_thread_bytes(d, 0), *need = one_thread_bytes(d, 1);
     if (!m->cones || m->ntris < 8 || r->simd < SL_SIMD_AVX2 || r->full_records || r->count_only ||
-        !r->opts.cull_back || !draws_batched(d) || !sl_draw_fronts_only(d) ||
-        r->scratch_bytes < base + groups + (size_t)m->nverts / 8 + 1)
+        !r->opts.cull_back || !draws_batched(d) || !sl_draw_fronts_only(d) || !need)
         return;
     if (sl_cones_mark(d, culled, need)) {
         d->cone_culled = culled;
         d->need = need;
     }
 }
-#endif
 
-#if SL_AVX2
 /* Gouraud through the AVX2 batch with one material: the corners' vertices
- * listed to light by blocks of eight (sl_draw.lit_blocks), one byte a
- * block in the scratch after cone_groups' (nothing else there on this
- * thread). */
+ * listed to light by blocks of eight (sl_draw.lit_blocks). */
 static void lit_blocks(sl_draw *d)
 {
-    const sl_renderer *r = d->r;
-    const sl_mesh *m = d->mesh;
-    size_t nb = (size_t)m->nverts / 8 + 1;
-    size_t at = sl_scratch_bytes_for(m->nverts) + (size_t)(m->ntris / 8) + nb;
-    if (!d->hot || !sl_draw_fronts_only(d) || r->scratch_bytes < at + nb + 3)
+    uint8_t *at = one_thread_bytes(d, 2);
+    if (!d->hot || !sl_draw_fronts_only(d) || !at)
         return;
-    d->lit_blocks = (uint8_t *)r->scratch + at;
-    memset(d->lit_blocks, 0, nb + 3);
+    d->lit_blocks = at;
+    memset(at, 0, (size_t)d->mesh->nverts / 8 + 4);
 }
 #endif
 
