@@ -600,9 +600,13 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
     if (j->cones) { /* the groups' marks after the segments, when they fit, made here */
         size_t ng = (size_t)(m->ntris / 8), nb = (size_t)m->nverts / 8 + 1;
         uint8_t *at = (uint8_t *)(void *)j->list + j->seg_bytes;
-        if ((size_t)(at - (uint8_t *)r->scratch) + ng + nb <= r->scratch_bytes && sl_cones_mark(d, at, at + ng)) {
-            j->culled = at;
-            d->need = at + ng;
+        if ((size_t)(at - (uint8_t *)r->scratch) + ng + nb <= r->scratch_bytes) {
+            if (sl_cones_mark(d, at, at + ng)) {
+                j->culled = at;
+                d->need = at + ng;
+            } else {
+                j->cones = 0; /* no group goes whole: the cull need not test them again */
+            }
         }
     }
 #endif
