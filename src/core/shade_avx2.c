@@ -504,7 +504,7 @@ AVX2_FN void side_colours(const phong_k *k, int side, int G, const __m256 (*N)[3
 
 /* The lighting's constants of a batch's materials: pk[0] front, pk[1] the
  * back (two-sided); the number of sides; *p: whether P is read (else its
- * rows in buf are zeros). */
+ * rows in buf are zeros; the lights and viewer are both sides'). */
 AVX2_FN int light_k_init(const sl_draw *d, const sl_material *front, const sl_material *back, phong_k pk[2],
                          float (*buf)[8 * SL_FRAGQ_GROUPS], int *p)
 {
@@ -512,7 +512,7 @@ AVX2_FN int light_k_init(const sl_draw *d, const sl_material *front, const sl_ma
     phong_k_init(&d->r->env, front, 0, &pk[0]);
     if (sides > 1)
         phong_k_init(&d->r->env, back, 0, &pk[1]);
-    if (!(*p = reads_p(&pk[0]) || (sides > 1 && reads_p(&pk[1]))))
+    if (!(*p = reads_p(&pk[0])))
         memset(buf, 0, 3 * sizeof buf[0]); /* (P: read, not used) */
     return sides;
 }
@@ -591,23 +591,23 @@ __attribute__((target("avx2,popcnt"))) void sl_light8_blocks(const sl_draw *d, c
     for (i = 0; i < n; i += SL_FRAGQ_GROUPS) {
         __m256 N[SL_FRAGQ_GROUPS][3], c[SL_FRAGQ_GROUPS][3];
         int G = n - i < SL_FRAGQ_GROUPS ? n - i : SL_FRAGQ_GROUPS, g, k, side;
+        int first[SL_FRAGQ_GROUPS], count[SL_FRAGQ_GROUPS];
         for (g = 0; g < G; g++) {
             __m256 P[3];
-            sl_eye8_block_avx2(d, &m, 8 * (int)blocks[i + g], p ? P : NULL, N[g]);
+            first[g] = 8 * (int)blocks[i + g];
+            count[g] = nverts - first[g] < 8 ? nverts - first[g] : 8; /* (the mesh's last block: fewer) */
+            sl_eye8_block_avx2(d, &m, first[g], p ? P : NULL, N[g]);
             for (k = 0; p && k < 3; k++)
                 _mm256_storeu_ps(buf[k] + 8 * g, P[k]);
         }
         for (side = 0; side < sides; side++) {
             side_colours(&pk[side], side, G, (const __m256(*)[3])N, buf, c);
-            for (g = 0; g < G; g++) {
-                int first = 8 * (int)blocks[i + g];
-                store_block(d->cache + first, nverts - first < 8 ? nverts - first : 8, c[g], side);
-            }
+            for (g = 0; g < G; g++)
+                store_block(d->cache + first[g], count[g], c[g], side);
         }
         for (g = 0; g < G; g++) { /* lit with front, as sl_batch_list_corner marks them */
-            int first = 8 * (int)blocks[i + g], l, to = nverts - first < 8 ? nverts : first + 8;
-            for (l = first; l < to; l++)
-                d->cache[l].lit = front;
+            for (k = 0; k < count[g]; k++)
+                d->cache[first[g] + k].lit = front;
         }
     }
 }
