@@ -354,7 +354,11 @@ static void cull_job_seg(void *arg, int k)
     jobs_draw *j = arg;
     const sl_draw *d = j->d;
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
-    sl_seg *s = &j->seg[k];
+    /* (a copy: the segments' records share cache lines, and sl_cull_seg
+     * counts into s->n group by group, so that two jobs on the array would
+     * bounce the line between their cores; 0.115 -> 0.066 ms a job,
+     * canonical sphere at 128 stacks on two threads) */
+    sl_seg own = j->seg[k], *s = &own;
     long counts[3] = {0, 0, 0}; /* culled, empty, listed */
     int t, first, end, n;
     int32_t band[3];
@@ -377,6 +381,7 @@ static void cull_job_seg(void *arg, int k)
         seg_one(j, s, t, d->mesh->tri + 3 * (size_t)t, band, &counts[0], &counts[1]);
         counts[2] += s->n - n;
     }
+    j->seg[k] = own;
     j->stats[k].triangles_culled = counts[0];
     j->stats[k].triangles_empty = counts[1];
     j->listed[k] = (int)counts[2];
