@@ -290,28 +290,35 @@ __attribute__((target("avx2,popcnt"))) static void mark24(const uint32_t *ix, ui
         need[b[k]] = 1;
 }
 
-int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need)
+int sl_cones_mark_groups(const sl_cone_view *v, const sl_mesh *m, int g, int end, uint8_t *culled,
+                         uint8_t *need)
 {
-    const sl_mesh *m = d->mesh;
     const float *quads = m->cones + SL_CONE_HEADER;
-    int g, n = m->ntris / 8, k, any = 0;
-    sl_cone_view v;
-    if (!sl_cone_view_init(d, &v))
-        return 0;
-    memset(need, 0, (size_t)m->nverts / 8 + 1);
-    for (g = 0; g < n; g += 4) {
-        int bits = sl_cones_quad(&v, quads, g / 4), l;
-        for (l = 0; l < 4 && g + l < n; l++) {
+    int n = m->ntris / 8, k, any = 0;
+    end = end < n ? end : n;
+    for (; g < end; g += 4) {
+        int bits = sl_cones_quad(v, quads, g / 4), l;
+        for (l = 0; l < 4 && g + l < end; l++) {
             const uint32_t *ix = m->tri + 24 * (size_t)(g + l);
             culled[g + l] = (uint8_t)(bits >> l & 1);
             if (!(bits >> l & 1))
                 mark24(ix, need);
+            any |= bits >> l & 1;
         }
-        any |= bits;
     }
-    for (k = 24 * n; k < 3 * m->ntris; k++) /* the triangles after the last group */
-        need[m->tri[k] >> 3] = 1;
-    return any != 0;
+    if (end == n)
+        for (k = 24 * n; k < 3 * m->ntris; k++) /* the triangles after the last group */
+            need[m->tri[k] >> 3] = 1;
+    return any;
+}
+
+int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need)
+{
+    sl_cone_view v;
+    if (!sl_cone_view_init(d, &v))
+        return 0;
+    memset(need, 0, (size_t)d->mesh->nverts / 8 + 1);
+    return sl_cones_mark_groups(&v, d->mesh, 0, d->mesh->ntris / 8, culled, need);
 }
 
 #endif

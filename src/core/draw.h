@@ -303,6 +303,11 @@ int sl_cone_culls(const sl_cone_view *v, const float *q, int lane);
  * bytes); 0 when no group is culled (or the view is not one the bound is
  * made for). */
 int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need);
+/* sl_cones_mark's work for groups [g, end) (g a multiple of four, a
+ * quad's first), need[] set, not cleared; the last range (end at the
+ * groups' end) marks the blocks of the triangles after them too. */
+int sl_cones_mark_groups(const sl_cone_view *v, const sl_mesh *m, int g, int end, uint8_t *culled,
+                         uint8_t *need);
 /* The groups of quad q (four, bit l for group 4 q + l) that are culled
  * whole: four lanes at once when the mesh is inside the clip volume
  * (v->inside), else group by group with its own clip-volume test. */

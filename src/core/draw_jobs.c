@@ -1,5 +1,10 @@
 /* draw_jobs.c — one mesh drawn by the caller's jobs (sl_jobs), in phases.
  *
+ *  0. with the mesh's cones (AVX2, segments below), the groups of eight
+ *     culled whole marked (sl_cones_mark_groups), the groups cut into one
+ *     range a job, each job's vertex blocks in a need[] of its own, which
+ *     the vertex jobs gather for their own blocks before they skip those
+ *     not needed;
  *  1. the vertex stage, the vertices cut into one range a job;
  *  2. the cull, the triangles cut into one range a job, each job writing
  *     its segment of the list of the triangles left to draw, in draw
@@ -80,6 +85,10 @@ typedef struct jobs_draw {
     const uint8_t *culled;        /* NULL, or sl_cones_mark's marks of the groups culled
                                      whole, made before the vertex jobs (which then skip
                                      the vertices only those use: sl_draw.need) */
+    uint8_t *marks;               /* where the marks go: the groups' bytes, then one
+                                     need[] a job (NULL: no marks) */
+    size_t nblocks;               /* the bytes of a need[] */
+    int marked[SL_MAX_JOBS];      /* 1: job k's groups had one culled whole */
 #endif
 } jobs_draw;
 
@@ -117,14 +126,40 @@ static void job_range(int n, int njobs, int k, int *first, int *end)
     job_range_of(n, njobs, k, 4, first, end);
 }
 
-/* Vertices by ranges of whole blocks of eight (sl_draw.need's). */
+/* Vertices by ranges of whole blocks of eight (sl_draw.need's); with the
+ * marks, the range's blocks' need[] first gathered from every job's. */
 static void transform_job(void *arg, int k)
 {
     const jobs_draw *j = arg;
     int first, end;
     job_range_of(j->d->mesh->nverts, j->njobs, k, 8, &first, &end);
+#if SL_AVX2
+    if (j->culled) { /* (the marks: need[] is job 0's, the others' after it) */
+        uint8_t *need = j->marks + j->d->mesh->ntris / 8;
+        size_t b, last = ((size_t)end + 7) / 8;
+        int o;
+        for (o = 1; o < j->njobs; o++)
+            for (b = (size_t)first / 8; b < last; b++)
+                need[b] |= need[(size_t)o * j->nblocks + b];
+    }
+#endif
     sl_transform_range(j->d, first, end);
 }
+
+#if SL_AVX2
+/* Phase 0 with the marks, job k: sl_cones_mark over its groups (whole
+ * quads), into the groups' bytes and its own need[]. */
+static void marks_job(void *arg, int k)
+{
+    jobs_draw *j = arg;
+    const sl_mesh *m = j->d->mesh;
+    uint8_t *need = j->marks + m->ntris / 8 + (size_t)k * j->nblocks;
+    int first, end;
+    job_range_of(m->ntris / 8, j->njobs, k, 4, &first, &end);
+    memset(need, 0, j->nblocks);
+    j->marked[k] = sl_cones_mark_groups(&j->cone_view, m, first, end, j->marks, need);
+}
+#endif
 
 static void queue_init(light_queue *q, const jobs_draw *j)
 {
@@ -602,17 +637,13 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
     j->cones = j->by_seg && m->cones && m->ntris >= 8 && !r->full_records && !r->count_only &&
                sl_cone_view_init(d, &j->cone_view) && j->cone_view.inside;
     j->culled = NULL;
-    if (j->cones) { /* the groups' marks after the segments, when they fit, made here */
-        size_t ng = (size_t)(m->ntris / 8), nb = (size_t)m->nverts / 8 + 1;
+    j->marks = NULL;
+    if (j->cones) { /* the groups' marks after the segments, when they fit (marks_job) */
+        size_t ng = (size_t)(m->ntris / 8);
         uint8_t *at = (uint8_t *)(void *)j->list + j->seg_bytes;
-        if ((size_t)(at - (uint8_t *)r->scratch) + ng + nb <= r->scratch_bytes) {
-            if (sl_cones_mark(d, at, at + ng)) {
-                j->culled = at;
-                d->need = at + ng;
-            } else {
-                j->cones = 0; /* no group goes whole: the cull need not test them again */
-            }
-        }
+        j->nblocks = (size_t)m->nverts / 8 + 1;
+        if ((size_t)(at - (uint8_t *)r->scratch) + ng + (size_t)j->njobs * j->nblocks <= r->scratch_bytes)
+            j->marks = at;
     }
 #endif
     return j->njobs;
@@ -632,6 +663,19 @@ int sl_draw_by_jobs(sl_draw *d)
         (!d->front && m->materials && m->nmaterials > 1 && m->tri_material))
         return 0;
     jobs_setup(&j, d);
+#if SL_AVX2
+    if (j.marks) { /* the marks by the jobs, groups in ranges */
+        jobs->run(jobs->ctx, j.njobs, marks_job, &j);
+        for (k = 0; k < j.njobs && !j.marked[k]; k++)
+            ;
+        if (k < j.njobs) {
+            j.culled = j.marks;
+            d->need = j.marks + m->ntris / 8;
+        } else {
+            j.cones = 0; /* no group goes whole: the cull need not test them again */
+        }
+    }
+#endif
     jobs->run(jobs->ctx, j.njobs, transform_job, &j);
 #if SL_AVX2
     if (j.by_seg) {
