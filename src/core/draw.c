@@ -528,6 +528,15 @@ static int draws_batched(const sl_draw *d)
 }
 #endif
 
+#if SL_AVX2
+int sl_draw_hot_ok(const sl_draw *d)
+{
+    const sl_renderer *r = d->r;
+    return r->simd >= SL_SIMD_AVX2 && !r->full_records && d->gouraud && d->plain && !d->sep_spec &&
+           sl_light4_usable(&r->env) && draws_batched(d);
+}
+#endif
+
 /* The triangles of a mesh whose vertices are all in the cache: the trivial
  * reject and the back-face cull on the packed positions first, in one
  * tight loop, and only what survives goes on. */
@@ -707,8 +716,7 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
         /* Gouraud through the batch: the lighting reads eye and n from the
          * mesh (sl_light8 only), the set-up only the window position and
          * colour; the vertex stage writes no more */
-        d.hot = r->simd >= SL_SIMD_AVX2 && !r->full_records && d.gouraud && d.plain && !d.sep_spec &&
-                sl_light4_usable(&r->env) && draws_batched(&d);
+        d.hot = sl_draw_hot_ok(&d);
         cone_groups(&d);
         lit_blocks(&d);
 #endif

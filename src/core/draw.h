@@ -303,6 +303,9 @@ int sl_cone_culls(const sl_cone_view *v, const float *q, int lane);
  * bytes); 0 when no group is culled (or the view is not one the bound is
  * made for). */
 int sl_cones_mark(const sl_draw *d, uint8_t *culled, uint8_t *need);
+/* 1 when d may be drawn with sl_draw.hot (draw.c): Gouraud through the
+ * AVX2 batch, its lighting from the mesh. */
+int sl_draw_hot_ok(const sl_draw *d);
 /* sl_cones_mark's work for groups [g, end) (g a multiple of four, a
  * quad's first), need[] set, not cleared; the last range (end at the
  * groups' end) marks the blocks of the triangles after them too. */

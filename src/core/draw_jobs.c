@@ -89,6 +89,7 @@ typedef struct jobs_draw {
                                      need[] a job (NULL: no marks) */
     size_t nblocks;               /* the bytes of a need[] */
     int marked[SL_MAX_JOBS];      /* 1: job k's groups had one culled whole */
+    int clipped[SL_MAX_JOBS];     /* 1: segment k has a triangle that crosses a plane */
 #endif
 } jobs_draw;
 
@@ -354,7 +355,7 @@ static void seg_put1(const jobs_draw *j, sl_seg *s, int t, const int64_t box[4],
 /* Triangle t one at a time (it has an outcode, or is of the range's last
  * few): counted, onto s, or left. */
 static void seg_one(const jobs_draw *j, sl_seg *s, int t, const uint32_t *ix, const int32_t band[3], long *culled,
-                    long *empty)
+                    long *empty, long *clipped)
 {
     const sl_draw *d = j->d;
     const cull_vert *cv = (const cull_vert *)(const void *)(d->cache + d->mesh->nverts);
@@ -372,6 +373,7 @@ static void seg_one(const jobs_draw *j, sl_seg *s, int t, const uint32_t *ix, co
         for (c = 0; c < 4; c++)
             s->box[c][n] = 0;
         s->code[n] = SL_SEG_CLIP;
+        ++*clipped;
         return;
     }
     boxed = sl_cull_box32(cv + ix[0], cv + ix[1], cv + ix[2], band, box);
@@ -394,7 +396,7 @@ static void cull_job_seg(void *arg, int k)
      * bounce the line between their cores; 0.115 -> 0.066 ms a job,
      * canonical sphere at 128 stacks on two threads) */
     sl_seg own = j->seg[k], *s = &own;
-    long counts[3] = {0, 0, 0}; /* culled, empty, listed */
+    long counts[3] = {0, 0, 0}, clipped = 0; /* culled, empty, listed */
     int t, first, end, n;
     int32_t band[3];
     sl_cull_band(d->r->fb, band);
@@ -407,16 +409,17 @@ static void cull_job_seg(void *arg, int k)
         int l;
         for (l = 0; l < 8; l++) { /* a corner with an outcode: the group one at a time, in order */
             n = s->n;
-            seg_one(j, s, t + l, ix + 3 * l, band, &counts[0], &counts[1]);
+            seg_one(j, s, t + l, ix + 3 * l, band, &counts[0], &counts[1], &clipped);
             counts[2] += s->n - n;
         }
     }
     for (; t < end; t++) {
         n = s->n;
-        seg_one(j, s, t, d->mesh->tri + 3 * (size_t)t, band, &counts[0], &counts[1]);
+        seg_one(j, s, t, d->mesh->tri + 3 * (size_t)t, band, &counts[0], &counts[1], &clipped);
         counts[2] += s->n - n;
     }
     j->seg[k] = own;
+    j->clipped[k] = clipped != 0;
     j->stats[k].triangles_culled = counts[0];
     j->stats[k].triangles_empty = counts[1];
     j->listed[k] = (int)counts[2];
@@ -638,6 +641,11 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
                sl_cone_view_init(d, &j->cone_view) && j->cone_view.inside;
     j->culled = NULL;
     j->marks = NULL;
+    /* the mesh inside the clip volume (j->cones): no triangle should cross
+     * a plane, so none reads its records' clip, eye and n (cold_corners,
+     * which two bands must not both write); sl_draw.hot, as on one thread */
+    if (j->cones && sl_draw_hot_ok(d))
+        d->hot = 1;
     if (j->cones) { /* the groups' marks after the segments, when they fit (marks_job) */
         size_t ng = (size_t)(m->ntris / 8);
         uint8_t *at = (uint8_t *)(void *)j->list + j->seg_bytes;
@@ -680,6 +688,11 @@ int sl_draw_by_jobs(sl_draw *d)
 #if SL_AVX2
     if (j.by_seg) {
         jobs->run(jobs->ctx, j.njobs, cull_job_seg, &j);
+        for (k = 0; d->hot && k < j.njobs; k++)
+            if (j.clipped[k]) { /* (a clipped triangle after all: the records made whole first) */
+                d->hot = 0;
+                jobs->run(jobs->ctx, j.njobs, transform_job, &j);
+            }
         after_cull_seg(&j);
     } else
 #endif
