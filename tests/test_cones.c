@@ -456,6 +456,99 @@ static void test_cones_cull_the_canonical_sphere(void **state)
 
 #endif
 
+/* A mesh with an index out of range is refused before anything is drawn
+ * or counted, the first such index named: on one thread, and by two
+ * threads' jobs, which check the indices in ranges (in the cones' marks,
+ * or in the vertex jobs when there are no marks). */
+static void test_draw_refuses_bad_index(void **state)
+{
+    static const sl_shading modes[] = {SL_SHADE_GOURAUD, SL_SHADE_PHONG, SL_SHADE_FLAT};
+    sl_jobs jobs;
+    sl_thread_pool *pool = sl_jobs_start(&jobs, 2);
+    sl_light l = the_light();
+    sl_mesh m;
+    view v;
+    target t;
+    uint32_t *tri;
+    size_t n;
+    int at[5], a, mode, cones, threads, tried = 0;
+    (void)state;
+    assert_non_null(pool);
+    /* 16 002 triangles: two after the last group of eight, enough for the
+     * jobs to take every method */
+    assert_int_equal(sl_mesh_sphere(&m, 1.0f, 64, 127, NULL), SL_OK);
+    assert_int_equal(m.ntris % 8, 2);
+    assert_int_equal(sl_mesh_add_cones(&m), SL_OK);
+    tri = (uint32_t *)(void *)m.tri;
+    at[0] = 0;                        /* the first index */
+    at[1] = 3 * (m.ntris / 2) + 1;    /* about where the second job's part starts */
+    at[2] = 3 * (m.ntris / 2) - 1;    /* and the first's ends */
+    at[3] = 24 * (m.ntris / 8) - 2;   /* in the last group */
+    at[4] = 3 * m.ntris - 1;          /* in the triangles after the groups */
+    memset(&v, 0, sizeof v);
+    v.cam.eye = sl_v3(0, 0, 3);
+    v.cam.up = sl_v3(0, 1, 0);
+    v.cam.fovy_degrees = 53.13010235415598f;
+    v.cam.znear = 1.0f;
+    v.cam.zfar = 10.0f;
+    v.model = sl_mat4_identity();
+    v.w = v.h = 256;
+    n = (size_t)v.w * (size_t)v.h;
+    target_make(&t, &v, &m);
+    for (a = 0; a < 5; a++)
+        for (mode = 0; mode < 3; mode++)
+            for (cones = 0; cones < 2; cones++)
+                for (threads = 1; threads <= 2; threads++) {
+                    sl_mesh draw = m;
+                    sl_renderer r;
+                    sl_error err;
+                    char want[128];
+                    uint32_t keep = tri[at[a]], later = tri[3 * m.ntris - 1];
+                    sl_render_stats none;
+                    size_t i;
+                    memset(&none, 0, sizeof none);
+                    if (!cones)
+                        draw.cones = NULL;
+                    renderer(&r, &t, &v, modes[mode], &l);
+                    if (threads == 2)
+                        sl_renderer_set_jobs(&r, &jobs);
+                    memset(t.rgb, 0x5a, 3 * n);
+                    for (i = 0; i < n; i++)
+                        t.depth[i] = 0.25f;
+                    tri[at[a]] = (uint32_t)m.nverts + 7;
+                    if (at[a] != 3 * m.ntris - 1)
+                        tri[3 * m.ntris - 1] = (uint32_t)m.nverts; /* a second, later one */
+                    memset(&err, 0, sizeof err);
+                    assert_int_equal(sl_draw_mesh(&r, &draw, &v.model, NULL, NULL, &err), SL_FAIL);
+                    tri[at[a]] = keep;
+                    tri[3 * m.ntris - 1] = later;
+                    snprintf(want, sizeof want, "triangle %d uses vertex %d of %d", at[a] / 3, m.nverts + 7,
+                             m.nverts);
+                    if (strcmp(err.msg, want))
+                        fprintf(stderr, "index %d, %s, cones %d, %d thread(s): \"%s\"\n", at[a],
+                                sl_shading_name(modes[mode]), cones, threads, err.msg);
+                    assert_string_equal(err.msg, want);
+                    for (i = 0; i < 3 * n; i++)
+                        assert_int_equal(t.rgb[i], 0x5a);
+                    for (i = 0; i < n; i++)
+                        assert_true(t.depth[i] == 0.25f);
+                    assert_memory_equal(&r.stats, &none, sizeof none);
+                    tried++;
+                }
+    /* and the mesh as it is draws, on both */
+    {
+        sl_renderer r;
+        renderer(&r, &t, &v, SL_SHADE_GOURAUD, &l);
+        sl_renderer_set_jobs(&r, &jobs);
+        assert_int_equal(sl_draw_mesh(&r, &m, &v.model, NULL, NULL, NULL), SL_OK);
+        assert_true(r.stats.triangles_in == m.ntris && r.stats.triangles_drawn > 0);
+    }
+    assert_int_equal(tried, 60);
+    target_free(&t);
+    sl_mesh_release(&m);
+    sl_jobs_stop(pool);
+}
+
 static void test_cones_refuse_bad_meshes(void **state)
 {
     sl_mesh m;
@@ -483,6 +576,7 @@ int main(void)
         cmocka_unit_test(test_cones_same_pixels),
         cmocka_unit_test(test_lit_blocks_same_pixels),
         cmocka_unit_test(test_cones_refuse_bad_meshes),
+        cmocka_unit_test(test_draw_refuses_bad_index),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

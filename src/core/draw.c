@@ -613,8 +613,7 @@ static int first_bad_block(const uint32_t *idx, int n, int nverts)
 }
 #endif
 
-/* The first of the n indices at least nverts, or n when there is none. */
-static int first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int nverts)
+int sl_first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int nverts)
 {
     int i = 0;
     if (nverts <= 0)
@@ -679,14 +678,17 @@ static void lit_blocks(sl_draw *d)
 }
 #endif
 
+static int bad_index(const sl_mesh *mesh, int t, sl_error *err)
+{
+    return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3, (unsigned long)mesh->tri[t],
+                        mesh->nverts);
+}
+
 int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
                  const sl_material *front, const sl_material *back, sl_error *err)
 {
     sl_draw d;
-    int t = mesh->ntris > 0 ? first_bad_index(r, mesh->tri, 3 * mesh->ntris, mesh->nverts) : 0;
-    if (t < 3 * mesh->ntris)
-        return sl_error_set(err, "", 0, "triangle %d uses vertex %lu of %d", t / 3,
-                            (unsigned long)mesh->tri[t], mesh->nverts);
+    int t = 3 * mesh->ntris;
     memset(&d, 0, sizeof d);
     d.r = r;
     d.mesh = mesh;
@@ -707,11 +709,17 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
     d.sep_spec = r->opts.separate_specular != 0;
     d.gx = SL_GUARD_BAND / (0.5f * (float)r->fb->full_width);
     d.gy = SL_GUARD_BAND / (0.5f * (float)r->fb->full_height);
-    r->stats.triangles_in += mesh->ntris;
     if (r->scratch && r->scratch_bytes >= sl_scratch_bytes_for(mesh->nverts)) {
         d.cache = (sl_xvertex *)r->scratch;
-        if (sl_draw_by_jobs(&d))
-            return SL_OK;
+        if (sl_draw_by_jobs(&d, &t)) /* (the jobs check the indices before they use one) */
+            return t < 3 * mesh->ntris ? bad_index(mesh, t, err) : SL_OK;
+    }
+    if (mesh->ntris > 0)
+        t = sl_first_bad_index(r, mesh->tri, 3 * mesh->ntris, mesh->nverts);
+    if (t < 3 * mesh->ntris)
+        return bad_index(mesh, t, err);
+    r->stats.triangles_in += mesh->ntris;
+    if (d.cache) {
 #if SL_AVX2
         /* Gouraud through the batch: the lighting reads eye and n from the
          * mesh (sl_light8 only), the set-up only the window position and

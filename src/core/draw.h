@@ -431,7 +431,13 @@ void sl_seg_draw(sl_draw *d, const sl_seg *s, int band, int njobs, int32_t rlo, 
 int sl_seg_next_across(const sl_seg *s, int i, int njobs);
 #endif
 /* Draws the mesh by the renderer's jobs (draw_jobs.c); 0 when it cannot
- * (no jobs, too little scratch, ...): then the caller draws it. */
-int sl_draw_by_jobs(sl_draw *d);
+ * (no jobs, too little scratch, ...): then the caller draws it.  The jobs
+ * check the mesh's indices first (sl_first_bad_index, in ranges): *bad
+ * gets the first at least nverts, and then nothing is drawn nor counted,
+ * or 3 ntris. */
+int sl_draw_by_jobs(sl_draw *d, int *bad);
+/* The first of the n indices at least nverts, or n when there is none
+ * (0 when nverts is not positive). */
+int sl_first_bad_index(const sl_renderer *r, const uint32_t *idx, int n, int nverts);
 
 #endif

@@ -91,6 +91,9 @@ typedef struct jobs_draw {
     int marked[SL_MAX_JOBS];      /* 1: job k's groups had one culled whole */
     int clipped[SL_MAX_JOBS];     /* 1: segment k has a triangle that crosses a plane */
 #endif
+    int bad[SL_MAX_JOBS];         /* job k's first index at least nverts (sl_first_bad_index
+                                     on its triangles' part), or 3 ntris */
+    int checked;                  /* 1: the indices checked (by the first run's jobs) */
 } jobs_draw;
 
 /* Vertices waiting to be lit together (the vector lighting), or lit one
@@ -127,12 +130,28 @@ static void job_range(int n, int njobs, int k, int *first, int *end)
     job_range_of(n, njobs, k, 4, first, end);
 }
 
+/* The mesh's indices of triangles [first, end) checked: the position of
+ * the first at least nverts, or 3 ntris. */
+static int check_range(const jobs_draw *j, int first, int end)
+{
+    const sl_mesh *m = j->d->mesh;
+    int n = 3 * (end - first), i = sl_first_bad_index(j->d->r, m->tri + 3 * (size_t)first, n, m->nverts);
+    return i < n ? 3 * first + i : 3 * m->ntris;
+}
+
 /* Vertices by ranges of whole blocks of eight (sl_draw.need's); with the
- * marks, the range's blocks' need[] first gathered from every job's. */
+ * marks, the range's blocks' need[] first gathered from every job's.
+ * Without them the first of the runs: triangle range k's indices checked
+ * too (a vertex's transform reads none; nothing after it runs unless they
+ * all pass). */
 static void transform_job(void *arg, int k)
 {
-    const jobs_draw *j = arg;
+    jobs_draw *j = arg;
     int first, end;
+    if (!j->checked) {
+        job_range_of(j->d->mesh->ntris, j->njobs, k, 8, &first, &end);
+        j->bad[k] = check_range(j, first, end);
+    }
     job_range_of(j->d->mesh->nverts, j->njobs, k, 8, &first, &end);
 #if SL_AVX2
     if (j->culled) { /* (the marks: need[] is job 0's, the others' after it) */
@@ -157,6 +176,12 @@ static void marks_job(void *arg, int k)
     uint8_t *need = j->marks + m->ntris / 8 + (size_t)k * j->nblocks;
     int first, end;
     job_range_of(m->ntris / 8, j->njobs, k, 4, &first, &end);
+    /* (the groups' triangles checked first, and the last range's the
+     * triangles after the groups too) */
+    j->bad[k] = check_range(j, 8 * first, k + 1 == j->njobs ? m->ntris : 8 * end);
+    j->marked[k] = 0;
+    if (j->bad[k] < 3 * m->ntris)
+        return;
     memset(need, 0, j->nblocks);
     j->marked[k] = sl_cones_mark_groups(&j->cone_view, m, first, end, j->marks, need);
 }
@@ -657,7 +682,21 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
     return j->njobs;
 }
 
-int sl_draw_by_jobs(sl_draw *d)
+/* After the run that checked the indices (the first): *bad their first
+ * at least nverts, and 1 when there is one. */
+static int first_bad(jobs_draw *j, int *bad)
+{
+    int k;
+    if (j->checked)
+        return 0;
+    j->checked = 1;
+    *bad = 3 * j->d->mesh->ntris;
+    for (k = 0; k < j->njobs; k++)
+        *bad = j->bad[k] < *bad ? j->bad[k] : *bad;
+    return *bad < 3 * j->d->mesh->ntris;
+}
+
+int sl_draw_by_jobs(sl_draw *d, int *bad)
 {
     sl_renderer *r = d->r;
     const sl_mesh *m = d->mesh;
@@ -671,9 +710,12 @@ int sl_draw_by_jobs(sl_draw *d)
         (!d->front && m->materials && m->nmaterials > 1 && m->tri_material))
         return 0;
     jobs_setup(&j, d);
+    j.checked = 0;
 #if SL_AVX2
     if (j.marks) { /* the marks by the jobs, groups in ranges */
         jobs->run(jobs->ctx, j.njobs, marks_job, &j);
+        if (first_bad(&j, bad))
+            return 1;
         for (k = 0; k < j.njobs && !j.marked[k]; k++)
             ;
         if (k < j.njobs) {
@@ -685,6 +727,9 @@ int sl_draw_by_jobs(sl_draw *d)
     }
 #endif
     jobs->run(jobs->ctx, j.njobs, transform_job, &j);
+    if (first_bad(&j, bad))
+        return 1;
+    r->stats.triangles_in += m->ntris;
 #if SL_AVX2
     if (j.by_seg) {
         jobs->run(jobs->ctx, j.njobs, cull_job_seg, &j);
@@ -708,9 +753,10 @@ int sl_draw_by_jobs(sl_draw *d)
 
 #else
 
-int sl_draw_by_jobs(sl_draw *d)
+int sl_draw_by_jobs(sl_draw *d, int *bad)
 {
     (void)d;
+    (void)bad;
     return 0;
 }
 
