@@ -303,8 +303,8 @@ int sl_cones_mark_groups(const sl_cone_view *v, const sl_mesh *m, int g, int end
             culled[g + l] = (uint8_t)(bits >> l & 1);
             if (!(bits >> l & 1))
                 mark24(ix, need);
-            any |= bits >> l & 1;
         }
+        any |= bits & ((1 << l) - 1); /* (the quad's groups before end) */
     }
     if (end == n)
         for (k = 24 * n; k < 3 * m->ntris; k++) /* the triangles after the last group */
