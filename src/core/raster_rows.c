@@ -404,6 +404,63 @@ AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int
     }
 }
 
+/* 1 when the edges es[0..3] fit walk_kind4's 32-bit lanes over nrows
+ * rows: D at most 2^30 (so rem + sr < 2^31), the quotient within 2^29,
+ * and f within 2^31 - 1 all the way (each row moves it by sq + 1 at most). */
+static inline int edges32_fit(const edge *const es[4], int64_t nrows)
+{
+    const int64_t lim = ((int64_t)1 << 31) - 1;
+    int i;
+    for (i = 0; i < 4; i++) {
+        const edge *e = es[i];
+        int64_t f = e->f < 0 ? -e->f : e->f, sq = e->sq < 0 ? -e->sq : e->sq;
+        if (e->D > ((int64_t)1 << 30) || sq > ((int64_t)1 << 29) || f + nrows * (sq + 1) >= lim)
+            return 0;
+    }
+    return 1;
+}
+
+/* walk_kind's kinds 0 and 1 with the edges' DDA in four 32-bit lanes (the
+ * left bounds, then the right ones; the kind's single edge in both of its
+ * lanes): the same integers as edge_step and the same larger and smaller
+ * of them, so the same columns, for a tenth of the instructions a row. */
+AVX2_FN void walk_kind4(rows *k, row8 *q, const edge *const es[4], const int64_t *box, const int gouraud)
+{
+    const __m128i D = _mm_setr_epi32((int)es[0]->D, (int)es[1]->D, (int)es[2]->D, (int)es[3]->D);
+    const __m128i sr = _mm_setr_epi32((int)es[0]->sr, (int)es[1]->sr, (int)es[2]->sr, (int)es[3]->sr);
+    const __m128i sq = _mm_setr_epi32((int)es[0]->sq, (int)es[1]->sq, (int)es[2]->sq, (int)es[3]->sq);
+    const __m128i floor = _mm_setr_epi32(0, 0, INT32_MIN, INT32_MIN);
+    const __m128i ceil = _mm_setr_epi32(INT32_MAX, INT32_MAX, k->width - 1, k->width - 1);
+    __m128i f = _mm_setr_epi32((int)es[0]->f, (int)es[1]->f, (int)es[2]->f, (int)es[3]->f);
+    __m128i rem = _mm_setr_epi32((int)es[0]->rem, (int)es[1]->rem, (int)es[2]->rem, (int)es[3]->rem);
+    int64_t row;
+    int x0, x1;
+    /* each row's columns found while the row before it is shaded: lane 0
+     * the larger of the left bounds -f, lane 2 the smaller of the right
+     * ones f, within [0, width - 1]; then the DDA's step */
+#define WALK4_NEXT()                                                                                      \
+    do {                                                                                                  \
+        __m128i nf = _mm_sub_epi32(_mm_setzero_si128(), f), c;                                            \
+        __m128i lo = _mm_max_epi32(nf, _mm_shuffle_epi32(nf, _MM_SHUFFLE(2, 3, 0, 1)));                   \
+        __m128i hi = _mm_min_epi32(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(2, 3, 0, 1)));                     \
+        __m128i v = _mm_min_epi32(_mm_max_epi32(_mm_blend_epi16(lo, hi, 0xf0), floor), ceil);             \
+        x0 = _mm_cvtsi128_si32(v);                                                                        \
+        x1 = _mm_extract_epi32(v, 2);                                                                     \
+        rem = _mm_add_epi32(rem, sr);                                                                     \
+        c = _mm_cmpgt_epi32(rem, _mm_sub_epi32(D, _mm_set1_epi32(1))); /* the carry: rem >= D */          \
+        rem = _mm_sub_epi32(rem, _mm_and_si128(c, D));                                                    \
+        f = _mm_sub_epi32(_mm_add_epi32(f, sq), c);                                                       \
+    } while (0)
+    WALK4_NEXT();
+    for (row = box[2]; row <= box[3]; row++) {
+        int c0 = x0, c1 = x1;
+        WALK4_NEXT();
+        if (c0 <= c1)
+            shade_row8(k, q, (int)row, c0, c1, gouraud);
+    }
+#undef WALK4_NEXT
+}
+
 /* rows_walk with eight-column steps. */
 __attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int64_t *X, const int64_t *Y,
                                                        const int64_t *box, int gouraud)
@@ -424,6 +481,20 @@ __attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int
             ri[nr++] = i;
         else
             hz[nh++] = i;
+    }
+    if (nl + nr == 3) { /* kinds 0 and 1: four lanes when they fit */
+        const edge *es[4];
+        es[0] = &e[li[0]];
+        es[1] = &e[nl == 2 ? li[1] : li[0]];
+        es[2] = &e[ri[0]];
+        es[3] = &e[nr == 2 ? ri[1] : ri[0]];
+        if (edges32_fit(es, box[3] - box[2] + 1)) {
+            if (gouraud)
+                walk_kind4(k, &q, es, box, 1);
+            else
+                walk_kind4(k, &q, es, box, 0);
+            return;
+        }
     }
     if (nl == 2 && nr == 1) {
         if (gouraud)
