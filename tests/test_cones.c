@@ -176,6 +176,20 @@ static void target_make(target *t, const view *v, const sl_mesh *m)
     sl_framebuffer_init(&t->fb, v->w, v->h, t->rgb, t->depth);
 }
 
+/* The canonical scene's camera on the unit sphere, size x size pixels. */
+static void canonical_view(view *v, int size)
+{
+    memset(v, 0, sizeof *v);
+    v->cam.eye = sl_v3(0, 0, 3);
+    v->cam.at = sl_v3(0, 0, 0);
+    v->cam.up = sl_v3(0, 1, 0);
+    v->cam.fovy_degrees = 53.13010235415598f;
+    v->cam.znear = 1.0f;
+    v->cam.zfar = 10.0f;
+    v->model = sl_mat4_identity();
+    v->w = v->h = size;
+}
+
 static void target_free(target *t)
 {
     free(t->rgb);
@@ -427,14 +441,7 @@ static void test_cones_cull_the_canonical_sphere(void **state)
     (void)state;
     assert_int_equal(sl_mesh_sphere(&m, 1.0f, 64, 128, NULL), SL_OK);
     assert_int_equal(sl_mesh_add_cones(&m), SL_OK);
-    v.cam.eye = sl_v3(0, 0, 3);
-    v.cam.at = sl_v3(0, 0, 0);
-    v.cam.up = sl_v3(0, 1, 0);
-    v.cam.fovy_degrees = 53.13010235415598f;
-    v.cam.znear = 1.0f;
-    v.cam.zfar = 10.0f;
-    v.model = sl_mat4_identity();
-    v.w = v.h = 512;
+    canonical_view(&v, 512);
     target_make(&t, &v, &m);
     renderer(&ren, &t, &v, SL_SHADE_GOURAUD, &l);
     culled = check_groups(&ren, &m, &v.model, 0, &back);
@@ -485,14 +492,7 @@ static void test_draw_refuses_bad_index(void **state)
     at[2] = 3 * (m.ntris / 2) - 1;    /* and the first's ends */
     at[3] = 24 * (m.ntris / 8) - 2;   /* in the last group */
     at[4] = 3 * m.ntris - 1;          /* in the triangles after the groups */
-    memset(&v, 0, sizeof v);
-    v.cam.eye = sl_v3(0, 0, 3);
-    v.cam.up = sl_v3(0, 1, 0);
-    v.cam.fovy_degrees = 53.13010235415598f;
-    v.cam.znear = 1.0f;
-    v.cam.zfar = 10.0f;
-    v.model = sl_mat4_identity();
-    v.w = v.h = 256;
+    canonical_view(&v, 256);
     n = (size_t)v.w * (size_t)v.h;
     target_make(&t, &v, &m);
     for (a = 0; a < 5; a++)
