@@ -16,7 +16,8 @@
  * held in registers they cost no call and no set-up per row.  Rows of a
  * triangle at most eight columns wide are found from the edge functions
  * themselves, four centres at once in exact 64-bit lanes; wider ones with
- * the walk's edge DDA (edge.h).
+ * the walk's edge DDA (edge.h), with AVX2 its three edges stepped in four
+ * 32-bit lanes when the values fit (walk_kind4).
  */
 #include <string.h>
 #include "shade.h"
