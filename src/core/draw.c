@@ -729,8 +729,6 @@ int sl_draw_mesh(sl_renderer *r, const sl_mesh *mesh, const sl_mat4 *model,
         lit_blocks(&d);
 #endif
         sl_transform_range(&d, 0, mesh->nverts);
-    }
-    if (d.cache) {
         draw_cached(&d);
         return SL_OK;
     }

@@ -139,6 +139,15 @@ static int check_range(const jobs_draw *j, int first, int end)
     return i < n ? 3 * first + i : 3 * m->ntris;
 }
 
+#if SL_AVX2
+/* Job k's need[] in the marks: job 0's, which the vertex jobs gather
+ * into, after the groups' bytes, the others' after it. */
+static uint8_t *need_of(const jobs_draw *j, int k)
+{
+    return j->marks + j->d->mesh->ntris / 8 + (size_t)k * j->nblocks;
+}
+#endif
+
 /* Vertices by ranges of whole blocks of eight (sl_draw.need's); with the
  * marks, the range's blocks' need[] first gathered from every job's.
  * Without them the first of the runs: triangle range k's indices checked
@@ -154,13 +163,13 @@ static void transform_job(void *arg, int k)
     }
     job_range_of(j->d->mesh->nverts, j->njobs, k, 8, &first, &end);
 #if SL_AVX2
-    if (j->culled) { /* (the marks: need[] is job 0's, the others' after it) */
-        uint8_t *need = j->marks + j->d->mesh->ntris / 8;
+    if (j->culled) { /* (the marks) */
+        uint8_t *need = need_of(j, 0);
         size_t b, last = ((size_t)end + 7) / 8;
         int o;
         for (o = 1; o < j->njobs; o++)
             for (b = (size_t)first / 8; b < last; b++)
-                need[b] |= need[(size_t)o * j->nblocks + b];
+                need[b] |= need_of(j, o)[b];
     }
 #endif
     sl_transform_range(j->d, first, end);
@@ -173,7 +182,7 @@ static void marks_job(void *arg, int k)
 {
     jobs_draw *j = arg;
     const sl_mesh *m = j->d->mesh;
-    uint8_t *need = j->marks + m->ntris / 8 + (size_t)k * j->nblocks;
+    uint8_t *need = need_of(j, k);
     int first, end;
     job_range_of(m->ntris / 8, j->njobs, k, 4, &first, &end);
     /* (the groups' triangles checked first, and the last range's the
@@ -666,17 +675,17 @@ static int jobs_setup(jobs_draw *j, sl_draw *d)
                sl_cone_view_init(d, &j->cone_view) && j->cone_view.inside;
     j->culled = NULL;
     j->marks = NULL;
-    /* the mesh inside the clip volume (j->cones): no triangle should cross
-     * a plane, so none reads its records' clip, eye and n (cold_corners,
-     * which two bands must not both write); sl_draw.hot, as on one thread */
-    if (j->cones && sl_draw_hot_ok(d))
-        d->hot = 1;
     if (j->cones) { /* the groups' marks after the segments, when they fit (marks_job) */
         size_t ng = (size_t)(m->ntris / 8);
         uint8_t *at = (uint8_t *)(void *)j->list + j->seg_bytes;
         j->nblocks = (size_t)m->nverts / 8 + 1;
         if ((size_t)(at - (uint8_t *)r->scratch) + ng + (size_t)j->njobs * j->nblocks <= r->scratch_bytes)
             j->marks = at;
+        /* the mesh inside the clip volume: no triangle should cross a
+         * plane, so none reads its records' clip, eye and n (cold_corners,
+         * which two bands must not both write); sl_draw.hot, as on one
+         * thread */
+        d->hot = sl_draw_hot_ok(d);
     }
 #endif
     return j->njobs;
@@ -720,7 +729,7 @@ int sl_draw_by_jobs(sl_draw *d, int *bad)
             ;
         if (k < j.njobs) {
             j.culled = j.marks;
-            d->need = j.marks + m->ntris / 8;
+            d->need = need_of(&j, 0);
         } else {
             j.cones = 0; /* no group goes whole: the cull need not test them again */
         }
