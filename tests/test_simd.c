@@ -80,19 +80,22 @@ static void test_every_level_draws_the_same_bytes(void **state)
 /* A level above what there is falls back to the best there is. */
 /* The clear at every level: the same bytes as the portable loops, for
  * each pixel format, rows with padding after them or none, float or
- * 16-bit depth, sizes around the wide loops' 96-byte step; what lies
- * past a row's pixels is left alone. */
+ * 16-bit depth, sizes around the wide loops' 96-byte step, a colour of
+ * three bytes and colours of one byte repeated (AVX2's string stores);
+ * what lies past a row's pixels is left alone. */
 static void test_clear_same_bytes_at_every_level(void **state)
 {
     static const int sizes[][2] = {{1, 1}, {31, 3}, {32, 2}, {97, 61}, {512, 7}};
-    const sl_vec3 bg = {0.1f, 0.6f, 0.9f};
+    const sl_vec3 bgs[3] = {{0.1f, 0.6f, 0.9f}, {0.0f, 0.0f, 0.0f}, {0.5f, 0.5f, 0.5f}};
     size_t k;
-    int f, pad, d16, lv, compared = 0;
+    int f, pad, d16, lv, i, compared = 0;
     (void)state;
+    for (i = 0; i < 3; i++)
     for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++)
         for (f = 0; f < 3; f++)
             for (pad = 0; pad < 2; pad++)
                 for (d16 = 0; d16 < 2; d16++) {
+                    const sl_vec3 bg = bgs[i];
                     int w = sizes[k][0], h = sizes[k][1];
                     size_t px = sl_pixel_bytes((sl_pixel_format)f), stride = px * (size_t)w + (size_t)pad * 5;
                     size_t cbytes = stride * (size_t)h, n = (size_t)w * (size_t)h;
@@ -125,7 +128,7 @@ static void test_clear_same_bytes_at_every_level(void **state)
                     }
                     free(c0); free(c1); free(z0); free(z1); free(q0); free(q1);
                 }
-    assert_int_equal(compared, 5 * 3 * 2 * 2 * 2);
+    assert_int_equal(compared, 3 * 5 * 3 * 2 * 2 * 2);
 }
 
 static void test_set_simd_clamps(void **state)

@@ -165,12 +165,17 @@ __attribute__((target("avx2,popcnt"), noinline, unused)) static void sl_store_ex
 
 /* The pixels (sl_rgb12_8's layout) of the lanes of pass (m: its bits) of
  * an eight-column step at column x of a row `width` wide: all eight as 24
- * bytes; others by 16-byte read-modify-writes where the row holds the 4
- * bytes past each half (x + 10 <= width), else exactly theirs. */
+ * bytes; others by one 32-byte read-modify-write where the row holds the
+ * 8 bytes past them (x + 11 <= width), else by 16-byte ones where it holds
+ * the 4 past each half (x + 10 <= width), else exactly theirs.  (Two
+ * 16-byte ones where one would do cost a stall: the second half's load
+ * overlaps the first's store, which the store buffer cannot forward.) */
 SL_AVX2_FN void sl_store_step8(uint8_t *p, __m256i rgb12, __m256 pass, int m, int x, int width)
 {
     if (m == 0xff) {
         sl_store24_packed(p, rgb12);
+    } else if (x + 11 <= width) {
+        sl_store24x32_avx2(p, rgb12, _mm256_castps_si256(pass));
     } else if (x + 10 <= width) {
         sl_store12x2_avx2(p, p + 12, rgb12, _mm256_castps_si256(pass), m);
     } else {
