@@ -448,19 +448,18 @@ __attribute__((target("avx2,popcnt"))) static void fill96(uint8_t *dst, size_t n
     memcpy(dst + i, pat, n - i);
 }
 
-/* x86-64's string stores: rep stosb (n bytes of the value c) and rep
- * stosl (n floats of the bit pattern v).  For a frame, faster than any
- * loop of vector stores here (canonical scene, 512x512: the Gouraud frame
- * 2-3% faster), as the processor writes whole cache lines without
- * reading them first. */
-static void stos8(void *dst, size_t n, unsigned c)
+/* The 8-byte word v repeated over n bytes at dst (the tail: v's first
+ * n % 8 bytes), by x86-64's string store rep stosq (which callgrind
+ * counts as one instruction a word):
+ * for a frame faster than any loop of vector stores here (canonical
+ * scene, 512x512: the Gouraud frame 2-3% faster), as the processor writes
+ * whole cache lines without reading them first. */
+static void stos64(void *dst, size_t n, uint64_t v)
 {
-    __asm__ volatile("rep stosb" : "+D"(dst), "+c"(n) : "a"(c) : "memory");
-}
-
-static void stos32(void *dst, size_t n, uint32_t v)
-{
-    __asm__ volatile("rep stosl" : "+D"(dst), "+c"(n) : "a"(v) : "memory");
+    size_t words = n / 8;
+    __asm__ volatile("rep stosq" : "+D"(dst), "+c"(words) : "a"(v) : "memory");
+    if (n % 8)
+        memcpy(dst, &v, n % 8);
 }
 
 __attribute__((target("avx2,popcnt"))) void sl_clear_avx2(sl_framebuffer *fb, size_t px)
@@ -471,7 +470,7 @@ __attribute__((target("avx2,popcnt"))) void sl_clear_avx2(sl_framebuffer *fb, si
     for (i = 0; i < sizeof pat; i++)
         pat[i] = fb->color[i % px];
     if (fb->stride == row && memcmp(pat, pat + 1, px - 1) == 0) { /* one run of one byte */
-        stos8(fb->color, row * (size_t)fb->height, pat[0]);
+        stos64(fb->color, row * (size_t)fb->height, 0x0101010101010101u * pat[0]);
     } else if (fb->stride == row) { /* the rows one run */
         fill96(fb->color, row * (size_t)fb->height, pat);
     } else {
@@ -479,10 +478,10 @@ __attribute__((target("avx2,popcnt"))) void sl_clear_avx2(sl_framebuffer *fb, si
             fill96(fb->color + (size_t)y * fb->stride, row, pat);
     }
     if (fb->depth) {
-        const float one = 1.0f;
-        uint32_t bits;
-        memcpy(&bits, &one, sizeof bits);
-        stos32(fb->depth, n, bits);
+        const float one[2] = {1.0f, 1.0f};
+        uint64_t bits;
+        memcpy(&bits, one, sizeof bits);
+        stos64(fb->depth, n * sizeof *fb->depth, bits);
     } else if (fb->depth16) {
         memset(fb->depth16, 0xff, n * sizeof *fb->depth16);
     }
