@@ -292,6 +292,7 @@ SL_SPAN_LOOP void rows_walk(rows *k, const int64_t *X, const int64_t *Y, const i
 /* The planes of one row of shade_row8, in all eight lanes. */
 typedef struct row8 {
     __m256 bz, bw, bR, bG, bB, dz, dw, dr, dg, db;
+    __m256 a0, dy;                /* gouraud: planes [depth, 1/w, r/w, g/w, b/w]: a0 and dy */
     __m256i px;                   /* flat: the pixel in sl_rgb12_8's layout */
 } row8;
 
@@ -324,7 +325,11 @@ AVX2_FN void row8_init(const rows *k, row8 *q, int gouraud)
     q->dz = _mm256_set1_ps(_mm_cvtss_f32(k->dz));
     q->bz = q->bw = q->bR = q->bG = q->bB = q->dw = q->dr = q->dg = q->db = _mm256_setzero_ps();
     q->px = _mm256_setzero_si256();
+    q->a0 = q->dy = _mm256_setzero_ps();
     if (gouraud) {
+        const sl_tri *t = k->t;
+        q->a0 = _mm256_setr_ps(t->z.a0, t->w.a0, t->vary[0].a0, t->vary[1].a0, t->vary[2].a0, 0, 0, 0);
+        q->dy = _mm256_setr_ps(t->z.dy, t->w.dy, t->vary[0].dy, t->vary[1].dy, t->vary[2].dy, 0, 0, 0);
         q->dw = _mm256_set1_ps(_mm_cvtss_f32(k->dw)); q->dr = _mm256_set1_ps(_mm_cvtss_f32(k->dr));
         q->dg = _mm256_set1_ps(_mm_cvtss_f32(k->dg)); q->db = _mm256_set1_ps(_mm_cvtss_f32(k->db));
     } else {
@@ -342,14 +347,17 @@ AVX2_FN void shade_row8(rows *k, row8 *q, int row, int lo, int hi, int gouraud)
     uint8_t *crow = k->color + br * k->stride;
     const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_ps(8.0f);
     const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
-    row_base b;
     __m256 xc;
     int x = lo;
-    row_base_at(k, row, &b, gouraud);
-    q->bz = _mm256_set_m128(b.z, b.z);
-    if (gouraud) {
-        q->bw = _mm256_set_m128(b.w, b.w); q->bR = _mm256_set_m128(b.r, b.r);
-        q->bG = _mm256_set_m128(b.g, b.g); q->bB = _mm256_set_m128(b.b, b.b);
+    if (gouraud) { /* the five planes' row parts a0 + dy*yc at once (row_base_at's), then each spread */
+        __m256 v = _mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f)));
+        q->bz = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0));
+        q->bw = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(1));
+        q->bR = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(2));
+        q->bG = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(3));
+        q->bB = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(4));
+    } else {
+        q->bz = _mm256_set1_ps(k->t->z.a0 + k->t->z.dy * ((float)row + 0.5f));
     }
     k->fragments += hi - lo + 1;
     xc = _mm256_add_ps(_mm256_set1_ps((float)lo + 0.5f), lanes); /* exact: centres < 2^23 */
