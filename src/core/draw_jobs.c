@@ -39,10 +39,10 @@
  * viewer infinite; callgrind, all threads: valgrind --tool=callgrind
  * --separate-threads=yes --fair-sched=yes --toggle-collect=sl_scene_render
  * --toggle-collect=worker scanlit render SCENE --tess 128 --threads 2, as
- * tools/pipeline-counts.sh does): Gouraud 11.28 M instructions a frame
- * over both threads at 128 stacks (6.90 M the caller's, 4.38 M the
- * worker's) where one thread does 10.47 M; exact Phong 14.91 M against
- * 14.53 M.  The chains cost about 100 instructions a drawn triangle over
+ * tools/pipeline-counts.sh does): Gouraud 11.42 M instructions a frame
+ * over both threads at 128 stacks (6.93 M the caller's, 4.49 M the
+ * worker's) where one thread does 10.56 M; exact Phong 15.05 M against
+ * 14.62 M.  The chains cost about 100 instructions a drawn triangle over
  * the one thread's path (entries written and read back one by one: 14.6 M
  * against 11.9 M then).  Time: scanlit bench SCENE --methods gouraud,phong
  * --tess 64,128 --no-gl --cores 1 --repeat 31 --threads 2 against
