@@ -16,6 +16,12 @@
 #include "scanlit/scanlit.h"
 #include "testutil.h"
 
+/* A vector level's name, for messages. */
+static const char *level_name(int level)
+{
+    return level >= SL_SIMD_AVX512 ? "AVX-512" : level == SL_SIMD_AVX2 ? "AVX2" : "SSE2";
+}
+
 static void draw(sl_scene *s, int level, tu_frame *f)
 {
     s->simd = level;
@@ -27,7 +33,7 @@ static int same(const sl_scene *s, const tu_frame *a, const tu_frame *b, int lev
     if (!tu_frame_same(s, a, b)) {
         print_message("%s, %s, %dx%d: %s differs from the scalar loops\n", s->path,
                       sl_shading_name(s->opts.shading), s->width, s->height,
-                      level == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
+                      level_name(level));
         tu_write_failure("simd", s->width, s->height, b->rgb, a->rgb, NULL);
         return 0;
     }
@@ -74,7 +80,7 @@ static void test_every_level_draws_the_same_bytes(void **state)
     assert_int_equal(bad, 0);
     assert_true(compared > 200);
     printf("  %d frames drawn by each vector level (best here: %s) and by the scalar loops\n",
-           compared / sl_simd_best(), sl_simd_best() == SL_SIMD_AVX2 ? "AVX2" : "SSE2");
+           compared / sl_simd_best(), level_name(sl_simd_best()));
 }
 
 /* A level above what there is falls back to the best there is. */
@@ -153,12 +159,97 @@ static void test_set_simd_clamps(void **state)
     assert_int_equal(sl_renderer_set_simd(&r, SL_SIMD_SCALAR), SL_SIMD_SCALAR);
 }
 
+/* Bands that cut the tiny triangles: the canonical sphere (Gouraud, and
+ * flat) drawn band by band, each band into memory of its own rows only
+ * with guard bytes around it, at each vector level, against the whole
+ * frame by the scalar loops.  A stamp two or four rows tall whose box the
+ * band's edge cuts must draw its rows in the band and nothing past it. */
+#define BAND_GUARD 64
+
+static void test_bands_cut_the_stamps_alike(void **state)
+{
+    static const int sizes[][2] = {{256, 16}, {256, 40}, {512, 64}};
+    static const int heights[] = {1, 2, 3, 7, 16};
+    size_t k, h;
+    int m, level, compared = 0;
+    (void)state;
+    if (sl_simd_best() == SL_SIMD_SCALAR)
+        skip(); /* a build without vector loops */
+    for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++)
+        for (m = 0; m < 2; m++) {
+            sl_scene s;
+            sl_error err;
+            tu_frame whole;
+            int w = sizes[k][0];
+            size_t row = 3 * (size_t)w;
+            uint8_t *c = malloc(2 * BAND_GUARD + row * 16);
+            float *z = malloc(sizeof(float) * (2 * BAND_GUARD + (size_t)w * 16));
+            void *scratch;
+            size_t sb;
+            assert_true(c && z);
+            sl_scene_init(&s);
+            assert_int_equal(sl_scene_load(&s, "models/sphere.scene", &err), SL_OK);
+            s.width = s.height = w;
+            s.tess_override = sizes[k][1];
+            s.opts.shading = m ? SL_SHADE_FLAT : SL_SHADE_GOURAUD;
+            assert_int_equal(sl_scene_build(&s, &err), SL_OK);
+            draw(&s, SL_SIMD_SCALAR, &whole);
+            sb = sl_scene_scratch_bytes(&s);
+            scratch = malloc(sb);
+            assert_non_null(scratch);
+            for (level = SL_SIMD_SSE2; level <= sl_simd_best(); level++)
+                for (h = 0; h < sizeof heights / sizeof heights[0]; h++) {
+                    int y0, y;
+                    s.simd = level;
+                    for (y0 = 0; y0 < w; y0 += heights[h]) {
+                        sl_framebuffer fb;
+                        size_t i;
+                        sl_framebuffer_init(&fb, w, w, c + BAND_GUARD, z + BAND_GUARD);
+                        fb.y0 = y0;
+                        fb.height = y0 + heights[h] <= w ? heights[h] : w - y0;
+                        memset(c, 0x5a, 2 * BAND_GUARD + row * 16);
+                        memset(z, 0x5a, sizeof(float) * (2 * BAND_GUARD + (size_t)w * 16));
+                        assert_int_equal(sl_scene_render(&s, &fb, scratch, sb, NULL, &err), SL_OK);
+                        for (i = 0; i < BAND_GUARD; i++) { /* nothing written around the band */
+                            assert_int_equal(c[i], 0x5a);
+                            assert_int_equal(c[BAND_GUARD + row * (size_t)fb.height + i], 0x5a);
+                        }
+                        for (i = 0; i < BAND_GUARD; i++) {
+                            uint32_t a, b;
+                            memcpy(&a, &z[i], 4);
+                            memcpy(&b, &z[BAND_GUARD + (size_t)w * (size_t)fb.height + i], 4);
+                            assert_int_equal(a, 0x5a5a5a5au);
+                            assert_int_equal(b, 0x5a5a5a5au);
+                        }
+                        for (y = 0; y < fb.height; y++) {
+                            if (memcmp(c + BAND_GUARD + row * (size_t)y, whole.rgb + row * (size_t)(y0 + y), row) ||
+                                memcmp(z + BAND_GUARD + (size_t)w * (size_t)y, whole.depth + (size_t)w * (size_t)(y0 + y),
+                                       sizeof(float) * (size_t)w))
+                                fail_msg("%s, %dx%d, tess %d, %s, bands of %d: row %d differs from the scalar "
+                                         "loops' whole frame", level_name(level), w, w, sizes[k][1],
+                                         sl_shading_name(s.opts.shading), heights[h], y0 + y);
+                        }
+                        compared++;
+                    }
+                }
+            free(scratch);
+            tu_frame_release(&whole);
+            sl_scene_release(&s);
+            free(c);
+            free(z);
+        }
+    assert_true(compared > 1000);
+    printf("  %d bands drawn at each vector level and compared with the scalar loops' frames\n",
+           compared / sl_simd_best());
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_level_draws_the_same_bytes),
         cmocka_unit_test(test_set_simd_clamps),
         cmocka_unit_test(test_clear_same_bytes_at_every_level),
+        cmocka_unit_test(test_bands_cut_the_stamps_alike),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

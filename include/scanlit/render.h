@@ -205,7 +205,7 @@ typedef struct sl_renderer {
  * x86-64 baseline) or AVX2 (chosen at run time on processors that have
  * it).  Each gives the same bytes as the portable loops for flat, Gouraud
  * and the fast methods. */
-enum { SL_SIMD_SCALAR = 0, SL_SIMD_SSE2 = 1, SL_SIMD_AVX2 = 2 };
+enum { SL_SIMD_SCALAR = 0, SL_SIMD_SSE2 = 1, SL_SIMD_AVX2 = 2, SL_SIMD_AVX512 = 3 };
 /* The best this build and processor have. */
 int sl_simd_best(void);
 /* Uses level (SL_SIMD_*) or the best below it that there is; returns the

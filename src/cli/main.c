@@ -50,8 +50,9 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(argv[1], "--features")) {
-        printf("ppm%s%s%s\n", sl_png_available() ? " png" : "",
-               sl_simd_best() >= SL_SIMD_SSE2 ? " sse2" : "", sl_simd_best() >= SL_SIMD_AVX2 ? " avx2" : "");
+        printf("ppm%s%s%s%s\n", sl_png_available() ? " png" : "",
+               sl_simd_best() >= SL_SIMD_SSE2 ? " sse2" : "", sl_simd_best() >= SL_SIMD_AVX2 ? " avx2" : "",
+               sl_simd_best() >= SL_SIMD_AVX512 ? " avx512" : "");
         return 0;
     }
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)

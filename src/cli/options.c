@@ -30,12 +30,13 @@ const char *cli_render_opts_help =
     "                              texture filtering (default trilinear: mipmapped)\n"
     "  --threads N                 draw with N threads (default: the processors;\n"
     "                              the same image for every N)\n"
-    "  --simd scalar|sse2|avx2     the vector loops (default: SCANLIT_SIMD, else the\n"
+    "  --simd scalar|sse2|avx2|avx512\n"
+    "                              the vector loops (default: SCANLIT_SIMD, else the\n"
     "                              best the processor has; the same image for each)\n"
     "  --view front|side|top|iso   for an OBJ file: the camera's direction\n"
     "                              (README: Rendering an OBJ file)\n";
 
-const char *const cli_simd_names[] = {"scalar", "sse2", "avx2", NULL};
+const char *const cli_simd_names[] = {"scalar", "sse2", "avx2", "avx512", NULL};
 
 void cli_render_opts_init(cli_render_opts *o)
 {

@@ -138,6 +138,10 @@ void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b);
  * wider than eight columns in pieces of eight; returns the fragments
  * tested. */
 long sl_phong_group8(const sl_renderer *r, const group8 *q);
+/* Gouraud: lane l's box, a piece five to eight columns wide xoff on from
+ * its box's first, by 8x2 stamps (raster_avx512.c; sl_renderer.simd
+ * SL_SIMD_AVX512): the 8x1 stamps' bytes.  Returns the fragments tested. */
+long sl_stamps8x2_gouraud(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int xoff);
 /* Shades and writes the fragments waiting in fq (the batch's end). */
 void sl_phong_drain8(const sl_renderer *r, sl_fragq *fq);
 /* 1 when a tiny triangle's box is drawn by stamps: at most SL_STAMP_COLS

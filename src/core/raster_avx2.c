@@ -336,6 +336,8 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
 SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud, int xoff,
                       const int dense)
 {
+    if (gouraud && r->simd >= SL_SIMD_AVX512 && box[1] - box[0] >= 4) /* 8x2, sixteen lanes */
+        return sl_stamps8x2_gouraud(r, q, l, box, xoff);
     if (box[1] - box[0] < 4) /* (the lane's q->narrow bit, in a piece of eight: its last) */
         return gouraud ? tiny8(r, q, l, box, 1, 0, xoff, dense) : tiny8(r, q, l, box, 0, 0, xoff, dense);
     return gouraud ? tiny8(r, q, l, box, 1, 1, xoff, dense) : tiny8(r, q, l, box, 0, 1, xoff, dense);

@@ -84,8 +84,13 @@ void sl_renderer_init(sl_renderer *r, sl_framebuffer *fb, const sl_camera *cam,
 int sl_simd_best(void)
 {
 #if SL_AVX2
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"))
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt")) {
+        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+            __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
+            __builtin_cpu_supports("bmi2"))
+            return SL_SIMD_AVX512;
         return SL_SIMD_AVX2;
+    }
 #endif
     return SL_SIMD ? SL_SIMD_SSE2 : SL_SIMD_SCALAR;
 }
