@@ -12,7 +12,8 @@
  * masked: a lane that does not pass has its bytes neither read nor
  * written (the 8x1 stamps read and write back 32 bytes).  Half the steps
  * of a box: the canonical Gouraud frame at 32 and 64 stacks 13% and 5%
- * faster (docs/bench.md).  Measured and not kept: 4x4 stamps for the boxes
+ * faster (docs/bench.md).  (Gouraud's wider triangles, by rows sixteen
+ * columns a step, are raster_rows.c's span16_k.)  Measured and not kept: 4x4 stamps for the boxes
  * up to four columns (the 128-stack frame 12% slower than by the 4x2
  * ones, most of those boxes being two to four rows) and 8x2 for flat
  * (1-3% slower: its step is too cheap for the wider one to pay).
