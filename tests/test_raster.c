@@ -116,10 +116,11 @@ static uint32_t lcg(uint32_t *s)
  * half-pixel lattice (so edges and vertices often hit pixel centres exactly)
  * or anywhere on the 1/256 lattice; random diagonals.  Every pixel centre
  * inside is covered exactly once, none outside. */
-static void grid_once(uint32_t seed, int half_pixel_lattice)
+static void grid_once(uint32_t seed, int half_pixel_lattice, sl_shading shading)
 {
     enum { N = 7, W = 64 };
     ctx *c = ctx_new(W, W, 1);
+    c->r.opts.shading = shading; /* (white by its emission either way) */
     float vx[(N + 1) * (N + 1)], vy[(N + 1) * (N + 1)], tris[N * N * 2 * 6];
     int count[W * W], i, j, t = 0, x, y;
     for (j = 0; j <= N; j++)
@@ -165,9 +166,11 @@ static void test_shared_edges_cover_once(void **state)
 {
     uint32_t seed;
     (void)state;
-    for (seed = 1; seed <= 40; seed++) {
-        grid_once(seed, 1);
-        grid_once(seed * 7919u, 0);
+    for (seed = 1; seed <= 40; seed++) { /* flat, and Gouraud (AVX-512 has loops of its own for it) */
+        grid_once(seed, 1, SL_SHADE_FLAT);
+        grid_once(seed * 7919u, 0, SL_SHADE_FLAT);
+        grid_once(seed, 1, SL_SHADE_GOURAUD);
+        grid_once(seed * 7919u, 0, SL_SHADE_GOURAUD);
     }
 }
 

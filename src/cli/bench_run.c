@@ -119,6 +119,10 @@ static int ctx_open(const bench_config *cfg, int index, int truths, scene_ctx *c
     cli_base_name(path, c->name, sizeof c->name);
     if (cli_read_scene(&c->s, path, -1, NULL, &err) != SL_OK)
         goto fail;
+    if (!cli_pick_simd(-1, &c->s.simd)) { /* SCANLIT_SIMD: scanlit's vector loops */
+        ctx_free(c);
+        return EXIT_USAGE;
+    }
     c->own_tess.stacks = c->s.tess_override;
     c->own_tess.error = c->s.tess_error;
     c->s.jobs = cfg->jobs;

@@ -46,6 +46,10 @@ int cli_pick(const char *opt, const char *val, const char *const *names, int *ou
  * around it, seen from `view` (sl_view; -1: front; a scene file ignores
  * it).  The OBJ's warnings go to *warn.  SL_OK, or SL_FAIL with *err set. */
 int cli_read_scene(sl_scene *s, const char *path, int view, sl_warnings *warn, sl_error *err);
+/* The vector loops: requested (--simd; -1: none), else SCANLIT_SIMD, else
+ * -1 (the best there is); 0, with the message printed, when the value is
+ * unknown or the build or processor lacks it (a usage error). */
+int cli_pick_simd(int requested, int *level);
 /* The warnings, each as one "FILE:LINE: warning: ..." line on stderr. */
 void cli_print_warnings(const sl_warnings *w);
 /* render_scene.c: loads ("-": from standard input), overrides and builds the scene;

@@ -48,19 +48,17 @@ static void apply(const cli_render_opts *o, sl_scene *s)
     if (o->tess == 0) s->tess_error = o->tess_error;
 }
 
-/* The vector loops: --simd, else SCANLIT_SIMD, else the best there is;
- * one the build or processor lacks is a usage error. */
-static int pick_simd(const cli_render_opts *o, int *level)
+int cli_pick_simd(int requested, int *level)
 {
     const char *env = getenv("SCANLIT_SIMD"), *what = "--simd";
     int best = sl_simd_best(), k;
-    *level = o->simd;
+    *level = requested;
     if (*level < 0 && env && *env) {
         what = "SCANLIT_SIMD";
         for (k = 0; cli_simd_names[k] && strcmp(cli_simd_names[k], env); k++)
             ;
         if (!cli_simd_names[k]) {
-            fprintf(stderr, "%s: SCANLIT_SIMD: unknown value '%s' (one of: scalar sse2 avx2)\n",
+            fprintf(stderr, "%s: SCANLIT_SIMD: unknown value '%s' (one of: scalar sse2 avx2 avx512)\n",
                     cli_command, env);
             return 0;
         }
@@ -106,7 +104,7 @@ int cli_load_scene(sl_scene *s, const char *path, const cli_render_opts *o)
     sl_error err;
     sl_warnings warn;
     int obj = sl_path_is_obj(path), simd;
-    if (!pick_simd(o, &simd))
+    if (!cli_pick_simd(o->simd, &simd))
         return EXIT_USAGE;
     sl_warnings_clear(&warn);
     if (o->view >= 0 && !obj) {

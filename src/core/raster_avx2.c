@@ -334,9 +334,9 @@ SL_AVX2_FN long tiny8(const sl_renderer *r, const group8 *restrict q, int l, con
 /* Lane l's columns box[0..1] (at most eight), xoff on from its box, by
  * the kernel of its method. */
 SL_AVX2_FN long stamps(const sl_renderer *r, const group8 *q, int l, const int64_t *box, int gouraud, int xoff,
-                      const int dense)
+                      const int dense, const int x16)
 {
-    if (gouraud && r->simd >= SL_SIMD_AVX512 && box[1] - box[0] >= 4) /* 8x2, sixteen lanes */
+    if (x16 && gouraud && box[1] - box[0] >= 4) /* 8x2, sixteen lanes (AVX-512) */
         return sl_stamps8x2_gouraud(r, q, l, box, xoff);
     if (box[1] - box[0] < 4) /* (the lane's q->narrow bit, in a piece of eight: its last) */
         return gouraud ? tiny8(r, q, l, box, 1, 0, xoff, dense) : tiny8(r, q, l, box, 0, 0, xoff, dense);
@@ -356,8 +356,10 @@ static void rows8(sl_renderer *r, const group8 *q, int l, int gouraud)
 }
 
 /* The batch's triangles, eight at a time, Gouraud (1) or flat (0): their
- * set-up, then each by its stamps or rows. */
-SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
+ * set-up, then each by its stamps or rows; x16: Gouraud's 8x2 stamps
+ * (AVX-512), a function of their own, called from this loop's copy for
+ * it only (the call's register saves would cost the other's). */
+SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud, const int x16)
 {
     int g, l;
     long fragments = 0;
@@ -376,7 +378,7 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
             if ((q.one8 >> l & 1) && box[3] - box[2] < SL_DENSE_ROWS) { /* one piece, short: dense */
                 fragments += q.narrow >> l & 1 ? (gouraud ? tiny8(r, &q, l, box, 1, 0, 0, 1)
                                                           : tiny8(r, &q, l, box, 0, 0, 0, 1))
-                                               : stamps(r, &q, l, box, gouraud, 0, 1);
+                                               : stamps(r, &q, l, box, gouraud, 0, 1, x16);
             } else {
                 int64_t piece[4];
                 int xoff;
@@ -385,7 +387,7 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
                 for (xoff = 0; box[0] + xoff <= box[1]; xoff += 8) {
                     piece[0] = box[0] + xoff;
                     piece[1] = piece[0] + 7 < box[1] ? piece[0] + 7 : box[1];
-                    fragments += stamps(r, &q, l, piece, gouraud, xoff, 0);
+                    fragments += stamps(r, &q, l, piece, gouraud, xoff, 0, x16);
                 }
             }
         }
@@ -397,11 +399,16 @@ SL_AVX2_FN void flush8(sl_renderer *r, sl_batch *b, const int gouraud)
 /* One function a method: each holds only its own kernels (fewer spills). */
 __attribute__((target("avx2,popcnt"), noinline)) static void flush_flat(sl_renderer *r, sl_batch *b)
 {
-    flush8(r, b, 0);
+    flush8(r, b, 0, 0);
 }
 __attribute__((target("avx2,popcnt"), noinline)) static void flush_gouraud(sl_renderer *r, sl_batch *b)
 {
-    flush8(r, b, 1);
+    flush8(r, b, 1, 0);
+}
+
+__attribute__((target("avx2,popcnt"), noinline)) static void flush_gouraud16(sl_renderer *r, sl_batch *b)
+{
+    flush8(r, b, 1, 1);
 }
 /* Exact Phong: the tiny triangles only (sl_batch_takes), by stamps, their
  * fragments through the queue. */
@@ -426,7 +433,9 @@ __attribute__((target("avx2,popcnt"), noinline)) static void flush_phong(sl_rend
 
 __attribute__((target("avx2,popcnt"))) void sl_batch_flush_avx2(sl_renderer *r, sl_batch *b)
 {
-    if (r->opts.shading == SL_SHADE_GOURAUD)
+    if (r->opts.shading == SL_SHADE_GOURAUD && r->simd >= SL_SIMD_AVX512)
+        flush_gouraud16(r, b);
+    else if (r->opts.shading == SL_SHADE_GOURAUD)
         flush_gouraud(r, b);
     else if (r->opts.shading == SL_SHADE_PHONG)
         flush_phong(r, b);

@@ -392,13 +392,6 @@ SL_AVX512_INLINE void span16_k(__m256 v, const float d[5], float *zb, uint8_t *c
     }
 }
 
-/* span16_k for shade_row8's rows (one call a row). */
-__attribute__((SL_AVX512_TARGET, noinline)) static void span16(__m256 v, const float d[5], float *zb, uint8_t *crow,
-                                                            int lo, int hi)
-{
-    span16_k(v, d, zb, crow, lo, hi);
-}
-
 /* shade_row eight columns a step (AVX2): the steps inside the span with
  * every lane live, then the last one masked; columns past the row's last
  * eight, the scalar loop's.  q: row8_init's, its row parts set here. */
@@ -411,13 +404,6 @@ AVX2_FN void shade_row8(rows *k, row8 *q, int row, int lo, int hi, int gouraud)
     const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
     __m256 xc;
     int x = lo;
-    if (gouraud && k->avx512) {
-        float d[5];
-        d[0] = k->t->z.dx; d[1] = k->t->w.dx; d[2] = k->t->vary[0].dx; d[3] = k->t->vary[1].dx; d[4] = k->t->vary[2].dx;
-        k->fragments += hi - lo + 1;
-        span16(_mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f))), d, zb, crow, lo, hi);
-        return;
-    }
     if (gouraud) { /* the five planes' row parts a0 + dy*yc at once (row_base_at's), then each spread */
         __m256 v = _mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f)));
         q->bz = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0));
@@ -480,6 +466,50 @@ AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int
         if (in && lo <= hi)
             shade_row8(k, q, (int)row, (int)lo, (int)hi, gouraud);
     }
+}
+
+/* walk_kind for Gouraud with AVX-512: each row's span by span16_k, inline. */
+__attribute__((SL_AVX512_TARGET, noinline)) static void walk_kind16(rows *k, const row8 *q, const edge *e, const int *li,
+                                                                 const int *ri, int h, const int64_t *box, const int kind)
+{
+    const int64_t wmax = k->width - 1;
+    const sl_tri *t = k->t;
+    const float d[5] = {t->z.dx, t->w.dx, t->vary[0].dx, t->vary[1].dx, t->vary[2].dx};
+    edge l0 = e[li[0]], l1 = e[kind == 0 ? li[1] : li[0]], r0 = e[ri[0]], r1 = e[kind == 1 ? ri[1] : ri[0]];
+    int64_t hB = 0, hstep = 0, hbias = 0, row;
+    size_t br = (size_t)(k->gl_top - box[2]); /* the band row of `row` (after the last: wraps, unused) */
+    long fragments = 0;
+    if (kind == 2) { /* edge_B at the box's first row, then 256 dx a row */
+        hB = edge_B(&e[h], box[2] * SUBPIXEL);
+        hstep = (int64_t)SUBPIXEL * e[h].dx;
+        hbias = e[h].bias;
+    }
+    for (row = box[2]; row <= box[3]; row++, br--) {
+        int64_t lo = -l0.f, hi = r0.f;
+        int in = 1;
+        if (kind == 0 && -l1.f > lo)
+            lo = -l1.f;
+        if (kind == 1 && r1.f < hi)
+            hi = r1.f;
+        if (kind == 2) {
+            in = hB >= hbias;
+            hB += hstep;
+        }
+        lo = lo > 0 ? lo : 0;
+        hi = hi < wmax ? hi : wmax;
+        edge_step(&l0);
+        edge_step(&r0);
+        if (kind == 0)
+            edge_step(&l1);
+        if (kind == 1)
+            edge_step(&r1);
+        if (in && lo <= hi) {
+            fragments += hi - lo + 1;
+            span16_k(_mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f))), d,
+                     k->depth + br * (size_t)k->width, k->color + br * k->stride, (int)lo, (int)hi);
+        }
+    }
+    k->fragments += fragments;
 }
 
 /* 1 when the edges es[0..3] fit walk_kind4's 32-bit lanes over nrows
@@ -604,6 +634,13 @@ __attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int
                 walk_kind4(k, &q, es, box, 1);
             else
                 walk_kind4(k, &q, es, box, 0);
+            return;
+        }
+    }
+    if (gouraud && k->avx512) { /* walk_kind's kinds, sixteen columns a step */
+        const int kind = nl == 2 && nr == 1 ? 0 : nl == 1 && nr == 2 ? 1 : nl == 1 && nr == 1 && nh == 1 ? 2 : -1;
+        if (kind >= 0) {
+            walk_kind16(k, &q, e, li, ri, kind == 2 ? hz[0] : 0, box, kind);
             return;
         }
     }
