@@ -433,82 +433,83 @@ AVX2_FN void shade_row8(rows *k, row8 *q, int row, int lo, int hi, int gouraud)
  * the left bounds, the smaller of the right; a horizontal edge's rows
  * outside it left out), from local copies of the edges, which the
  * compiler keeps in registers (the array's stay in memory). */
+typedef struct kind_walk {
+    edge l0, l1, r0, r1;
+    int64_t hB, hstep, hbias, wmax;
+    int kind;
+} kind_walk;
+
+AVX2_FN void kind_walk_init(kind_walk *w, const rows *k, const edge *e, const int *li, const int *ri, int h,
+                            const int64_t *box, const int kind)
+{
+    w->l0 = e[li[0]];
+    w->l1 = e[kind == 0 ? li[1] : li[0]];
+    w->r0 = e[ri[0]];
+    w->r1 = e[kind == 1 ? ri[1] : ri[0]];
+    w->hB = w->hstep = w->hbias = 0;
+    w->wmax = k->width - 1;
+    w->kind = kind;
+    if (kind == 2) { /* edge_B at the box's first row, then 256 dx a row */
+        w->hB = edge_B(&e[h], box[2] * SUBPIXEL);
+        w->hstep = (int64_t)SUBPIXEL * e[h].dx;
+        w->hbias = e[h].bias;
+    }
+}
+
+/* The next row's columns *lo..*hi; 0 when the row is outside the
+ * horizontal edge (kind 2). */
+AVX2_FN int kind_walk_next(kind_walk *w, int64_t *lo, int64_t *hi)
+{
+    int in = 1;
+    *lo = -w->l0.f;
+    *hi = w->r0.f;
+    if (w->kind == 0 && -w->l1.f > *lo)
+        *lo = -w->l1.f;
+    if (w->kind == 1 && w->r1.f < *hi)
+        *hi = w->r1.f;
+    if (w->kind == 2) {
+        in = w->hB >= w->hbias;
+        w->hB += w->hstep;
+    }
+    *lo = *lo > 0 ? *lo : 0;
+    *hi = *hi < w->wmax ? *hi : w->wmax;
+    edge_step(&w->l0);
+    edge_step(&w->r0);
+    if (w->kind == 0)
+        edge_step(&w->l1);
+    if (w->kind == 1)
+        edge_step(&w->r1);
+    return in;
+}
+
 AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int *ri, int h,
                        const int64_t *box, const int kind, const int gouraud)
 {
-    const int64_t wmax = k->width - 1;
-    edge l0 = e[li[0]], l1 = e[kind == 0 ? li[1] : li[0]], r0 = e[ri[0]], r1 = e[kind == 1 ? ri[1] : ri[0]];
-    int64_t hB = 0, hstep = 0, hbias = 0, row;
-    if (kind == 2) { /* edge_B at the box's first row, then 256 dx a row */
-        hB = edge_B(&e[h], box[2] * SUBPIXEL);
-        hstep = (int64_t)SUBPIXEL * e[h].dx;
-        hbias = e[h].bias;
-    }
-    for (row = box[2]; row <= box[3]; row++) {
-        int64_t lo = -l0.f, hi = r0.f;
-        int in = 1;
-        if (kind == 0 && -l1.f > lo)
-            lo = -l1.f;
-        if (kind == 1 && r1.f < hi)
-            hi = r1.f;
-        if (kind == 2) {
-            in = hB >= hbias;
-            hB += hstep;
-        }
-        lo = lo > 0 ? lo : 0;
-        hi = hi < wmax ? hi : wmax;
-        edge_step(&l0);
-        edge_step(&r0);
-        if (kind == 0)
-            edge_step(&l1);
-        if (kind == 1)
-            edge_step(&r1);
-        if (in && lo <= hi)
+    kind_walk w;
+    int64_t row, lo, hi;
+    kind_walk_init(&w, k, e, li, ri, h, box, kind);
+    for (row = box[2]; row <= box[3]; row++)
+        if (kind_walk_next(&w, &lo, &hi) && lo <= hi)
             shade_row8(k, q, (int)row, (int)lo, (int)hi, gouraud);
-    }
 }
 
 /* walk_kind for Gouraud with AVX-512: each row's span by span16_k, inline. */
 __attribute__((SL_AVX512_TARGET, noinline)) static void walk_kind16(rows *k, const row8 *q, const edge *e, const int *li,
                                                                  const int *ri, int h, const int64_t *box, const int kind)
 {
-    const int64_t wmax = k->width - 1;
     const sl_tri *t = k->t;
     const float d[5] = {t->z.dx, t->w.dx, t->vary[0].dx, t->vary[1].dx, t->vary[2].dx};
-    edge l0 = e[li[0]], l1 = e[kind == 0 ? li[1] : li[0]], r0 = e[ri[0]], r1 = e[kind == 1 ? ri[1] : ri[0]];
-    int64_t hB = 0, hstep = 0, hbias = 0, row;
     size_t br = (size_t)(k->gl_top - box[2]); /* the band row of `row` (after the last: wraps, unused) */
     long fragments = 0;
-    if (kind == 2) { /* edge_B at the box's first row, then 256 dx a row */
-        hB = edge_B(&e[h], box[2] * SUBPIXEL);
-        hstep = (int64_t)SUBPIXEL * e[h].dx;
-        hbias = e[h].bias;
-    }
-    for (row = box[2]; row <= box[3]; row++, br--) {
-        int64_t lo = -l0.f, hi = r0.f;
-        int in = 1;
-        if (kind == 0 && -l1.f > lo)
-            lo = -l1.f;
-        if (kind == 1 && r1.f < hi)
-            hi = r1.f;
-        if (kind == 2) {
-            in = hB >= hbias;
-            hB += hstep;
-        }
-        lo = lo > 0 ? lo : 0;
-        hi = hi < wmax ? hi : wmax;
-        edge_step(&l0);
-        edge_step(&r0);
-        if (kind == 0)
-            edge_step(&l1);
-        if (kind == 1)
-            edge_step(&r1);
-        if (in && lo <= hi) {
+    kind_walk w;
+    int64_t row, lo, hi;
+    kind_walk_init(&w, k, e, li, ri, h, box, kind);
+    for (row = box[2]; row <= box[3]; row++, br--)
+        if (kind_walk_next(&w, &lo, &hi) && lo <= hi) {
             fragments += hi - lo + 1;
             span16_k(_mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f))), d,
                      k->depth + br * (size_t)k->width, k->color + br * k->stride, (int)lo, (int)hi);
         }
-    }
     k->fragments += fragments;
 }
 
