@@ -29,12 +29,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "testutil.h"
-
-/* A vector level's name, for messages. */
-static const char *level_name(int level)
-{
-    return level >= SL_SIMD_AVX512 ? "AVX-512" : level == SL_SIMD_AVX2 ? "AVX2" : "SSE2";
-}
 #include "scanlit/scanlit.h"
 
 #define CONVEX_SEEDS 1000
@@ -664,10 +658,10 @@ static void simd_property(uint32_t seed, int level, long *fragments)
     soup_render(&s, &scalar, y0, -1, SL_SIMD_SCALAR, seed);
     if (memcmp(vec.block, scalar.block, 2 * TGUARD + vec.stride * (size_t)rows) != 0)
         fail_msg("seed %u: the %s and the scalar loops wrote different colours", seed,
-                 level_name(level));
+                 tu_simd_name(level));
     if (memcmp(vec.zblock, scalar.zblock, sizeof(float) * (n + 2 * TGUARD)) != 0)
         fail_msg("seed %u: the %s and the scalar loops wrote different depths", seed,
-                 level_name(level));
+                 tu_simd_name(level));
     if (s.opts.shading == SL_SHADE_FLAT || s.opts.shading == SL_SHADE_PHONG_FAST ||
         s.opts.shading == SL_SHADE_BISHOP_WEIMER ||
         (s.opts.shading == SL_SHADE_GOURAUD && !s.opts.separate_specular))
@@ -691,7 +685,7 @@ static void test_simd_and_scalar_agree(void **state)
         /* the sets gave the flat and Gouraud loops pixels to compare */
         assert_true(drawn > 10L * TRIANGLE_SEEDS);
         printf("  %d random triangle sets drawn with %s and with the scalar loops (%ld fragments in the modes covered)\n",
-               TRIANGLE_SEEDS, level_name(level), drawn);
+               TRIANGLE_SEEDS, tu_simd_name(level), drawn);
     }
 }
 

@@ -120,9 +120,9 @@ static void grid_once(uint32_t seed, int half_pixel_lattice, sl_shading shading)
 {
     enum { N = 7, W = 64 };
     ctx *c = ctx_new(W, W, 1);
-    c->r.opts.shading = shading; /* (white by its emission either way) */
     float vx[(N + 1) * (N + 1)], vy[(N + 1) * (N + 1)], tris[N * N * 2 * 6];
     int count[W * W], i, j, t = 0, x, y;
+    c->r.opts.shading = shading; /* (white by its emission either way) */
     for (j = 0; j <= N; j++)
         for (i = 0; i <= N; i++) {
             float px = 4.0f + 8.0f * (float)i, py = 4.0f + 8.0f * (float)j;

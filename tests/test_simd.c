@@ -16,12 +16,6 @@
 #include "scanlit/scanlit.h"
 #include "testutil.h"
 
-/* A vector level's name, for messages. */
-static const char *level_name(int level)
-{
-    return level >= SL_SIMD_AVX512 ? "AVX-512" : level == SL_SIMD_AVX2 ? "AVX2" : "SSE2";
-}
-
 static void draw(sl_scene *s, int level, tu_frame *f)
 {
     s->simd = level;
@@ -33,7 +27,7 @@ static int same(const sl_scene *s, const tu_frame *a, const tu_frame *b, int lev
     if (!tu_frame_same(s, a, b)) {
         print_message("%s, %s, %dx%d: %s differs from the scalar loops\n", s->path,
                       sl_shading_name(s->opts.shading), s->width, s->height,
-                      level_name(level));
+                      tu_simd_name(level));
         tu_write_failure("simd", s->width, s->height, b->rgb, a->rgb, NULL);
         return 0;
     }
@@ -80,7 +74,7 @@ static void test_every_level_draws_the_same_bytes(void **state)
     assert_int_equal(bad, 0);
     assert_true(compared > 200);
     printf("  %d frames drawn by each vector level (best here: %s) and by the scalar loops\n",
-           compared / sl_simd_best(), level_name(sl_simd_best()));
+           compared / sl_simd_best(), tu_simd_name(sl_simd_best()));
 }
 
 /* A level above what there is falls back to the best there is. */
@@ -226,7 +220,7 @@ static void test_bands_cut_the_stamps_alike(void **state)
                                 memcmp(z + BAND_GUARD + (size_t)w * (size_t)y, whole.depth + (size_t)w * (size_t)(y0 + y),
                                        sizeof(float) * (size_t)w))
                                 fail_msg("%s, %dx%d, tess %d, %s, bands of %d: row %d differs from the scalar "
-                                         "loops' whole frame", level_name(level), w, w, sizes[k][1],
+                                         "loops' whole frame", tu_simd_name(level), w, w, sizes[k][1],
                                          sl_shading_name(s.opts.shading), heights[h], y0 + y);
                         }
                         compared++;

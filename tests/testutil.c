@@ -49,6 +49,11 @@ void tu_write_failure(const char *name, int w, int h, const uint8_t *got,
     free(diff);
 }
 
+const char *tu_simd_name(int level)
+{
+    return level >= SL_SIMD_AVX512 ? "AVX-512" : level == SL_SIMD_AVX2 ? "AVX2" : "SSE2";
+}
+
 const char *tu_tmp_path(const char *name)
 {
     static char path[512];

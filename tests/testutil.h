@@ -14,6 +14,9 @@
 void tu_write_failure(const char *name, int w, int h, const uint8_t *got,
                       const uint8_t *want, const uint8_t *bg);
 
+/* A vector level's name (SL_SIMD_SSE2 and up), for messages. */
+const char *tu_simd_name(int level);
+
 /* Path of a file written by a test, under out/test-tmp/ (created). */
 const char *tu_tmp_path(const char *name);
 

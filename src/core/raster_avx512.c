@@ -20,31 +20,11 @@
  */
 #include <stddef.h>
 #include "batch.h"
+#include "simd_avx512.h"
 
 #if SL_SIMD && SL_AVX2
 
-#define SL_AVX512_FN static inline __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq,bmi2,avx2,popcnt"), \
-                                                         always_inline))
-#define SL_AVX512_KERNEL __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq,bmi2,avx2,popcnt")))
-
-/* The byte mask of n 3-byte pixels for the pixel mask m (bit k: pixel k). */
-SL_AVX512_FN uint32_t bytes3(unsigned m)
-{
-    return (uint32_t)_pdep_u32(m, 0x00249249u) * 7u;
-}
-
-/* sl_rgb12_8's layout in each 128-bit quarter: four pixels' 12 bytes, then
- * four zero bytes; from colours in [0, 1] (NaN and the rest as there). */
-SL_AVX512_FN __m512i rgb12_16(__m512 r, __m512 g, __m512 b)
-{
-    const __m512 k = _mm512_set1_ps(255.0f);
-    const __m512i order = _mm512_broadcast_i32x4(_mm_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1));
-    __m512i ir = _mm512_cvtps_epi32(_mm512_min_ps(k, _mm512_mul_ps(r, k)));
-    __m512i ig = _mm512_cvtps_epi32(_mm512_min_ps(k, _mm512_mul_ps(g, k)));
-    __m512i ib = _mm512_cvtps_epi32(_mm512_min_ps(k, _mm512_mul_ps(b, k)));
-    __m512i v = _mm512_packus_epi16(_mm512_packus_epi32(ir, ig), _mm512_packus_epi32(ib, _mm512_setzero_si512()));
-    return _mm512_shuffle_epi8(v, order);
-}
+#define SL_AVX512_KERNEL __attribute__((SL_AVX512_TARGET))
 
 /* Gouraud's colour at the sixteen centres: rp holds the rows' parts
  * a0 + dy*yc of [1/w r/w g/w b/w], each lane's row's in the positions
@@ -52,7 +32,7 @@ SL_AVX512_FN __m512i rgb12_16(__m512 r, __m512 g, __m512 b)
 SL_AVX512_FN __m512i gouraud16(__m512 rp, const __m512i idx[4], const __m512 c[4])
 {
     __m512 inv = _mm512_div_ps(_mm512_set1_ps(1.0f), _mm512_add_ps(_mm512_permutexvar_ps(idx[0], rp), c[0]));
-    return rgb12_16(_mm512_mul_ps(_mm512_add_ps(_mm512_permutexvar_ps(idx[1], rp), c[1]), inv),
+    return sl_rgb12_16(_mm512_mul_ps(_mm512_add_ps(_mm512_permutexvar_ps(idx[1], rp), c[1]), inv),
                     _mm512_mul_ps(_mm512_add_ps(_mm512_permutexvar_ps(idx[2], rp), c[2]), inv),
                     _mm512_mul_ps(_mm512_add_ps(_mm512_permutexvar_ps(idx[3], rp), c[3]), inv));
 }
@@ -73,7 +53,7 @@ SL_AVX512_FN long stamps8x2(const sl_renderer *r, const group8 *restrict q, int 
     const int last = (int)box[3], ncols = (int)(box[1] - box[0] + 1);
     const ptrdiff_t width = fb->full_width, stride = (ptrdiff_t)fb->stride;
     const __m512i col = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
-    /* the rows' 24 bytes each from rgb12_16's layout: dwords 0-5 and 8-13 */
+    /* the rows' 24 bytes each from sl_rgb12_16's layout: dwords 0-5 and 8-13 */
     const __m512i two_rows = _mm512_setr_epi32(0, 1, 2, 4, 5, 6, 0, 0, 8, 9, 10, 12, 13, 14, 0, 0);
     const __mmask16 cols = (__mmask16)(((1u << ncols) - 1u) * 0x0101u);
     const __m512 xc = _mm512_add_ps(_mm512_set1_ps((float)box[0] + 0.5f), _mm512_cvtepi32_ps(col));
@@ -128,8 +108,8 @@ SL_AVX512_FN long stamps8x2(const sl_renderer *r, const group8 *restrict q, int 
                 two_rows, gouraud16(_mm512_castps256_ps512(_mm256_add_ps(a4, _mm256_mul_ps(y4, yc2))), idx, c));
             _mm256_mask_storeu_ps(zb, (__mmask8)pass, _mm512_castps512_ps256(z));
             _mm256_mask_storeu_ps(zu, (__mmask8)(pass >> 8), _mm512_extractf32x8_ps(z, 1));
-            _mm256_mask_storeu_epi8(cp, bytes3((unsigned)pass & 0xffu), _mm512_castsi512_si256(rgb));
-            _mm256_mask_storeu_epi8(cu, bytes3((unsigned)pass >> 8), _mm512_extracti64x4_epi64(rgb, 1));
+            _mm256_mask_storeu_epi8(cp, (__mmask32)sl_bytes3(pass & 0xffu), _mm512_castsi512_si256(rgb));
+            _mm256_mask_storeu_epi8(cu, (__mmask32)sl_bytes3((unsigned)pass >> 8), _mm512_extracti64x4_epi64(rgb, 1));
         }
     }
     return fragments;

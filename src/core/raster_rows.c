@@ -25,7 +25,7 @@
 #include <string.h>
 #include "shade.h"
 #include "edge.h"
-#include "simd_avx2.h"
+#include "simd_avx512.h"
 
 /* ---- portable: any framebuffer ------------------------------------------ */
 
@@ -342,26 +342,40 @@ AVX2_FN void row8_init(const rows *k, row8 *q, int gouraud)
     }
 }
 
-#define SL_AVX512_TARGET target("avx512f,avx512bw,avx512vl,avx512dq,bmi2,avx2,popcnt")
 #define SL_AVX512_INLINE static inline __attribute__((SL_AVX512_TARGET, always_inline))
 
-/* Gouraud's columns lo..hi of a row (its depth and colour rows zb and
- * crow) sixteen a step (AVX-512): step8's operations in each lane, so the
- * same bytes; the loads and stores masked to the span's columns and the
- * passing lanes (no byte outside them read or written).  v: the planes'
- * row parts [depth, 1/w, r/w, g/w, b/w]; d the x steps. */
-SL_AVX512_INLINE void span16_k(__m256 v, const float d[5], float *zb, uint8_t *crow, int lo, int hi)
+/* Gouraud's planes for span16_k, from row8_init's: a0 and dy of [depth,
+ * 1/w, r/w, g/w, b/w], and the x steps in sixteen lanes.  Kept in a local
+ * of the walk (the rows' byte stores could alias row8's fields, so the
+ * steps would be loaded again every row). */
+typedef struct planes16 { __m256 a0, dy; __m512 dz, dw, dr, dg, db; } planes16;
+
+SL_AVX512_INLINE void planes16_init(planes16 *p, const row8 *q)
+{
+    p->a0 = q->a0;
+    p->dy = q->dy;
+    p->dz = _mm512_broadcastss_ps(_mm256_castps256_ps128(q->dz));
+    p->dw = _mm512_broadcastss_ps(_mm256_castps256_ps128(q->dw));
+    p->dr = _mm512_broadcastss_ps(_mm256_castps256_ps128(q->dr));
+    p->dg = _mm512_broadcastss_ps(_mm256_castps256_ps128(q->dg));
+    p->db = _mm512_broadcastss_ps(_mm256_castps256_ps128(q->db));
+}
+
+/* Gouraud's columns lo..hi of GL row `row` (its depth and colour rows zb
+ * and crow) sixteen a step (AVX-512): step8's operations in each lane,
+ * the row parts as shade_row8 has them, so the same bytes; the loads and
+ * stores masked to the span's columns and the passing lanes (no byte
+ * outside them read or written). */
+SL_AVX512_INLINE void span16_k(const planes16 *p, int row, float *zb, uint8_t *crow, int lo, int hi)
 {
     const __m512 lanes = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512 k255 = _mm512_set1_ps(255.0f);
-    const __m512i order = _mm512_broadcast_i32x4(_mm_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1));
     const __m512i pack48 = _mm512_setr_epi32(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 0, 0, 0, 0);
-    const __m512 v5 = _mm512_castps256_ps512(v);
-    const __m512 bz = _mm512_permutexvar_ps(_mm512_set1_epi32(0), v5), bw = _mm512_permutexvar_ps(_mm512_set1_epi32(1), v5);
-    const __m512 bR = _mm512_permutexvar_ps(_mm512_set1_epi32(2), v5), bG = _mm512_permutexvar_ps(_mm512_set1_epi32(3), v5);
-    const __m512 bB = _mm512_permutexvar_ps(_mm512_set1_epi32(4), v5);
-    const __m512 dz = _mm512_set1_ps(d[0]), dw = _mm512_set1_ps(d[1]), dr = _mm512_set1_ps(d[2]);
-    const __m512 dg = _mm512_set1_ps(d[3]), db = _mm512_set1_ps(d[4]);
+    /* the five planes' row parts a0 + dy*yc at once, then each spread */
+    const __m512 v = _mm512_castps256_ps512(_mm256_add_ps(p->a0, _mm256_mul_ps(p->dy, _mm256_set1_ps((float)row + 0.5f))));
+    const __m512 bz = _mm512_permutexvar_ps(_mm512_set1_epi32(0), v), bw = _mm512_permutexvar_ps(_mm512_set1_epi32(1), v);
+    const __m512 bR = _mm512_permutexvar_ps(_mm512_set1_epi32(2), v), bG = _mm512_permutexvar_ps(_mm512_set1_epi32(3), v);
+    const __m512 bB = _mm512_permutexvar_ps(_mm512_set1_epi32(4), v);
+    const __m512 dz = p->dz, dw = p->dw, dr = p->dr, dg = p->dg, db = p->db;
     __m512 xc = _mm512_add_ps(_mm512_set1_ps((float)lo + 0.5f), lanes); /* exact: centres < 2^23 */
     int x;
     for (x = lo; x <= hi; x += 16, xc = _mm512_add_ps(xc, _mm512_set1_ps(16.0f))) {
@@ -370,7 +384,7 @@ SL_AVX512_INLINE void span16_k(__m256 v, const float d[5], float *zb, uint8_t *c
                                  _mm512_set1_ps(1.0f)); /* sl_clamp01_8 */
         __mmask16 pass = _mm512_mask_cmp_ps_mask(live, z, _mm512_maskz_loadu_ps(live, zb + x), _CMP_LT_OQ);
         __m512 inv;
-        __m512i ir, ig, ib, px;
+        __m512i px;
         if (!pass)
             continue;
         if (pass == 0xffff)
@@ -378,16 +392,15 @@ SL_AVX512_INLINE void span16_k(__m256 v, const float d[5], float *zb, uint8_t *c
         else
             _mm512_mask_storeu_ps(zb + x, pass, z);
         inv = _mm512_div_ps(_mm512_set1_ps(1.0f), _mm512_add_ps(bw, _mm512_mul_ps(dw, xc)));
-        ir = _mm512_cvtps_epi32(_mm512_min_ps(k255, _mm512_mul_ps(_mm512_mul_ps(_mm512_add_ps(bR, _mm512_mul_ps(dr, xc)), inv), k255)));
-        ig = _mm512_cvtps_epi32(_mm512_min_ps(k255, _mm512_mul_ps(_mm512_mul_ps(_mm512_add_ps(bG, _mm512_mul_ps(dg, xc)), inv), k255)));
-        ib = _mm512_cvtps_epi32(_mm512_min_ps(k255, _mm512_mul_ps(_mm512_mul_ps(_mm512_add_ps(bB, _mm512_mul_ps(db, xc)), inv), k255)));
-        px = _mm512_packus_epi16(_mm512_packus_epi32(ir, ig), _mm512_packus_epi32(ib, _mm512_setzero_si512()));
-        px = _mm512_permutexvar_epi32(pack48, _mm512_shuffle_epi8(px, order)); /* 48 bytes, 16 pixels */
+        px = sl_rgb12_16(_mm512_mul_ps(_mm512_add_ps(bR, _mm512_mul_ps(dr, xc)), inv),
+                         _mm512_mul_ps(_mm512_add_ps(bG, _mm512_mul_ps(dg, xc)), inv),
+                         _mm512_mul_ps(_mm512_add_ps(bB, _mm512_mul_ps(db, xc)), inv));
+        px = _mm512_permutexvar_epi32(pack48, px); /* 48 bytes, 16 pixels */
         if (pass == 0xffff) { /* all sixteen: plain stores */
             _mm256_storeu_si256((__m256i *)(void *)(crow + 3 * (size_t)x), _mm512_castsi512_si256(px));
             _mm_storeu_si128((__m128i *)(void *)(crow + 3 * (size_t)x + 32), _mm512_extracti32x4_epi32(px, 2));
         } else {
-            _mm512_mask_storeu_epi8(crow + 3 * (size_t)x, _pdep_u64(pass, 0x249249249249ull) * 7u, px);
+            _mm512_mask_storeu_epi8(crow + 3 * (size_t)x, sl_bytes3(pass), px);
         }
     }
 }
@@ -497,18 +510,17 @@ AVX2_FN void walk_kind(rows *k, row8 *q, const edge *e, const int *li, const int
 __attribute__((SL_AVX512_TARGET, noinline)) static void walk_kind16(rows *k, const row8 *q, const edge *e, const int *li,
                                                                  const int *ri, int h, const int64_t *box, const int kind)
 {
-    const sl_tri *t = k->t;
-    const float d[5] = {t->z.dx, t->w.dx, t->vary[0].dx, t->vary[1].dx, t->vary[2].dx};
     size_t br = (size_t)(k->gl_top - box[2]); /* the band row of `row` (after the last: wraps, unused) */
     long fragments = 0;
+    planes16 p;
     kind_walk w;
     int64_t row, lo, hi;
     kind_walk_init(&w, k, e, li, ri, h, box, kind);
+    planes16_init(&p, q);
     for (row = box[2]; row <= box[3]; row++, br--)
         if (kind_walk_next(&w, &lo, &hi) && lo <= hi) {
             fragments += hi - lo + 1;
-            span16_k(_mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f))), d,
-                     k->depth + br * (size_t)k->width, k->color + br * k->stride, (int)lo, (int)hi);
+            span16_k(&p, (int)row, k->depth + br * (size_t)k->width, k->color + br * k->stride, (int)lo, (int)hi);
         }
     k->fragments += fragments;
 }
@@ -529,22 +541,36 @@ static inline int edges32_fit(const edge *const es[4], int64_t nrows)
     return 1;
 }
 
-/* each row's columns found while the row before it is shaded: lane 0
- * the larger of the left bounds -f, lane 2 the smaller of the right
- * ones f, within [0, width - 1]; then the DDA's step */
-#define WALK4_NEXT()                                                                                      \
-    do {                                                                                                  \
-        __m128i nf = _mm_sub_epi32(_mm_setzero_si128(), f), c;                                            \
-        __m128i lo = _mm_max_epi32(nf, _mm_shuffle_epi32(nf, _MM_SHUFFLE(2, 3, 0, 1)));                   \
-        __m128i hi = _mm_min_epi32(f, _mm_shuffle_epi32(f, _MM_SHUFFLE(2, 3, 0, 1)));                     \
-        __m128i v = _mm_min_epi32(_mm_max_epi32(_mm_blend_epi16(lo, hi, 0xf0), floor), ceil);             \
-        x0 = _mm_cvtsi128_si32(v);                                                                        \
-        x1 = _mm_extract_epi32(v, 2);                                                                     \
-        rem = _mm_add_epi32(rem, sr);                                                                     \
-        c = _mm_cmpgt_epi32(rem, _mm_sub_epi32(D, _mm_set1_epi32(1))); /* the carry: rem >= D */          \
-        rem = _mm_sub_epi32(rem, _mm_and_si128(c, D));                                                    \
-        f = _mm_sub_epi32(_mm_add_epi32(f, sq), c);                                                       \
-    } while (0)
+/* walk_kind4's edges in four 32-bit lanes (the left bounds, then the
+ * right ones), and each row's columns x0..x1 found while the row before it
+ * is shaded: lane 0 the larger of the left bounds -f, lane 2 the smaller
+ * of the right ones f, within [0, width - 1]; then the DDA's step. */
+typedef struct walk4 { __m128i D, sr, sq, floor, ceil, f, rem; int x0, x1; } walk4;
+
+AVX2_FN void walk4_init(walk4 *w, const rows *k, const edge *const es[4])
+{
+    w->D = _mm_setr_epi32((int)es[0]->D, (int)es[1]->D, (int)es[2]->D, (int)es[3]->D);
+    w->sr = _mm_setr_epi32((int)es[0]->sr, (int)es[1]->sr, (int)es[2]->sr, (int)es[3]->sr);
+    w->sq = _mm_setr_epi32((int)es[0]->sq, (int)es[1]->sq, (int)es[2]->sq, (int)es[3]->sq);
+    w->floor = _mm_setr_epi32(0, 0, INT32_MIN, INT32_MIN);
+    w->ceil = _mm_setr_epi32(INT32_MAX, INT32_MAX, k->width - 1, k->width - 1);
+    w->f = _mm_setr_epi32((int)es[0]->f, (int)es[1]->f, (int)es[2]->f, (int)es[3]->f);
+    w->rem = _mm_setr_epi32((int)es[0]->rem, (int)es[1]->rem, (int)es[2]->rem, (int)es[3]->rem);
+}
+
+AVX2_FN void walk4_next(walk4 *w)
+{
+    __m128i nf = _mm_sub_epi32(_mm_setzero_si128(), w->f), c;
+    __m128i lo = _mm_max_epi32(nf, _mm_shuffle_epi32(nf, _MM_SHUFFLE(2, 3, 0, 1)));
+    __m128i hi = _mm_min_epi32(w->f, _mm_shuffle_epi32(w->f, _MM_SHUFFLE(2, 3, 0, 1)));
+    __m128i v = _mm_min_epi32(_mm_max_epi32(_mm_blend_epi16(lo, hi, 0xf0), w->floor), w->ceil);
+    w->x0 = _mm_cvtsi128_si32(v);
+    w->x1 = _mm_extract_epi32(v, 2);
+    w->rem = _mm_add_epi32(w->rem, w->sr);
+    c = _mm_cmpgt_epi32(w->rem, _mm_sub_epi32(w->D, _mm_set1_epi32(1))); /* the carry: rem >= D */
+    w->rem = _mm_sub_epi32(w->rem, _mm_and_si128(c, w->D));
+    w->f = _mm_sub_epi32(_mm_add_epi32(w->f, w->sq), c);
+}
 
 /* walk_kind's kinds 0 and 1 with the edges' DDA in four 32-bit lanes (the
  * left bounds, then the right ones; the kind's single edge in both of its
@@ -552,19 +578,13 @@ static inline int edges32_fit(const edge *const es[4], int64_t nrows)
  * of them, so the same columns, for a tenth of the instructions a row. */
 AVX2_FN void walk_kind4(rows *k, row8 *q, const edge *const es[4], const int64_t *box, const int gouraud)
 {
-    const __m128i D = _mm_setr_epi32((int)es[0]->D, (int)es[1]->D, (int)es[2]->D, (int)es[3]->D);
-    const __m128i sr = _mm_setr_epi32((int)es[0]->sr, (int)es[1]->sr, (int)es[2]->sr, (int)es[3]->sr);
-    const __m128i sq = _mm_setr_epi32((int)es[0]->sq, (int)es[1]->sq, (int)es[2]->sq, (int)es[3]->sq);
-    const __m128i floor = _mm_setr_epi32(0, 0, INT32_MIN, INT32_MIN);
-    const __m128i ceil = _mm_setr_epi32(INT32_MAX, INT32_MAX, k->width - 1, k->width - 1);
-    __m128i f = _mm_setr_epi32((int)es[0]->f, (int)es[1]->f, (int)es[2]->f, (int)es[3]->f);
-    __m128i rem = _mm_setr_epi32((int)es[0]->rem, (int)es[1]->rem, (int)es[2]->rem, (int)es[3]->rem);
+    walk4 w;
     int64_t row;
-    int x0, x1;
-    WALK4_NEXT();
+    walk4_init(&w, k, es);
+    walk4_next(&w);
     for (row = box[2]; row <= box[3]; row++) {
-        int c0 = x0, c1 = x1;
-        WALK4_NEXT();
+        int c0 = w.x0, c1 = w.x1;
+        walk4_next(&w);
         if (c0 <= c1)
             shade_row8(k, q, (int)row, c0, c1, gouraud);
     }
@@ -574,32 +594,24 @@ AVX2_FN void walk_kind4(rows *k, row8 *q, const edge *const es[4], const int64_t
 __attribute__((SL_AVX512_TARGET, noinline)) static void walk16(rows *k, const row8 *q, const edge *const es[4],
                                                             const int64_t *box)
 {
-    const __m128i D = _mm_setr_epi32((int)es[0]->D, (int)es[1]->D, (int)es[2]->D, (int)es[3]->D);
-    const __m128i sr = _mm_setr_epi32((int)es[0]->sr, (int)es[1]->sr, (int)es[2]->sr, (int)es[3]->sr);
-    const __m128i sq = _mm_setr_epi32((int)es[0]->sq, (int)es[1]->sq, (int)es[2]->sq, (int)es[3]->sq);
-    const __m128i floor = _mm_setr_epi32(0, 0, INT32_MIN, INT32_MIN);
-    const __m128i ceil = _mm_setr_epi32(INT32_MAX, INT32_MAX, k->width - 1, k->width - 1);
-    const sl_tri *t = k->t;
-    const float d[5] = {t->z.dx, t->w.dx, t->vary[0].dx, t->vary[1].dx, t->vary[2].dx};
-    __m128i f = _mm_setr_epi32((int)es[0]->f, (int)es[1]->f, (int)es[2]->f, (int)es[3]->f);
-    __m128i rem = _mm_setr_epi32((int)es[0]->rem, (int)es[1]->rem, (int)es[2]->rem, (int)es[3]->rem);
     size_t br = (size_t)(k->gl_top - box[2]); /* the band row of `row` (after the last: wraps, unused) */
     long fragments = 0;
+    planes16 p;
+    walk4 w;
     int64_t row;
-    int x0, x1;
-    WALK4_NEXT();
+    walk4_init(&w, k, es);
+    planes16_init(&p, q);
+    walk4_next(&w);
     for (row = box[2]; row <= box[3]; row++, br--) {
-        int c0 = x0, c1 = x1;
-        WALK4_NEXT();
+        int c0 = w.x0, c1 = w.x1;
+        walk4_next(&w);
         if (c0 <= c1) {
             fragments += c1 - c0 + 1;
-            span16_k(_mm256_add_ps(q->a0, _mm256_mul_ps(q->dy, _mm256_set1_ps((float)row + 0.5f))), d,
-                     k->depth + br * (size_t)k->width, k->color + br * k->stride, c0, c1);
+            span16_k(&p, (int)row, k->depth + br * (size_t)k->width, k->color + br * k->stride, c0, c1);
         }
     }
     k->fragments += fragments;
 }
-#undef WALK4_NEXT
 
 /* rows_walk with eight-column steps. */
 __attribute__((target("avx2,popcnt"))) static void rows_walk8(rows *k, const int64_t *X, const int64_t *Y,
